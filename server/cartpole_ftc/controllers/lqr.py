@@ -1,0 +1,42 @@
+"""The classical baseline: LQR on the nominal model linearised about the upright equilibrium.
+
+u = −K (s − s_ref), s = [x, ẋ, θ, θ̇], s_ref = [x_ref, 0, 0, 0], K from the continuous-time
+algebraic Riccati equation with Q = diag(q) and R = r. The linearisation differentiates the
+plant's own equations (:mod:`cartpole_ftc.plant`) so the physics is written once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import solve_continuous_are
+
+from cartpole_ftc.plant import accelerations
+
+_STEP = 1e-6  # central-difference step; the error is O(step²)
+
+
+def linearise(M: float, m: float, l: float, g: float) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of ṡ = A s + B u about s = 0, u = 0, by central differences of (8.72)."""
+
+    def rates(theta: float, theta_dot: float, u: float) -> np.ndarray:
+        return np.array(accelerations(theta, theta_dot, u, M, m, l, g))
+
+    columns = {
+        "theta": (rates(_STEP, 0, 0) - rates(-_STEP, 0, 0)) / (2 * _STEP),
+        "theta_dot": (rates(0, _STEP, 0) - rates(0, -_STEP, 0)) / (2 * _STEP),
+        "u": (rates(0, 0, _STEP) - rates(0, 0, -_STEP)) / (2 * _STEP),
+    }
+    A = np.zeros((4, 4))
+    A[0, 1] = A[2, 3] = 1.0
+    A[[1, 3], 2] = columns["theta"]
+    A[[1, 3], 3] = columns["theta_dot"]
+    B = np.zeros((4, 1))
+    B[[1, 3], 0] = columns["u"]
+    return A, B
+
+
+def lqr_gain(M: float, m: float, l: float, g: float, q: list[float], r: float) -> np.ndarray:
+    """The state-feedback gain K (shape (4,), N per unit of each state)."""
+    A, B = linearise(M, m, l, g)
+    P = solve_continuous_are(A, B, np.diag(q), np.array([[r]]))
+    return (B.T @ P).ravel() / r

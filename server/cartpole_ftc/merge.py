@@ -1,0 +1,74 @@
+"""Overrides of nested request dictionaries, shared by presets, the CLI and batch runs."""
+
+from __future__ import annotations
+
+import copy
+import json
+import re
+from itertools import pairwise
+from typing import Any
+
+_PATH_PART = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
+
+
+def deep_merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """A copy of ``base`` with ``overrides`` laid over it; nested dictionaries merge, other
+    values (lists included) replace."""
+    merged = copy.deepcopy(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = deep_merge(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def parse_path(path: str) -> list[str | int]:
+    """Split a dotted path such as ``controller.api.beta[0]`` into its keys and indices."""
+    parts: list[str | int] = []
+    for segment in path.split("."):
+        if not segment:
+            raise ValueError(f"{path!r}: empty segment in the field path")
+        tokens = _PATH_PART.findall(segment)
+        if "".join(name or f"[{index}]" for name, index in tokens) != segment:
+            raise ValueError(f"{path!r}: {segment!r} is not a field name or name[index]")
+        parts += [name if name else int(index) for name, index in tokens]
+    return parts
+
+
+def set_path(target: dict[str, Any], path: str, value: Any) -> None:
+    """Set ``value`` at a dotted path inside nested dictionaries and lists, in place.
+
+    Missing dictionaries are created; a list index must already exist.
+    """
+    keys = parse_path(path)
+    node: Any = target
+    for key, following in pairwise(keys):
+        node = _child(node, key, path, make=dict if isinstance(following, str) else list)
+    last = keys[-1]
+    if isinstance(last, int):
+        if not isinstance(node, list) or last >= len(node):
+            raise ValueError(f"{path!r}: index {last} is out of range")
+        node[last] = value
+    else:
+        if not isinstance(node, dict):
+            raise ValueError(f"{path!r}: {last!r} is not inside an object")
+        node[last] = value
+
+
+def _child(node: Any, key: str | int, path: str, make: type) -> Any:
+    if isinstance(key, int):
+        if not isinstance(node, list) or key >= len(node):
+            raise ValueError(f"{path!r}: index {key} is out of range")
+        return node[key]
+    if not isinstance(node, dict):
+        raise ValueError(f"{path!r}: {key!r} is not inside an object")
+    return node.setdefault(key, make())
+
+
+def parse_value(text: str) -> Any:
+    """A CLI value: JSON if it parses (numbers, lists, null, quoted strings), else the text."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text

@@ -1,0 +1,70 @@
+"""From a request to the public result: validation, the run, and the result's JSON form.
+
+The result holds only finite numbers, so its JSON never has NaN or Infinity: a run that
+diverges ends early with its status, and z values outside the normal form's domain are null.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+import cartpole_ftc
+from cartpole_ftc.schema import (
+    TRAJECTORY_COLUMNS,
+    Metrics,
+    SimulationRequest,
+    SimulationResult,
+    Trajectory,
+)
+from cartpole_ftc.simulator import Run, run
+
+_Z_COLUMNS = {"z1", "z2", "z3", "z4"}
+
+
+def resolve(request: SimulationRequest | dict[str, Any]) -> SimulationRequest:
+    """A validated request from a model or a plain dictionary (raises ValidationError)."""
+    if isinstance(request, SimulationRequest):
+        return request
+    return SimulationRequest.model_validate(request)
+
+
+def simulate(request: SimulationRequest | dict[str, Any]) -> SimulationResult:
+    """Run one simulation and return its result, trajectory included."""
+    resolved = resolve(request)
+    outcome = run(resolved)
+    return SimulationResult.model_construct(
+        status=outcome.status,
+        reason=outcome.reason,
+        t_end=float(outcome.samples[-1, 0]),
+        metrics=metrics_of(outcome),
+        trajectory=trajectory_of(outcome.samples),
+        request=resolved,
+        version=cartpole_ftc.__version__,
+    )
+
+
+def metrics_of(outcome: Run) -> Metrics:
+    """The summary numbers of a run."""
+    return Metrics(
+        settling_time=outcome.settling_time,
+        settling_tolerance=outcome.settling_tolerance,
+        peak_force=outcome.peak_force,
+        control_energy=outcome.control_energy,
+        iae_x=outcome.iae_x,
+        iae_theta=outcome.iae_theta,
+        max_cart_excursion=outcome.max_cart_excursion,
+        final_g_hat=outcome.final_g_hat,
+    )
+
+
+def trajectory_of(samples: np.ndarray) -> Trajectory:
+    """Column-wise samples; NaN (z outside |θ| < π/2) becomes None."""
+    columns: dict[str, list[float | None]] = {}
+    for name, column in zip(TRAJECTORY_COLUMNS, samples.T, strict=True):
+        values = column.tolist()
+        if name in _Z_COLUMNS and not np.isfinite(column).all():
+            values = [v if np.isfinite(v) else None for v in values]
+        columns[name] = values
+    return Trajectory.model_construct(**columns)

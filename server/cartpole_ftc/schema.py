@@ -1,0 +1,347 @@
+"""The simulation request and result: one pydantic schema for REST, websocket, CLI and presets.
+
+SI units throughout: metres, kilograms, seconds, newtons; angles in radians, angular
+frequencies in rad/s. θ = 0 is the pole upright. A request is validated once, here; nothing
+past this boundary re-checks it.
+
+The defaults are the chapter's example plant and initial state (Section 8.5) with a gain set
+that converges (the printed one does not: see the ``paper-gains`` preset).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ModelWrapValidatorHandler,
+    ValidationError,
+    model_validator,
+)
+from pydantic_core import InitErrorDetails, PydanticCustomError
+
+from cartpole_ftc import presets
+from cartpole_ftc.merge import deep_merge
+
+MAX_DURATION = 600.0  # s
+MAX_CONTROL_STEPS = 2_000_000
+MAX_OUTPUT_SAMPLES = 200_001
+MIN_CONTROL_PERIOD = 1e-5  # s
+MAX_CONTROL_PERIOD = 0.05  # s
+NORMAL_FORM_LIMIT = math.pi / 2  # rad: sec θ is infinite at ±π/2 (8.73)
+CHAIN_ORDER = 4  # n for the cart–pole (8.72)
+DEFAULT_BETA = (0.65, 0.23, 1.26, 97.0)
+
+
+def field_error(
+    loc: tuple[str | int, ...], kind: str, message: str, value: Any
+) -> InitErrorDetails:
+    """A validation error at ``loc`` that names its rule (``kind``) and says it in words."""
+    return InitErrorDetails(
+        type=PydanticCustomError(kind, message),
+        loc=loc,
+        input=value,
+    )
+
+
+def _preset_overrides(name: Any) -> dict[str, Any]:
+    if isinstance(name, str) and name in presets.PRESETS:
+        return presets.PRESETS[name].overrides
+    error = field_error(
+        ("preset",),
+        "unknown_preset",
+        f"unknown preset {name!r}; choose one of {', '.join(sorted(presets.PRESETS))}",
+        name,
+    )
+    raise ValidationError.from_exception_data("SimulationRequest", [error])
+
+
+class Strict(BaseModel):
+    """Base: unknown fields and NaN/Infinity are refused."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+
+Mass = Annotated[float, Field(gt=0, le=1e4, description="mass, kg")]
+Length = Annotated[float, Field(gt=0, le=100, description="pivot-to-centre-of-mass distance, m")]
+
+
+class Plant(Strict):
+    """The true cart–pole (8.71): what is simulated."""
+
+    cart_mass: Mass = Field(2.0, description="cart mass M, kg")
+    pole_mass: Mass = Field(1.0, description="pole mass m (point mass at distance l), kg")
+    pole_length: Length = Field(0.5, description="pivot to pole's centre of mass l, m")
+    gravity: float = Field(9.81, ge=0, le=100, description="gravitational acceleration g, m/s²")
+
+
+class NominalModel(Strict):
+    """The controller's belief about the plant; differs from it to model uncertainty."""
+
+    cart_mass: Mass = Field(2.0, description="nominal cart mass, kg")
+    pole_mass: Mass = Field(1.0, description="nominal pole mass, kg")
+    pole_length: Length = Field(0.5, description="nominal l used by the normal form (8.73), m")
+
+
+class Controller(Strict):
+    """Which control law drives the cart, its gains and an optional actuator limit.
+
+    ``beta``, ``ell``, ``gamma``, ``g_hat0``, ``x_ref`` and ``theta_max`` belong to the
+    adding-a-power-integrator law (8.26)–(8.27), (8.64)–(8.65); ``q`` and ``r`` to the LQR
+    baseline, designed on the nominal model linearised about upright; ``u_max`` to all.
+    """
+
+    kind: Literal["api", "lqr", "none"] = Field(
+        "api", description="api: the chapter's law; lqr: linear baseline; none: u = 0"
+    )
+    beta: list[Annotated[float, Field(gt=0, le=1e6)]] = Field(
+        default_factory=lambda: list(DEFAULT_BETA),
+        description="api: β1..βn, one per state of the chain (n = 4 for the cart–pole), > 0",
+    )
+    ell: int = Field(1, ge=1, le=50, description="api: precision parameter ℓ ≥ 1 of the q_m")
+    gamma: float = Field(1.0, ge=0, le=1e6, description="api: adaptation gain γ, dĜ/dt = γ|σ|")
+    g_hat0: float = Field(0.0, ge=0, le=1e6, description="api: initial adaptive gain Ĝ(0), N")
+    x_ref: float = Field(0.0, ge=-100, le=100, description="api and lqr: cart set-point, m")
+    theta_max: float = Field(
+        1.5,
+        gt=0,
+        lt=NORMAL_FORM_LIMIT,
+        description="api: the run stops as diverged when |θ| reaches this, rad",
+    )
+    q: list[Annotated[float, Field(ge=0, le=1e9)]] = Field(
+        default_factory=lambda: [1.0, 1.0, 10.0, 1.0],
+        min_length=4,
+        max_length=4,
+        description="lqr: diagonal of Q for [x, ẋ, θ, θ̇], in the inverse squares of their units",
+    )
+    r: float = Field(0.01, gt=0, le=1e9, description="lqr: weight R on the force, 1/N²")
+    u_max: float | None = Field(
+        None, gt=0, le=1e6, description="actuator limit |u| ≤ u_max, N; null for none"
+    )
+
+
+class InitialState(Strict):
+    """State at t = 0."""
+
+    x: float = Field(1.0, ge=-100, le=100, description="cart position, m")
+    x_dot: float = Field(0.0, ge=-100, le=100, description="cart velocity, m/s")
+    theta: float = Field(math.pi / 3, ge=-100, le=100, description="pole angle from upright, rad")
+    theta_dot: float = Field(0.0, ge=-1000, le=1000, description="pole angular velocity, rad/s")
+
+
+class Disturbance(Strict):
+    """An external force added to the cart's, acting only for t_start ≤ t < t_end."""
+
+    kind: Literal["none", "sine", "step", "noise"] = Field(
+        "none",
+        description="sine: A·sin(ωt + φ); step: A; noise: Gaussian, standard deviation A, "
+        "held over each control period",
+    )
+    amplitude: float = Field(1.0, ge=-1e4, le=1e4, description="A, N")
+    frequency: float = Field(2.0, ge=0, le=1e4, description="ω of the sine, rad/s")
+    phase: float = Field(0.0, ge=-1e3, le=1e3, description="φ of the sine, rad")
+    t_start: float = Field(0.0, ge=0, le=MAX_DURATION, description="window start, s")
+    t_end: float | None = Field(
+        None, ge=0, le=MAX_DURATION, description="window end, s; null for the end of the run"
+    )
+    seed: int = Field(0, ge=0, le=2**32 - 1, description="seed of the noise generator")
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _window_ordered(cls, data: Any, handler: ModelWrapValidatorHandler) -> Any:
+        window = handler(data)
+        if window.t_end is not None and window.t_end < window.t_start:
+            error = field_error(
+                ("t_end",), "window_order", "t_end must not be before t_start", window.t_end
+            )
+            raise ValidationError.from_exception_data(cls.__name__, [error])
+        return window
+
+
+class SimulationRequest(Strict):
+    """Everything a run depends on; a run is reproducible from this alone.
+
+    ``preset`` names a base request; any other field given overrides the preset's.
+    """
+
+    preset: str | None = Field(None, description="name of a preset to start from")
+    plant: Plant = Field(default_factory=Plant)
+    model: NominalModel | None = Field(
+        None, description="the controller's nominal model; null means it equals the plant"
+    )
+    controller: Controller = Field(default_factory=Controller)
+    initial_state: InitialState = Field(default_factory=InitialState)
+    disturbance: Disturbance = Field(default_factory=Disturbance)
+    duration: float = Field(40.0, gt=0, le=MAX_DURATION, description="simulated time, s")
+    control_period: float = Field(
+        0.001,
+        ge=MIN_CONTROL_PERIOD,
+        le=MAX_CONTROL_PERIOD,
+        description="sampling period Ts of the controller (zero-order hold), s",
+    )
+    output_period: float = Field(
+        0.01,
+        gt=0,
+        le=10,
+        description="spacing of the returned samples, s; a multiple of control_period",
+    )
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _resolve_and_check(cls, data: Any, handler: ModelWrapValidatorHandler) -> Any:
+        if isinstance(data, dict) and data.get("preset") is not None:
+            data = deep_merge(_preset_overrides(data["preset"]), data)
+        request = handler(data)
+        errors = request._cross_field_errors()
+        if errors:
+            raise ValidationError.from_exception_data(cls.__name__, errors)
+        return request
+
+    def _cross_field_errors(self) -> list[InitErrorDetails]:
+        errors = []
+        steps = self.duration / self.control_period
+        if steps > MAX_CONTROL_STEPS * (1 + 1e-9):
+            errors.append(
+                field_error(
+                    ("control_period",),
+                    "too_many_steps",
+                    f"duration / control_period = {steps:.0f} control steps, "
+                    f"more than the limit of {MAX_CONTROL_STEPS}",
+                    self.control_period,
+                )
+            )
+        ratio = self.output_period / self.control_period
+        if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
+            errors.append(
+                field_error(
+                    ("output_period",),
+                    "not_a_multiple",
+                    "output_period must be a whole multiple of control_period",
+                    self.output_period,
+                )
+            )
+        elif self.duration / self.output_period > MAX_OUTPUT_SAMPLES:
+            errors.append(
+                field_error(
+                    ("output_period",),
+                    "too_many_samples",
+                    f"duration / output_period exceeds {MAX_OUTPUT_SAMPLES} samples",
+                    self.output_period,
+                )
+            )
+        if self.controller.kind == "api":
+            errors += self._api_errors()
+        return errors
+
+    def _api_errors(self) -> list[InitErrorDetails]:
+        errors = []
+        gains = self.controller
+        if len(gains.beta) != CHAIN_ORDER:
+            errors.append(
+                field_error(
+                    ("controller", "beta"),
+                    "wrong_gain_count",
+                    f"the cart–pole's chain has n = {CHAIN_ORDER} states, so beta needs "
+                    f"{CHAIN_ORDER} gains, got {len(gains.beta)}",
+                    gains.beta,
+                )
+            )
+        theta0 = self.initial_state.theta
+        if abs(theta0) >= gains.theta_max:
+            errors.append(
+                field_error(
+                    ("initial_state", "theta"),
+                    "outside_normal_form",
+                    f"|theta| = {abs(theta0):.4g} rad is outside the normal form's domain "
+                    f"|theta| < theta_max = {gains.theta_max:.4g} rad (8.73 is singular at ±π/2)",
+                    theta0,
+                )
+            )
+        return errors
+
+    @property
+    def nominal(self) -> NominalModel:
+        """The controller's model, defaulting to the true plant's parameters."""
+        if self.model is not None:
+            return self.model
+        return NominalModel(
+            cart_mass=self.plant.cart_mass,
+            pole_mass=self.plant.pole_mass,
+            pole_length=self.plant.pole_length,
+        )
+
+    @property
+    def control_steps(self) -> int:
+        """Number of control periods in the run."""
+        return round(self.duration / self.control_period)
+
+    @property
+    def steps_per_output(self) -> int:
+        """Control periods between two returned samples."""
+        return round(self.output_period / self.control_period)
+
+
+TRAJECTORY_COLUMNS = (
+    "t",
+    "x",
+    "x_dot",
+    "theta",
+    "theta_dot",
+    "z1",
+    "z2",
+    "z3",
+    "z4",
+    "u",
+    "g_hat",
+)
+
+
+class Metrics(Strict):
+    """Summary numbers of one run."""
+
+    settling_time: float | None = Field(
+        description="first time after which max(|x − x_ref|, |θ|) stays below the tolerance, "
+        "s; null if it never does"
+    )
+    settling_tolerance: float = Field(description="tolerance of settling_time, m and rad")
+    peak_force: float = Field(description="max |u| of the controller's force, N")
+    control_energy: float = Field(description="∫u² dt, N²·s")
+    iae_x: float = Field(description="∫|x − x_ref| dt, m·s")
+    iae_theta: float = Field(description="∫|θ| dt, rad·s")
+    max_cart_excursion: float = Field(description="max |x|, m")
+    final_g_hat: float = Field(description="Ĝ at the end of the run, N")
+
+
+class Trajectory(Strict):
+    """Samples every output_period, column-wise. Row k holds the state at t_k and the force
+    applied over [t_k, t_k + Ts). z1..z4 (8.73) use the nominal l; they are null where
+    |θ| ≥ π/2, outside the transform's domain."""
+
+    t: list[float]
+    x: list[float]
+    x_dot: list[float]
+    theta: list[float]
+    theta_dot: list[float]
+    z1: list[float | None]
+    z2: list[float | None]
+    z3: list[float | None]
+    z4: list[float | None]
+    u: list[float]
+    g_hat: list[float]
+
+
+class SimulationResult(Strict):
+    """The outcome of one run."""
+
+    status: Literal["converged", "completed", "diverged"] = Field(
+        description="converged: settled within tolerance; diverged: stopped early"
+    )
+    reason: str | None = Field(description="why the run diverged, in words")
+    t_end: float = Field(description="time of the last sample, s")
+    metrics: Metrics
+    trajectory: Trajectory
+    request: SimulationRequest = Field(description="the fully resolved request")
+    version: str = Field(description="version of cartpole-ftc that computed this")

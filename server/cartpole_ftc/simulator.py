@@ -1,0 +1,268 @@
+"""The sampled-data closed loop: controller at every control period, plant by RK4 in between.
+
+At t_k = k·Ts the controller reads the true state, computes u_k (held constant over
+[t_k, t_k + Ts), zero-order hold) and the plant is advanced by one classical RK4 step with
+u_k plus the disturbance. Ĝ advances by Ts·γ·|σ_k| after each period, so u_k uses Ĝ_k.
+A run stops as *diverged* when the state is no longer finite, or when |θ| ≥ θ_max under the
+``api`` controller (the normal form (8.73) is singular at ±π/2). Metrics accumulate at the
+control rate; samples are kept every output period.
+
+:func:`run` is the one entry point: a validated request in, a :class:`Run` out.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from cartpole_ftc.controllers.api import exponents, force, gain_roots, virtual_law
+from cartpole_ftc.controllers.lqr import lqr_gain
+from cartpole_ftc.disturbances import KINDS, disturbance_force, noise_samples
+from cartpole_ftc.normal_form import to_normal_form
+from cartpole_ftc.plant import accelerations, pole_input_gain
+from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest
+
+SETTLING_TOLERANCE = 1e-3  # m and rad
+
+CONTROLLERS = {"none": 0, "api": 1, "lqr": 2}
+RUNNING, BLEW_UP, LEFT_DOMAIN = 0, 1, 2
+# A state this large has left any physical meaning; stopping here also keeps every metric
+# (∫u² dt included) a finite number.
+STATE_BOUND = 1e6
+N_COLUMNS = len(TRAJECTORY_COLUMNS)
+
+
+@dataclass(frozen=True)
+class Run:
+    """What :func:`run` returns: samples as an array, and the run's outcome.
+
+    ``samples`` has shape (rows, 11) in the order of ``TRAJECTORY_COLUMNS``; z columns are NaN
+    where |θ| ≥ π/2. ``settling_time`` is None when the run never settled.
+    """
+
+    samples: np.ndarray
+    stop: int
+    stop_time: float
+    stop_theta: float
+    settling_time: float | None
+    settling_tolerance: float
+    peak_force: float
+    control_energy: float
+    iae_x: float
+    iae_theta: float
+    max_cart_excursion: float
+    final_g_hat: float
+
+    @property
+    def status(self) -> str:
+        """converged, completed or diverged."""
+        if self.stop != RUNNING:
+            return "diverged"
+        return "completed" if self.settling_time is None else "converged"
+
+    @property
+    def reason(self) -> str | None:
+        """Why the run stopped early, in words."""
+        if self.stop == BLEW_UP:
+            return (
+                f"the state grew without bound (beyond {STATE_BOUND:.0e} in SI units) "
+                f"after t = {self.stop_time:.4g} s"
+            )
+        if self.stop == LEFT_DOMAIN:
+            return (
+                f"|θ| reached {abs(self.stop_theta):.4g} rad at t = {self.stop_time:.4g} s, "
+                "leaving the normal form's domain (theta_max): the controller lost the pole"
+            )
+        return None
+
+
+def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Run:
+    """Simulate a validated request."""
+    plant, nominal, ctrl = request.plant, request.nominal, request.controller
+    q, S = exponents(len(ctrl.beta), ctrl.ell)
+    beta = np.asarray(ctrl.beta, dtype=np.float64)
+    gain = np.zeros(4)
+    if ctrl.kind == "lqr":
+        gain = lqr_gain(
+            nominal.cart_mass,
+            nominal.pole_mass,
+            nominal.pole_length,
+            plant.gravity,
+            ctrl.q,
+            ctrl.r,
+        )
+    dist = request.disturbance
+    steps = request.control_steps
+    t_end = request.duration if dist.t_end is None else dist.t_end
+    noise = noise_samples(dist.seed, dist.amplitude, steps) if dist.kind == "noise" else np.zeros(1)
+    s0 = request.initial_state
+    samples = np.empty((steps // request.steps_per_output + 2, N_COLUMNS))
+    stop, rows, stop_time, stop_theta, settled_step, metrics = _closed_loop(
+        np.array([s0.x, s0.x_dot, s0.theta, s0.theta_dot], dtype=np.float64),
+        np.array([plant.cart_mass, plant.pole_mass, plant.pole_length, plant.gravity]),
+        float(nominal.pole_length),
+        CONTROLLERS[ctrl.kind],
+        beta[-1],
+        gain_roots(beta, q),
+        q,
+        float(S),
+        float(ctrl.gamma),
+        float(ctrl.g_hat0),
+        float(ctrl.x_ref),
+        float(ctrl.theta_max),
+        gain,
+        math.inf if ctrl.u_max is None else float(ctrl.u_max),
+        KINDS[dist.kind],
+        np.array([dist.amplitude, dist.frequency, dist.phase, dist.t_start, t_end]),
+        noise,
+        float(request.control_period),
+        steps,
+        request.steps_per_output,
+        float(tolerance),
+        samples,
+    )
+    samples = samples[:rows]
+    ts = request.control_period
+    return Run(
+        samples=samples,
+        stop=stop,
+        stop_time=stop_time,
+        stop_theta=stop_theta,
+        settling_time=None if settled_step < 0 or stop != RUNNING else settled_step * ts,
+        settling_tolerance=tolerance,
+        peak_force=metrics[0],
+        control_energy=metrics[1],
+        iae_x=metrics[2],
+        iae_theta=metrics[3],
+        max_cart_excursion=metrics[4],
+        final_g_hat=metrics[5],
+    )
+
+
+@njit(cache=True, nogil=True)
+def _rates(s, t, step, u, plant, dist_kind, dist, noise):
+    """ṡ of (8.72) at state ``s`` (a 4-tuple) under u plus the disturbance at time t."""
+    total = u + disturbance_force(t, step, dist_kind, dist, noise)
+    x_ddot, theta_ddot = accelerations(s[2], s[3], total, plant[0], plant[1], plant[2], plant[3])
+    return s[1], x_ddot, s[3], theta_ddot
+
+
+@njit(cache=True, nogil=True)
+def _rk4_step(s, t, step, u, plant, ts, dist_kind, dist, noise):
+    """One classical RK4 step over [t, t + ts] with the control u held (zero-order hold)."""
+    h = 0.5 * ts
+    k1 = _rates(s, t, step, u, plant, dist_kind, dist, noise)
+    s2 = (s[0] + h * k1[0], s[1] + h * k1[1], s[2] + h * k1[2], s[3] + h * k1[3])
+    k2 = _rates(s2, t + h, step, u, plant, dist_kind, dist, noise)
+    s3 = (s[0] + h * k2[0], s[1] + h * k2[1], s[2] + h * k2[2], s[3] + h * k2[3])
+    k3 = _rates(s3, t + h, step, u, plant, dist_kind, dist, noise)
+    s4 = (s[0] + ts * k3[0], s[1] + ts * k3[1], s[2] + ts * k3[2], s[3] + ts * k3[3])
+    k4 = _rates(s4, t + ts, step, u, plant, dist_kind, dist, noise)
+    w = ts / 6.0
+    return (
+        s[0] + w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+        s[1] + w * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+        s[2] + w * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
+        s[3] + w * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
+    )
+
+
+@njit(cache=True, nogil=True)
+def _bounded(s):
+    """False once any state component is NaN or beyond ±STATE_BOUND."""
+    return (
+        abs(s[0]) < STATE_BOUND
+        and abs(s[1]) < STATE_BOUND
+        and abs(s[2]) < STATE_BOUND
+        and abs(s[3]) < STATE_BOUND
+    )
+
+
+@njit(cache=True, nogil=True)
+def _closed_loop(
+    state0,
+    plant,
+    l_nominal,
+    kind,
+    beta_n,
+    roots,
+    q,
+    S,
+    gamma,
+    g_hat0,
+    x_ref,
+    theta_max,
+    lqr_k,
+    u_max,
+    dist_kind,
+    dist,
+    noise,
+    ts,
+    steps,
+    every,
+    tolerance,
+    out,
+):
+    """The loop over control periods. Fills ``out`` and returns (stop, rows, stop time,
+    θ at stop, first settled step or −1, [peak |u|, ∫u² dt, IAE x, IAE θ, max |x|, Ĝ])."""
+    s = (state0[0], state0[1], state0[2], state0[3])
+    z = np.empty(4)
+    g_hat = g_hat0
+    peak = energy = iae_x = iae_theta = excursion = 0.0
+    settled, rows, stop, u, t = 0, 0, 0, 0.0, 0.0
+    for k in range(steps + 1):
+        t = k * ts
+        if kind == 1 and abs(s[2]) >= theta_max:
+            stop = 2  # u keeps the last value applied, for the record below
+            break
+        z[0], z[1], z[2], z[3] = to_normal_form(s[0], s[1], s[2], s[3], l_nominal)
+        sigma = 0.0
+        if kind == 1:
+            v, sigma = virtual_law(z, x_ref, beta_n, roots, q, S, g_hat)
+            u = force(v, pole_input_gain(s[2], plant[0], plant[1], l_nominal))
+        elif kind == 2:
+            u = -(lqr_k[0] * (s[0] - x_ref) + lqr_k[1] * s[1] + lqr_k[2] * s[2] + lqr_k[3] * s[3])
+        if not math.isfinite(u):
+            stop = 1
+            break
+        u = min(max(u, -u_max), u_max)
+        if k % every == 0:
+            _record(out, rows, t, s, z, u, g_hat)
+            rows += 1
+        if max(abs(s[0] - x_ref), abs(s[2])) > tolerance:
+            settled = k + 1
+        excursion = max(excursion, abs(s[0]))
+        if k == steps:
+            break
+        peak = max(peak, abs(u))
+        energy += u * u * ts
+        iae_x += abs(s[0] - x_ref) * ts
+        iae_theta += abs(s[2]) * ts
+        following = _rk4_step(s, t, k, u, plant, ts, dist_kind, dist, noise)
+        g_hat += ts * gamma * abs(sigma)
+        if not _bounded(following):
+            stop = 1  # s is the last bounded state, at t
+            break
+        s = following
+    if stop != 0:
+        if math.isfinite(u) and (stop == 2 or k % every != 0):
+            z[0], z[1], z[2], z[3] = to_normal_form(s[0], s[1], s[2], s[3], l_nominal)
+            _record(out, rows, t, s, z, u, g_hat)
+            rows += 1
+        settled = -1
+    elif settled > steps:
+        settled = -1
+    metrics = np.array([peak, energy, iae_x, iae_theta, excursion, g_hat])
+    return stop, rows, t, s[2], settled, metrics
+
+
+@njit(cache=True, nogil=True)
+def _record(out, row, t, s, z, u, g_hat):
+    out[row, 0] = t
+    out[row, 1], out[row, 2], out[row, 3], out[row, 4] = s[0], s[1], s[2], s[3]
+    out[row, 5], out[row, 6], out[row, 7], out[row, 8] = z[0], z[1], z[2], z[3]
+    out[row, 9] = u
+    out[row, 10] = g_hat
