@@ -25,10 +25,12 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from cartpole_ftc import presets
 from cartpole_ftc.merge import deep_merge
+from cartpole_ftc.settings import get_settings
 
-MAX_DURATION = 600.0  # s
-MAX_CONTROL_STEPS = 2_000_000
-MAX_OUTPUT_SAMPLES = 200_001
+LIMITS = get_settings()
+MAX_DURATION = LIMITS.max_duration  # s
+MAX_CONTROL_STEPS = LIMITS.max_control_steps
+MAX_OUTPUT_SAMPLES = LIMITS.max_output_samples
 MIN_CONTROL_PERIOD = 1e-5  # s
 MAX_CONTROL_PERIOD = 0.05  # s
 NORMAL_FORM_LIMIT = math.pi / 2  # rad: sec θ is infinite at ±π/2 (8.73)

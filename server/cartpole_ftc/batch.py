@@ -1,0 +1,179 @@
+"""Many runs at once: a base request, and overrides listed or spanned by a grid.
+
+Overrides are either nested partial requests (``{"controller": {"gamma": 2}}``) or field
+paths (``{"controller.beta[0]": 0.5}``); a grid maps field paths to lists of values and
+spans their cartesian product, the last path varying fastest. The runs share the compiled
+loop, which releases the GIL, so a pool of threads uses every core.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Iterator, Sequence
+from concurrent.futures import Executor, ThreadPoolExecutor
+from typing import Any
+
+from pydantic import Field, ValidationError, model_validator
+
+from cartpole_ftc.merge import deep_merge, set_path
+from cartpole_ftc.results import metrics_of, resolve, trajectory_of
+from cartpole_ftc.schema import (
+    Metrics,
+    SimulationRequest,
+    Strict,
+    Trajectory,
+    field_error,
+)
+from cartpole_ftc.settings import get_settings
+from cartpole_ftc.simulator import run
+
+MAX_BATCH_RUNS = get_settings().max_batch_runs
+
+Overrides = dict[str, Any]
+
+
+class BatchRequest(Strict):
+    """A base request and the runs that vary it: ``runs`` or ``grid``, or both (runs first)."""
+
+    base: dict[str, Any] = Field(
+        default_factory=dict, description="a simulation request (a preset name alone will do)"
+    )
+    runs: list[Overrides] | None = Field(
+        None, description="one partial request or {field path: value} per run"
+    )
+    grid: dict[str, list[Any]] | None = Field(
+        None,
+        description="field path → values, e.g. {'controller.beta[0]': [0.5, 0.65]}; "
+        "the runs are the cartesian product",
+    )
+    include_trajectories: bool = Field(False, description="return each run's trajectory too")
+
+    @model_validator(mode="after")
+    def _bounded(self) -> BatchRequest:
+        if self.count == 0:
+            raise ValueError("give at least one run in 'runs' or a non-empty 'grid'")
+        if self.count > MAX_BATCH_RUNS:
+            error = field_error(
+                ("grid" if self.grid else "runs",),
+                "too_many_runs",
+                f"{self.count} runs requested; a batch holds at most {MAX_BATCH_RUNS}",
+                self.count,
+            )
+            raise ValidationError.from_exception_data(type(self).__name__, [error])
+        return self
+
+    @property
+    def count(self) -> int:
+        """How many runs the batch holds, without expanding it."""
+        spanned = math.prod(len(values) for values in self.grid.values()) if self.grid else 0
+        return len(self.runs or ()) + spanned
+
+    def overrides(self) -> Iterator[Overrides]:
+        """Each run's overrides, in order."""
+        yield from self.runs or ()
+        if self.grid:
+            paths = list(self.grid)
+            for values in itertools.product(*self.grid.values()):
+                yield dict(zip(paths, values, strict=True))
+
+    def expand(self) -> list[tuple[Overrides, SimulationRequest]]:
+        """Validate every run; errors are located as ``base…``, ``runs[i]…`` or ``grid…``."""
+        base = _validated(self.base, ("base",)).model_dump()
+        planned, errors = [], []
+        for index, overrides in enumerate(self.overrides()):
+            where = ("runs", index) if index < len(self.runs or ()) else ("grid", index)
+            try:
+                planned.append((overrides, resolve(apply_overrides(base, overrides))))
+            except ValidationError as error:
+                errors += [_relocated(e, where) for e in error.errors()]
+            if len(errors) >= 20:  # enough to act on; the rest would only repeat
+                break
+        if errors:
+            raise ValidationError.from_exception_data(type(self).__name__, errors)
+        return planned
+
+
+class RunSummary(Strict):
+    """One run of a batch: what it changed, how it ended, its metrics."""
+
+    overrides: Overrides
+    status: str
+    reason: str | None
+    metrics: Metrics
+    trajectory: Trajectory | None = None
+
+
+class BatchResult(Strict):
+    """The runs of a batch, in the order they were given."""
+
+    count: int
+    runs: list[RunSummary]
+
+
+def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any]:
+    """``base`` with the overrides laid over it (paths set, nested parts merged)."""
+    merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
+    for path, value in overrides.items():
+        if _is_path(path):
+            try:
+                set_path(merged, path, value)
+            except ValueError as error:
+                raise _path_error(path, value, str(error)) from None
+    return merged
+
+
+def evaluate(
+    batch: BatchRequest, workers: int | None = None, executor: Executor | None = None
+) -> BatchResult:
+    """Run every run of a batch on a pool of threads (``workers`` defaults to the setting)."""
+    planned = batch.expand()
+    return BatchResult(count=len(planned), runs=evaluate_planned(planned, batch, workers, executor))
+
+
+def evaluate_planned(
+    planned: Sequence[tuple[Overrides, SimulationRequest]],
+    batch: BatchRequest,
+    workers: int | None = None,
+    executor: Executor | None = None,
+) -> list[RunSummary]:
+    """Run already-validated runs; used when validation happened elsewhere."""
+
+    def one(item: tuple[Overrides, SimulationRequest]) -> RunSummary:
+        overrides, request = item
+        outcome = run(request)
+        return RunSummary.model_construct(
+            overrides=overrides,
+            status=outcome.status,
+            reason=outcome.reason,
+            metrics=metrics_of(outcome),
+            trajectory=trajectory_of(outcome.samples) if batch.include_trajectories else None,
+        )
+
+    if executor is not None:
+        return list(executor.map(one, planned))
+    with ThreadPoolExecutor(workers or get_settings().workers) as pool:
+        return list(pool.map(one, planned))
+
+
+def _is_path(key: str) -> bool:
+    return "." in key or "[" in key
+
+
+def _validated(data: dict[str, Any], where: tuple[str | int, ...]) -> SimulationRequest:
+    try:
+        return resolve(data)
+    except ValidationError as error:
+        raise ValidationError.from_exception_data(
+            "BatchRequest", [_relocated(e, where) for e in error.errors()]
+        ) from None
+
+
+def _relocated(error: Any, prefix: tuple[str | int, ...]) -> Any:
+    return field_error(prefix + tuple(error["loc"]), error["type"], error["msg"], error["input"])
+
+
+def _path_error(path: str, value: Any, message: str) -> ValidationError:
+    return ValidationError.from_exception_data(
+        "SimulationRequest", [field_error((path,), "bad_path", message, value)]
+    )

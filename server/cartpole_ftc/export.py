@@ -1,0 +1,38 @@
+"""A result as CSV: a ``#`` block of metadata, a header row, one row per output sample.
+
+The same text serves the CLI's ``--out run.csv``, ``POST /api/simulate?format=csv`` and the
+page's download. Empty fields are z values outside the normal form's domain.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+
+from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationResult
+
+
+def result_to_csv(result: SimulationResult) -> str:
+    """The CSV text of a result."""
+    out = io.StringIO()
+    for line in _metadata(result):
+        out.write(f"# {line}\n")
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(TRAJECTORY_COLUMNS)
+    columns = [getattr(result.trajectory, name) for name in TRAJECTORY_COLUMNS]
+    for row in zip(*columns, strict=True):
+        writer.writerow("" if value is None else repr(value) for value in row)
+    return out.getvalue()
+
+
+def _metadata(result: SimulationResult) -> list[str]:
+    metrics = result.metrics.model_dump()
+    return [
+        f"cartpole-ftc {result.version}",
+        f"status: {result.status}",
+        f"reason: {result.reason or ''}",
+        f"t_end: {result.t_end!r}",
+        *(f"{name}: {'' if value is None else repr(value)}" for name, value in metrics.items()),
+        f"request: {result.request.model_dump_json()}",
+        "row k holds the state at t_k and the force u_k applied over [t_k, t_k + control_period)",
+    ]

@@ -1,0 +1,37 @@
+"""Limits and service settings, in one object, overridable by environment variables.
+
+Every field can be set as ``CARTPOLE_FTC_<NAME>`` (for instance
+``CARTPOLE_FTC_MAX_BATCH_RUNS=2000``). They are read once, when the package is imported.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+class Settings(BaseSettings):
+    """What a run, a batch and the service may cost."""
+
+    model_config = SettingsConfigDict(env_prefix="CARTPOLE_FTC_", extra="ignore")
+
+    max_duration: float = Field(600.0, gt=0, description="longest simulated run, s")
+    max_control_steps: int = Field(
+        2_000_000, gt=0, description="most control periods in one run (duration / Ts)"
+    )
+    max_output_samples: int = Field(200_001, gt=0, description="most samples returned per run")
+    max_batch_runs: int = Field(10_000, gt=0, description="most runs in one batch request")
+    workers: int = Field(2, gt=0, description="threads that run simulations")
+    max_pending_jobs: int = Field(
+        8, ge=0, description="jobs that may wait for a worker before the service answers 503"
+    )
+    max_streams: int = Field(64, gt=0, description="concurrent websocket streams")
+    stream_fps: float = Field(30.0, gt=0, le=240, description="frames messages per second")
+
+
+@lru_cache
+def get_settings() -> Settings:
+    """The process's settings, read from the environment once."""
+    return Settings()
