@@ -49,7 +49,7 @@ def test_free_motion_conserves_energy_to_1e_8_over_10_s():
     result = simulate(
         {
             "controller": {"kind": "none"},
-            "initial_state": {"x": 0.0, "x_dot": 0.3, "theta": 2.5, "theta_dot": 9.0},
+            "initial_state": {"x": 0.0, "x_dot": 0.3, "theta": 2.5, "theta_dot": 10.0},
             "duration": 10.0,
         }
     )
