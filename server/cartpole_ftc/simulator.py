@@ -96,7 +96,7 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
         )
     dist = request.disturbance
     steps = request.control_steps
-    t_end = request.duration if dist.t_end is None else dist.t_end
+    t_end = math.inf if dist.t_end is None else dist.t_end
     noise = noise_samples(dist.seed, dist.amplitude, steps) if dist.kind == "noise" else np.zeros(1)
     s0 = request.initial_state
     samples = np.empty((steps // request.steps_per_output + 2, N_COLUMNS))

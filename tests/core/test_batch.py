@@ -1,0 +1,73 @@
+"""Facts about batch runs."""
+
+from __future__ import annotations
+
+import pytest
+from cartpole_ftc import simulate
+from cartpole_ftc.batch import BatchRequest, apply_overrides, evaluate
+from pydantic import ValidationError
+
+
+def test_grid_spans_the_cartesian_product_last_path_fastest():
+    batch = BatchRequest(
+        base={"preset": "scenario-1"},
+        grid={"controller.beta[0]": [0.5, 0.65], "initial_state.theta": [0.2, 0.4, 0.6]},
+    )
+    overrides = list(batch.overrides())
+    assert batch.count == len(overrides) == 6
+    assert overrides[0] == {"controller.beta[0]": 0.5, "initial_state.theta": 0.2}
+    assert overrides[1] == {"controller.beta[0]": 0.5, "initial_state.theta": 0.4}
+    assert overrides[-1] == {"controller.beta[0]": 0.65, "initial_state.theta": 0.6}
+
+
+def test_overrides_accept_paths_and_nested_parts():
+    base = {"controller": {"beta": [1.0, 2.0, 3.0, 4.0], "gamma": 1.0}}
+    merged = apply_overrides(base, {"controller.beta[2]": 9.0, "controller": {"gamma": 2.0}})
+    assert merged == {"controller": {"beta": [1.0, 2.0, 9.0, 4.0], "gamma": 2.0}}
+    assert base["controller"]["beta"][2] == 3.0  # the base is left alone
+
+
+def test_each_run_matches_a_single_simulation():
+    batch = BatchRequest(
+        base={"preset": "scenario-1", "duration": 10.0},
+        runs=[{"controller": {"gamma": 2.0}}, {"initial_state.theta": 0.5}],
+    )
+    result = evaluate(batch, workers=2)
+    single = simulate({"preset": "scenario-1", "duration": 10.0, "initial_state": {"theta": 0.5}})
+    assert result.count == 2
+    assert result.runs[1].metrics == single.metrics
+    assert result.runs[1].status == single.status
+    assert result.runs[0].trajectory is None
+
+
+def test_trajectories_on_request():
+    batch = BatchRequest(base={"duration": 1.0}, runs=[{}], include_trajectories=True)
+    assert len(evaluate(batch).runs[0].trajectory.t) == 101
+
+
+def test_bad_runs_are_located():
+    batch = BatchRequest(
+        base={"preset": "scenario-1"},
+        runs=[{}, {"controller.beta[7]": 1.0}, {"plant": {"cart_mass": -2.0}}],
+        grid={"controller.ell": [1, 0]},
+    )
+    with pytest.raises(ValidationError) as caught:
+        batch.expand()
+    locs = [e["loc"] for e in caught.value.errors()]
+    assert ("runs", 1, "controller.beta[7]") in locs
+    assert ("runs", 2, "plant", "cart_mass") in locs
+    assert ("grid", 4, "controller", "ell") in locs
+
+
+def test_a_bad_base_is_located():
+    with pytest.raises(ValidationError) as caught:
+        BatchRequest(base={"duration": 0}, runs=[{}]).expand()
+    assert caught.value.errors()[0]["loc"] == ("base", "duration")
+
+
+def test_batches_are_bounded():
+    with pytest.raises(ValidationError) as caught:
+        BatchRequest(grid={"controller.gamma": list(range(101)), "controller.x_ref": [0.0] * 100})
+    assert caught.value.errors()[0]["type"] == "too_many_runs"
+    with pytest.raises(ValidationError):
+        BatchRequest(runs=[])

@@ -1,0 +1,66 @@
+"""Facts about the cartpole-ftc command."""
+
+from __future__ import annotations
+
+import json
+
+from cartpole_ftc.cli import main
+
+
+def test_simulate_a_preset_prints_status_and_metrics(capsys):
+    assert main(["simulate", "--preset", "paper-gains"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("status: diverged (")
+    assert "peak_force:" in out and "settling_time: never" in out
+
+
+def test_set_overrides_a_field_and_out_writes_json(tmp_path, capsys):
+    path = tmp_path / "run.json"
+    code = main(
+        [
+            "simulate",
+            "--preset",
+            "scenario-2",
+            "--set",
+            "controller.beta=[0.6,0.23,1.26,97]",
+            "--set",
+            "duration=5",
+            "--out",
+            str(path),
+        ]
+    )
+    assert code == 0
+    data = json.loads(path.read_text())
+    assert data["request"]["controller"]["beta"] == [0.6, 0.23, 1.26, 97.0]
+    assert data["t_end"] == 5.0
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_out_writes_csv(tmp_path):
+    path = tmp_path / "run.csv"
+    assert main(["simulate", "--set", "duration=1", "--out", str(path)]) == 0
+    assert path.read_text().startswith("# cartpole-ftc")
+
+
+def test_a_bad_set_is_one_line_and_exit_code_2(capsys):
+    assert main(["simulate", "--set", "plant.cart_mass=-1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert "plant.cart_mass" in err and "greater than 0" in err
+
+
+def test_a_malformed_set_is_refused(capsys):
+    assert main(["simulate", "--set", "nonsense"]) == 2
+    assert "FIELD=VALUE" in capsys.readouterr().err
+    assert main(["simulate", "--set", "controller.beta[9]=1"]) == 2
+    assert "out of range" in capsys.readouterr().err
+
+
+def test_unknown_output_format_is_refused(tmp_path, capsys):
+    assert main(["simulate", "--set", "duration=1", "--out", str(tmp_path / "x.txt")]) == 2
+    assert ".json or .csv" in capsys.readouterr().err
+
+
+def test_presets_lists_them(capsys):
+    assert main(["presets"]) == 0
+    assert "paper-gains" in capsys.readouterr().out

@@ -1,0 +1,264 @@
+"""Facts about the sampled-data closed loop: accuracy, outcomes, statuses and metrics."""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from cartpole_ftc import simulate
+from cartpole_ftc.controllers.lqr import lqr_gain
+from cartpole_ftc.schema import TRAJECTORY_COLUMNS
+from scipy.integrate import solve_ivp
+
+
+def read_reference(path: Path) -> np.ndarray:
+    rows = [line for line in path.read_text().splitlines(keepends=True) if line[0] != "#"]
+    return np.genfromtxt(io.StringIO("".join(rows)), delimiter=",", names=True)
+
+
+def columns(result, names=TRAJECTORY_COLUMNS) -> dict[str, np.ndarray]:
+    return {name: np.array(getattr(result.trajectory, name), dtype=float) for name in names}
+
+
+def error(result) -> tuple[np.ndarray, np.ndarray]:
+    c = columns(result, ("t", "x", "theta"))
+    return c["t"], np.maximum(np.abs(c["x"]), np.abs(c["theta"]))
+
+
+# --- accuracy -----------------------------------------------------------------------------
+
+
+def test_reproduces_the_free_swing_reference(reference_data):
+    reference = read_reference(reference_data / "golden-none.csv")
+    result = simulate(
+        {
+            "controller": {"kind": "none"},
+            "initial_state": {"x": 0.0, "x_dot": 0.3, "theta": 2.5, "theta_dot": 0.0},
+            "duration": 10.0,
+        }
+    )
+    ours = columns(result)
+    for name in reference.dtype.names:
+        np.testing.assert_allclose(ours[name], reference[name], atol=1e-6, err_msg=name)
+
+
+def test_reproduces_the_api_controller_reference_with_ell_2(reference_data):
+    # Pins the normal form, the recursion's exponents, the sign of b4 and the adaptive law.
+    reference = read_reference(reference_data / "golden-api-ell2.csv")
+    result = simulate(
+        {
+            "controller": {"kind": "api", "beta": [0.9, 0.3, 3.0, 64.0], "ell": 2, "gamma": 1.0},
+            "duration": 10.0,
+        }
+    )
+    ours = columns(result)
+    for name in reference.dtype.names:
+        np.testing.assert_allclose(ours[name], reference[name], atol=1e-6, err_msg=name)
+
+
+def plant_rates(t, s, u, d):
+    """(8.71) solved for the accelerations, written independently of the package."""
+    M, m, l, g = 2.0, 1.0, 0.5, 9.81
+    x_dot, theta, theta_dot = s[1], s[2], s[3]
+    mass = np.array([[M + m, m * l * math.cos(theta)], [math.cos(theta), l]])
+    force = u + d(t)
+    rhs = np.array([force + m * l * theta_dot**2 * math.sin(theta), g * math.sin(theta)])
+    x_ddot, theta_ddot = np.linalg.solve(mass, rhs)
+    return [x_dot, x_ddot, theta_dot, theta_ddot]
+
+
+def test_agrees_with_dop853_on_a_smooth_closed_loop():
+    # LQR with a sine disturbance: held force within each period, smooth plant in between.
+    ts, duration = 0.002, 2.0
+    request = {
+        "preset": "lqr-baseline",
+        "initial_state": {"x": 0.5, "x_dot": 0.0, "theta": 0.4, "theta_dot": 0.0},
+        "disturbance": {"kind": "sine", "amplitude": 3.0, "frequency": 5.0, "phase": 0.3},
+        "duration": duration,
+        "control_period": ts,
+        "output_period": ts,
+    }
+    result = simulate(request)
+    K = lqr_gain(2.0, 1.0, 0.5, 9.81, [1.0, 1.0, 10.0, 1.0], 0.01)
+
+    def d(t):
+        return 3.0 * math.sin(5.0 * t + 0.3)
+
+    state = np.array([0.5, 0.0, 0.4, 0.0])
+    states, forces = [state], []
+    for k in range(round(duration / ts)):
+        u = -float(K @ state)
+        forces.append(u)
+        sol = solve_ivp(
+            plant_rates,
+            (k * ts, (k + 1) * ts),
+            state,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-12,
+            args=(u, d),
+        )
+        state = sol.y[:, -1]
+        states.append(state)
+    states = np.array(states)
+    ours = columns(result)
+    ours_states = np.column_stack([ours["x"], ours["x_dot"], ours["theta"], ours["theta_dot"]])
+    np.testing.assert_allclose(ours_states, states, atol=1e-6)
+    np.testing.assert_allclose(ours["u"][:-1], forces, atol=1e-6)
+
+
+# --- outcomes of the presets ---------------------------------------------------------------
+
+
+def test_scenario_1_settles_within_1e_3_after_20_s_with_bounded_force():
+    result = simulate({"preset": "scenario-1"})
+    t, e = error(result)
+    assert result.status == "converged"
+    assert np.all(e[t >= 20.0] <= 1e-3)
+    assert result.metrics.peak_force <= 300.0
+    assert result.metrics.settling_time < 20.0
+
+
+def test_scenario_2_rejects_the_sine_disturbance():
+    result = simulate({"preset": "scenario-2"})
+    t, e = error(result)
+    assert result.status == "converged"
+    assert np.all(e[(t >= 20.0) & (t <= 40.0)] <= 1e-2)
+    assert np.all(e[t >= 38.0] <= 1e-3)
+    # The disturbance really acted: the state left the 1e-3 band while it did.
+    assert e[(t >= 20.0) & (t < 35.0)].max() > 1e-4
+    assert result.metrics.final_g_hat > simulate({"preset": "scenario-1"}).metrics.final_g_hat
+
+
+def test_the_printed_gains_diverge_within_a_second_and_say_why():
+    result = simulate({"preset": "paper-gains"})
+    assert result.status == "diverged"
+    assert result.t_end < 1.0
+    assert "θ" in result.reason and "theta_max" in result.reason
+    assert result.metrics.peak_force > 1000.0
+
+
+# --- robustness of the default gains --------------------------------------------------------
+
+NOMINAL = {"cart_mass": 2.0, "pole_mass": 1.0, "pole_length": 0.5}
+
+
+@pytest.mark.parametrize(
+    ("cart", "pole", "length"),
+    [
+        (0.8, 0.8, 0.8),
+        (1.2, 1.2, 1.2),
+        (0.8, 1.2, 0.8),
+        (1.2, 0.8, 1.2),
+        (1.2, 1.2, 0.8),
+        (0.8, 0.8, 1.2),
+    ],
+)
+def test_default_gains_converge_when_the_plant_is_20_percent_off_the_model(cart, pole, length):
+    plant = {"cart_mass": 2.0 * cart, "pole_mass": 1.0 * pole, "pole_length": 0.5 * length}
+    result = simulate({"preset": "scenario-1", "plant": plant, "model": NOMINAL})
+    t, e = error(result)
+    assert result.status == "converged"
+    assert np.all(e[t >= 25.0] <= 1e-3)
+
+
+@pytest.mark.parametrize(
+    ("x", "theta"),
+    [
+        (-1.0, -math.pi / 3),
+        (1.0, -math.pi / 3),
+        (-1.0, math.pi / 3),
+        (0.0, math.pi / 3),
+        (1.5, 1.0),
+        (2.0, 0.0),
+        (1.0, 1.2),
+    ],
+)
+def test_default_gains_converge_from_other_initial_states(x, theta):
+    result = simulate({"preset": "scenario-1", "initial_state": {"x": x, "theta": theta}})
+    t, e = error(result)
+    assert result.status == "converged"
+    assert np.all(e[t >= 25.0] <= 1e-3)
+
+
+# --- the loop's contract -----------------------------------------------------------------
+
+
+def test_samples_are_spaced_by_the_output_period_and_end_at_the_duration():
+    result = simulate({"preset": "scenario-1", "duration": 5.0, "output_period": 0.05})
+    t = np.array(result.trajectory.t)
+    assert len(t) == 101
+    np.testing.assert_allclose(np.diff(t), 0.05, atol=1e-12)
+    assert result.t_end == pytest.approx(5.0)
+
+
+def test_force_is_held_over_each_period():
+    fine = simulate({"preset": "scenario-1", "duration": 0.5, "output_period": 0.001})
+    coarse = simulate(
+        {"preset": "scenario-1", "duration": 0.5, "control_period": 0.01, "output_period": 0.01}
+    )
+    # Same first decision, then the slower controller lags: ZOH is not the continuous law.
+    assert fine.trajectory.u[0] == pytest.approx(coarse.trajectory.u[0])
+    assert fine.trajectory.x[10] != pytest.approx(coarse.trajectory.x[1], abs=1e-9)
+
+
+def test_actuator_limit_bounds_the_force():
+    result = simulate({"preset": "scenario-1", "controller": {"u_max": 50.0}, "duration": 5.0})
+    assert max(abs(u) for u in result.trajectory.u) <= 50.0
+    assert result.metrics.peak_force == pytest.approx(50.0)
+
+
+def test_adaptive_gain_only_grows():
+    g_hat = np.array(simulate({"preset": "scenario-2"}).trajectory.g_hat)
+    assert g_hat[0] == 0.0
+    assert np.all(np.diff(g_hat) >= 0.0)
+
+
+def test_a_run_that_blows_up_stops_with_finite_numbers():
+    result = simulate(
+        {
+            "controller": {"kind": "lqr", "q": [1e9, 1e9, 1e9, 1e9], "r": 1e-9},
+            "initial_state": {"theta": 1.4},
+            "duration": 5.0,
+            "control_period": 0.05,
+            "output_period": 0.05,
+        }
+    )
+    assert result.status == "diverged"
+    assert "grew without bound" in result.reason
+    text = result.model_dump_json()
+    assert "NaN" not in text and "Infinity" not in text
+
+
+def test_metrics_of_a_known_run():
+    result = simulate(
+        {"controller": {"kind": "none"}, "initial_state": {"theta": 0.0, "x": 2.0}, "duration": 3.0}
+    )
+    m = result.metrics
+    assert result.status == "completed"  # at rest, but 2 m from the set-point
+    assert m.peak_force == 0.0 and m.control_energy == 0.0
+    assert m.iae_x == pytest.approx(6.0) and m.iae_theta == 0.0
+    assert m.max_cart_excursion == 2.0 and m.settling_time is None
+
+
+def test_settling_time_is_when_the_error_last_left_the_band():
+    result = simulate({"preset": "scenario-1"})
+    t, e = error(result)
+    settled = result.metrics.settling_time
+    assert np.all(e[t >= settled] <= 1e-3)
+    assert np.any(e[(t < settled) & (t >= settled - 0.1)] > 1e-3 * 0.9)
+
+
+def test_noise_is_reproducible_from_its_seed():
+    request = {
+        "preset": "scenario-1",
+        "duration": 5.0,
+        "disturbance": {"kind": "noise", "amplitude": 2.0, "seed": 7},
+    }
+    first, again = simulate(request), simulate(request)
+    other = simulate({**request, "disturbance": {**request["disturbance"], "seed": 8}})
+    assert first.trajectory.x == again.trajectory.x
+    assert first.trajectory.x != other.trajectory.x
