@@ -74,3 +74,24 @@ def test_set_point_moves_the_cart_there():
     result = simulate({"preset": "scenario-1", "controller": {"x_ref": 0.5}})
     assert result.status == "converged"
     assert result.trajectory.x[-1] == pytest.approx(0.5, abs=1e-3)
+
+
+def test_the_law_stabilises_an_ideal_chain_of_any_order_in_finite_time():
+    # ż1 = z2, ż2 = z3, ż3 = v: the chain the recursion is designed for (n = 3, ℓ = 1), no
+    # uncertainty, so Ĝ stays 0. Exponential decay spends the same time on every decade of
+    # the state's size; finite-time decay spends geometrically less on each, so the sum —
+    # the time to reach zero — is finite.
+    q, S = exponents(3, 1)
+    beta = np.array([1.0, 2.0, 4.0])
+    roots = gain_roots(beta, q)
+    z, ts = np.array([1.0, 0.0, 0.0]), 1e-3
+    sizes = []
+    for _ in range(60_000):
+        v, _ = virtual_law(z, 0.0, beta[-1], roots, q, S, 0.0)
+        z = z + ts * np.array([z[1], z[2], v])
+        sizes.append(np.max(np.abs(z)))
+    sizes = np.array(sizes)
+    last_above = [np.nonzero(sizes > 10.0**-k)[0][-1] * ts for k in range(1, 9)]
+    decade_times = np.diff(last_above)
+    assert np.all(decade_times[1:] < 0.8 * decade_times[:-1]), decade_times
+    assert sizes[-1] < 1e-10
