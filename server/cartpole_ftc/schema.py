@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
+import numpy as np
+from numpy.linalg import LinAlgError
 from pydantic import (
     BaseModel,
     ConfigDict,
@@ -24,6 +26,7 @@ from pydantic import (
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from cartpole_ftc import presets
+from cartpole_ftc.controllers.lqr import lqr_gain
 from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.settings import get_settings
 
@@ -67,8 +70,9 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
 
 
-Mass = Annotated[float, Field(gt=0, le=1e4, description="mass, kg")]
-Length = Annotated[float, Field(gt=0, le=100, description="pivot-to-centre-of-mass distance, m")]
+# Positive, and no smaller than a gram or a millimetre: below that the model means nothing.
+Mass = Annotated[float, Field(ge=1e-3, le=1e4, description="mass, kg")]
+Length = Annotated[float, Field(ge=1e-3, le=100, description="pivot-to-centre-of-mass distance, m")]
 
 
 class Plant(Strict):
@@ -215,6 +219,15 @@ class SimulationRequest(Strict):
                     self.control_period,
                 )
             )
+        if self.control_steps < 1:
+            errors.append(
+                field_error(
+                    ("duration",),
+                    "shorter_than_a_period",
+                    "duration must be at least one control_period",
+                    self.duration,
+                )
+            )
         ratio = self.output_period / self.control_period
         if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
             errors.append(
@@ -236,7 +249,36 @@ class SimulationRequest(Strict):
             )
         if self.controller.kind == "api":
             errors += self._api_errors()
+        if self.controller.kind == "lqr":
+            errors += self._lqr_errors()
         return errors
+
+    def _lqr_errors(self) -> list[InitErrorDetails]:
+        nominal, ctrl = self.nominal, self.controller
+        try:
+            gain = lqr_gain(
+                nominal.cart_mass,
+                nominal.pole_mass,
+                nominal.pole_length,
+                self.plant.gravity,
+                ctrl.q,
+                ctrl.r,
+            )
+        except (LinAlgError, ValueError) as error:
+            reason = str(error)
+        else:
+            if np.all(np.isfinite(gain)):
+                return []
+            reason = "the gain is not finite"
+        return [
+            field_error(
+                ("controller", "q"),
+                "no_lqr_solution",
+                f"no stabilising LQR gain for these weights and this nominal model ({reason}); "
+                "the linearised model must be controllable (gravity > 0) and q must weigh x",
+                ctrl.q,
+            )
+        ]
 
     def _api_errors(self) -> list[InitErrorDetails]:
         errors = []
@@ -277,8 +319,8 @@ class SimulationRequest(Strict):
 
     @property
     def control_steps(self) -> int:
-        """Number of control periods in the run."""
-        return round(self.duration / self.control_period)
+        """Number of whole control periods in the run (the run ends at or before duration)."""
+        return math.floor(self.duration / self.control_period * (1 + 1e-12))
 
     @property
     def steps_per_output(self) -> int:

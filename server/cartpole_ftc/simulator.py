@@ -229,7 +229,7 @@ def _closed_loop(
             stop = 1
             break
         u = min(max(u, -u_max), u_max)
-        if k % every == 0:
+        if k % every == 0 or k == steps:
             _record(out, rows, t, s, z, u, g_hat)
             rows += 1
         if max(abs(s[0] - x_ref), abs(s[2])) > tolerance:

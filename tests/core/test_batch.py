@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import pytest
+from pydantic import ValidationError
+
 from cartpole_ftc import simulate
 from cartpole_ftc.batch import BatchRequest, apply_overrides, evaluate
-from pydantic import ValidationError
 
 
 def test_grid_spans_the_cartesian_product_last_path_fastest():

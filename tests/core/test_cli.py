@@ -46,7 +46,7 @@ def test_a_bad_set_is_one_line_and_exit_code_2(capsys):
     assert main(["simulate", "--set", "plant.cart_mass=-1"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0
-    assert "plant.cart_mass" in err and "greater than 0" in err
+    assert "plant.cart_mass" in err and "greater than or equal to 0.001" in err
 
 
 def test_a_malformed_set_is_refused(capsys):

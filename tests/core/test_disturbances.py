@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from cartpole_ftc.disturbances import KINDS, disturbance_force, noise_samples
 
 WINDOW = np.array([2.0, 3.0, 0.5, 1.0, 4.0])  # amplitude, frequency, phase, t_start, t_end

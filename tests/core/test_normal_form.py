@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from cartpole_ftc import simulate
 from cartpole_ftc.normal_form import from_normal_form, to_normal_form
 

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from cartpole_ftc import simulate
 from cartpole_ftc.plant import accelerations, energy, pole_input_gain
 

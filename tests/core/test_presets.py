@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from cartpole_ftc import simulate
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve

@@ -5,9 +5,10 @@ from __future__ import annotations
 import math
 
 import pytest
+from pydantic import ValidationError
+
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
-from pydantic import ValidationError
 
 
 def refusal(data: dict) -> list[dict]:
@@ -43,9 +44,9 @@ def test_the_resolved_request_round_trips():
 
 
 BAD_REQUESTS = [
-    ({"plant": {"cart_mass": -1.0}}, ("plant", "cart_mass"), "greater_than"),
-    ({"plant": {"pole_length": 0.0}}, ("plant", "pole_length"), "greater_than"),
-    ({"model": {"pole_mass": 0}}, ("model", "pole_mass"), "greater_than"),
+    ({"plant": {"cart_mass": -1.0}}, ("plant", "cart_mass"), "greater_than_equal"),
+    ({"plant": {"pole_length": 0.0}}, ("plant", "pole_length"), "greater_than_equal"),
+    ({"model": {"pole_mass": 0}}, ("model", "pole_mass"), "greater_than_equal"),
     ({"control_period": 0.0}, ("control_period",), "greater_than_equal"),
     ({"control_period": 5.0}, ("control_period",), "less_than_equal"),
     ({"duration": 601.0}, ("duration",), "less_than_equal"),
@@ -64,6 +65,12 @@ BAD_REQUESTS = [
     ({"output_period": 0.0015}, ("output_period",), "not_a_multiple"),
     ({"disturbance": {"t_start": 5.0, "t_end": 2.0}}, ("disturbance", "t_end"), "window_order"),
     ({"preset": "scenario-9"}, ("preset",), "unknown_preset"),
+    ({"preset": 3}, ("preset",), "unknown_preset"),
+    (
+        {"controller": {"kind": "lqr"}, "plant": {"gravity": 0.0}},
+        ("controller", "q"),
+        "no_lqr_solution",
+    ),
     ({"colour": "red"}, ("colour",), "extra_forbidden"),
     ({"plant": {"mass": 1.0}}, ("plant", "mass"), "extra_forbidden"),
     ({"duration": "long"}, ("duration",), "float_parsing"),

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
+
 from cartpole_ftc import simulate
 from cartpole_ftc.controllers.lqr import lqr_gain
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS
-from scipy.integrate import solve_ivp
 
 
 def read_reference(path: Path) -> np.ndarray:

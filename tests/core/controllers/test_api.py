@@ -6,6 +6,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+
 from cartpole_ftc import simulate
 from cartpole_ftc.controllers.api import exponents, force, gain_roots, signed_power, virtual_law
 

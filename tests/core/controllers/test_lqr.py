@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import control
 import numpy as np
+
 from cartpole_ftc import simulate
 from cartpole_ftc.controllers.lqr import linearise, lqr_gain
 
