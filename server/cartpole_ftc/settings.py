@@ -27,6 +27,24 @@ class Settings(BaseSettings):
     max_pending_jobs: int = Field(
         8, ge=0, description="jobs that may wait for a worker before the service answers 503"
     )
+    max_batch_steps: int = Field(
+        400_000_000,
+        gt=0,
+        description="most control periods summed over a batch's runs (10,000 runs of 40 s "
+        "at Ts = 1 ms), about a minute of one core",
+    )
+    max_batch_samples: int = Field(
+        500_000,
+        gt=0,
+        description="most output samples summed over a batch's runs when it returns "
+        "trajectories (about 100 MB of JSON)",
+    )
+    retry_after: int = Field(
+        1, gt=0, description="seconds a client is told to wait (Retry-After) after a 503"
+    )
+    max_body_bytes: int = Field(
+        8 * 1024 * 1024, gt=0, description="largest request body, bytes; larger gets 413"
+    )
     max_streams: int = Field(64, gt=0, description="concurrent websocket streams")
     stream_fps: float = Field(30.0, gt=0, le=240, description="frames messages per second")
 

@@ -1,0 +1,81 @@
+"""The FastAPI application: the REST API and the stream under ``/api``, the 3D page at ``/``.
+
+``create_app(settings, viewer=...)`` builds it. Its lifespan owns the worker pool
+(``app.state.jobs``, which the viewer may share) and the stream registry
+(``app.state.streams``); with ``viewer=True`` it also enters the viewer's lifespan, and the
+viewer's router, which serves ``/`` and the pages beside it, is included last.
+"""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator, Callable
+from contextlib import AbstractAsyncContextManager, AsyncExitStack, asynccontextmanager
+
+from fastapi import APIRouter, FastAPI
+
+import cartpole_ftc
+from cartpole_ftc.service import errors
+from cartpole_ftc.service.jobs import JobPool
+from cartpole_ftc.service.routes import batch, health, presets, simulate, stream
+from cartpole_ftc.service.streaming import StreamRegistry
+from cartpole_ftc.settings import Settings, get_settings
+
+Lifespan = Callable[[FastAPI], AbstractAsyncContextManager]
+
+DESCRIPTION = """\
+Finite-time stabilisation of the cart–pole: simulate the chapter's controller (adding a
+power integrator with an adaptive compensator) or an LQR baseline, one run or a batch.
+
+SI units throughout (m, kg, s, N; angles in rad). Every invalid request is answered 422 with
+the field path and the rule; when every worker is busy the answer is 503 with Retry-After.
+
+`WS /api/stream` streams a run: send `{"type": "start", "request": {...}, "speed": 1}`,
+receive `meta`, then `frames` (samples in column form, paced at speed × wall time; speed 0
+is as fast as possible), then `done`. Send `pause`, `resume`, `{"type": "speed", "value": 4}`,
+`stop` (answered `stopped`) or a new `start` at any time; a bad message gets `error`.
+"""
+
+
+def create_app(settings: Settings | None = None, *, viewer: bool = True) -> FastAPI:
+    """The application; ``viewer=False`` leaves out the 3D page (the API alone)."""
+    settings = settings or get_settings()
+    routers: list[APIRouter] = [
+        health.router,
+        presets.router,
+        simulate.router,
+        batch.router,
+        stream.router,
+    ]
+    viewer_lifespan = None
+    if viewer:
+        from cartpole_ftc.viewer import lifespan as viewer_lifespan
+        from cartpole_ftc.viewer import router as viewer_router
+
+        routers.append(viewer_router)  # last: it serves / and the paths no other route has
+    app = FastAPI(
+        title="cartpole-ftc",
+        version=cartpole_ftc.__version__,
+        description=DESCRIPTION,
+        lifespan=_lifespan(settings, viewer_lifespan),
+        max_body_size=settings.max_body_bytes,
+    )
+    app.state.settings = settings
+    errors.install(app)
+    for router in routers:
+        app.include_router(router)
+    return app
+
+
+def _lifespan(settings: Settings, viewer_lifespan: Lifespan | None) -> Lifespan:
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        async with AsyncExitStack() as stack:
+            jobs = JobPool(settings.workers, settings.max_pending_jobs, settings.retry_after)
+            stack.callback(jobs.shutdown)
+            app.state.jobs = jobs
+            app.state.streams = StreamRegistry(settings.max_streams)
+            if viewer_lifespan is not None:
+                await stack.enter_async_context(viewer_lifespan(app))
+            yield
+
+    return lifespan

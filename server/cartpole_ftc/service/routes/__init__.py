@@ -1,0 +1,1 @@
+"""The REST and websocket routes, each a thin router under ``/api``."""
