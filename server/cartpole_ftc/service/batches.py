@@ -9,6 +9,7 @@ worker at a time, so single runs arriving meanwhile wait for a chunk, not for th
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Sequence
 from concurrent.futures import Executor, Future
 from functools import partial
@@ -61,7 +62,7 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
             steps,
         )
     if batch.include_trajectories:
-        samples = sum(r.control_steps // r.steps_per_output + 1 for _, r in planned)
+        samples = sum(math.ceil(r.control_steps / r.steps_per_output) + 1 for _, r in planned)
         if samples > limits.max_batch_samples:
             _refuse(
                 "include_trajectories",

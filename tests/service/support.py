@@ -1,0 +1,71 @@
+"""Helpers of the service tests: apps with chosen limits, clients, a live server, strict JSON."""
+
+from __future__ import annotations
+
+import json
+import socket
+import threading
+import time
+from collections.abc import AsyncIterator, Callable, Iterator
+from contextlib import asynccontextmanager, contextmanager
+from typing import Any
+
+import httpx
+import pytest
+import uvicorn
+from fastapi import FastAPI
+
+from cartpole_ftc.service.app import create_app
+from cartpole_ftc.settings import Settings
+
+
+def make_app(**limits: Any) -> FastAPI:
+    """The API alone (no 3D page), with settings overridden by ``limits``."""
+    return create_app(Settings(**limits), viewer=False)
+
+
+@asynccontextmanager
+async def api_client(app: FastAPI) -> AsyncIterator[httpx.AsyncClient]:
+    """An httpx client calling ``app`` in-process, its lifespan entered."""
+    async with app.router.lifespan_context(app):
+        transport = httpx.ASGITransport(app=app)
+        async with httpx.AsyncClient(transport=transport, base_url="http://test") as client:
+            yield client
+
+
+@contextmanager
+def live_server(app: FastAPI) -> Iterator[str]:
+    """``app`` under a real uvicorn on a free loopback port; yields ``host:port``."""
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    config = uvicorn.Config(app, ws_per_message_deflate=False, log_level="warning")
+    server = uvicorn.Server(config)
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
+    thread.start()
+    try:
+        wait_until(lambda: server.started, timeout=10)
+        host, port = sock.getsockname()
+        yield f"{host}:{port}"
+    finally:
+        server.should_exit = True
+        thread.join(timeout=10)
+        sock.close()
+
+
+def wait_until(condition: Callable[[], bool], timeout: float, poll: float = 0.002) -> float:
+    """Poll ``condition`` until it holds; the seconds it took (the test fails after ``timeout``)."""
+    start = time.perf_counter()
+    while not condition():
+        if time.perf_counter() - start > timeout:
+            pytest.fail(f"condition not met within {timeout} s")
+        time.sleep(poll)
+    return time.perf_counter() - start
+
+
+def strict_json(text: str | bytes) -> Any:
+    """Parse JSON, failing on NaN and Infinity (which are not JSON)."""
+
+    def refuse(constant: str) -> None:
+        raise AssertionError(f"{constant} in JSON")
+
+    return json.loads(text, parse_constant=refuse)

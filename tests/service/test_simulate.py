@@ -1,0 +1,123 @@
+"""POST /api/simulate: the result as JSON or CSV, computed on the worker pool."""
+
+from __future__ import annotations
+
+import asyncio
+import csv
+import io
+import math
+import threading
+
+import httpx
+import pytest
+
+import cartpole_ftc
+from cartpole_ftc.export import result_to_csv
+from cartpole_ftc.results import simulate
+from cartpole_ftc.schema import TRAJECTORY_COLUMNS
+
+from .support import api_client, make_app, strict_json
+
+pytestmark = pytest.mark.anyio
+
+
+async def test_a_preset_name_alone_is_a_valid_body(client: httpx.AsyncClient) -> None:
+    response = await client.post("/api/simulate", json={"preset": "scenario-1"})
+    assert response.status_code == 200
+    assert response.headers["content-type"] == "application/json"
+    result = strict_json(response.text)
+    assert result["status"] == "converged"
+    assert result["version"] == cartpole_ftc.__version__
+    assert result["request"]["preset"] == "scenario-1"
+
+
+async def test_the_result_is_the_cores(client: httpx.AsyncClient) -> None:
+    body = {"preset": "scenario-2", "controller": {"gamma": 2.0}, "duration": 12.0}
+    response = await client.post("/api/simulate", json=body)
+    assert response.json() == simulate(body).model_dump(mode="json")
+
+
+async def test_an_empty_object_runs_the_defaults(client: httpx.AsyncClient) -> None:
+    result = (await client.post("/api/simulate", json={})).json()
+    assert result["request"] == simulate({}).request.model_dump(mode="json")
+    assert result["t_end"] == pytest.approx(40.0)
+
+
+async def test_the_trajectory_has_every_column_and_sample(client: httpx.AsyncClient) -> None:
+    body = {"duration": 2.0, "output_period": 0.05}
+    trajectory = (await client.post("/api/simulate", json=body)).json()["trajectory"]
+    assert list(trajectory) == list(TRAJECTORY_COLUMNS)
+    assert {len(column) for column in trajectory.values()} == {41}
+    assert trajectory["t"][:3] == pytest.approx([0.0, 0.05, 0.1])
+
+
+async def test_a_diverged_run_ends_early_with_its_reason_and_no_nan(
+    client: httpx.AsyncClient,
+) -> None:
+    response = await client.post("/api/simulate", json={"preset": "paper-gains"})
+    result = strict_json(response.text)
+    assert result["status"] == "diverged"
+    assert "theta_max" in result["reason"]
+    assert result["t_end"] < 10.0
+
+
+async def test_z_outside_the_normal_form_is_null(client: httpx.AsyncClient) -> None:
+    # LQR may start beyond |θ| = π/2, where the normal form (8.73) is undefined.
+    body = {"controller": {"kind": "lqr"}, "initial_state": {"theta": 1.7}, "duration": 1.0}
+    result = strict_json((await client.post("/api/simulate", json=body)).text)
+    assert result["trajectory"]["z1"][0] is None
+    assert math.isfinite(result["trajectory"]["x"][0])
+
+
+async def test_csv_is_the_cores_export(client: httpx.AsyncClient) -> None:
+    body = {"preset": "scenario-2", "duration": 3.0}
+    response = await client.post("/api/simulate", params={"format": "csv"}, json=body)
+    assert response.status_code == 200
+    assert response.headers["content-type"].startswith("text/csv")
+    assert "attachment" in response.headers["content-disposition"]
+    assert response.text == result_to_csv(simulate(body))
+
+
+async def test_csv_has_metadata_then_a_header_then_one_row_per_sample(
+    client: httpx.AsyncClient,
+) -> None:
+    body = {"duration": 1.0, "output_period": 0.1}
+    text = (await client.post("/api/simulate?format=csv", json=body)).text
+    lines = text.splitlines()
+    comments = [line for line in lines if line.startswith("#")]
+    assert lines[: len(comments)] == comments  # the # block leads
+    assert any(line.startswith("# status: ") for line in comments)
+    assert any(cartpole_ftc.__version__ in line for line in comments)
+    rows = list(csv.reader(io.StringIO("\n".join(lines[len(comments) :]))))
+    assert rows[0] == list(TRAJECTORY_COLUMNS)
+    assert len(rows) - 1 == 11
+    assert [float(row[0]) for row in rows[1:3]] == pytest.approx([0.0, 0.1])
+
+
+async def test_json_is_the_default_format(client: httpx.AsyncClient) -> None:
+    explicit = await client.post("/api/simulate?format=json", json={"duration": 1.0})
+    implicit = await client.post("/api/simulate", json={"duration": 1.0})
+    assert explicit.json() == implicit.json()
+
+
+async def test_an_unknown_format_is_refused(client: httpx.AsyncClient) -> None:
+    response = await client.post("/api/simulate?format=xml", json={})
+    assert response.status_code == 422
+    assert response.json()["detail"][0]["loc"] == ["query", "format"]
+
+
+async def test_a_full_pool_answers_503_with_retry_after() -> None:
+    app = make_app(workers=1, max_pending_jobs=0, retry_after=3)
+    async with api_client(app) as client:
+        release = threading.Event()
+        blocker = asyncio.create_task(app.state.jobs.run(release.wait, 10))
+        await asyncio.sleep(0.05)  # the blocker holds the only slot
+        try:
+            response = await client.post("/api/simulate", json={"duration": 1.0})
+            assert response.status_code == 503
+            assert response.headers["retry-after"] == "3"
+            assert response.json()["detail"][0]["type"] == "busy"
+        finally:
+            release.set()
+            await blocker
+        assert (await client.post("/api/simulate", json={"duration": 1.0})).status_code == 200
