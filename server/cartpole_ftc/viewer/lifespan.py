@@ -1,0 +1,122 @@
+"""The viser server behind the page: started and stopped with the FastAPI app.
+
+The viser server listens on 127.0.0.1 only, on a port the OS picks; browsers reach it
+through :mod:`cartpole_ftc.viewer.relay` on the app's own port. Each tab that connects
+gets a :class:`~cartpole_ftc.viewer.session.Session`, closed when the tab goes.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import io
+import threading
+import warnings
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+import viser
+from fastapi import FastAPI
+
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.relay import FORWARDED_HOST, FORWARDED_PROTO
+from cartpole_ftc.viewer.session import Session
+
+FALLBACK_ORIGIN = "http://127.0.0.1:8000"
+TITLEBAR: viser.theme.TitlebarConfig = {
+    "buttons": (
+        {"text": "About the method", "icon": "Description", "href": "/about"},
+        {"text": "REST API (/docs)", "icon": None, "href": "/docs"},
+    ),
+    "image": None,
+}
+
+
+class Sessions:
+    """The open tabs of one viser server, by client id."""
+
+    def __init__(self, server: viser.ViserServer) -> None:
+        self.server = server
+        self.lock = threading.Lock()
+        self.open: dict[int, Session] = {}
+        server.on_client_connect(self.connect)
+        server.on_client_disconnect(self.disconnect)
+
+    def connect(self, client: viser.ClientHandle) -> None:
+        """Build a new tab's private page and start its threads."""
+        session = Session(client, self.origin_of(client.client_id))
+        with self.lock:
+            self.open[client.client_id] = session
+        session.start()
+
+    def disconnect(self, client: viser.ClientHandle) -> None:
+        """Stop a tab's threads when it closes or reloads."""
+        with self.lock:
+            session = self.open.pop(client.client_id, None)
+        if session is not None:
+            session.close()
+
+    def close(self) -> None:
+        """Stop every tab (the app is shutting down)."""
+        with self.lock:
+            sessions, self.open = list(self.open.values()), {}
+        for session in sessions:
+            session.close()
+
+    def origin_of(self, client_id: int) -> str:
+        """The origin the tab's browser used (``http://host:port``), from the headers the
+        relay forwards, for the ``curl`` commands it shows.
+
+        viser does not expose a client's handshake, so this reads its connection table;
+        viser is pinned to one version.
+        """
+        connections = getattr(self.server._websock_server, "_live_connections", {})
+        connection = connections.get(client_id)
+        request = getattr(connection, "request", None)
+        if request is None:
+            return FALLBACK_ORIGIN
+        host = request.headers.get(FORWARDED_HOST)
+        proto = request.headers.get(FORWARDED_PROTO, "http")
+        return f"{proto}://{host}" if host else FALLBACK_ORIGIN
+
+
+def start_viser() -> viser.ViserServer:
+    """A viser server on loopback with the page's theme and camera."""
+    # viser prints its own loopback address whatever ``verbose`` says; users need only the
+    # app's, so that banner is swallowed.
+    with contextlib.redirect_stdout(io.StringIO()):
+        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    server.gui.configure_theme(
+        titlebar_content=TITLEBAR,
+        show_logo=False,
+        show_share_button=False,
+        brand_color=(52, 98, 178),
+    )
+    server.gui.set_panel_label("Finite-time stabilisation of the cart–pole")
+    server.initial_camera.position = (0.0, -4.3, 1.35)
+    server.initial_camera.look_at = (0.0, 0.0, 0.5)
+    server.initial_camera.up = (0.0, 0.0, 1.0)
+    return server
+
+
+def warm_up() -> None:
+    """Load the compiled core once, so that the first Run starts at once."""
+    run(resolve({"duration": 0.01}))
+
+
+@asynccontextmanager
+async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+    """Start viser on loopback for the app's lifetime; ``app.state.viser`` holds it."""
+    # A frame drawn while a tab is closing cannot be delivered; viser warns of each one.
+    warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
+    server = await asyncio.to_thread(start_viser)
+    sessions = Sessions(server)
+    app.state.viser = server
+    app.state.viewer_sessions = sessions
+    await asyncio.to_thread(warm_up)
+    try:
+        yield
+    finally:
+        sessions.close()
+        await asyncio.to_thread(server.stop)

@@ -1,0 +1,72 @@
+"""The words the page shows about a run: its outcome, its metrics, the preview line.
+
+Pure functions from a :class:`~cartpole_ftc.simulator.Run` (SI units) to markdown.
+"""
+
+from __future__ import annotations
+
+from cartpole_ftc.simulator import Run
+
+
+def final_outcome(run: Run) -> str:
+    """The status line once a run has been played to its end."""
+    if run.status == "converged":
+        return (
+            f"**Outcome: converged** — settled at t = {run.settling_time:.3f} s: "
+            f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g} from then on."
+        )
+    if run.status == "diverged":
+        return f"**Outcome: diverged** at t = {run.stop_time:.4g} s — {run.reason}."
+    return (
+        "**Outcome: completed** — the run reached its end without settling to within "
+        f"{run.settling_tolerance:g}."
+    )
+
+
+def playing(t: float, end: float, paused: bool = False) -> str:
+    """The status line while a run plays or is paused."""
+    state = "paused" if paused else "running"
+    return f"**Outcome:** {state} — t = {t:.2f} s of {end:.2f} s."
+
+
+READY = "**Outcome:** press **Run** to play these settings."
+
+
+def preview_line(run: Run) -> str:
+    """One line under the preview chart: what the whole run will do."""
+    if run.status == "diverged":
+        return (
+            f"Preview: **diverges** at t = {run.stop_time:.4g} s; peak |u| {run.peak_force:.4g} N."
+        )
+    verdict = (
+        f"**converges**, settling at {run.settling_time:.2f} s"
+        if run.status == "converged"
+        else "**completes** without settling"
+    )
+    return (
+        f"Preview: {verdict}; peak |u| {run.peak_force:.4g} N; "
+        f"max |x| {run.max_cart_excursion:.3g} m."
+    )
+
+
+def metrics_table(run: Run) -> str:
+    """The run's metrics as a markdown table with units."""
+    settling = "never" if run.settling_time is None else f"{run.settling_time:.3f} s"
+    rows = [
+        ("settling time", f"{settling} (tolerance {run.settling_tolerance:g})"),
+        ("peak force max |u|", f"{run.peak_force:.4g} N"),
+        ("control energy ∫u² dt", f"{run.control_energy:.4g} N²·s"),
+        ("IAE ∫|x − x_ref| dt", f"{run.iae_x:.4g} m·s"),
+        ("IAE ∫|θ| dt", f"{run.iae_theta:.4g} rad·s"),
+        ("max cart excursion |x|", f"{run.max_cart_excursion:.4g} m"),
+        ("final Ĝ", f"{run.final_g_hat:.4g} N"),
+    ]
+    return "\n".join(
+        ["| metric | value |", "|---|---|", *(f"| {name} | {value} |" for name, value in rows)]
+    )
+
+
+def invalid(problems: list[str]) -> str:
+    """The status line while a control holds a value the schema refuses."""
+    listed = "; ".join(problems)
+    return f"**Not run — invalid input, nothing sent:** {listed}"

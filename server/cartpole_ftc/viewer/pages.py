@@ -1,0 +1,76 @@
+"""The page's HTTP side: viser's installed client at ``/``, our pages from ``web/``.
+
+``/`` is viser's own single-file client from the installed package (its version must match
+the server's exactly), sent with ``Cache-Control: no-cache`` so that an upgrade is never
+mixed with a cached page; only its title is ours. The files of ``web/`` ship inside the
+package as ``cartpole_ftc.web``: ``/about`` is the method page and ``/web/<name>`` any
+other file there (styles, images). Nothing here links outside the server.
+"""
+
+from __future__ import annotations
+
+import mimetypes
+from functools import lru_cache
+from importlib.resources import files
+from importlib.resources.abc import Traversable
+from pathlib import Path
+
+import viser
+from fastapi import APIRouter, HTTPException, Response
+
+VISER_INDEX = Path(viser.__file__).parent / "client" / "build" / "index.html"
+TITLE = "cartpole-ftc — finite-time stabilisation of the cart–pole"
+NO_CACHE = {"Cache-Control": "no-cache"}
+
+router = APIRouter(include_in_schema=False)
+
+
+@lru_cache
+def viewer_index() -> bytes:
+    """viser's client page with our title."""
+    text = VISER_INDEX.read_text(encoding="utf-8")
+    return text.replace("<title>Viser</title>", f"<title>{TITLE}</title>", 1).encode()
+
+
+def web_files() -> dict[str, Traversable]:
+    """Every file of the ``web/`` folder by its path relative to it, e.g. ``img/run.png``."""
+    found: dict[str, Traversable] = {}
+
+    def walk(folder: Traversable, prefix: str) -> None:
+        for entry in folder.iterdir():
+            if entry.name.startswith((".", "__")):
+                continue
+            if entry.is_dir():
+                walk(entry, f"{prefix}{entry.name}/")
+            elif not entry.name.endswith(".py"):
+                found[f"{prefix}{entry.name}"] = entry
+
+    walk(files("cartpole_ftc.web"), "")
+    return found
+
+
+def web_file(name: str) -> Response:
+    """One file of ``web/`` with its media type; 404 for anything else."""
+    entry = web_files().get(name)
+    if entry is None:
+        raise HTTPException(status_code=404, detail=f"no page {name!r}")
+    media_type = mimetypes.guess_type(name)[0] or "application/octet-stream"
+    return Response(entry.read_bytes(), media_type=media_type, headers=NO_CACHE)
+
+
+@router.get("/")
+def index() -> Response:
+    """The interactive page: viser's client, which then opens its websocket on ``/``."""
+    return Response(viewer_index(), media_type="text/html", headers=NO_CACHE)
+
+
+@router.get("/about")
+def about() -> Response:
+    """The method in brief, the chapter's printing errors, how to read the plots."""
+    return web_file("about.html")
+
+
+@router.get("/web/{name:path}")
+def asset(name: str) -> Response:
+    """A file of the ``web/`` folder (CSS, images)."""
+    return web_file(name)

@@ -1,0 +1,94 @@
+"""One simulated run as the page plays it: the core's samples plus the disturbance force.
+
+The samples are the core's (:func:`cartpole_ftc.simulator.run`), in the order of
+``TRAJECTORY_COLUMNS``; the disturbance column d(t) (N) is evaluated with the core's own
+:func:`~cartpole_ftc.disturbances.disturbance_force`, so the arrow shows the force the
+simulation added. Between samples the pose is interpolated linearly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from cartpole_ftc.disturbances import KINDS, disturbance_force, noise_samples
+from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest
+from cartpole_ftc.simulator import Run, run
+
+COLUMN = {name: index for index, name in enumerate(TRAJECTORY_COLUMNS)}
+
+
+@dataclass(frozen=True)
+class Pose:
+    """What the 3D view shows at one instant: cart x (m), pole θ (rad), forces (N)."""
+
+    t: float
+    x: float
+    theta: float
+    u: float
+    d: float
+
+
+@dataclass(frozen=True)
+class Recording:
+    """A validated request, its run and the disturbance at every sample."""
+
+    request: SimulationRequest
+    run: Run
+    disturbance: np.ndarray
+
+    @classmethod
+    def of(cls, request: SimulationRequest) -> Recording:
+        """Simulate ``request`` (a whole 40 s run takes milliseconds)."""
+        outcome = run(request)
+        return cls(request, outcome, disturbance_column(request, outcome.samples[:, 0]))
+
+    @property
+    def t(self) -> np.ndarray:
+        """Sample times, s."""
+        return self.run.samples[:, 0]
+
+    @property
+    def end(self) -> float:
+        """Time of the last sample, s (earlier than the duration when the run diverged)."""
+        return float(self.run.samples[-1, 0])
+
+    def column(self, name: str) -> np.ndarray:
+        """One column of the samples by its name in ``TRAJECTORY_COLUMNS``."""
+        return self.run.samples[:, COLUMN[name]]
+
+    def rows_until(self, t: float) -> int:
+        """How many samples have t_k ≤ t (at least one)."""
+        return max(1, int(np.searchsorted(self.t, t, side="right")))
+
+    def pose(self, t: float) -> Pose:
+        """The pose at time ``t`` s, interpolated between samples; forces are held."""
+        times = self.t
+        held = self.rows_until(t) - 1
+        return Pose(
+            t=t,
+            x=float(np.interp(t, times, self.column("x"))),
+            theta=float(np.interp(t, times, self.column("theta"))),
+            u=float(self.column("u")[held]),
+            d=float(self.disturbance[held]),
+        )
+
+
+def disturbance_column(request: SimulationRequest, times: np.ndarray) -> np.ndarray:
+    """d(t_k) in N at the sample times, as the simulator adds it to the cart force."""
+    dist = request.disturbance
+    if dist.kind == "none":
+        return np.zeros_like(times)
+    steps = request.control_steps
+    window_end = math.inf if dist.t_end is None else dist.t_end
+    params = np.array([dist.amplitude, dist.frequency, dist.phase, dist.t_start, window_end])
+    noise = noise_samples(dist.seed, dist.amplitude, steps) if dist.kind == "noise" else np.zeros(1)
+    kind = KINDS[dist.kind]
+    period = request.control_period
+    values = np.empty_like(times)
+    for row, t in enumerate(times):
+        step = min(round(t / period), steps - 1)
+        values[row] = disturbance_force(float(t), step, kind, params, noise)
+    return values

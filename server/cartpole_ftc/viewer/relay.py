@@ -1,0 +1,116 @@
+"""The one-port websocket relay: the browser's viser socket on ``/`` to the loopback viser.
+
+viser's page opens its websocket on the URL it was loaded from, offering the subprotocol
+``viser-v<version>``. The relay accepts that subprotocol (the browser fails the handshake
+otherwise), opens the same to the viser server on 127.0.0.1 without compression and
+without a message-size limit, and forwards every message unchanged in both directions;
+close codes and reasons pass through, and when either side ends the other is closed.
+The browser's Host header travels upstream so that a tab can show commands that name
+the address its user typed.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+
+from fastapi import APIRouter, WebSocket
+from starlette.websockets import WebSocketDisconnect, WebSocketState
+from websockets.asyncio.client import ClientConnection, connect
+from websockets.exceptions import ConnectionClosed, InvalidHandshake
+from websockets.typing import Subprotocol
+
+SUBPROTOCOL_PREFIX = "viser-v"
+FORWARDED_HOST = "X-Forwarded-Host"
+FORWARDED_PROTO = "X-Forwarded-Proto"
+# Codes a peer may not send in a close frame (RFC 6455 §7.4.1); they become 1000 / 1011.
+_RESERVED = {1005: 1000, 1006: 1011, 1015: 1011}
+
+router = APIRouter()
+
+
+@router.websocket("/")
+async def viewer_socket(websocket: WebSocket) -> None:
+    """The viser client's websocket, relayed to the app's loopback viser server."""
+    await relay(websocket, websocket.app.state.viser.get_port())
+
+
+def chosen_subprotocol(offered: list[str]) -> str | None:
+    """The first ``viser-v…`` subprotocol the browser offered, if any."""
+    return next((p for p in offered if p.startswith(SUBPROTOCOL_PREFIX)), None)
+
+
+def sendable(code: int | None) -> int:
+    """A close code that may be sent on: reserved or missing ones become 1000 or 1011."""
+    if code is None:
+        return 1000
+    return _RESERVED.get(code, code)
+
+
+async def relay(browser: WebSocket, port: int) -> None:
+    """Relay one browser websocket to ws://127.0.0.1:``port`` until either side closes."""
+    protocol = chosen_subprotocol(list(browser.scope.get("subprotocols", [])))
+    if protocol is None:
+        await browser.close(code=1002, reason="expected a viser-v<version> subprotocol")
+        return
+    await browser.accept(subprotocol=protocol)
+    headers = {
+        FORWARDED_HOST: browser.headers.get("host", ""),
+        FORWARDED_PROTO: "https" if browser.url.scheme == "wss" else "http",
+    }
+    try:
+        async with connect(
+            f"ws://127.0.0.1:{port}",
+            subprotocols=[Subprotocol(protocol)],
+            max_size=None,
+            compression=None,
+            additional_headers=headers,
+            open_timeout=10,
+        ) as upstream:
+            await _pump(browser, upstream)
+    except (OSError, InvalidHandshake, TimeoutError):
+        await _close(browser, 1011, "the 3D viewer is not available")
+
+
+async def _pump(browser: WebSocket, upstream: ClientConnection) -> None:
+    down = asyncio.create_task(_downstream(browser, upstream))
+    up = asyncio.create_task(_upstream(browser, upstream))
+    await asyncio.wait({down, up}, return_when=asyncio.FIRST_COMPLETED)
+    for task in (down, up):
+        task.cancel()
+        with contextlib.suppress(asyncio.CancelledError, Exception):
+            await task
+    await _close(browser, sendable(upstream.close_code), upstream.close_reason or "")
+    await upstream.close()
+
+
+async def _downstream(browser: WebSocket, upstream: ClientConnection) -> None:
+    """viser → browser, until viser closes."""
+    with contextlib.suppress(ConnectionClosed):
+        async for message in upstream:
+            if isinstance(message, bytes):
+                await browser.send_bytes(message)
+            else:
+                await browser.send_text(message)
+
+
+async def _upstream(browser: WebSocket, upstream: ClientConnection) -> None:
+    """browser → viser, until the browser goes; its close code is passed on."""
+    try:
+        while True:
+            message = await browser.receive()
+            if message["type"] == "websocket.disconnect":
+                await upstream.close(sendable(message.get("code")), message.get("reason") or "")
+                return
+            if message.get("bytes") is not None:
+                await upstream.send(message["bytes"])
+            elif message.get("text") is not None:
+                await upstream.send(message["text"])
+    except (WebSocketDisconnect, ConnectionClosed):
+        return
+
+
+async def _close(browser: WebSocket, code: int, reason: str) -> None:
+    if browser.client_state == WebSocketState.CONNECTED:
+        with contextlib.suppress(RuntimeError, OSError):
+            await browser.close(code=code, reason=reason)

@@ -1,0 +1,216 @@
+"""The 3D cart–pole of one tab: rail with distance marks, cart, pole, force arrows, time.
+
+World frame: x along the rail (m), z up, the camera looks along +y. θ = 0 is the pole
+upright and θ > 0 leans it towards +x (its point mass sits at x + l·sinθ, height l·cosθ).
+The pole is a child of the cart (``/track/cart/pole``), so one frame of animation is the
+cart's position and the pole's rotation about y. Everything physical hangs from
+``/track``, which slides under a still camera so that the cart stays in view however far
+it travels: the distance marks show where it really is.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from viser import SceneApi
+
+from cartpole_ftc.viewer.recording import Pose, Recording
+
+BODY = (0.40, 0.24, 0.14)  # cart body, m
+WHEEL_RADIUS = 0.04  # m
+RAIL_HEIGHT = 0.03  # m, the rail's top is at z = RAIL_HEIGHT
+BODY_CENTRE = RAIL_HEIGHT + 2 * WHEEL_RADIUS + BODY[2] / 2  # m
+PIVOT = BODY_CENTRE + BODY[2] / 2  # m above the floor
+FOLLOW_DEAD_ZONE = 1.0  # m: the view follows once the cart is this far from its centre
+LONGEST_ARROW = 1.0  # m, drawn for the run's largest force
+MIN_RAIL_HALF_LENGTH = 3.0  # m
+
+FORCE_COLOUR = (240, 140, 0)
+DISTURBANCE_COLOUR = (112, 72, 232)
+CART_COLOUR = (52, 98, 178)
+POLE_COLOUR = (200, 60, 40)
+
+
+def pole_wxyz(theta: float) -> tuple[float, float, float, float]:
+    """The quaternion (w, x, y, z) of a rotation by θ rad about +y: upright at θ = 0."""
+    return (math.cos(theta / 2), 0.0, math.sin(theta / 2), 0.0)
+
+
+def follow(offset: float, x: float, dead_zone: float = FOLLOW_DEAD_ZONE) -> float:
+    """The view's new centre (m) so that the cart at ``x`` is within ``dead_zone`` of it."""
+    if x - offset > dead_zone:
+        return x - dead_zone
+    if offset - x > dead_zone:
+        return x + dead_zone
+    return offset
+
+
+def rail_half_length(max_excursion: float) -> float:
+    """Half the rail's length (m): the cart's largest |x| plus a metre, whole metres."""
+    return max(MIN_RAIL_HALF_LENGTH, float(math.ceil(max_excursion + 1.0)))
+
+
+def mark_spacing(half_length: float) -> float:
+    """Metres between two distance marks: at most about 40 marks on the rail."""
+    for spacing in (1.0, 2.0, 5.0, 10.0, 20.0, 50.0):
+        if half_length / spacing <= 20:
+            return spacing
+    return 100.0
+
+
+def mark_positions(half_length: float) -> np.ndarray:
+    """x of every distance mark (m), symmetric about 0 and including 0."""
+    spacing = mark_spacing(half_length)
+    count = int(half_length // spacing)
+    return spacing * np.arange(-count, count + 1)
+
+
+def newtons_per_metre(peak: float) -> float:
+    """A round arrow scale (N per m of arrow) so that ``peak`` N is at most LONGEST_ARROW."""
+    if not math.isfinite(peak) or peak <= 0:
+        return 1.0
+    needed = peak / LONGEST_ARROW
+    decade = 10.0 ** math.floor(math.log10(needed))
+    return next(step * decade for step in (1.0, 2.0, 5.0, 10.0) if step * decade >= needed)
+
+
+def push_arrow(force: float, scale: float, y: float, z: float) -> np.ndarray | None:
+    """An arrow (1, 2, 3) that pushes the cart body from behind with ``force`` N.
+
+    Its head touches the side the force pushes from and its length is |force|/``scale`` m;
+    None when it would be shorter than a centimetre.
+    """
+    length = abs(force) / scale
+    if length < 0.01:
+        return None
+    side = -1.0 if force > 0 else 1.0
+    head = side * BODY[0] / 2
+    tail = head + side * length
+    return np.array([[[tail, y, z], [head, y, z]]], dtype=np.float32)
+
+
+class CartPoleScene:
+    """The scene nodes of one tab, created once; :meth:`show` moves them."""
+
+    def __init__(self, scene: SceneApi) -> None:
+        self.scene = scene
+        self.offset = 0.0
+        self.force_scale = 1.0
+        self.disturbance_scale = 1.0
+        self.track = scene.add_frame("/track", show_axes=False)
+        self.rail = scene.add_box(
+            "/track/rail", color=(120, 120, 130), dimensions=(1.0, 0.06, RAIL_HEIGHT)
+        )
+        self.floor = scene.add_grid("/track/floor", width=1.0, height=3.0, cell_size=0.25)
+        self.marks: list = []
+        self.cart = scene.add_frame("/track/cart", show_axes=False)
+        scene.add_box(
+            "/track/cart/body",
+            color=CART_COLOUR,
+            dimensions=BODY,
+            position=(0.0, 0.0, BODY_CENTRE),
+        )
+        self._add_wheels()
+        self.pole = scene.add_frame("/track/cart/pole", show_axes=False, position=(0, 0, PIVOT))
+        self.rod = scene.add_cylinder(
+            "/track/cart/pole/rod", radius=0.015, height=0.5, color=POLE_COLOUR
+        )
+        self.bob = scene.add_icosphere("/track/cart/pole/bob", radius=0.045, color=POLE_COLOUR)
+        scene.add_icosphere(
+            "/track/cart/pivot", radius=0.025, color=(60, 60, 60), position=(0, 0, PIVOT)
+        )
+        self.force = self._add_arrow("/track/cart/force", FORCE_COLOUR)
+        self.disturbance = self._add_arrow("/track/cart/disturbance", DISTURBANCE_COLOUR)
+        self.clock = scene.add_label(
+            "/time", "t = 0.00 s", position=(0.0, 0.0, 1.45), anchor="bottom-center"
+        )
+        self.set_pole_length(0.5)
+        self.set_rail(MIN_RAIL_HALF_LENGTH)
+
+    def _add_wheels(self) -> None:
+        about_x = (math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0)
+        for i, (wx, wy) in enumerate([(-0.13, -0.1), (0.13, -0.1), (-0.13, 0.1), (0.13, 0.1)]):
+            self.scene.add_cylinder(
+                f"/track/cart/wheel{i}",
+                radius=WHEEL_RADIUS,
+                height=0.03,
+                color=(40, 40, 40),
+                wxyz=about_x,
+                position=(wx, wy, RAIL_HEIGHT + WHEEL_RADIUS),
+            )
+
+    def _add_arrow(self, name: str, colour: tuple[int, int, int]):
+        return self.scene.add_arrows(
+            name,
+            np.array([[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]]], dtype=np.float32),
+            colour,
+            shaft_radius=0.018,
+            head_radius=0.045,
+            head_length=0.08,
+            visible=False,
+        )
+
+    def set_pole_length(self, length: float) -> None:
+        """Draw the pole from pivot to point mass at ``length`` m."""
+        self.rod.height = length
+        self.rod.position = (0.0, 0.0, length / 2)
+        self.bob.position = (0.0, 0.0, length)
+        self.clock.position = (0.0, 0.0, PIVOT + length + 0.35)
+
+    def set_rail(self, half_length: float) -> None:
+        """A rail from −``half_length`` to +``half_length`` m with labelled marks."""
+        self.rail.dimensions = (2 * half_length, 0.06, RAIL_HEIGHT)
+        self.rail.position = (0.0, 0.0, RAIL_HEIGHT / 2)
+        self.floor.width = 2 * half_length + 2.0
+        for handle in self.marks:
+            handle.remove()
+        self.marks = []
+        for x in mark_positions(half_length):
+            self.marks.append(
+                self.scene.add_box(
+                    f"/track/marks/tick{x:+.0f}",
+                    color=(30, 30, 30),
+                    dimensions=(0.012, 0.1, 0.004),
+                    position=(float(x), -0.08, RAIL_HEIGHT + 0.002),
+                )
+            )
+            self.marks.append(
+                self.scene.add_label(
+                    f"/track/marks/label{x:+.0f}",
+                    f"{x:g} m",
+                    position=(float(x), -0.14, 0.0),
+                    anchor="top-center",
+                    font_screen_scale=0.8,
+                )
+            )
+
+    def load(self, recording: Recording) -> None:
+        """Fit the scene to a run: pole length, rail length, arrow scales, first pose."""
+        self.set_pole_length(recording.request.plant.pole_length)
+        self.set_rail(rail_half_length(float(np.abs(recording.column("x")).max())))
+        self.force_scale = newtons_per_metre(float(np.abs(recording.column("u")).max()))
+        self.disturbance_scale = newtons_per_metre(float(np.abs(recording.disturbance).max()))
+        self.offset = 0.0
+        self.show(recording.pose(0.0))
+
+    def show(self, pose: Pose) -> None:
+        """Move the nodes to ``pose``; call inside the client's ``atomic()``."""
+        self.offset = follow(self.offset, pose.x)
+        self.track.position = (-self.offset, 0.0, 0.0)
+        self.cart.position = (pose.x, 0.0, 0.0)
+        self.pole.wxyz = pole_wxyz(pose.theta)
+        self._point(self.force, push_arrow(pose.u, self.force_scale, 0.0, BODY_CENTRE))
+        self._point(
+            self.disturbance,
+            push_arrow(pose.d, self.disturbance_scale, -BODY[1] / 2 - 0.04, BODY_CENTRE - 0.04),
+        )
+        self.clock.text = f"t = {pose.t:.2f} s"
+
+    @staticmethod
+    def _point(arrow, points: np.ndarray | None) -> None:
+        if points is None:
+            arrow.visible = False
+            return
+        arrow.points = points
+        arrow.visible = True

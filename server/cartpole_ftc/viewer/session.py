@@ -1,0 +1,288 @@
+"""One browser tab: its inputs, its request, its run, its playback; private to its client.
+
+Everything is built on the tab's own ``client.gui`` and ``client.scene``, so two tabs never
+see each other's cart, charts or status. Two threads serve a tab while it is open:
+
+* the playback loop, ~60 frames per second: the pose of the cart and pole inside
+  ``client.atomic()``; every ``PLOT_EVERY`` frames (12 Hz) the live charts, the time
+  slider and the status line. It writes nothing while nothing moves;
+* the preview worker: after each edit it simulates the whole run for the new settings
+  (milliseconds) and redraws the preview of x and θ. Edits made while it works are
+  coalesced into one more simulation of the latest settings.
+
+Both stop when the tab disconnects.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from pydantic import ValidationError
+from viser import ClientHandle
+
+from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.viewer import outcome
+from cartpole_ftc.viewer.clock import Clock
+from cartpole_ftc.viewer.controls import Controls, describe, preset_request, problems
+from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.exports import Exports
+from cartpole_ftc.viewer.player import Actions, Player
+from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
+from cartpole_ftc.viewer.recording import Recording
+from cartpole_ftc.viewer.scene import CartPoleScene
+
+FRAME_RATE = 60.0  # Hz
+PLOT_EVERY = 5  # frames: charts at 12 Hz
+DEFAULT_PRESET = "scenario-1"
+CONTROLS_WIDTH = 360  # px
+CHARTS_WIDTH = 430  # px
+
+
+@dataclass
+class Stats:
+    """What a tab has sent during its last run: frame and chart times (s), chart bytes."""
+
+    frames: list[float] = field(default_factory=list)
+    charts: list[float] = field(default_factory=list)
+    chart_bytes: int = 0
+    run_clicked: float = 0.0
+
+    def rate(self, times: list[float]) -> float:
+        """Mean rate (Hz) of the events at ``times``."""
+        if len(times) < 2 or times[-1] <= times[0]:
+            return 0.0
+        return (len(times) - 1) / (times[-1] - times[0])
+
+
+class Session:
+    """The state and the threads of one tab."""
+
+    def __init__(self, client: ClientHandle, origin: str) -> None:
+        self.client = client
+        self.lock = threading.RLock()
+        self.clock = Clock()
+        self.stats = Stats()
+        self.preset = DEFAULT_PRESET
+        self.request: dict[str, Any] = {"preset": self.preset}
+        self.resolved: SimulationRequest | None = resolve(self.request)
+        self.recording: Recording | None = None
+        self.preview: Recording | None = None
+        self.dirty = False
+        self.stopped = threading.Event()
+        self.preview_wanted = threading.Event()
+        self._build(origin)
+        self.threads = [
+            threading.Thread(target=self._playback, name=f"playback-{client.client_id}"),
+            threading.Thread(target=self._previews, name=f"preview-{client.client_id}"),
+        ]
+
+    def _build(self, origin: str) -> None:
+        gui = self.client.gui
+        gui.main_panel.dock_left()
+        gui.main_panel.set_width(CONTROLS_WIDTH)
+        self.preset_menu = gui.add_dropdown(
+            "Preset", tuple(PRESETS), initial_value=self.preset, hint="a named starting point"
+        )
+        self.preset_menu.on_update(from_user(lambda _: self.pick(self.preset_menu.value)))
+        self.title = gui.add_markdown(self._preset_text())
+        self.player = Player(
+            gui, Actions(self.run, self.pause, self.reset, self.set_speed, self.seek)
+        )
+        self.status = gui.add_markdown(outcome.READY)
+        self.notice = gui.add_markdown("", visible=False)
+        with gui.add_folder("Metrics of the played run", expand_by_default=False):
+            self.metrics = gui.add_markdown("Play a run to see its metrics.")
+        self.preview_text = gui.add_markdown("Preview: …")
+        self.preview_chart = ChartSet(gui, (PREVIEW,), height=140)
+        self.controls = Controls(gui, self.resolved, self.edited)
+        with gui.add_folder("Export and REST API", expand_by_default=False):
+            self.exports = Exports(gui, self.client, origin)
+        panel = gui.add_panel()
+        with panel.add_tab("Live plots"):
+            self.charts = ChartSet(gui, CHARTS)
+            gui.add_markdown(
+                "Arrows in the 3D view: orange, the control force u; purple, the "
+                "disturbance d while it acts. Read the charts: [About](/about)."
+            )
+            self.legend = gui.add_markdown("")
+        panel.dock_right()
+        panel.set_width(CHARTS_WIDTH)
+        self.scene = CartPoleScene(self.client.scene)
+        self.exports.update(self.request, self.resolved)
+
+    def _preset_text(self) -> str:
+        preset = PRESETS[self.preset]
+        return f"**{preset.title}.** {preset.description}"
+
+    # Lifecycle ---------------------------------------------------------------------------
+
+    def start(self) -> None:
+        """Show the default preset and start the tab's threads."""
+        self.reset()
+        for thread in self.threads:
+            thread.start()
+        self.preview_wanted.set()
+
+    def close(self) -> None:
+        """Stop the threads (the tab has gone); nothing is written to it afterwards."""
+        self.stopped.set()
+        self.preview_wanted.set()
+        for thread in self.threads:
+            if thread.is_alive() and thread is not threading.current_thread():
+                thread.join(timeout=2.0)
+
+    # What the user does ------------------------------------------------------------------
+
+    def pick(self, name: str) -> None:
+        """A preset was chosen: every input takes its values and playback resets."""
+        with self.lock:
+            self.preset = name
+            self.controls.apply(resolve({"preset": name}))
+            self.title.content = self._preset_text()
+            self.recording = None
+            self.edited()
+            self.reset()
+
+    def edited(self) -> None:
+        """An input changed: validate the request, mark refusals, ask for a preview."""
+        with self.lock:
+            request = preset_request(self.preset, self.controls.values())
+            try:
+                resolved = resolve(request)
+            except ValidationError as error:
+                found = problems(error)
+                self.controls.mark({path for path, _ in found})
+                self.notice.content = outcome.invalid([describe(p, m) for p, m in found])
+                self.notice.visible = True
+                self.resolved = None
+                self.player.set_enabled(False)
+                self.exports.update(None, None)
+                return
+            self.controls.mark(set())
+            self.notice.visible = False
+            self.request, self.resolved = request, resolved
+            self.player.set_enabled(True)
+            self.exports.update(request, resolved)
+        self.preview_wanted.set()
+
+    def run(self) -> None:
+        """Run: simulate the current settings (or reuse their preview) and play from 0."""
+        with self.lock:
+            if self.resolved is None:
+                return
+            self.stats = Stats(run_clicked=time.perf_counter())
+            preview = self.preview
+            same = preview is not None and preview.request == self.resolved
+            recording = preview if same and preview else Recording.of(self.resolved)
+            self._load(recording)
+            self.clock.start(recording.end)
+            self.player.show_paused(False)
+            self.metrics.content = "The metrics appear when the run has been played."
+            self.dirty = True
+
+    def pause(self) -> None:
+        """Pause or resume playback."""
+        with self.lock:
+            self.clock.toggle_pause()
+            self.player.show_paused(not self.clock.playing and not self.clock.finished)
+            self.dirty = True
+
+    def reset(self) -> None:
+        """Back to t = 0 of the loaded run, or to the initial state of the settings."""
+        with self.lock:
+            self.clock.stop()
+            self.player.show_paused(False)
+            if self.recording is None and self.resolved is not None:
+                self._load(Recording.of(self.resolved))
+                self.recording = None
+            self.status.content = outcome.READY
+            self.dirty = True
+
+    def set_speed(self, speed: float) -> None:
+        """Playback speed in simulated seconds per wall second."""
+        with self.lock:
+            self.clock.speed = speed
+
+    def seek(self, t: float) -> None:
+        """The time slider moved to ``t`` s."""
+        with self.lock:
+            if self.recording is None:
+                return
+            self.clock.seek(t)
+            self.dirty = True
+
+    # Drawing -----------------------------------------------------------------------------
+
+    def _load(self, recording: Recording) -> None:
+        self.recording = recording
+        with self.client.atomic():
+            self.scene.load(recording)
+        self.charts.load(recording)
+        self.charts.show(recording, 0.0)
+        self.player.set_range(recording.end, recording.request.output_period)
+        self.legend.content = (
+            f"Arrow scale: u, 1 m ≙ {self.scene.force_scale:g} N; "
+            f"d, 1 m ≙ {self.scene.disturbance_scale:g} N."
+        )
+
+    def _frame(self, wall_seconds: float, frame: int) -> int:
+        """Advance the clock and draw what changed; returns the next frame number."""
+        with self.lock:
+            recording = self.recording
+            ended = self.clock.advance(wall_seconds)
+            if recording is None or not (self.clock.playing or ended or self.dirty):
+                return frame
+            dirty, self.dirty = self.dirty, False
+            t = self.clock.t
+            with self.client.atomic():
+                self.scene.show(recording.pose(t))
+            now = time.perf_counter()
+            self.stats.frames.append(now)
+            if dirty or ended or frame % PLOT_EVERY == 0:
+                self._charts(recording, t, now)
+            return frame + 1
+
+    def _charts(self, recording: Recording, t: float, now: float) -> None:
+        self.stats.chart_bytes += self.charts.show(recording, t)
+        self.stats.charts.append(now)
+        self.player.time.value = round(t, 6)
+        if self.clock.finished:
+            self.status.content = outcome.final_outcome(recording.run)
+            self.metrics.content = outcome.metrics_table(recording.run)
+            self.player.show_paused(False)
+        elif self.clock.playing or self.clock.t > 0:
+            self.status.content = outcome.playing(t, recording.end, not self.clock.playing)
+
+    def _playback(self) -> None:
+        period = 1.0 / FRAME_RATE
+        last = time.perf_counter()
+        frame = 0
+        while not self.stopped.is_set():
+            start = time.perf_counter()
+            frame = self._frame(start - last, frame)
+            last = start
+            self.stopped.wait(max(0.0, period - (time.perf_counter() - start)))
+
+    def _previews(self) -> None:
+        while True:
+            self.preview_wanted.wait()
+            if self.stopped.is_set():
+                return
+            self.preview_wanted.clear()
+            with self.lock:
+                resolved = self.resolved
+            if resolved is None:
+                continue
+            recording = Recording.of(resolved)
+            with self.lock:
+                if self.stopped.is_set():
+                    return
+                self.preview = recording
+                self.preview_chart.load(recording)
+                self.preview_chart.show(recording, recording.end)
+                self.preview_text.content = outcome.preview_line(recording.run)

@@ -1,0 +1,1 @@
+"""The page in headless Chromium, served by a real uvicorn from create_app()."""

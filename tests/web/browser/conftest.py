@@ -1,0 +1,134 @@
+"""A real server and a real browser: uvicorn on a free loopback port, Debian's Chromium.
+
+The browser tests need Chromium at /usr/bin/chromium (Playwright's own browser download
+needs the internet); without it they are skipped with a message saying how to enable
+them. Every page records its console errors and the URLs it requested, so that a test can
+check that nothing failed and that nothing was fetched from outside the server.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import threading
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from urllib.parse import urlsplit
+
+import pytest
+import uvicorn
+
+from cartpole_ftc.service.app import create_app
+
+from .support import wait_ready
+
+CHROMIUM = Path("/usr/bin/chromium")
+SKIP_MESSAGE = (
+    f"Chromium not found at {CHROMIUM}: apt-get install chromium to run the browser tests"
+)
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+]
+DESKTOP = {"width": 1280, "height": 720}
+PHONE = {"width": 390, "height": 844}
+# Set to a folder (e.g. web/img) to keep the screenshots the tests take.
+SCREENSHOTS = os.environ.get("CARTPOLE_FTC_SCREENSHOTS")
+
+sync_api = pytest.importorskip("playwright.sync_api", reason="pip install playwright")
+
+
+@dataclass
+class Watched:
+    """A page and what it did: console errors, page errors, every URL it requested."""
+
+    page: object
+    origin: str
+    errors: list[str] = field(default_factory=list)
+    requests: list[str] = field(default_factory=list)
+
+    def foreign_requests(self) -> list[str]:
+        """Requests that went anywhere but the server's own origin (blob:/data: are local)."""
+        own = urlsplit(self.origin)
+        foreign = []
+        for url in self.requests:
+            parts = urlsplit(url)
+            if parts.scheme in ("blob", "data"):
+                continue
+            if (parts.hostname, parts.port) != (own.hostname, own.port):
+                foreign.append(url)
+        return foreign
+
+
+@pytest.fixture(scope="session")
+def server_url() -> Iterator[str]:
+    """The whole app (REST API and page) under uvicorn on 127.0.0.1, a free port."""
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+    config = uvicorn.Config(
+        create_app(),
+        host="127.0.0.1",
+        port=port,
+        ws_per_message_deflate=False,
+        log_level="warning",
+    )
+    server = uvicorn.Server(config)
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30
+    while not server.started:
+        if not thread.is_alive() or time.monotonic() > deadline:
+            raise RuntimeError("the server did not start")
+        time.sleep(0.05)
+    yield f"http://127.0.0.1:{port}"
+    server.should_exit = True
+    thread.join(timeout=15)
+
+
+@pytest.fixture(scope="session")
+def browser() -> Iterator[object]:
+    """Headless Debian Chromium with software WebGL."""
+    if not CHROMIUM.exists():
+        pytest.skip(SKIP_MESSAGE)
+    with sync_api.sync_playwright() as playwright:
+        launched = playwright.chromium.launch(
+            executable_path=str(CHROMIUM), args=CHROMIUM_ARGS, headless=True
+        )
+        yield launched
+        launched.close()
+
+
+def open_page(browser, url: str, viewport: dict[str, int] = DESKTOP) -> tuple[object, Watched]:
+    """A new browser context (its own tab and storage) with a watched page on ``url``."""
+    context = browser.new_context(viewport=viewport, accept_downloads=True)
+    page = context.new_page()
+    watched = Watched(page, url)
+    page.on("console", lambda m: m.type == "error" and watched.errors.append(m.text))
+    page.on("pageerror", lambda e: watched.errors.append(str(e)))
+    page.on("request", lambda r: watched.requests.append(r.url))
+    page.goto(url + "/")
+    return context, watched
+
+
+@pytest.fixture
+def tab(browser, server_url) -> Iterator[Watched]:
+    """One tab on the page, at 1280×720, ready (its status line is shown)."""
+    context, watched = open_page(browser, server_url)
+    wait_ready(watched.page)
+    yield watched
+    context.close()
+
+
+def keep_screenshot(page, name: str) -> None:
+    """Save a screenshot to $CARTPOLE_FTC_SCREENSHOTS/<name> when that is set."""
+    if SCREENSHOTS:
+        folder = Path(SCREENSHOTS)
+        folder.mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(folder / name))

@@ -1,0 +1,36 @@
+"""Facts about the page as a browser shows it: it loads cleanly, renders, and stays local."""
+
+from __future__ import annotations
+
+import httpx
+
+from .support import cart_x
+
+
+def test_page_loads_without_console_errors_and_renders_the_3d_scene(tab):
+    page = tab.page
+    canvas = page.locator("canvas").first
+    box = canvas.bounding_box()
+    assert box is not None and box["width"] > 300 and box["height"] > 300
+    page.wait_for_function(
+        "() => (window.__viserTestpoints?.rendererInfo?.render?.frame ?? 0) > 10"
+    )
+    triangles = page.evaluate("() => window.__viserTestpoints.rendererInfo.render.triangles")
+    assert triangles > 100  # the rail, the cart and the pole are drawn
+    assert cart_x(page) == 1.0  # scenario-1 starts at x = 1 m
+    assert tab.errors == []
+
+
+def test_every_request_goes_to_the_servers_own_origin(tab):
+    tab.page.wait_for_timeout(1000)
+    assert tab.requests, "the page made no requests at all"
+    assert tab.foreign_requests() == []
+
+
+def test_about_page_is_served_and_links_the_api_docs(server_url):
+    about = httpx.get(f"{server_url}/about")
+    assert about.status_code == 200
+    assert "<math" in about.text and 'href="/docs"' in about.text
+    assert "http://" not in about.text and "https://" not in about.text.replace(
+        "http://www.w3.org/1998/Math/MathML", ""
+    )

@@ -1,0 +1,1 @@
+"""The browser pages of cartpole-ftc (served by cartpole_ftc.viewer.pages)."""
