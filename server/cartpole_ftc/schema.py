@@ -105,6 +105,9 @@ class Controller(Strict):
     )
     beta: list[Annotated[float, Field(gt=0, le=1e6)]] = Field(
         default_factory=lambda: list(DEFAULT_BETA),
+        # Never empty, whatever the kind: the simulator derives the api law's exponents from
+        # beta for every run, and an empty list has no β_n.
+        min_length=1,
         description="api: β1..βn, one per state of the chain (n = 4 for the cart–pole), > 0",
     )
     ell: int = Field(1, ge=1, le=50, description="api: precision parameter ℓ ≥ 1 of the q_m")
