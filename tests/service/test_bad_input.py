@@ -108,6 +108,12 @@ SIMULATE_CASES = [
         "wrong_gain_count",
     ),
     (
+        "no gains under lqr",
+        '{"controller": {"kind": "lqr", "beta": []}}',
+        "body.controller.beta",
+        "too_short",
+    ),
+    (
         "non-positive gain",
         '{"controller": {"beta": [1, 0, 3, 4]}}',
         "body.controller.beta.1",

@@ -1,0 +1,110 @@
+"""Bounded under load: the loop stays free during a batch, a full pool answers 503, a
+disconnected stream stops at once, and 50 streams at speed 1 all arrive whole and in order.
+
+The stream tests run against a real uvicorn on a free loopback port.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import itertools
+import json
+import time
+from typing import Any
+
+import httpx
+import pytest
+from fastapi import FastAPI
+from websockets.asyncio.client import connect
+
+from cartpole_ftc.results import simulate
+
+from .support import api_client, live_server, make_app, wait_until
+
+pytestmark = pytest.mark.anyio
+
+STREAMS = 50
+STREAM_REQUEST = {"preset": "scenario-1", "duration": 10.0, "output_period": 0.01}
+
+
+async def test_health_answers_within_100_ms_while_a_1000_run_batch_executes(
+    app: FastAPI, client: httpx.AsyncClient
+) -> None:
+    grid = {"initial_state.theta": [0.1 + 0.9 * i / 999 for i in range(1000)]}
+    body = {"base": {"preset": "scenario-1"}, "grid": grid}  # 1,000 runs of 40 s
+    batch = asyncio.create_task(client.post("/api/batch", json=body))
+    while app.state.jobs.in_flight == 0:
+        await asyncio.sleep(0.001)
+    latencies = []
+    while not batch.done():
+        start = time.perf_counter()
+        response = await client.get("/api/health")
+        latencies.append(time.perf_counter() - start)
+        assert response.status_code == 200
+        await asyncio.sleep(0.02)
+    result = (await batch).json()
+    assert result["count"] == 1000
+    assert len(latencies) >= 20  # the batch ran long enough for this to mean something
+    assert max(latencies) < 0.1, f"slowest health answer {max(latencies) * 1000:.0f} ms"
+
+
+async def test_a_saturated_pool_refuses_instead_of_queueing() -> None:
+    app = make_app(workers=2, max_pending_jobs=2)
+    heavy = {"duration": 300.0, "output_period": 0.1}  # 300,000 control steps each
+    async with api_client(app) as client:
+        answers = await asyncio.gather(
+            *(client.post("/api/simulate", json=heavy) for _ in range(12))
+        )
+    statuses = sorted(response.status_code for response in answers)
+    assert set(statuses) == {200, 503}
+    assert statuses.count(200) >= 4  # workers + pending were admitted
+    assert all(r.headers["retry-after"] == "1" for r in answers if r.status_code == 503)
+    assert app.state.jobs.in_flight == 0
+
+
+async def stream_one(address: str, request: dict[str, Any]) -> tuple[list[dict], float]:
+    """Start a run at speed 1 and collect its messages to done; also the wall time, s."""
+    async with connect(f"ws://{address}/api/stream") as ws:
+        start = time.perf_counter()
+        await ws.send(json.dumps({"type": "start", "request": request, "speed": 1}))
+        received = []
+        while not received or received[-1]["type"] != "done":
+            received.append(json.loads(await ws.recv()))
+        return received, time.perf_counter() - start
+
+
+async def test_50_streams_at_speed_1_deliver_every_frame_in_order() -> None:
+    expected_t = simulate(STREAM_REQUEST).trajectory.t
+    with live_server(make_app()) as address:
+        outcomes = await asyncio.gather(
+            *(stream_one(address, STREAM_REQUEST) for _ in range(STREAMS))
+        )
+    for received, elapsed in outcomes:
+        meta, *frames, done = received
+        assert meta["type"] == "meta"
+        assert meta["samples"] == len(expected_t)
+        assert done["type"] == "done"
+        t = [value for frame in frames for value in frame["t"]]
+        assert t == expected_t  # every sample, once, in order
+        steps = [b - a for a, b in itertools.pairwise(t)]
+        assert min(steps) == pytest.approx(0.01) and max(steps) == pytest.approx(0.01)
+        assert 9.5 < elapsed < 20  # paced at speed 1: 10 s of simulated time
+
+
+async def test_a_disconnect_over_tcp_stops_the_run_within_half_a_second() -> None:
+    app = make_app()
+    with live_server(app) as address:
+        async with connect(f"ws://{address}/api/stream") as ws:
+            start = {"type": "start", "request": {"duration": 600.0}, "speed": 1}
+            await ws.send(json.dumps(start))
+            while json.loads(await ws.recv())["type"] != "frames":
+                pass
+            (session,) = app.state.streams.sessions
+            run = session.task
+        gone = time.perf_counter()  # the socket is closed
+        await asyncio.to_thread(wait_until, lambda: run.done(), 2)
+        elapsed = time.perf_counter() - gone
+        assert run.cancelled()
+        assert not app.state.streams.sessions
+        assert app.state.jobs.in_flight == 0
+    assert elapsed < 0.5
