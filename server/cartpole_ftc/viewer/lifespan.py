@@ -94,6 +94,7 @@ def start_viser() -> viser.ViserServer:
         brand_color=(52, 98, 178),
     )
     server.gui.set_panel_label("Finite-time stabilisation of the cart–pole")
+    server.scene.configure_default_lights(cast_shadow=False)
     server.initial_camera.position = (0.0, -4.3, 1.35)
     server.initial_camera.look_at = (0.0, 0.0, 0.5)
     server.initial_camera.up = (0.0, 0.0, 1.0)

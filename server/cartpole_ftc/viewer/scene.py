@@ -104,6 +104,8 @@ class CartPoleScene:
         )
         self.floor = scene.add_grid("/track/floor", width=1.0, height=3.0, cell_size=0.25)
         self.marks: list = []
+        self.half_length = 0.0
+        self.pole_length = 0.0
         self.cart = scene.add_frame("/track/cart", show_axes=False)
         scene.add_box(
             "/track/cart/body",
@@ -153,6 +155,9 @@ class CartPoleScene:
 
     def set_pole_length(self, length: float) -> None:
         """Draw the pole from pivot to point mass at ``length`` m."""
+        if length == self.pole_length:
+            return
+        self.pole_length = length
         self.rod.height = length
         self.rod.position = (0.0, 0.0, length / 2)
         self.bob.position = (0.0, 0.0, length)
@@ -160,6 +165,9 @@ class CartPoleScene:
 
     def set_rail(self, half_length: float) -> None:
         """A rail from −``half_length`` to +``half_length`` m with labelled marks."""
+        if half_length == self.half_length:
+            return
+        self.half_length = half_length
         self.rail.dimensions = (2 * half_length, 0.06, RAIL_HEIGHT)
         self.rail.position = (0.0, 0.0, RAIL_HEIGHT / 2)
         self.floor.width = 2 * half_length + 2.0

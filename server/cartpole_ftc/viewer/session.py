@@ -4,8 +4,8 @@ Everything is built on the tab's own ``client.gui`` and ``client.scene``, so two
 see each other's cart, charts or status. Two threads serve a tab while it is open:
 
 * the playback loop, ~60 frames per second: the pose of the cart and pole inside
-  ``client.atomic()``; every ``PLOT_EVERY`` frames (12 Hz) the live charts, the time
-  slider and the status line. It writes nothing while nothing moves;
+  ``client.atomic()``; at 12 Hz the live charts, the time slider and the status line.
+  It writes nothing while nothing moves;
 * the preview worker: after each edit it simulates the whole run for the new settings
   (milliseconds) and redraws the preview of x and θ. Edits made while it works are
   coalesced into one more simulation of the latest settings.
@@ -37,7 +37,7 @@ from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.scene import CartPoleScene
 
 FRAME_RATE = 60.0  # Hz
-PLOT_EVERY = 5  # frames: charts at 12 Hz
+CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
 DEFAULT_PRESET = "scenario-1"
 CONTROLS_WIDTH = 360  # px
 CHARTS_WIDTH = 430  # px
@@ -51,6 +51,7 @@ class Stats:
     charts: list[float] = field(default_factory=list)
     chart_bytes: int = 0
     run_clicked: float = 0.0
+    first_frame: float | None = None  # s from the Run click's arrival to the first frame
 
     def rate(self, times: list[float]) -> float:
         """Mean rate (Hz) of the events at ``times``."""
@@ -73,7 +74,10 @@ class Session:
         self.recording: Recording | None = None
         self.preview: Recording | None = None
         self.dirty = False
+        self.charted: Recording | None = None  # the run the charts are set up for
+        self.chart_due = 0.0  # perf_counter time of the next chart update
         self.stopped = threading.Event()
+        self.wake = threading.Event()  # draw now rather than at the next frame time
         self.preview_wanted = threading.Event()
         self._build(origin)
         self.threads = [
@@ -131,6 +135,7 @@ class Session:
     def close(self) -> None:
         """Stop the threads (the tab has gone); nothing is written to it afterwards."""
         self.stopped.set()
+        self.wake.set()
         self.preview_wanted.set()
         for thread in self.threads:
             if thread.is_alive() and thread is not threading.current_thread():
@@ -184,6 +189,7 @@ class Session:
             self.player.show_paused(False)
             self.metrics.content = "The metrics appear when the run has been played."
             self.dirty = True
+        self.wake.set()
 
     def pause(self) -> None:
         """Pause or resume playback."""
@@ -198,8 +204,7 @@ class Session:
             self.clock.stop()
             self.player.show_paused(False)
             if self.recording is None and self.resolved is not None:
-                self._load(Recording.of(self.resolved))
-                self.recording = None
+                self._load(Recording.of(self.resolved))  # where these settings start
             self.status.content = outcome.READY
             self.dirty = True
 
@@ -215,39 +220,50 @@ class Session:
                 return
             self.clock.seek(t)
             self.dirty = True
+        self.wake.set()
 
     # Drawing -----------------------------------------------------------------------------
 
     def _load(self, recording: Recording) -> None:
+        """Put a run in the 3D view at t = 0; the charts follow with the next chart update,
+        so that the first pose of a run reaches the browser first."""
         self.recording = recording
         with self.client.atomic():
             self.scene.load(recording)
+        self.chart_due = time.perf_counter() + CHART_PERIOD
+
+    def _chart_run(self, recording: Recording) -> None:
+        """Point the charts, the slider and the arrow legend at a new run."""
+        self.charted = recording
         self.charts.load(recording)
-        self.charts.show(recording, 0.0)
         self.player.set_range(recording.end, recording.request.output_period)
         self.legend.content = (
             f"Arrow scale: u, 1 m ≙ {self.scene.force_scale:g} N; "
             f"d, 1 m ≙ {self.scene.disturbance_scale:g} N."
         )
 
-    def _frame(self, wall_seconds: float, frame: int) -> int:
-        """Advance the clock and draw what changed; returns the next frame number."""
+    def _frame(self, wall_seconds: float) -> None:
+        """Advance the clock and draw what changed."""
         with self.lock:
             recording = self.recording
             ended = self.clock.advance(wall_seconds)
             if recording is None or not (self.clock.playing or ended or self.dirty):
-                return frame
+                return
             dirty, self.dirty = self.dirty, False
             t = self.clock.t
             with self.client.atomic():
                 self.scene.show(recording.pose(t))
             now = time.perf_counter()
+            if not self.stats.frames and self.stats.run_clicked:
+                self.stats.first_frame = now - self.stats.run_clicked
             self.stats.frames.append(now)
-            if dirty or ended or frame % PLOT_EVERY == 0:
+            if ended or now >= self.chart_due or (dirty and not self.clock.playing):
+                self.chart_due = now + CHART_PERIOD
                 self._charts(recording, t, now)
-            return frame + 1
 
     def _charts(self, recording: Recording, t: float, now: float) -> None:
+        if self.charted is not recording:
+            self._chart_run(recording)
         self.stats.chart_bytes += self.charts.show(recording, t)
         self.stats.charts.append(now)
         self.player.time.value = round(t, 6)
@@ -261,12 +277,12 @@ class Session:
     def _playback(self) -> None:
         period = 1.0 / FRAME_RATE
         last = time.perf_counter()
-        frame = 0
         while not self.stopped.is_set():
             start = time.perf_counter()
-            frame = self._frame(start - last, frame)
+            self._frame(start - last)
             last = start
-            self.stopped.wait(max(0.0, period - (time.perf_counter() - start)))
+            self.wake.wait(max(0.0, period - (time.perf_counter() - start)))
+            self.wake.clear()
 
     def _previews(self) -> None:
         while True:

@@ -15,7 +15,7 @@ def wait_ready(page) -> None:
 
 def choose(page, label: str, option: str) -> None:
     """Pick ``option`` in the dropdown labelled ``label``."""
-    page.get_by_role("textbox", name=label, exact=True).click()
+    page.get_by_label(label, exact=True).click()
     page.get_by_role("option", name=option, exact=True).click()
 
 
@@ -38,7 +38,7 @@ def set_number(page, label_start: str, value: str) -> None:
 
 def outcome(page, timeout: float = 60_000) -> str:
     """The final status line, once the played run has reached its end."""
-    line = page.get_by_text(OUTCOME)
+    line = page.locator("p").filter(has_text=OUTCOME)
     line.wait_for(timeout=timeout)
     return line.inner_text()
 

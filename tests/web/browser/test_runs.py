@@ -1,0 +1,97 @@
+"""Facts about running presets from the page: outcomes, timing, and two private tabs."""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
+
+from .conftest import keep_screenshot, open_page
+from .support import CART_X, choose, outcome, wait_ready
+
+FIRST_MOTION = """() => new Promise((resolve) => {
+    const read = READ_CART_X;
+    const start = read();
+    const button = [...document.querySelectorAll('button')]
+        .find((b) => b.textContent.trim() === 'Run');
+    const clicked = performance.now();
+    button.click();
+    const poll = () => {
+        const x = read();
+        if (x !== null && x !== start) resolve(performance.now() - clicked);
+        else if (performance.now() - clicked > 5000) resolve(null);
+        else requestAnimationFrame(poll);
+    };
+    requestAnimationFrame(poll);
+})""".replace("READ_CART_X", CART_X)
+
+
+def play_fast(page) -> None:
+    """Playback at 8×, so a 40 s run takes 5 s."""
+    choose(page, "Speed", "8×")
+
+
+def test_motion_starts_within_100_ms_of_pressing_run(tab):
+    page = tab.page
+    page.wait_for_timeout(1000)  # the page has settled, as it has when a user clicks
+    latencies = []
+    for _ in range(3):
+        page.get_by_role("button", name="Reset").click()
+        page.wait_for_timeout(500)
+        latencies.append(page.evaluate(FIRST_MOTION))
+    assert None not in latencies, f"the cart did not move: {latencies}"
+    assert statistics.median(latencies) < 100, f"first motion after {latencies} ms"
+
+
+def test_scenario_1_ends_converged_with_the_cores_settling_time(tab):
+    page = tab.page
+    choose(page, "Preset", "scenario-1")
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    expected = run(resolve({"preset": "scenario-1"}))
+    line = outcome(page)
+    assert line.startswith("Outcome: converged")
+    assert f"t = {expected.settling_time:.3f} s" in line
+    keep_screenshot(page, "finished-run.png")
+    assert tab.errors == []
+
+
+def test_paper_gains_end_plainly_diverged_with_the_reason(tab):
+    page = tab.page
+    choose(page, "Preset", "paper-gains")
+    page.get_by_role("button", name="Run").click()
+    line = outcome(page)
+    assert line.startswith("Outcome: diverged at t = 0.031 s")
+    assert "normal form's domain" in line
+    assert tab.errors == []
+
+
+def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(browser, server_url):
+    first, a = open_page(browser, server_url)
+    second, b = open_page(browser, server_url)
+    try:
+        for tab, preset in ((a, "scenario-1"), (b, "lqr-baseline")):
+            tab.page.bring_to_front()
+            wait_ready(tab.page)
+            choose(tab.page, "Preset", preset)
+            play_fast(tab.page)
+        started = time.monotonic()
+        for tab in (a, b):
+            tab.page.bring_to_front()
+            tab.page.get_by_role("button", name="Run").click()
+        a.page.bring_to_front()
+        first_line = outcome(a.page)
+        b.page.bring_to_front()
+        second_line = outcome(b.page)
+        assert time.monotonic() - started < 30
+        assert first_line.startswith("Outcome: converged — settled at t = 15.089 s")
+        assert second_line.startswith("Outcome: converged — settled at t = 7.119 s")
+        assert "Scenario 1" in a.page.inner_text("body")
+        assert "LQR baseline" not in a.page.inner_text("body")
+        assert "LQR baseline" in b.page.inner_text("body")
+        assert a.errors == [] and b.errors == []
+    finally:
+        first.close()
+        second.close()
