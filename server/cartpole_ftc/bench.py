@@ -95,8 +95,15 @@ def python_control_seconds(request: SimulationRequest) -> tuple[float, float]:
         u = force(v, pole_input_gain(theta, plant.cart_mass, plant.pole_mass, l_nominal))
         step = round(t / ts)
         following = _rk4_step(
-            (x, x_dot, theta, theta_dot), t, step, u, params, ts,
-            KINDS[dist.kind], window, np.zeros(1),
+            (x, x_dot, theta, theta_dot),
+            t,
+            step,
+            u,
+            params,
+            ts,
+            KINDS[dist.kind],
+            window,
+            np.zeros(1),
         )
         return [*following, g_hat + ts * ctrl.gamma * abs(sigma)]
 
@@ -125,19 +132,27 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
 
     print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}")
-    print(f"first run in a fresh process (import + cached compile + run): "
-          f"{first_run_seconds():.2f} s   [goal <= 3 s]")
+    print(
+        f"first run in a fresh process (import + cached compile + run): "
+        f"{first_run_seconds():.2f} s   [goal <= 3 s]"
+    )
     median, best = single_run_ms(args.repeats)
-    print(f"scenario-2, 40,000 control steps: median {median:.2f} ms, min {best:.2f} ms "
-          f"over {args.repeats} runs   [goal <= 10 ms]")
+    print(
+        f"scenario-2, 40,000 control steps: median {median:.2f} ms, min {best:.2f} ms "
+        f"over {args.repeats} runs   [goal <= 10 ms]"
+    )
     elapsed, converged = batch_seconds(args.batch, args.workers)
-    print(f"batch of {args.batch} scenario-1 runs, random gains ±30 %, {args.workers} workers: "
-          f"{elapsed:.2f} s ({converged} converged)   [goal <= 10 s]")
+    print(
+        f"batch of {args.batch} scenario-1 runs, random gains ±30 %, {args.workers} workers: "
+        f"{elapsed:.2f} s ({converged} converged)   [goal <= 10 s]"
+    )
     if not args.skip_python_control:
         seconds, difference = python_control_seconds(resolve({"preset": "scenario-2"}))
-        print(f"python-control input_output_response, same loop: {seconds:.2f} s "
-              f"(max state difference from ours {difference:.1e}); "
-              f"ratio {seconds * 1e3 / median:.0f}x slower")
+        print(
+            f"python-control input_output_response, same loop: {seconds:.2f} s "
+            f"(max state difference from ours {difference:.1e}); "
+            f"ratio {seconds * 1e3 / median:.0f}x slower"
+        )
 
 
 if __name__ == "__main__":
