@@ -9,7 +9,7 @@ import pytest
 from fastapi import FastAPI
 from fastapi.testclient import TestClient
 
-from .support import api_client, make_app
+from .support import api_client, frozen_heap, make_app
 
 
 @pytest.fixture
@@ -36,3 +36,10 @@ def test_client(app: FastAPI) -> Iterator[TestClient]:
     """Starlette's test client for ``app`` (for websockets), its lifespan entered."""
     with TestClient(app) as client:
         yield client
+
+
+@pytest.fixture
+def frozen() -> Iterator[None]:
+    """For a timing test: the runner's heap out of garbage collection (see frozen_heap)."""
+    with frozen_heap():
+        yield

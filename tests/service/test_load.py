@@ -14,12 +14,11 @@ from typing import Any
 
 import httpx
 import pytest
-from fastapi import FastAPI
 from websockets.asyncio.client import connect
 
 from cartpole_ftc.results import simulate
 
-from .support import api_client, live_server, make_app, wait_until
+from .support import api_client, live_server, make_app, server_process, wait_until
 
 pytestmark = pytest.mark.anyio
 
@@ -27,22 +26,22 @@ STREAMS = 50
 STREAM_REQUEST = {"preset": "scenario-1", "duration": 10.0, "output_period": 0.01}
 
 
-async def test_health_answers_within_100_ms_while_a_1000_run_batch_executes(
-    app: FastAPI, client: httpx.AsyncClient
-) -> None:
+@pytest.mark.usefixtures("frozen")
+async def test_health_answers_within_100_ms_while_a_1000_run_batch_executes() -> None:
     grid = {"initial_state.theta": [0.1 + 0.9 * i / 999 for i in range(1000)]}
     body = {"base": {"preset": "scenario-1"}, "grid": grid}  # 1,000 runs of 40 s
-    batch = asyncio.create_task(client.post("/api/batch", json=body))
-    while app.state.jobs.in_flight == 0:
-        await asyncio.sleep(0.001)
-    latencies = []
-    while not batch.done():
-        start = time.perf_counter()
-        response = await client.get("/api/health")
-        latencies.append(time.perf_counter() - start)
-        assert response.status_code == 200
-        await asyncio.sleep(0.02)
-    result = (await batch).json()
+    with server_process() as url:
+        async with httpx.AsyncClient(base_url=url, timeout=120) as client:
+            batch = asyncio.create_task(client.post("/api/batch", json=body))
+            await asyncio.sleep(0.2)  # the batch is under way
+            latencies = []
+            while not batch.done():
+                start = time.perf_counter()
+                response = await client.get("/api/health")
+                latencies.append(time.perf_counter() - start)
+                assert response.status_code == 200
+                await asyncio.sleep(0.02)
+            result = (await batch).json()
     assert result["count"] == 1000
     assert len(latencies) >= 20  # the batch ran long enough for this to mean something
     assert max(latencies) < 0.1, f"slowest health answer {max(latencies) * 1000:.0f} ms"
@@ -73,6 +72,7 @@ async def stream_one(address: str, request: dict[str, Any]) -> tuple[list[dict],
         return received, time.perf_counter() - start
 
 
+@pytest.mark.usefixtures("frozen")
 async def test_50_streams_at_speed_1_deliver_every_frame_in_order() -> None:
     expected_t = simulate(STREAM_REQUEST).trajectory.t
     with live_server(make_app()) as address:
@@ -91,6 +91,7 @@ async def test_50_streams_at_speed_1_deliver_every_frame_in_order() -> None:
         assert 9.5 < elapsed < 20  # paced at speed 1: 10 s of simulated time
 
 
+@pytest.mark.usefixtures("frozen")
 async def test_a_disconnect_over_tcp_stops_the_run_within_half_a_second() -> None:
     app = make_app()
     with live_server(app) as address:

@@ -205,6 +205,7 @@ def only_session(app: FastAPI) -> streaming.StreamSession:
     return session
 
 
+@pytest.mark.usefixtures("frozen")
 def test_a_disconnect_mid_run_cancels_it_within_half_a_second(
     app: FastAPI, test_client: TestClient
 ) -> None:
@@ -219,6 +220,7 @@ def test_a_disconnect_mid_run_cancels_it_within_half_a_second(
     assert app.state.jobs.in_flight == 0
 
 
+@pytest.mark.usefixtures("frozen")
 def test_a_disconnect_drops_a_simulation_still_waiting_for_a_worker(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+import gc
+
 import uvicorn
 
 from cartpole_ftc.service.app import create_app
 from cartpole_ftc.settings import get_settings
 
 
-def serve(host: str = "127.0.0.1", port: int = 8000) -> None:
+def serve(host: str = "127.0.0.1", port: int = 8000, *, viewer: bool = True) -> None:
     """Serve the app on ``host:port`` (loopback unless told otherwise) until interrupted."""
     settings = get_settings()
+    app = create_app(settings, viewer=viewer)
+    freeze_startup_heap()
     uvicorn.run(
-        create_app(settings),
+        app,
         host=host,
         port=port,
         # Compression tripled the server's CPU for a plot stream, for little gain on a LAN.
@@ -20,3 +24,11 @@ def serve(host: str = "127.0.0.1", port: int = 8000) -> None:
         ws_max_size=settings.max_body_bytes,
         timeout_graceful_shutdown=5,
     )
+
+
+def freeze_startup_heap() -> None:
+    """Keep the objects made at startup (modules, compiled code, the app) out of garbage
+    collection: they live as long as the process, and without them a full collection
+    during a batch takes milliseconds, not a tenth of a second, so the loop stays free."""
+    gc.collect()
+    gc.freeze()
