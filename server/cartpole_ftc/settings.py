@@ -2,6 +2,9 @@
 
 Every field can be set as ``CARTPOLE_FTC_<NAME>`` (for instance
 ``CARTPOLE_FTC_MAX_BATCH_RUNS=2000``). They are read once, when the package is imported.
+The limits of one request (duration, steps, samples, batch runs) are fixed then, in the
+schema; the service's own fields (workers, queue, batch cost, body size, streams) are read by
+``create_app`` from the settings it is given, so a test may pass other values.
 """
 
 from __future__ import annotations
