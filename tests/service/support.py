@@ -30,10 +30,11 @@ def make_app(**limits: Any) -> FastAPI:
 
 
 @asynccontextmanager
-async def api_client(app: FastAPI) -> AsyncIterator[httpx.AsyncClient]:
-    """An httpx client calling ``app`` in-process, its lifespan entered."""
+async def api_client(app: FastAPI, *, reraise: bool = True) -> AsyncIterator[httpx.AsyncClient]:
+    """An httpx client calling ``app`` in-process, its lifespan entered; ``reraise=False``
+    to see a server error's answer instead of its exception."""
     async with app.router.lifespan_context(app):
-        transport = httpx.ASGITransport(app=app)
+        transport = httpx.ASGITransport(app=app, raise_app_exceptions=reraise)
         async with httpx.AsyncClient(transport=transport, base_url="http://test") as client:
             yield client
 

@@ -20,6 +20,7 @@ pytestmark = pytest.mark.anyio
 
 DEEP = "[" * 5000 + "]" * 5000
 DEEPISH = "[" * 600 + "]" * 600  # decodes, but a deep copy of it would overflow the stack
+NESTED = json.loads(DEEPISH)
 
 SIMULATE_CASES = [
     # (case, body as sent, location, type)
@@ -148,6 +149,7 @@ SIMULATE_CASES = [
 
 BATCH_CASES = [
     ("empty batch", {"base": {}}, "body", "value_error"),
+    ("run nested too deep to merge", {"runs": [{"plant": {"x": NESTED}}]}, "body", "too_deep"),
     ("unknown field", {"base": {}, "runs": [{}], "seed": 1}, "body.seed", "extra_forbidden"),
     (
         "invalid base",

@@ -15,6 +15,7 @@ import cartpole_ftc
 from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS
+from cartpole_ftc.service.routes import simulate as simulate_route
 
 from .support import api_client, make_app, strict_json
 
@@ -121,3 +122,15 @@ async def test_a_full_pool_answers_503_with_retry_after() -> None:
             release.set()
             await blocker
         assert (await client.post("/api/simulate", json={"duration": 1.0})).status_code == 200
+
+
+async def test_an_unexpected_failure_is_a_clean_json_500(monkeypatch: pytest.MonkeyPatch) -> None:
+    def broken(*_: object) -> str:
+        raise RuntimeError("secret internals")
+
+    monkeypatch.setattr(simulate_route, "render", broken)
+    async with api_client(make_app(), reraise=False) as client:
+        response = await client.post("/api/simulate", json={})
+    assert response.status_code == 500
+    assert response.json()["detail"][0]["type"] == "internal_error"
+    assert "secret internals" not in response.text  # they stay in the log
