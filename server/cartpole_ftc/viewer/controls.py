@@ -24,8 +24,6 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.viewer.events import from_user
 
-ALL = frozenset()  # shown whatever the kinds
-
 
 @dataclass(frozen=True)
 class Bounds:
@@ -75,6 +73,11 @@ class Toggle:
     none_when: bool
     numbers: tuple[str, ...]
     hint: str
+
+    @property
+    def key(self) -> str:
+        """The checkbox's key among the form's values (its path is a number's too)."""
+        return f"ticked:{self.path}"
 
 
 @dataclass(frozen=True)
@@ -206,7 +209,7 @@ SECTIONS = (
     ),
 )
 NUMBERS = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Number)}
-TOGGLES = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Toggle)}
+TOGGLES = {item.key: item for s in SECTIONS for item in s.items if isinstance(item, Toggle)}
 CHOICES = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Choice)}
 # Shown in a number input while its nullable field is None.
 PLACEHOLDERS = {"controller.u_max": 100.0}
@@ -292,8 +295,8 @@ def form_values(request: SimulationRequest) -> dict[str, Any]:
         values[path] = value
     for path in CHOICES:
         values[path] = get_path(tree, path)
-    for path, toggle in TOGGLES.items():
-        values[path] = (get_path(request.model_dump(), path) is None) == toggle.none_when
+    for key, toggle in TOGGLES.items():
+        values[key] = (get_path(request.model_dump(), toggle.path) is None) == toggle.none_when
     return values
 
 
@@ -305,9 +308,9 @@ def full_request(base: SimulationRequest, values: dict[str, Any]) -> dict[str, A
     for path, value in values.items():
         if path in NUMBERS or path in CHOICES:
             set_path(tree, path, value)
-    for path, toggle in TOGGLES.items():
-        if values[path] == toggle.none_when:
-            set_path(tree, path, None)
+    for key, toggle in TOGGLES.items():
+        if values[key] == toggle.none_when:
+            set_path(tree, toggle.path, None)
     return tree
 
 
@@ -346,7 +349,7 @@ def problems(error: ValidationError) -> list[tuple[str, str]]:
 
 def describe(path: str, message: str) -> str:
     """A refusal named after the input a user sees, e.g. ``β1 (controller.beta[0]): …``."""
-    item = NUMBERS.get(path) or TOGGLES.get(path) or CHOICES.get(path)
+    item = NUMBERS.get(path) or CHOICES.get(path)
     name = item.symbol if isinstance(item, Number) else item.label if item else path
     return f"{name} ({path}): {message}"
 
@@ -377,8 +380,8 @@ class Controls:
         if isinstance(item, Number):
             self.handles[item.path] = self._number(item, values[item.path])
         elif isinstance(item, Toggle):
-            box = self.gui.add_checkbox(item.label, bool(values[item.path]), hint=item.hint)
-            self.toggles[item.path] = box
+            box = self.gui.add_checkbox(item.label, bool(values[item.key]), hint=item.hint)
+            self.toggles[item.key] = box
             box.on_update(from_user(self._edited))
         else:
             shown_as = {value: label for label, value in item.options.items()}
@@ -414,7 +417,7 @@ class Controls:
     def values(self) -> dict[str, Any]:
         """What the inputs hold now, by request path (toggles as their checkbox state)."""
         values: dict[str, Any] = {path: h.value for path, h in self.handles.items()}
-        values.update({path: box.value for path, box in self.toggles.items()})
+        values.update({key: box.value for key, box in self.toggles.items()})
         for path, menu in self.choices.items():
             values[path] = CHOICES[path].options[menu.value]
         return values
@@ -424,8 +427,8 @@ class Controls:
         values = form_values(request)
         for path, handle in self.handles.items():
             handle.value = values[path]
-        for path, box in self.toggles.items():
-            box.value = bool(values[path])
+        for key, box in self.toggles.items():
+            box.value = bool(values[key])
         for path, menu in self.choices.items():
             labels = {value: label for label, value in CHOICES[path].options.items()}
             menu.value = labels[values[path]]
@@ -437,19 +440,19 @@ class Controls:
         for path, handle in self.handles.items():
             handle.visible = shown(NUMBERS[path].when, values)
         for toggle in TOGGLES.values():
-            unused = values[toggle.path] == toggle.none_when
+            unused = values[toggle.key] == toggle.none_when
             for path in toggle.numbers:
                 self.handles[path].disabled = unused
-            box = self.toggles[toggle.path]
+            box = self.toggles[toggle.key]
             box.visible = all(self.handles[p].visible for p in toggle.numbers)
-        if values["model"]:  # the model mirrors the plant it equals
+        if values["ticked:model"]:  # the model mirrors the plant it equals
             for name in ("cart_mass", "pole_mass", "pole_length"):
                 self.handles[f"model.{name}"].value = self.handles[f"plant.{name}"].value
 
     def mark(self, invalid_paths: set[str]) -> None:
         """Flag the inputs whose values were refused with a ⚠ before their label."""
         for path in self.invalid | invalid_paths:
-            handle = self.handles.get(path) or self.toggles.get(path) or self.choices.get(path)
+            handle = self.handles.get(path) or self.choices.get(path)
             if handle is None:
                 continue
             label = NUMBERS[path].label if path in NUMBERS else handle.label.removeprefix("⚠ ")

@@ -21,6 +21,7 @@ from fastapi import FastAPI
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.relay import FORWARDED_HOST, FORWARDED_PROTO
+from cartpole_ftc.viewer.scene import DESKTOP_CAMERA
 from cartpole_ftc.viewer.session import Session
 
 FALLBACK_ORIGIN = "http://127.0.0.1:8000"
@@ -95,8 +96,7 @@ def start_viser() -> viser.ViserServer:
     )
     server.gui.set_panel_label("Finite-time stabilisation of the cart–pole")
     server.scene.configure_default_lights(cast_shadow=False)
-    server.initial_camera.position = (0.0, -4.3, 1.35)
-    server.initial_camera.look_at = (0.0, 0.0, 0.5)
+    server.initial_camera.position, server.initial_camera.look_at = DESKTOP_CAMERA
     server.initial_camera.up = (0.0, 0.0, 1.0)
     return server
 

@@ -49,20 +49,24 @@ def preview_line(run: Run) -> str:
     )
 
 
-def metrics_table(run: Run) -> str:
-    """The run's metrics as a markdown table with units."""
+def metrics(run: Run) -> list[tuple[str, str]]:
+    """(name, value with unit) of each metric of a run."""
     settling = "never" if run.settling_time is None else f"{run.settling_time:.3f} s"
-    rows = [
+    return [
         ("settling time", f"{settling} (tolerance {run.settling_tolerance:g})"),
-        ("peak force max |u|", f"{run.peak_force:.4g} N"),
-        ("control energy ∫u² dt", f"{run.control_energy:.4g} N²·s"),
-        ("IAE ∫|x − x_ref| dt", f"{run.iae_x:.4g} m·s"),
-        ("IAE ∫|θ| dt", f"{run.iae_theta:.4g} rad·s"),
-        ("max cart excursion |x|", f"{run.max_cart_excursion:.4g} m"),
+        ("peak |u|", f"{run.peak_force:.4g} N"),
+        ("∫u² dt", f"{run.control_energy:.4g} N²·s"),
+        ("∫|x − x_ref| dt", f"{run.iae_x:.4g} m·s"),
+        ("∫|θ| dt", f"{run.iae_theta:.4g} rad·s"),
+        ("max |x|", f"{run.max_cart_excursion:.4g} m"),
         ("final Ĝ", f"{run.final_g_hat:.4g} N"),
     ]
-    return "\n".join(
-        ["| metric | value |", "|---|---|", *(f"| {name} | {value} |" for name, value in rows)]
+
+
+def metrics_line(run: Run) -> str:
+    """The metrics in one compact paragraph, ``name value`` separated by middle dots."""
+    return (
+        "<small>" + " · ".join(f"{name} **{value}**" for name, value in metrics(run)) + "</small>"
     )
 
 

@@ -17,7 +17,7 @@ from viser import GuiApi, GuiUplotHandle, uplot
 from cartpole_ftc.viewer.recording import Recording
 
 MAX_POINTS = 1200
-CHART_HEIGHT = 150  # px
+CHART_HEIGHT = 135  # px
 
 
 @dataclass(frozen=True)
@@ -57,7 +57,7 @@ CHARTS = (
             Line("z3", "z3 (rad)", "#e8590c", "z"),
             Line("z4", "z4 (rad/s)", "#ae3ec9", "z"),
         ),
-        (("z", "z (m, m/s, rad, rad/s)"),),
+        (("z", "z (SI)"),),
     ),
     Chart(
         "Force on the cart: control u and disturbance d",
@@ -65,7 +65,7 @@ CHARTS = (
             Line("u", "u (N)", "#f08c00", "N"),
             Line("d", "d (N)", "#7048e8", "N"),
         ),
-        (("N", "force (N)"),),
+        (("N", "u, d (N)"),),
     ),
     Chart(
         "Adaptive gain Ĝ (8.65)",

@@ -26,10 +26,23 @@ FOLLOW_DEAD_ZONE = 1.0  # m: the view follows once the cart is this far from its
 LONGEST_ARROW = 1.0  # m, drawn for the run's largest force
 MIN_RAIL_HALF_LENGTH = 3.0  # m
 
+# Camera (position, look-at) in m. On a phone viser's control sheet covers the lower part
+# of the screen, so the view is pulled back and tilted to show the cart near the top.
+DESKTOP_CAMERA = ((0.0, -3.6, 1.15), (0.0, 0.0, 0.45))
+PHONE_CAMERA = ((0.0, -5.2, 0.9), (0.0, 0.0, -1.0))
+PHONE_WIDTH = 576  # px: viser's breakpoint for its mobile layout
+
 FORCE_COLOUR = (240, 140, 0)
 DISTURBANCE_COLOUR = (112, 72, 232)
 CART_COLOUR = (52, 98, 178)
 POLE_COLOUR = (200, 60, 40)
+
+
+def camera_pose(
+    width_px: int,
+) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """Where the camera starts for a canvas ``width_px`` wide: (position, look-at), m."""
+    return PHONE_CAMERA if 0 < width_px < PHONE_WIDTH else DESKTOP_CAMERA
 
 
 def pole_wxyz(theta: float) -> tuple[float, float, float, float]:
@@ -102,7 +115,7 @@ class CartPoleScene:
         self.rail = scene.add_box(
             "/track/rail", color=(120, 120, 130), dimensions=(1.0, 0.06, RAIL_HEIGHT)
         )
-        self.floor = scene.add_grid("/track/floor", width=1.0, height=3.0, cell_size=0.25)
+        self.floor = scene.add_grid("/track/floor", width=1.0, height=12.0, cell_size=0.25)
         self.marks: list = []
         self.half_length = 0.0
         self.pole_length = 0.0

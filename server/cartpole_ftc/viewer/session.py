@@ -34,13 +34,13 @@ from cartpole_ftc.viewer.exports import Exports
 from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Recording
-from cartpole_ftc.viewer.scene import CartPoleScene
+from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
 
 FRAME_RATE = 60.0  # Hz
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
 DEFAULT_PRESET = "scenario-1"
-CONTROLS_WIDTH = 360  # px
-CHARTS_WIDTH = 430  # px
+CONTROLS_WIDTH = 340  # px
+CHARTS_WIDTH = 400  # px
 
 
 @dataclass
@@ -93,16 +93,17 @@ class Session:
             "Preset", tuple(PRESETS), initial_value=self.preset, hint="a named starting point"
         )
         self.preset_menu.on_update(from_user(lambda _: self.pick(self.preset_menu.value)))
-        self.title = gui.add_markdown(self._preset_text())
+        self.title = gui.add_markdown(self._preset_title())
+        with gui.add_folder("About this preset", expand_by_default=False):
+            self.description = gui.add_markdown(PRESETS[self.preset].description)
         self.player = Player(
             gui, Actions(self.run, self.pause, self.reset, self.set_speed, self.seek)
         )
         self.status = gui.add_markdown(outcome.READY)
+        self.metrics = gui.add_markdown("")
         self.notice = gui.add_markdown("", visible=False)
-        with gui.add_folder("Metrics of the played run", expand_by_default=False):
-            self.metrics = gui.add_markdown("Play a run to see its metrics.")
         self.preview_text = gui.add_markdown("Preview: …")
-        self.preview_chart = ChartSet(gui, (PREVIEW,), height=140)
+        self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
         self.controls = Controls(gui, self.resolved, self.edited)
         with gui.add_folder("Export and REST API", expand_by_default=False):
             self.exports = Exports(gui, self.client, origin)
@@ -119,14 +120,18 @@ class Session:
         self.scene = CartPoleScene(self.client.scene)
         self.exports.update(self.request, self.resolved)
 
-    def _preset_text(self) -> str:
-        preset = PRESETS[self.preset]
-        return f"**{preset.title}.** {preset.description}"
+    def _preset_title(self) -> str:
+        return f"**{PRESETS[self.preset].title}**"
 
     # Lifecycle ---------------------------------------------------------------------------
 
     def start(self) -> None:
         """Show the default preset and start the tab's threads."""
+        camera = self.client.camera
+        position, look_at = camera_pose(camera.image_width)
+        if position != DESKTOP_CAMERA[0]:
+            camera.position = position
+            camera.look_at = look_at
         self.reset()
         for thread in self.threads:
             thread.start()
@@ -148,7 +153,8 @@ class Session:
         with self.lock:
             self.preset = name
             self.controls.apply(resolve({"preset": name}))
-            self.title.content = self._preset_text()
+            self.title.content = self._preset_title()
+            self.description.content = PRESETS[name].description
             self.recording = None
             self.edited()
             self.reset()
@@ -187,7 +193,7 @@ class Session:
             self._load(recording)
             self.clock.start(recording.end)
             self.player.show_paused(False)
-            self.metrics.content = "The metrics appear when the run has been played."
+            self.metrics.content = ""
             self.dirty = True
         self.wake.set()
 
@@ -269,7 +275,7 @@ class Session:
         self.player.time.value = round(t, 6)
         if self.clock.finished:
             self.status.content = outcome.final_outcome(recording.run)
-            self.metrics.content = outcome.metrics_table(recording.run)
+            self.metrics.content = outcome.metrics_line(recording.run)
             self.player.show_paused(False)
         elif self.clock.playing or self.clock.t > 0:
             self.status.content = outcome.playing(t, recording.end, not self.clock.playing)

@@ -1,0 +1,145 @@
+"""Facts about the inputs: built from the schema, and what request they send."""
+
+from __future__ import annotations
+
+import pytest
+from pydantic import ValidationError
+
+from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.results import resolve
+from cartpole_ftc.viewer.controls import (
+    CHOICES,
+    NUMBERS,
+    TOGGLES,
+    Bounds,
+    describe,
+    form_values,
+    full_request,
+    number_text,
+    overrides,
+    preset_request,
+    problems,
+    schema_bounds,
+    schema_description,
+)
+
+
+def test_bounds_come_from_the_schemas_constraints():
+    assert schema_bounds("plant.cart_mass").low == 1e-3
+    assert schema_bounds("controller.beta[2]") == Bounds(0.0, 1e6, low_open=True)
+    theta_max = schema_bounds("controller.theta_max")
+    assert theta_max.high_open and theta_max.high == pytest.approx(1.5707963, abs=1e-6)
+    assert schema_bounds("controller.ell").integer
+    assert schema_bounds("disturbance.seed").integer
+    assert not schema_bounds("controller.u_max").integer
+
+
+@pytest.mark.parametrize("path", sorted(NUMBERS))
+def test_every_number_shows_a_unit_the_schema_states_and_a_range(path):
+    number = NUMBERS[path]
+    bounds = number.bounds
+    assert bounds.low is not None and bounds.high is not None, "every input has a range"
+    assert bounds.text() in number.label
+    if path.startswith("controller.q["):
+        return  # see the next test
+    if number.unit:
+        assert number.unit in schema_description(path), "the unit drifted from the schema"
+        assert f"[{number.unit}]" in number.label
+
+
+def inverse_square(unit: str) -> str:
+    """1/m² for m, s²/m² for m/s."""
+    top, _, bottom = unit.partition("/")
+    return f"{bottom}²/{top}²" if bottom else f"1/{top}²"
+
+
+@pytest.mark.parametrize("index", range(4))
+def test_lqr_weights_are_in_the_inverse_squares_of_the_states_units(index):
+    state = ("x", "x_dot", "theta", "theta_dot")[index]
+    state_unit = schema_description(f"initial_state.{state}").rpartition(", ")[2]
+    assert "inverse squares of their units" in schema_description("controller.q[0]")
+    assert NUMBERS[f"controller.q[{index}]"].unit == inverse_square(state_unit)
+
+
+def test_interval_notation_marks_open_and_closed_ends():
+    assert Bounds(0.0, 1e6, low_open=True).text() == "(0, 1e6]"
+    assert Bounds(1e-5, 0.05).text() == "[1e-5, 0.05]"
+    assert number_text(4294967295) == "4294967295"
+    assert number_text(-1e4) == "-1e4"
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_an_untouched_preset_sends_its_name_alone(name):
+    values = form_values(resolve({"preset": name}))
+    assert preset_request(name, values) == {"preset": name}
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_the_request_sent_resolves_to_what_the_inputs_show(name):
+    values = form_values(resolve({"preset": name}))
+    values["controller.beta[3]"] = 80.0
+    values["initial_state.theta"] = 0.4
+    values["ticked:model"] = False
+    values["model.pole_length"] = 0.6
+    values["ticked:controller.u_max"] = True
+    values["controller.u_max"] = 150.0
+    request = preset_request(name, values)
+    resolved = resolve(request)
+    assert resolved.controller.beta[3] == 80.0
+    assert resolved.initial_state.theta == 0.4
+    assert resolved.model is not None and resolved.model.pole_length == 0.6
+    assert resolved.controller.u_max == 150.0
+    assert form_values(resolved) == values
+
+
+def test_only_what_changed_is_sent():
+    base = resolve({"preset": "scenario-2"})
+    values = form_values(base)
+    values["controller.gamma"] = 2.0
+    assert preset_request("scenario-2", values) == {
+        "preset": "scenario-2",
+        "controller": {"gamma": 2.0},
+    }
+    assert overrides({"a": {"b": 1, "c": [1, 2]}}, {"a": {"b": 1, "c": [1, 3]}}) == {
+        "a": {"c": [1, 2]}
+    }
+
+
+def test_ticked_toggles_send_null():
+    base = resolve({"preset": "scenario-2"})
+    values = form_values(base)
+    assert values["ticked:model"] and not values["ticked:controller.u_max"]
+    values["ticked:disturbance.t_end"] = True
+    tree = full_request(base, values)
+    assert tree["model"] is None and tree["controller"]["u_max"] is None
+    assert tree["disturbance"]["t_end"] is None
+
+
+def test_refusals_name_the_input_the_field_and_the_rule():
+    values = form_values(resolve({"preset": "scenario-1"}))
+    values["plant.cart_mass"] = 0.0
+    values["controller.beta[1]"] = 0.0
+    with pytest.raises(ValidationError) as refused:
+        resolve(preset_request("scenario-1", values))
+    found = dict(problems(refused.value))
+    assert set(found) == {"plant.cart_mass", "controller.beta[1]"}
+    line = describe("controller.beta[1]", found["controller.beta[1]"])
+    assert line == "β2 (controller.beta[1]): Input should be greater than 0"
+
+
+def test_cross_field_refusals_are_named_too():
+    values = form_values(resolve({"preset": "scenario-1"}))
+    values["control_period"] = 0.003
+    with pytest.raises(ValidationError) as refused:
+        resolve(preset_request("scenario-1", values))
+    assert describe(*problems(refused.value)[0]).startswith("sample every (output_period): ")
+
+
+def test_choices_map_what_is_shown_to_the_schemas_literals():
+    assert set(CHOICES["controller.kind"].options.values()) == {"api", "lqr", "none"}
+    assert set(CHOICES["disturbance.kind"].options.values()) == {"none", "sine", "step", "noise"}
+    assert {toggle.path for toggle in TOGGLES.values()} == {
+        "model",
+        "controller.u_max",
+        "disturbance.t_end",
+    }

@@ -1,0 +1,40 @@
+"""Facts about the words the page shows for a run."""
+
+from __future__ import annotations
+
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer import outcome
+
+
+def test_a_converged_run_says_so_with_its_settling_time():
+    played = run(resolve({"preset": "scenario-1"}))
+    line = outcome.final_outcome(played)
+    assert line.startswith("**Outcome: converged**")
+    assert f"t = {played.settling_time:.3f} s" in line
+
+
+def test_the_printed_gains_say_diverged_with_time_and_reason():
+    played = run(resolve({"preset": "paper-gains"}))
+    line = outcome.final_outcome(played)
+    assert line.startswith(f"**Outcome: diverged** at t = {played.stop_time:.4g} s")
+    assert played.reason in line
+    assert "diverges" in outcome.preview_line(played)
+
+
+def test_a_run_too_short_to_settle_is_completed():
+    played = run(resolve({"preset": "scenario-1", "duration": 2.0}))
+    assert outcome.final_outcome(played).startswith("**Outcome: completed**")
+    assert "completes" in outcome.preview_line(played)
+
+
+def test_every_metric_has_a_unit():
+    played = run(resolve({"preset": "lqr-baseline"}))
+    units = [value.split()[-1] for _, value in outcome.metrics(played)[1:]]
+    assert units == ["N", "N²·s", "m·s", "rad·s", "m", "N"]
+    assert "settling time **7.119 s" in outcome.metrics_line(played)
+
+
+def test_the_invalid_line_says_nothing_was_sent_and_lists_each_problem():
+    line = outcome.invalid(["M (plant.cart_mass): too small", "β1 (controller.beta[0]): bad"])
+    assert "nothing sent" in line and "plant.cart_mass" in line and "controller.beta[0]" in line

@@ -1,0 +1,76 @@
+"""Facts about the charts' data: decimation keeps the extremes within the point budget."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cartpole_ftc.results import resolve
+from cartpole_ftc.viewer.plots import (
+    CHARTS,
+    MAX_POINTS,
+    X_THETA,
+    bucket_width,
+    chart_data,
+    decimate,
+    time_scale,
+)
+from cartpole_ftc.viewer.recording import Recording
+
+
+def test_short_runs_are_not_decimated():
+    assert bucket_width(MAX_POINTS, 4) == 1
+    assert np.array_equal(decimate(np.zeros((10, 2)), 1), np.arange(10))
+
+
+@pytest.mark.parametrize("series", [1, 2, 4])
+@pytest.mark.parametrize("rows", [1201, 4001, 60001])
+def test_a_whole_run_fits_the_point_budget(rows, series):
+    values = np.random.default_rng(1).standard_normal((rows, series))
+    keep = decimate(values, bucket_width(rows, series))
+    assert len(keep) <= MAX_POINTS
+    assert keep[0] == 0 and keep[-1] == rows - 1
+    assert np.all(np.diff(keep) > 0)
+
+
+def test_every_peak_survives_decimation():
+    t = np.linspace(0, 40, 4001)
+    values = np.column_stack([np.sin(7 * t), np.where(np.arange(4001) == 2345, 50.0, 0.0)])
+    keep = decimate(values, bucket_width(4001, 2))
+    assert values[keep, 0].max() == values[:, 0].max()
+    assert values[keep, 0].min() == values[:, 0].min()
+    assert 2345 in keep
+
+
+def test_nan_values_do_not_hide_the_finite_ones():
+    values = np.array([[1.0], [np.nan], [np.nan], [np.nan], [5.0], [np.nan], [-3.0], [0.0]])
+    keep = decimate(values, 4)
+    assert {0, 4, 6, 7} <= set(keep.tolist())
+
+
+def test_bucket_edges_do_not_move_as_the_run_grows():
+    values = np.random.default_rng(2).standard_normal((4001, 1))
+    width = bucket_width(4001, 1)
+    early = decimate(values[:2000], width)
+    later = decimate(values[:3000], width)
+    whole_buckets = early[early < (2000 // width) * width]
+    assert set(whole_buckets.tolist()) <= set(later.tolist())
+
+
+def test_chart_data_is_time_then_one_array_per_line_up_to_the_rows_asked():
+    recording = Recording.of(resolve({"preset": "scenario-2"}))
+    data = chart_data(recording, X_THETA, 500, 1)
+    assert len(data) == 3
+    assert np.array_equal(data[0], recording.t[:500])
+    assert np.array_equal(data[1], recording.column("x")[:500])
+
+
+def test_every_chart_names_units_on_its_axes():
+    for chart in CHARTS:
+        assert all("(" in line.label for line in chart.lines)
+        assert all("(" in label for _, label in chart.axes)
+
+
+def test_the_time_axis_spans_the_whole_run_and_is_not_a_date():
+    scale = time_scale(40.0)["x"]
+    assert scale["time"] is False and scale["range"] == (0.0, 40.0)

@@ -1,0 +1,48 @@
+"""Facts about the one-port relay of viser's websocket."""
+
+from __future__ import annotations
+
+import pytest
+import viser
+from starlette.websockets import WebSocketDisconnect
+
+from cartpole_ftc.viewer.relay import chosen_subprotocol, sendable
+
+PROTOCOL = f"viser-v{viser.__version__}"
+
+
+def test_the_viser_subprotocol_is_picked_among_those_offered():
+    assert chosen_subprotocol(["chat", PROTOCOL]) == PROTOCOL
+    assert chosen_subprotocol(["chat"]) is None
+
+
+def test_reserved_close_codes_are_replaced_by_sendable_ones():
+    assert sendable(None) == 1000
+    assert sendable(1005) == 1000
+    assert sendable(1006) == 1011
+    assert sendable(4001) == 4001
+
+
+def test_the_page_socket_is_accepted_with_its_subprotocol_and_carries_viser_messages(
+    app_client,
+):
+    with app_client.websocket_connect("/", subprotocols=[PROTOCOL]) as socket:
+        assert socket.accepted_subprotocol == PROTOCOL
+        first = socket.receive_bytes()
+        assert len(first) > 0
+
+
+def test_a_socket_without_the_subprotocol_is_refused(app_client):
+    with pytest.raises(WebSocketDisconnect) as refused, app_client.websocket_connect("/"):
+        pass
+    assert refused.value.code == 1002
+
+
+def test_viser_s_own_close_code_passes_through(app_client):
+    with (
+        app_client.websocket_connect("/", subprotocols=["viser-v0.0.0"]) as socket,
+        pytest.raises(WebSocketDisconnect) as closed,
+    ):
+        socket.receive_bytes()
+    assert closed.value.code == 1002
+    assert "Version mismatch" in closed.value.reason

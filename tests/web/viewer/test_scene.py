@@ -1,0 +1,73 @@
+"""Facts about the 3D scene's geometry."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cartpole_ftc.viewer.scene import (
+    BODY,
+    DESKTOP_CAMERA,
+    LONGEST_ARROW,
+    PHONE_CAMERA,
+    camera_pose,
+    follow,
+    mark_positions,
+    newtons_per_metre,
+    pole_wxyz,
+    push_arrow,
+    rail_half_length,
+)
+
+
+def rotate_up(wxyz):
+    """The pole's direction: +z rotated by the quaternion."""
+    w, x, y, z = wxyz
+    return np.array([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)])
+
+
+@pytest.mark.parametrize("theta", [0.0, math.pi / 3, -1.2, math.pi])
+def test_the_pole_points_to_x_plus_l_sin_theta_and_height_l_cos_theta(theta):
+    assert rotate_up(pole_wxyz(theta)) == pytest.approx([math.sin(theta), 0, math.cos(theta)])
+
+
+def test_the_view_stays_put_while_the_cart_is_near_and_follows_it_beyond():
+    assert follow(0.0, 0.6, dead_zone=1.0) == 0.0
+    assert follow(0.0, 3.5, dead_zone=1.0) == 2.5
+    assert follow(2.5, -4.0, dead_zone=1.0) == -3.0
+
+
+def test_the_rail_reaches_past_the_cart_and_its_marks_are_symmetric():
+    assert rail_half_length(0.2) == 3.0
+    assert rail_half_length(8.02) == 10.0
+    marks = mark_positions(10.0)
+    assert 0.0 in marks and np.array_equal(marks, -marks[::-1])
+    assert np.all(np.diff(marks) == 1.0)
+    assert len(mark_positions(100.0)) <= 41
+
+
+def test_arrow_scales_are_round_and_keep_the_largest_force_within_a_metre():
+    assert newtons_per_metre(129.7) == 200.0
+    assert newtons_per_metre(51433.6) == 100000.0
+    assert newtons_per_metre(1.0) == 1.0
+    assert newtons_per_metre(0.0) == 1.0
+    for peak in (0.3, 7.0, 129.7, 5e4):
+        assert peak / newtons_per_metre(peak) <= LONGEST_ARROW
+
+
+def test_a_push_arrow_has_length_proportional_to_the_force_and_touches_the_cart():
+    forward = push_arrow(100.0, 200.0, 0.0, 0.2)
+    assert forward[0, 1, 0] == pytest.approx(-BODY[0] / 2)  # head on the rear face
+    assert forward[0, 1, 0] - forward[0, 0, 0] == pytest.approx(0.5)  # points towards +x
+    backward = push_arrow(-50.0, 200.0, 0.0, 0.2)
+    assert backward[0, 1, 0] == pytest.approx(BODY[0] / 2)
+    assert backward[0, 0, 0] - backward[0, 1, 0] == pytest.approx(0.25)
+    assert push_arrow(0.5, 200.0, 0.0, 0.2) is None
+
+
+def test_phones_get_a_camera_that_keeps_the_cart_above_viser_s_control_sheet():
+    assert camera_pose(1280) == DESKTOP_CAMERA
+    assert camera_pose(390) == PHONE_CAMERA
+    assert camera_pose(0) == DESKTOP_CAMERA  # size not yet known
