@@ -17,7 +17,7 @@ from viser import GuiApi, GuiUplotHandle, uplot
 from cartpole_ftc.viewer.recording import Recording
 
 MAX_POINTS = 1200
-CHART_HEIGHT = 135  # px
+CHART_HEIGHT = 150  # px
 
 
 @dataclass(frozen=True)
@@ -147,9 +147,16 @@ def add_chart(gui: GuiApi, chart: Chart, height: int = CHART_HEIGHT) -> GuiUplot
         {"label": line.label, "stroke": line.color, "width": 1.5, "scale": line.scale}
         for line in chart.lines
     ]
-    axes: list[uplot.Axis] = [{"label": "t (s)"}]
+    axes: list[uplot.Axis] = [{"label": "t (s)", "labelSize": 16, "size": 34}]
     axes += [
-        {"scale": scale, "label": label, "side": 3 if i == 0 else 1, "grid": {"show": i == 0}}
+        {
+            "scale": scale,
+            "label": label,
+            "side": 3 if i == 0 else 1,
+            "grid": {"show": i == 0},
+            "space": 18,
+            "labelSize": 18,
+        }
         for i, (scale, label) in enumerate(chart.axes)
     ]
     return gui.add_uplot(

@@ -22,14 +22,14 @@ WHEEL_RADIUS = 0.04  # m
 RAIL_HEIGHT = 0.03  # m, the rail's top is at z = RAIL_HEIGHT
 BODY_CENTRE = RAIL_HEIGHT + 2 * WHEEL_RADIUS + BODY[2] / 2  # m
 PIVOT = BODY_CENTRE + BODY[2] / 2  # m above the floor
-FOLLOW_DEAD_ZONE = 1.0  # m: the view follows once the cart is this far from its centre
+FOLLOW_DEAD_ZONE = 0.9  # m: the view follows once the cart is this far from its centre
 LONGEST_ARROW = 1.0  # m, drawn for the run's largest force
 MIN_RAIL_HALF_LENGTH = 3.0  # m
 
 # Camera (position, look-at) in m. On a phone viser's control sheet covers the lower part
 # of the screen, so the view is pulled back and tilted to show the cart near the top.
-DESKTOP_CAMERA = ((0.0, -3.6, 1.15), (0.0, 0.0, 0.45))
-PHONE_CAMERA = ((0.0, -5.2, 0.9), (0.0, 0.0, -1.0))
+DESKTOP_CAMERA = ((0.0, -2.9, 0.95), (0.0, 0.0, 0.4))
+PHONE_CAMERA = ((0.0, -5.2, 0.9), (0.0, 0.0, -1.6))
 PHONE_WIDTH = 576  # px: viser's breakpoint for its mobile layout
 
 FORCE_COLOUR = (240, 140, 0)

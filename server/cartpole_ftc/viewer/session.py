@@ -45,11 +45,12 @@ CHARTS_WIDTH = 400  # px
 
 @dataclass
 class Stats:
-    """What a tab has sent during its last run: frame and chart times (s), chart bytes."""
+    """What a tab has sent during its last run: frame and chart times (s), and the bytes of
+    chart data in each chart update."""
 
     frames: list[float] = field(default_factory=list)
     charts: list[float] = field(default_factory=list)
-    chart_bytes: int = 0
+    chart_bytes: list[int] = field(default_factory=list)
     run_clicked: float = 0.0
     first_frame: float | None = None  # s from the Run click's arrival to the first frame
 
@@ -270,7 +271,7 @@ class Session:
     def _charts(self, recording: Recording, t: float, now: float) -> None:
         if self.charted is not recording:
             self._chart_run(recording)
-        self.stats.chart_bytes += self.charts.show(recording, t)
+        self.stats.chart_bytes.append(self.charts.show(recording, t))
         self.stats.charts.append(now)
         self.player.time.value = round(t, 6)
         if self.clock.finished:

@@ -19,6 +19,7 @@ from urllib.parse import urlsplit
 
 import pytest
 import uvicorn
+from fastapi import FastAPI
 
 from cartpole_ftc.service.app import create_app
 
@@ -67,13 +68,19 @@ class Watched:
 
 
 @pytest.fixture(scope="session")
-def server_url() -> Iterator[str]:
-    """The whole app (REST API and page) under uvicorn on 127.0.0.1, a free port."""
+def app() -> FastAPI:
+    """The whole app: REST API and page."""
+    return create_app()
+
+
+@pytest.fixture(scope="session")
+def server_url(app: FastAPI) -> Iterator[str]:
+    """``app`` under uvicorn on 127.0.0.1, a free port, in this process."""
     sock = socket.socket()
     sock.bind(("127.0.0.1", 0))
     port = sock.getsockname()[1]
     config = uvicorn.Config(
-        create_app(),
+        app,
         host="127.0.0.1",
         port=port,
         ws_per_message_deflate=False,
@@ -129,6 +136,12 @@ def tab(browser, server_url) -> Iterator[Watched]:
 def keep_screenshot(page, name: str) -> None:
     """Save a screenshot to $CARTPOLE_FTC_SCREENSHOTS/<name> when that is set."""
     if SCREENSHOTS:
+        # Headless Chromium draws with SwiftShader, and viser says so in a notice that a
+        # user with a GPU never sees: close it for the picture.
+        notice = page.locator(".mantine-Notification-root", has_text="Software WebGL")
+        if notice.count():
+            notice.locator("button").first.click()
+            notice.wait_for(state="hidden")
         folder = Path(SCREENSHOTS)
         folder.mkdir(parents=True, exist_ok=True)
         page.screenshot(path=str(folder / name))
