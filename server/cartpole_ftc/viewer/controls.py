@@ -347,11 +347,21 @@ def problems(error: ValidationError) -> list[tuple[str, str]]:
     return found
 
 
+def inputs_of(path: str) -> list[str]:
+    """The inputs that edit the field at ``path``: itself, or its items and sub-fields (a
+    refusal of ``controller.q`` as a whole concerns all four weights)."""
+    if path in NUMBERS or path in CHOICES:
+        return [path]
+    return [p for p in (*NUMBERS, *CHOICES) if p.startswith((f"{path}[", f"{path}."))]
+
+
 def describe(path: str, message: str) -> str:
-    """A refusal named after the input a user sees, e.g. ``β1 (controller.beta[0]): …``."""
-    item = NUMBERS.get(path) or CHOICES.get(path)
-    name = item.symbol if isinstance(item, Number) else item.label if item else path
-    return f"{name} ({path}): {message}"
+    """A refusal named after the inputs a user sees, e.g. ``β1 (controller.beta[0]): …``."""
+    names = []
+    for found in inputs_of(path):
+        item = NUMBERS.get(found) or CHOICES[found]
+        names.append(item.symbol if isinstance(item, Number) else item.label)
+    return f"{', '.join(names) or path} ({path}): {message}"
 
 
 def shown(when: tuple[str, frozenset[str]] | None, values: dict[str, Any]) -> bool:
@@ -451,10 +461,9 @@ class Controls:
 
     def mark(self, invalid_paths: set[str]) -> None:
         """Flag the inputs whose values were refused with a ⚠ before their label."""
-        for path in self.invalid | invalid_paths:
-            handle = self.handles.get(path) or self.choices.get(path)
-            if handle is None:
-                continue
-            label = NUMBERS[path].label if path in NUMBERS else handle.label.removeprefix("⚠ ")
-            handle.label = f"⚠ {label}" if path in invalid_paths else label
-        self.invalid = set(invalid_paths)
+        flagged = {found for path in invalid_paths for found in inputs_of(path)}
+        for path in self.invalid | flagged:
+            handle = self.handles.get(path) or self.choices[path]
+            label = NUMBERS[path].label if path in NUMBERS else CHOICES[path].label
+            handle.label = f"⚠ {label}" if path in flagged else label
+        self.invalid = flagged

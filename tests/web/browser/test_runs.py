@@ -68,7 +68,7 @@ def test_paper_gains_end_plainly_diverged_with_the_reason(tab):
     assert tab.errors == []
 
 
-def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(browser, server_url):
+def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(app, browser, server_url):
     first, a = open_page(browser, server_url)
     second, b = open_page(browser, server_url)
     try:
@@ -77,6 +77,7 @@ def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(browser, s
             wait_ready(tab.page)
             choose(tab.page, "Preset", preset)
             play_fast(tab.page)
+        sessions = list(app.state.viewer_sessions.open.values())
         started = time.monotonic()
         for tab in (a, b):
             tab.page.bring_to_front()
@@ -92,6 +93,12 @@ def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(browser, s
         assert "LQR baseline" not in a.page.inner_text("body")
         assert "LQR baseline" in b.page.inner_text("body")
         assert a.errors == [] and b.errors == []
+        assert a.foreign_requests() == [] and b.foreign_requests() == []
     finally:
         first.close()
         second.close()
+    deadline = time.monotonic() + 10
+    while any(t.is_alive() for s in sessions for t in s.threads):
+        assert time.monotonic() < deadline, "a closed tab's threads kept running"
+        time.sleep(0.1)
+    assert not set(app.state.viewer_sessions.open.values()) & set(sessions)

@@ -15,6 +15,7 @@ from cartpole_ftc.viewer.controls import (
     describe,
     form_values,
     full_request,
+    inputs_of,
     number_text,
     overrides,
     preset_request,
@@ -133,6 +134,17 @@ def test_cross_field_refusals_are_named_too():
     with pytest.raises(ValidationError) as refused:
         resolve(preset_request("scenario-1", values))
     assert describe(*problems(refused.value)[0]).startswith("sample every (output_period): ")
+
+
+def test_a_refusal_of_a_whole_list_names_each_of_its_inputs():
+    values = form_values(resolve({"preset": "lqr-baseline"}))
+    values["plant.gravity"] = 0.0
+    with pytest.raises(ValidationError) as refused:
+        resolve(preset_request("lqr-baseline", values))
+    path, message = problems(refused.value)[0]
+    assert path == "controller.q"
+    assert describe(path, message).startswith("Qx, Qẋ, Qθ, Qθ̇ (controller.q): no stabilising")
+    assert inputs_of("controller.q") == [f"controller.q[{i}]" for i in range(4)]
 
 
 def test_choices_map_what_is_shown_to_the_schemas_literals():
