@@ -41,6 +41,7 @@ class Sessions:
         self.server = server
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
+        self.gone: set[int] = set()  # tabs that left while their page was being built
         server.on_client_connect(self.connect)
         server.on_client_disconnect(self.disconnect)
 
@@ -48,6 +49,9 @@ class Sessions:
         """Build a new tab's private page and start its threads."""
         session = Session(client, self.origin_of(client.client_id))
         with self.lock:
+            if client.client_id in self.gone:
+                self.gone.discard(client.client_id)
+                return
             self.open[client.client_id] = session
         session.start()
 
@@ -55,6 +59,8 @@ class Sessions:
         """Stop a tab's threads when it closes or reloads."""
         with self.lock:
             session = self.open.pop(client.client_id, None)
+            if session is None:
+                self.gone.add(client.client_id)
         if session is not None:
             session.close()
 

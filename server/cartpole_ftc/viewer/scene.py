@@ -25,6 +25,7 @@ PIVOT = BODY_CENTRE + BODY[2] / 2  # m above the floor
 FOLLOW_DEAD_ZONE = 0.9  # m: the view follows once the cart is this far from its centre
 LONGEST_ARROW = 1.0  # m, drawn for the run's largest force
 MIN_RAIL_HALF_LENGTH = 3.0  # m
+MAX_RAIL_HALF_LENGTH = 1000.0  # m
 
 # Camera (position, look-at) in m. On a phone viser's control sheet covers the lower part
 # of the screen, so the view is pulled back and tilted to show the cart near the top.
@@ -60,16 +61,16 @@ def follow(offset: float, x: float, dead_zone: float = FOLLOW_DEAD_ZONE) -> floa
 
 
 def rail_half_length(max_excursion: float) -> float:
-    """Half the rail's length (m): the cart's largest |x| plus a metre, whole metres."""
-    return max(MIN_RAIL_HALF_LENGTH, float(math.ceil(max_excursion + 1.0)))
+    """Half the rail's length (m): the cart's largest |x| plus a metre, whole metres, at
+    most MAX_RAIL_HALF_LENGTH (a diverging cart may leave it)."""
+    wanted = float(math.ceil(min(max_excursion, MAX_RAIL_HALF_LENGTH) + 1.0))
+    return min(MAX_RAIL_HALF_LENGTH, max(MIN_RAIL_HALF_LENGTH, wanted))
 
 
 def mark_spacing(half_length: float) -> float:
-    """Metres between two distance marks: at most about 40 marks on the rail."""
-    for spacing in (1.0, 2.0, 5.0, 10.0, 20.0, 50.0):
-        if half_length / spacing <= 20:
-            return spacing
-    return 100.0
+    """Metres between two distance marks: 1, 2 or 5 × 10^k, at most 20 marks a side."""
+    decade = 10.0 ** math.floor(math.log10(max(half_length / 20.0, 1.0)))
+    return next(s * decade for s in (1.0, 2.0, 5.0, 10.0) if half_length / (s * decade) <= 20)
 
 
 def mark_positions(half_length: float) -> np.ndarray:

@@ -15,6 +15,7 @@ Both stop when the tab disconnects.
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from dataclasses import dataclass, field
@@ -36,6 +37,7 @@ from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
 
+LOG = logging.getLogger(__name__)
 FRAME_RATE = 60.0  # Hz
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
 DEFAULT_PRESET = "scenario-1"
@@ -189,8 +191,10 @@ class Session:
                 return
             self.stats = Stats(run_clicked=time.perf_counter())
             preview = self.preview
-            same = preview is not None and preview.request == self.resolved
-            recording = preview if same and preview else Recording.of(self.resolved)
+            if preview is not None and preview.request == self.resolved:
+                recording = preview  # the preview already simulated these settings
+            else:
+                recording = Recording.of(self.resolved)
             self._load(recording)
             self.clock.start(recording.end)
             self.player.show_paused(False)
@@ -286,7 +290,10 @@ class Session:
         last = time.perf_counter()
         while not self.stopped.is_set():
             start = time.perf_counter()
-            self._frame(start - last)
+            try:
+                self._frame(start - last)
+            except Exception:  # one bad frame must not freeze the tab
+                LOG.exception("a frame of tab %s failed", self.client.client_id)
             last = start
             self.wake.wait(max(0.0, period - (time.perf_counter() - start)))
             self.wake.clear()
@@ -297,15 +304,26 @@ class Session:
             if self.stopped.is_set():
                 return
             self.preview_wanted.clear()
-            with self.lock:
-                resolved = self.resolved
-            if resolved is None:
-                continue
-            recording = Recording.of(resolved)
-            with self.lock:
-                if self.stopped.is_set():
-                    return
-                self.preview = recording
-                self.preview_chart.load(recording)
-                self.preview_chart.show(recording, recording.end)
-                self.preview_text.content = outcome.preview_line(recording.run)
+            try:
+                self._preview()
+            except Exception:  # the next edit asks again
+                LOG.exception("a preview of tab %s failed", self.client.client_id)
+
+    def _preview(self) -> None:
+        """Simulate the current settings and show them in the preview chart."""
+        with self.lock:
+            resolved = self.resolved
+        if resolved is None:
+            return
+        recording = Recording.of(resolved)
+        with self.lock:
+            if self.stopped.is_set():
+                return
+            self.preview = recording
+            self.preview_chart.load(recording)
+            self.preview_chart.show(recording, recording.end)
+            self.preview_text.content = outcome.preview_line(recording.run)
+            if not self.clock.playing and self.clock.t == 0.0:
+                self._load(recording)  # the 3D view shows where the new settings start
+                self.dirty = True
+        self.wake.set()

@@ -45,7 +45,9 @@ def test_the_rail_reaches_past_the_cart_and_its_marks_are_symmetric():
     marks = mark_positions(10.0)
     assert 0.0 in marks and np.array_equal(marks, -marks[::-1])
     assert np.all(np.diff(marks) == 1.0)
-    assert len(mark_positions(100.0)) <= 41
+    for half_length in (3.0, 37.0, 100.0, 1000.0, 1e6):
+        assert len(mark_positions(half_length)) <= 41
+    assert rail_half_length(1e6) == 1000.0  # a diverging cart may leave the rail
 
 
 def test_arrow_scales_are_round_and_keep_the_largest_force_within_a_metre():
