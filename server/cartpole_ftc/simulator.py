@@ -20,7 +20,7 @@ from numba import njit
 
 from cartpole_ftc.controllers.api import exponents, force, gain_roots, virtual_law
 from cartpole_ftc.controllers.lqr import lqr_gain
-from cartpole_ftc.disturbances import KINDS, disturbance_force, noise_samples
+from cartpole_ftc.disturbances import disturbance_force, loop_inputs
 from cartpole_ftc.normal_form import to_normal_form
 from cartpole_ftc.plant import accelerations, pole_input_gain
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest
@@ -94,10 +94,8 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
             ctrl.q,
             ctrl.r,
         )
-    dist = request.disturbance
     steps = request.control_steps
-    t_end = math.inf if dist.t_end is None else dist.t_end
-    noise = noise_samples(dist.seed, dist.amplitude, steps) if dist.kind == "noise" else np.zeros(1)
+    dist_kind, dist_params, noise = loop_inputs(request.disturbance, steps)
     s0 = request.initial_state
     samples = np.empty((steps // request.steps_per_output + 2, N_COLUMNS))
     stop, rows, stop_time, stop_theta, settled_step, metrics = _closed_loop(
@@ -115,8 +113,8 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
         float(ctrl.theta_max),
         gain,
         math.inf if ctrl.u_max is None else float(ctrl.u_max),
-        KINDS[dist.kind],
-        np.array([dist.amplitude, dist.frequency, dist.phase, dist.t_start, t_end]),
+        dist_kind,
+        dist_params,
         noise,
         float(request.control_period),
         steps,

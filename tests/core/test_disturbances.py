@@ -7,7 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from cartpole_ftc.disturbances import KINDS, disturbance_force, noise_samples
+from cartpole_ftc.disturbances import (
+    KINDS,
+    disturbance_force,
+    forces_at,
+    loop_inputs,
+    noise_samples,
+)
+from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import Disturbance
 
 WINDOW = np.array([2.0, 3.0, 0.5, 1.0, 4.0])  # amplitude, frequency, phase, t_start, t_end
 NO_NOISE = np.zeros(1)
@@ -42,3 +50,16 @@ def test_noise_is_held_per_period_and_reproducible():
 
 def test_none_is_zero():
     assert disturbance_force(2.0, 0, KINDS["none"], WINDOW, NO_NOISE) == 0.0
+
+
+def test_loop_inputs_and_forces_at_give_the_scenario_2_force():
+    request = resolve({"preset": "scenario-2"})
+    kind, params, noise = loop_inputs(request.disturbance, request.control_steps)
+    times = np.array([19.99, 20.0, 25.0, 34.99, 35.0])
+    expected = [0.0, math.sin(40.0), math.sin(50.0), math.sin(69.98), 0.0]
+    np.testing.assert_allclose(forces_at(times, 0.001, kind, params, noise), expected)
+
+
+def test_an_open_window_lasts_for_ever():
+    _, params, _ = loop_inputs(Disturbance(kind="step"), 10)
+    assert params[4] == math.inf

@@ -8,12 +8,11 @@ simulation added. Between samples the pose is interpolated linearly.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from cartpole_ftc.disturbances import KINDS, disturbance_force, noise_samples
+from cartpole_ftc.disturbances import forces_at, loop_inputs
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest
 from cartpole_ftc.simulator import Run, run
 
@@ -78,17 +77,5 @@ class Recording:
 
 def disturbance_column(request: SimulationRequest, times: np.ndarray) -> np.ndarray:
     """d(t_k) in N at the sample times, as the simulator adds it to the cart force."""
-    dist = request.disturbance
-    if dist.kind == "none":
-        return np.zeros_like(times)
-    steps = request.control_steps
-    window_end = math.inf if dist.t_end is None else dist.t_end
-    params = np.array([dist.amplitude, dist.frequency, dist.phase, dist.t_start, window_end])
-    noise = noise_samples(dist.seed, dist.amplitude, steps) if dist.kind == "noise" else np.zeros(1)
-    kind = KINDS[dist.kind]
-    period = request.control_period
-    values = np.empty_like(times)
-    for row, t in enumerate(times):
-        step = min(round(t / period), steps - 1)
-        values[row] = disturbance_force(float(t), step, kind, params, noise)
-    return values
+    kind, params, noise = loop_inputs(request.disturbance, request.control_steps)
+    return forces_at(times, request.control_period, kind, params, noise)
