@@ -16,3 +16,12 @@ def reference_data() -> Path:
     if not folder.is_dir():
         pytest.skip(f"reference trajectories not found at {folder}")
     return folder
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Run the browser tests last, whatever order the paths were given in.
+
+    Playwright's synchronous API keeps an event loop running on the main thread for as long
+    as its browser is open, and no asyncio test can start its own loop meanwhile.
+    """
+    items.sort(key=lambda item: "tests/web/browser/" in item.nodeid.replace("\\", "/"))

@@ -12,6 +12,7 @@ from collections.abc import AsyncIterator, Callable
 from contextlib import AbstractAsyncContextManager, AsyncExitStack, asynccontextmanager
 
 from fastapi import APIRouter, FastAPI
+from fastapi_offline import FastAPIOffline
 
 import cartpole_ftc
 from cartpole_ftc.service import errors
@@ -52,7 +53,10 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
         from cartpole_ftc.viewer import router as viewer_router
 
         routers.append(viewer_router)  # last: it serves / and the paths no other route has
-    app = FastAPI(
+    # Swagger UI from files shipped in a package, not a CDN: the docs must work on a classroom
+    # network without internet. ReDoc is left out: it fetches its logo from the internet.
+    app = FastAPIOffline(
+        redoc_url=None,
         title="cartpole-ftc",
         version=cartpole_ftc.__version__,
         description=DESCRIPTION,

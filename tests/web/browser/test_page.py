@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import httpx
 
+from .conftest import open_page
 from .support import cart_x
 
 
@@ -34,3 +35,14 @@ def test_about_page_is_served_and_links_the_api_docs(server_url):
     assert "http://" not in about.text and "https://" not in about.text.replace(
         "http://www.w3.org/1998/Math/MathML", ""
     )
+
+
+def test_the_api_docs_render_offline(browser, server_url):
+    context, watched = open_page(browser, server_url)
+    try:
+        watched.requests.clear()
+        watched.page.goto(server_url + "/docs")
+        watched.page.get_by_text("/api/simulate").first.wait_for(timeout=20_000)
+        assert watched.foreign_requests() == []
+    finally:
+        context.close()
