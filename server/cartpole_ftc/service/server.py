@@ -6,6 +6,7 @@ import gc
 
 import uvicorn
 
+from cartpole_ftc.results import simulate
 from cartpole_ftc.service.app import create_app
 from cartpole_ftc.settings import get_settings
 
@@ -14,6 +15,7 @@ def serve(host: str = "127.0.0.1", port: int = 8000, *, viewer: bool = True) -> 
     """Serve the app on ``host:port`` (loopback unless told otherwise) until interrupted."""
     settings = get_settings()
     app = create_app(settings, viewer=viewer)
+    warm_up()
     freeze_startup_heap()
     uvicorn.run(
         app,
@@ -24,6 +26,13 @@ def serve(host: str = "127.0.0.1", port: int = 8000, *, viewer: bool = True) -> 
         ws_max_size=settings.max_body_bytes,
         timeout_graceful_shutdown=5,
     )
+
+
+def warm_up() -> None:
+    """Load the compiled loop (from numba's cache, or compile it once) before the first
+    request, so that it is as fast as every later one."""
+    for kind in ("api", "lqr", "none"):
+        simulate({"controller": {"kind": kind}, "duration": 0.01})
 
 
 def freeze_startup_heap() -> None:
