@@ -20,6 +20,7 @@ from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.events import close_lane
 from cartpole_ftc.viewer.relay import FORWARDED_HOST, FORWARDED_PROTO
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA
 from cartpole_ftc.viewer.session import Session
@@ -61,6 +62,7 @@ class Sessions:
             session = self.open.pop(client.client_id, None)
             if session is None:
                 self.gone.add(client.client_id)
+        close_lane(client.client_id)
         if session is not None:
             session.close()
 

@@ -9,35 +9,22 @@ check that nothing failed and that nothing was fetched from outside the server.
 from __future__ import annotations
 
 import os
-import socket
-import threading
-import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from urllib.parse import urlsplit
 
 import pytest
-import uvicorn
 from fastapi import FastAPI
 
 from cartpole_ftc.service.app import create_app
+from cartpole_ftc.viewer.bench import CHROMIUM, CHROMIUM_ARGS, DESKTOP, serving
 
 from .support import wait_ready
 
-CHROMIUM = Path("/usr/bin/chromium")
 SKIP_MESSAGE = (
     f"Chromium not found at {CHROMIUM}: apt-get install chromium to run the browser tests"
 )
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-]
-DESKTOP = {"width": 1280, "height": 720}
 PHONE = {"width": 390, "height": 844}
 # Set to a folder (e.g. web/img) to keep the screenshots the tests take.
 SCREENSHOTS = os.environ.get("CARTPOLE_FTC_SCREENSHOTS")
@@ -76,27 +63,8 @@ def app() -> FastAPI:
 @pytest.fixture(scope="session")
 def server_url(app: FastAPI) -> Iterator[str]:
     """``app`` under uvicorn on 127.0.0.1, a free port, in this process."""
-    sock = socket.socket()
-    sock.bind(("127.0.0.1", 0))
-    port = sock.getsockname()[1]
-    config = uvicorn.Config(
-        app,
-        host="127.0.0.1",
-        port=port,
-        ws_per_message_deflate=False,
-        log_level="warning",
-    )
-    server = uvicorn.Server(config)
-    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 30
-    while not server.started:
-        if not thread.is_alive() or time.monotonic() > deadline:
-            raise RuntimeError("the server did not start")
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}"
-    server.should_exit = True
-    thread.join(timeout=15)
+    with serving(app) as url:
+        yield url
 
 
 @pytest.fixture(scope="session")

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import re
 
+from cartpole_ftc.viewer.bench import CART_X
+
 READY_TIMEOUT = 30_000  # ms
 OUTCOME = re.compile(r"Outcome: (converged|completed|diverged)")
 
@@ -41,12 +43,6 @@ def outcome(page, timeout: float = 60_000) -> str:
     line = page.locator("p").filter(has_text=OUTCOME)
     line.wait_for(timeout=timeout)
     return line.inner_text()
-
-
-CART_X = (
-    "() => { const pose = window.__viserMutable?.nodePoseData?.['/track/cart'];"
-    " return pose && pose.position ? pose.position[0] : null; }"
-)
 
 
 def cart_x(page) -> float | None:

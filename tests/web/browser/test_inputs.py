@@ -67,6 +67,8 @@ def test_cross_field_rules_are_named_too(tab):
 def test_the_downloaded_csv_is_what_post_api_simulate_returns(tab, server_url, tmp_path):
     page = tab.page
     choose(page, "Preset", "scenario-2")
+    # As a user would, edit once the preset's values are shown (they come from the server).
+    expect(page.get_by_text("Scenario 2: the same, with a sinusoidal disturbance")).to_be_visible()
     set_number(page, "β4", "90")
     open_folder(page, "Export and REST API")
     shown = page.get_by_test_id("request")

@@ -1,0 +1,173 @@
+"""Benchmark of the page in a real browser: ``python -m cartpole_ftc.viewer.bench``.
+
+Needs the test extra (Playwright's Python package) and Debian's Chromium at
+``/usr/bin/chromium``. It serves the whole app on a free loopback port, opens the page at
+1280×720 in headless Chromium and prints:
+
+- the time from a click on Run to the first motion of the cart in the 3D scene (goal
+  ≤ 100 ms), median of several clicks;
+- the pose and chart update rates while a 40 s run plays at 8× (goals ~60 Hz, 10–15 Hz),
+  the largest chart update and the bytes per second sent to the browser.
+
+The browser tests use the same probes to check the behaviour (the cart moves, charts are
+decimated and slower than poses) without asserting on wall time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import socket
+import statistics
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import uvicorn
+from fastapi import FastAPI
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+]
+DESKTOP = {"width": 1280, "height": 720}
+
+CART_X = (
+    "() => { const pose = window.__viserMutable?.nodePoseData?.['/track/cart'];"
+    " return pose && pose.position ? pose.position[0] : null; }"
+)
+
+# Clicks Run and resolves with the ms until the scene's cart pose first changes (null if it
+# has not after 5 s); polled at every animation frame, as the user would see it.
+FIRST_MOTION = """() => new Promise((resolve) => {
+    const read = READ_CART_X;
+    const start = read();
+    const button = [...document.querySelectorAll('button')]
+        .find((b) => b.textContent.trim() === 'Run');
+    const clicked = performance.now();
+    button.click();
+    const poll = () => {
+        const x = read();
+        if (x !== null && x !== start) resolve(performance.now() - clicked);
+        else if (performance.now() - clicked > 5000) resolve(null);
+        else requestAnimationFrame(poll);
+    };
+    requestAnimationFrame(poll);
+})""".replace("READ_CART_X", CART_X)
+
+
+@dataclass(frozen=True)
+class Playback:
+    """What the server sent while one run played: rates in Hz, sizes in bytes."""
+
+    pose_rate: float
+    chart_rate: float
+    poses: int
+    charts: int
+    largest_chart_update: int
+    bytes_per_second: float
+
+
+@contextmanager
+def serving(app: FastAPI) -> Iterator[str]:
+    """``app`` under uvicorn on 127.0.0.1 and a free port, in a thread; yields its URL."""
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+    config = uvicorn.Config(
+        app, host="127.0.0.1", port=port, ws_per_message_deflate=False, log_level="warning"
+    )
+    server = uvicorn.Server(config)
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30
+    while not server.started:
+        if not thread.is_alive() or time.monotonic() > deadline:
+            raise RuntimeError("the server did not start")
+        time.sleep(0.05)
+    try:
+        yield f"http://127.0.0.1:{port}"
+    finally:
+        server.should_exit = True
+        thread.join(timeout=15)
+
+
+def first_motion_ms(page: Any, clicks: int = 3) -> list[float | None]:
+    """For each of ``clicks`` Reset-then-Run, ms from the click to the cart's first motion."""
+    page.wait_for_timeout(1000)  # the page has settled, as it has when a user clicks
+    latencies = []
+    for _ in range(clicks):
+        page.get_by_role("button", name="Reset").click()
+        page.wait_for_timeout(500)
+        latencies.append(page.evaluate(FIRST_MOTION))
+    return latencies
+
+
+def measure_playback(app: FastAPI, page: Any, seconds: float = 5.5) -> Playback:
+    """Play the current preset at 8× for ``seconds`` of wall time and count what was sent."""
+    received: list[int] = []
+    page.on(
+        "websocket", lambda socket: socket.on("framereceived", lambda f: received.append(len(f)))
+    )
+    page.reload()
+    page.get_by_text("Outcome:").first.wait_for(timeout=30_000)
+    page.get_by_label("Speed", exact=True).click()
+    page.get_by_role("option", name="8×", exact=True).click()
+    page.wait_for_timeout(500)
+    received.clear()
+    page.get_by_role("button", name="Run").click()
+    page.wait_for_timeout(seconds * 1000)
+    sessions = list(app.state.viewer_sessions.open.values())
+    stats = max(sessions, key=lambda s: s.stats.run_clicked).stats
+    return Playback(
+        pose_rate=stats.rate(stats.frames),
+        chart_rate=stats.rate(stats.charts),
+        poses=len(stats.frames),
+        charts=len(stats.charts),
+        largest_chart_update=max(stats.chart_bytes),
+        bytes_per_second=sum(received) / seconds,
+    )
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Run the benchmark and print its numbers."""
+    parser = argparse.ArgumentParser(prog="python -m cartpole_ftc.viewer.bench")
+    parser.add_argument("--clicks", type=int, default=7, help="Run clicks to time")
+    args = parser.parse_args(argv)
+    if not CHROMIUM.exists():
+        raise SystemExit(f"Chromium not found at {CHROMIUM}: apt-get install chromium")
+    from playwright.sync_api import sync_playwright  # the test extra
+
+    from cartpole_ftc.service.app import create_app
+
+    app = create_app()
+    with serving(app) as url, sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        page = browser.new_page(viewport=DESKTOP)
+        page.goto(url + "/")
+        page.get_by_text("Outcome:").first.wait_for(timeout=30_000)
+        latencies = [ms for ms in first_motion_ms(page, args.clicks) if ms is not None]
+        print(
+            f"Run click to first cart motion: median {statistics.median(latencies):.0f} ms, "
+            f"max {max(latencies):.0f} ms over {len(latencies)} clicks   [goal <= 100 ms]"
+        )
+        played = measure_playback(app, page)
+        print(
+            f"while playing at 8x: poses {played.pose_rate:.1f} Hz [~60], charts "
+            f"{played.chart_rate:.1f} Hz [10-15], largest chart update "
+            f"{played.largest_chart_update / 1e3:.0f} kB, "
+            f"{played.bytes_per_second / 1e6:.2f} MB/s to the browser"
+        )
+        browser.close()
+
+
+if __name__ == "__main__":
+    main()
