@@ -4,11 +4,7 @@ from __future__ import annotations
 
 import gc
 import json
-import os
-import signal
 import socket
-import subprocess
-import sys
 import threading
 import time
 from collections.abc import AsyncIterator, Callable, Iterator
@@ -71,39 +67,6 @@ def frozen_heap() -> Iterator[None]:
         yield
     finally:
         gc.unfreeze()
-
-
-@contextmanager
-def server_process(**limits: Any) -> Iterator[str]:
-    """``serve`` (the API alone) in a process of its own on a free loopback port; yields
-    ``http://host:port`` once it answers. ``limits`` become CARTPOLE_FTC_* variables."""
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
-    env = {**os.environ, **{f"CARTPOLE_FTC_{k.upper()}": str(v) for k, v in limits.items()}}
-    code = (
-        f"from cartpole_ftc.service.server import serve; serve('127.0.0.1', {port}, viewer=False)"
-    )
-    process = subprocess.Popen([sys.executable, "-c", code], env=env)
-    url = f"http://127.0.0.1:{port}"
-    try:
-        wait_until(lambda: _answers(url) or process.poll() is not None, timeout=60, poll=0.1)
-        assert process.poll() is None, f"the server exited with {process.returncode}"
-        yield url
-    finally:
-        process.send_signal(signal.SIGINT)
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
-
-
-def _answers(url: str) -> bool:
-    try:
-        return httpx.get(f"{url}/api/health", timeout=1).status_code == 200
-    except httpx.HTTPError:
-        return False
 
 
 def wait_until(condition: Callable[[], bool], timeout: float, poll: float = 0.002) -> float:
