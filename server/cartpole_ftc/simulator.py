@@ -3,8 +3,9 @@
 At t_k = k·Ts the controller reads the true state, computes u_k (held constant over
 [t_k, t_k + Ts), zero-order hold) and the plant is advanced by one classical RK4 step with
 u_k plus the disturbance. Ĝ advances by Ts·γ·|σ_k| after each period, so u_k uses Ĝ_k.
-A run stops as *diverged* when the state is no longer finite, or when |θ| ≥ θ_max under the
-``api`` controller (the normal form (8.73) is singular at ±π/2). Metrics accumulate at the
+A run stops as *diverged* when the state grows without bound (a component beyond
+``STATE_BOUND``, or NaN), or when |θ| ≥ θ_max under the ``api`` controller (the normal form
+(8.73) is singular at ±π/2). Metrics accumulate at the
 control rate; samples are kept every output period.
 
 :func:`run` is the one entry point: a validated request in, a :class:`Run` out.
@@ -220,6 +221,7 @@ def _closed_loop(
         sigma = 0.0
         if kind == 1:
             v, sigma = virtual_law(z, x_ref, beta_n, roots, q, S, g_hat)
+            # Only the sign of b4 is used (Assumption 8.2), −sign(cos θ) whatever the masses.
             u = force(v, pole_input_gain(s[2], plant[0], plant[1], l_nominal))
         elif kind == 2:
             u = -(lqr_k[0] * (s[0] - x_ref) + lqr_k[1] * s[1] + lqr_k[2] * s[2] + lqr_k[3] * s[3])
