@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import gc
 import json
-import socket
-import threading
 import time
 from collections.abc import AsyncIterator, Callable, Iterator
 from contextlib import asynccontextmanager, contextmanager
@@ -13,10 +11,10 @@ from typing import Any
 
 import httpx
 import pytest
-import uvicorn
 from fastapi import FastAPI
 
 from cartpole_ftc.service.app import create_app
+from cartpole_ftc.service.server import serving
 from cartpole_ftc.settings import Settings
 
 
@@ -38,20 +36,8 @@ async def api_client(app: FastAPI, *, reraise: bool = True) -> AsyncIterator[htt
 @contextmanager
 def live_server(app: FastAPI) -> Iterator[str]:
     """``app`` under a real uvicorn on a free loopback port; yields ``host:port``."""
-    sock = socket.socket()
-    sock.bind(("127.0.0.1", 0))
-    config = uvicorn.Config(app, ws_per_message_deflate=False, log_level="warning")
-    server = uvicorn.Server(config)
-    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
-    thread.start()
-    try:
-        wait_until(lambda: server.started, timeout=10)
-        host, port = sock.getsockname()
-        yield f"{host}:{port}"
-    finally:
-        server.should_exit = True
-        thread.join(timeout=10)
-        sock.close()
+    with serving(app) as url:
+        yield url.removeprefix("http://")
 
 
 @contextmanager

@@ -3,8 +3,14 @@
 from __future__ import annotations
 
 import gc
+import socket
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import uvicorn
+from fastapi import FastAPI
 
 from cartpole_ftc.results import simulate
 from cartpole_ftc.service.app import create_app
@@ -41,3 +47,29 @@ def freeze_startup_heap() -> None:
     during a batch takes milliseconds, not a tenth of a second, so the loop stays free."""
     gc.collect()
     gc.freeze()
+
+
+@contextmanager
+def serving(app: FastAPI) -> Iterator[str]:
+    """``app`` under uvicorn on 127.0.0.1 and a free port, in a thread of this process;
+    yields its URL once it has started (for tests and benchmarks)."""
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+    config = uvicorn.Config(
+        app, host="127.0.0.1", port=port, ws_per_message_deflate=False, log_level="warning"
+    )
+    server = uvicorn.Server(config)
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 30
+    while not server.started:
+        if not thread.is_alive() or time.monotonic() > deadline:
+            raise RuntimeError("the server did not start")
+        time.sleep(0.05)
+    try:
+        yield f"http://127.0.0.1:{port}"
+    finally:
+        server.should_exit = True
+        thread.join(timeout=15)
+        sock.close()

@@ -16,17 +16,11 @@ decimated and slower than poses) without asserting on wall time.
 from __future__ import annotations
 
 import argparse
-import socket
 import statistics
-import threading
-import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import uvicorn
 from fastapi import FastAPI
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -76,30 +70,6 @@ class Playback:
     bytes_per_second: float
 
 
-@contextmanager
-def serving(app: FastAPI) -> Iterator[str]:
-    """``app`` under uvicorn on 127.0.0.1 and a free port, in a thread; yields its URL."""
-    sock = socket.socket()
-    sock.bind(("127.0.0.1", 0))
-    port = sock.getsockname()[1]
-    config = uvicorn.Config(
-        app, host="127.0.0.1", port=port, ws_per_message_deflate=False, log_level="warning"
-    )
-    server = uvicorn.Server(config)
-    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 30
-    while not server.started:
-        if not thread.is_alive() or time.monotonic() > deadline:
-            raise RuntimeError("the server did not start")
-        time.sleep(0.05)
-    try:
-        yield f"http://127.0.0.1:{port}"
-    finally:
-        server.should_exit = True
-        thread.join(timeout=15)
-
-
 def first_motion_ms(page: Any, clicks: int = 3) -> list[float | None]:
     """For each of ``clicks`` Reset-then-Run, ms from the click to the cart's first motion."""
     page.wait_for_timeout(1000)  # the page has settled, as it has when a user clicks
@@ -147,6 +117,7 @@ def main(argv: list[str] | None = None) -> None:
     from playwright.sync_api import sync_playwright  # the test extra
 
     from cartpole_ftc.service.app import create_app
+    from cartpole_ftc.service.server import serving
 
     app = create_app()
     with serving(app) as url, sync_playwright() as playwright:
