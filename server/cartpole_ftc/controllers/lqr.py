@@ -7,6 +7,8 @@ plant's own equations (:mod:`cartpole_ftc.plant`) so the physics is written once
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
@@ -37,6 +39,13 @@ def linearise(M: float, m: float, l: float, g: float) -> tuple[np.ndarray, np.nd
 
 def lqr_gain(M: float, m: float, l: float, g: float, q: list[float], r: float) -> np.ndarray:
     """The state-feedback gain K (shape (4,), N per unit of each state)."""
+    return _gain(float(M), float(m), float(l), float(g), tuple(map(float, q)), float(r)).copy()
+
+
+# A request's gain is needed twice, to validate it and to run it (and the page re-runs one
+# request on every edit): remember recent ones rather than solve the Riccati equation again.
+@lru_cache(maxsize=256)
+def _gain(M: float, m: float, l: float, g: float, q: tuple[float, ...], r: float) -> np.ndarray:
     A, B = linearise(M, m, l, g)
     P = solve_continuous_are(A, B, np.diag(q), np.array([[r]]))
     return (B.T @ P).ravel() / r
