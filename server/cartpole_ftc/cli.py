@@ -19,6 +19,7 @@ from pydantic import ValidationError
 
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.export import result_to_csv
+from cartpole_ftc.merge import parse_value
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.schema import SimulationResult
@@ -80,10 +81,7 @@ def _parse_assignment(text: str) -> tuple[str, Any]:
     path, sep, value = text.partition("=")
     if not sep or not path:
         raise UsageError(f"--set {text!r}: expected FIELD=VALUE, e.g. controller.gamma=2")
-    try:
-        return path.strip(), json.loads(value)
-    except json.JSONDecodeError:
-        return path.strip(), value  # a bare word such as lqr stays a string
+    return path.strip(), parse_value(value)  # a bare word such as lqr stays a string
 
 
 def _read_json(path: Path) -> dict[str, Any]:
