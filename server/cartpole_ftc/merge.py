@@ -36,6 +36,16 @@ def parse_path(path: str) -> list[str | int]:
     return parts
 
 
+def get_path(tree: Any, path: str) -> Any:
+    """The value at a dotted path in nested dictionaries and lists (None if missing)."""
+    node = tree
+    for part in parse_path(path):
+        if node is None:
+            return None
+        node = node[part] if isinstance(part, int) or part in node else None
+    return node
+
+
 def set_path(target: dict[str, Any], path: str, value: Any) -> None:
     """Set ``value`` at a dotted path inside nested dictionaries and lists, in place.
 

@@ -7,6 +7,7 @@ from pydantic import ValidationError
 
 from cartpole_ftc import simulate
 from cartpole_ftc.batch import BatchRequest, apply_overrides, evaluate
+from cartpole_ftc.merge import get_path, set_path
 
 
 def test_grid_spans_the_cartesian_product_last_path_fastest():
@@ -72,3 +73,10 @@ def test_batches_are_bounded():
     assert caught.value.errors()[0]["type"] == "too_many_runs"
     with pytest.raises(ValidationError):
         BatchRequest(runs=[])
+
+
+def test_get_path_reads_what_set_path_writes():
+    tree = {"controller": {"beta": [1.0, 2.0]}}
+    set_path(tree, "controller.beta[1]", 5.0)
+    assert get_path(tree, "controller.beta[1]") == 5.0
+    assert get_path(tree, "plant.cart_mass") is None

@@ -19,7 +19,7 @@ from typing import Any, get_args
 from pydantic import BaseModel, ValidationError
 from viser import GuiApi, GuiEvent
 
-from cartpole_ftc.merge import parse_path, set_path
+from cartpole_ftc.merge import get_path, parse_path, set_path
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.viewer.events import from_user
@@ -270,16 +270,6 @@ def schema_bounds(path: str) -> Bounds:
 def schema_description(path: str) -> str:
     """The schema's description of the field at ``path``."""
     return _field(path)[2]
-
-
-def get_path(tree: Any, path: str) -> Any:
-    """The value at a dotted path in nested dictionaries and lists (None if missing)."""
-    node = tree
-    for part in parse_path(path):
-        if node is None:
-            return None
-        node = node[part] if isinstance(part, int) or part in node else None
-    return node
 
 
 def form_values(request: SimulationRequest) -> dict[str, Any]:
