@@ -101,9 +101,7 @@ def python_control_seconds(request: SimulationRequest) -> tuple[float, float]:
             u,
             params,
             ts,
-            KINDS[dist.kind],
-            window,
-            np.zeros(1),
+            (KINDS[dist.kind], window, np.zeros(1)),
         )
         return [*following, g_hat + ts * ctrl.gamma * abs(sigma)]
 

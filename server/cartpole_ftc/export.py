@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import csv
 import io
+import json
+from typing import Any
 
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationResult
 
@@ -32,7 +34,17 @@ def _metadata(result: SimulationResult) -> list[str]:
         f"status: {result.status}",
         f"reason: {result.reason or ''}",
         f"t_end: {result.t_end!r}",
-        *(f"{name}: {'' if value is None else repr(value)}" for name, value in metrics.items()),
+        *(f"{name}: {_text(value)}" for name, value in metrics.items()),
         f"request: {result.request.model_dump_json()}",
         "row k holds the state at t_k and the force u_k applied over [t_k, t_k + control_period)",
+        "u_min and u_max bound the force over the row's bin [t_k, t_k + output_period)",
     ]
+
+
+def _text(value: Any) -> str:
+    """A metric as text: empty for null, JSON for a list, the exact float otherwise."""
+    if value is None:
+        return ""
+    if isinstance(value, list):
+        return json.dumps(value, separators=(",", ":"))
+    return repr(value)

@@ -13,6 +13,7 @@ import numpy as np
 import cartpole_ftc
 from cartpole_ftc.schema import (
     TRAJECTORY_COLUMNS,
+    ErrorDecade,
     Metrics,
     SimulationRequest,
     SimulationResult,
@@ -56,6 +57,9 @@ def metrics_of(outcome: Run) -> Metrics:
         iae_theta=outcome.iae_theta,
         max_cart_excursion=outcome.max_cart_excursion,
         final_g_hat=outcome.final_g_hat,
+        error_decades=[
+            ErrorDecade(level=level, time=time) for level, time in outcome.error_decades
+        ],
     )
 
 

@@ -39,6 +39,11 @@ MAX_CONTROL_PERIOD = 0.05  # s
 NORMAL_FORM_LIMIT = math.pi / 2  # rad: sec θ is infinite at ±π/2 (8.73)
 CHAIN_ORDER = 4  # n for the cart–pole (8.72)
 DEFAULT_BETA = (0.65, 0.23, 1.26, 97.0)
+MAX_KICKS = 100  # kicks in one request
+MAX_KICK_DURATION = 10.0  # s: a pulse, not a second disturbance window
+MAX_KICK_FORCE = 1e4  # N, as for the disturbance's amplitude
+# The error levels of metrics.error_decades, m and rad: 1e-1 … 1e-8.
+ERROR_DECADE_LEVELS = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
 
 
 def field_error(
@@ -170,6 +175,23 @@ class Disturbance(Strict):
         return window
 
 
+class Kick(Strict):
+    """A short force pulse on the cart: ``force`` for time ≤ t < time + duration, added to
+    the controller's force like the disturbance."""
+
+    time: float = Field(
+        ge=0, le=MAX_DURATION, description="start of the pulse, s; before the run's duration"
+    )
+    force: float = Field(
+        ge=-MAX_KICK_FORCE,
+        le=MAX_KICK_FORCE,
+        description="force on the cart while the pulse acts, N; positive pushes towards +x",
+    )
+    duration: float = Field(
+        gt=0, le=MAX_KICK_DURATION, description="length of the pulse, s (impulse = force·duration)"
+    )
+
+
 class SimulationRequest(Strict):
     """Everything a run depends on; a run is reproducible from this alone.
 
@@ -184,6 +206,12 @@ class SimulationRequest(Strict):
     controller: Controller = Field(default_factory=Controller)
     initial_state: InitialState = Field(default_factory=InitialState)
     disturbance: Disturbance = Field(default_factory=Disturbance)
+    kicks: list[Kick] = Field(
+        default_factory=list,
+        max_length=MAX_KICKS,
+        description=f"force pulses on the cart, at most {MAX_KICKS}; each adds its force "
+        "(N) for time ≤ t < time + duration (s); overlapping pulses add up",
+    )
     duration: float = Field(40.0, gt=0, le=MAX_DURATION, description="simulated time, s")
     control_period: float = Field(
         0.001,
@@ -250,11 +278,24 @@ class SimulationRequest(Strict):
                     self.output_period,
                 )
             )
+        errors += self._kick_errors()
         if self.controller.kind == "api":
             errors += self._api_errors()
         if self.controller.kind == "lqr":
             errors += self._lqr_errors()
         return errors
+
+    def _kick_errors(self) -> list[InitErrorDetails]:
+        return [
+            field_error(
+                ("kicks", index, "time"),
+                "kick_after_end",
+                f"a kick must start before the end of the run (duration = {self.duration:g} s)",
+                kick.time,
+            )
+            for index, kick in enumerate(self.kicks)
+            if kick.time >= self.duration
+        ]
 
     def _lqr_errors(self) -> list[InitErrorDetails]:
         nominal, ctrl = self.nominal, self.controller
@@ -343,7 +384,19 @@ TRAJECTORY_COLUMNS = (
     "z4",
     "u",
     "g_hat",
+    "u_min",
+    "u_max",
 )
+
+
+class ErrorDecade(Strict):
+    """When the error max(|x − x_ref|, |θ|) last exceeded one level."""
+
+    level: float = Field(description="error level, m and rad (1e-1 … 1e-8)")
+    time: float | None = Field(
+        description="last instant of the control loop at which the error was above the level, "
+        "s; 0 if it never was; null if it was still above at the end or the run diverged"
+    )
 
 
 class Metrics(Strict):
@@ -360,12 +413,19 @@ class Metrics(Strict):
     iae_theta: float = Field(description="∫|θ| dt, rad·s")
     max_cart_excursion: float = Field(description="max |x|, m")
     final_g_hat: float = Field(description="Ĝ at the end of the run, N")
+    error_decades: list[ErrorDecade] = Field(
+        description="for each level 1e-1 … 1e-8, the last time the error max(|x − x_ref|, |θ|) "
+        "was above it, checked every control period; the differences between consecutive "
+        "levels are the times per decade (shrinking: finite time; constant: exponential)"
+    )
 
 
 class Trajectory(Strict):
     """Samples every output_period, column-wise. Row k holds the state at t_k and the force
     applied over [t_k, t_k + Ts). z1..z4 (8.73) use the nominal l; they are null where
-    |θ| ≥ π/2, outside the transform's domain."""
+    |θ| ≥ π/2, outside the transform's domain. u_min and u_max bound the force over every
+    control period of the row's output bin [t_k, t_k + output_period), so a force that
+    alternates each period shows as a band instead of being aliased."""
 
     t: list[float]
     x: list[float]
@@ -378,6 +438,8 @@ class Trajectory(Strict):
     z4: list[float | None]
     u: list[float]
     g_hat: list[float]
+    u_min: list[float] = Field(description="least u over the row's output bin, N")
+    u_max: list[float] = Field(description="greatest u over the row's output bin, N")
 
 
 class SimulationResult(Strict):

@@ -2,11 +2,16 @@
 
 At t_k = k·Ts the controller reads the true state, computes u_k (held constant over
 [t_k, t_k + Ts), zero-order hold) and the plant is advanced by one classical RK4 step with
-u_k plus the disturbance. Ĝ advances by Ts·γ·|σ_k| after each period, so u_k uses Ĝ_k.
-A run stops as *diverged* when the state grows without bound (a component beyond
-``STATE_BOUND``, or NaN), or when |θ| ≥ θ_max under the ``api`` controller (the normal form
-(8.73) is singular at ±π/2). Metrics accumulate at the
-control rate; samples are kept every output period.
+u_k plus the disturbance and the kicks' mean force over the period. Ĝ advances by
+Ts·γ·|σ_k| after each period, so u_k uses Ĝ_k. A run stops as *diverged* when the state
+grows without bound (a component beyond ``STATE_BOUND``, or NaN), or when |θ| ≥ θ_max under
+the ``api`` controller (the normal form (8.73) is singular at ±π/2). Metrics accumulate at
+the control rate; samples are kept every output period, each with the least and greatest force
+over the control periods of its output bin.
+
+The error e_k = max(|x_k − x_ref|, |θ_k|) is checked at every control instant, for the
+settling time and for the time per decade (:data:`ERROR_DECADE_LEVELS`): for each level, the
+last t_k at which e_k was above it.
 
 :func:`run` is the one entry point: a validated request in, a :class:`Run` out.
 """
@@ -21,10 +26,10 @@ from numba import njit
 
 from cartpole_ftc.controllers.api import exponents, force, gain_roots, virtual_law
 from cartpole_ftc.controllers.lqr import lqr_gain
-from cartpole_ftc.disturbances import disturbance_force, loop_inputs
+from cartpole_ftc.disturbances import disturbance_force, held_kick_force, loop_inputs
 from cartpole_ftc.normal_form import to_normal_form
 from cartpole_ftc.plant import accelerations, pole_input_gain
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest
+from cartpole_ftc.schema import ERROR_DECADE_LEVELS, TRAJECTORY_COLUMNS, SimulationRequest
 
 SETTLING_TOLERANCE = 1e-3  # m and rad
 
@@ -34,14 +39,18 @@ RUNNING, BLEW_UP, LEFT_DOMAIN = 0, 1, 2
 # (∫u² dt included) a finite number.
 STATE_BOUND = 1e6
 N_COLUMNS = len(TRAJECTORY_COLUMNS)
+U_MIN, U_MAX = TRAJECTORY_COLUMNS.index("u_min"), TRAJECTORY_COLUMNS.index("u_max")
+_LEVELS = np.array(ERROR_DECADE_LEVELS)
 
 
 @dataclass(frozen=True)
 class Run:
     """What :func:`run` returns: samples as an array, and the run's outcome.
 
-    ``samples`` has shape (rows, 11) in the order of ``TRAJECTORY_COLUMNS``; z columns are NaN
+    ``samples`` has shape (rows, len(TRAJECTORY_COLUMNS)) in that order; z columns are NaN
     where |θ| ≥ π/2. ``settling_time`` is None when the run never settled.
+    ``error_decades`` pairs each of ERROR_DECADE_LEVELS with the last time (s) the error was
+    above it: 0.0 if it never was, None if it still was at the end or the run diverged.
     """
 
     samples: np.ndarray
@@ -56,6 +65,7 @@ class Run:
     iae_theta: float
     max_cart_excursion: float
     final_g_hat: float
+    error_decades: tuple[tuple[float, float | None], ...]
 
     @property
     def status(self) -> str:
@@ -96,9 +106,10 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
             ctrl.r,
         )
     steps = request.control_steps
-    dist_kind, dist_params, noise = loop_inputs(request.disturbance, steps)
+    inputs = loop_inputs(request)
     s0 = request.initial_state
     samples = np.empty((steps // request.steps_per_output + 2, N_COLUMNS))
+    last_above = np.full(_LEVELS.shape[0], -1, dtype=np.int64)
     stop, rows, stop_time, stop_theta, settled_step, metrics = _closed_loop(
         np.array([s0.x, s0.x_dot, s0.theta, s0.theta_dot], dtype=np.float64),
         np.array([plant.cart_mass, plant.pole_mass, plant.pole_length, plant.gravity]),
@@ -114,14 +125,14 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
         float(ctrl.theta_max),
         gain,
         math.inf if ctrl.u_max is None else float(ctrl.u_max),
-        dist_kind,
-        dist_params,
-        noise,
+        inputs,
         float(request.control_period),
         steps,
         request.steps_per_output,
         float(tolerance),
         samples,
+        _LEVELS,
+        last_above,
     )
     samples = samples[:rows]
     ts = request.control_period
@@ -138,28 +149,40 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
         iae_theta=metrics[3],
         max_cart_excursion=metrics[4],
         final_g_hat=metrics[5],
+        error_decades=_decades(last_above, stop, steps, ts),
+    )
+
+
+def _decades(
+    last_above: np.ndarray, stop: int, steps: int, ts: float
+) -> tuple[tuple[float, float | None], ...]:
+    """(level, last time above it) per level; None when the error never stayed below it."""
+    return tuple(
+        (level, None if stop != RUNNING or k == steps else max(k, 0) * ts)
+        for level, k in zip(ERROR_DECADE_LEVELS, last_above.tolist(), strict=True)
     )
 
 
 @njit(cache=True, nogil=True)
-def _rates(s, t, step, u, plant, dist_kind, dist, noise):
+def _rates(s, t, step, u, plant, disturbance):
     """ṡ of (8.72) at state ``s`` (a 4-tuple) under u plus the disturbance at time t."""
-    total = u + disturbance_force(t, step, dist_kind, dist, noise)
+    kind, params, noise = disturbance
+    total = u + disturbance_force(t, step, kind, params, noise)
     x_ddot, theta_ddot = accelerations(s[2], s[3], total, plant[0], plant[1], plant[2], plant[3])
     return s[1], x_ddot, s[3], theta_ddot
 
 
 @njit(cache=True, nogil=True)
-def _rk4_step(s, t, step, u, plant, ts, dist_kind, dist, noise):
-    """One classical RK4 step over [t, t + ts] with the control u held (zero-order hold)."""
+def _rk4_step(s, t, step, u, plant, ts, disturbance):
+    """One classical RK4 step over [t, t + ts] with the force u held (zero-order hold)."""
     h = 0.5 * ts
-    k1 = _rates(s, t, step, u, plant, dist_kind, dist, noise)
+    k1 = _rates(s, t, step, u, plant, disturbance)
     s2 = (s[0] + h * k1[0], s[1] + h * k1[1], s[2] + h * k1[2], s[3] + h * k1[3])
-    k2 = _rates(s2, t + h, step, u, plant, dist_kind, dist, noise)
+    k2 = _rates(s2, t + h, step, u, plant, disturbance)
     s3 = (s[0] + h * k2[0], s[1] + h * k2[1], s[2] + h * k2[2], s[3] + h * k2[3])
-    k3 = _rates(s3, t + h, step, u, plant, dist_kind, dist, noise)
+    k3 = _rates(s3, t + h, step, u, plant, disturbance)
     s4 = (s[0] + ts * k3[0], s[1] + ts * k3[1], s[2] + ts * k3[2], s[3] + ts * k3[3])
-    k4 = _rates(s4, t + ts, step, u, plant, dist_kind, dist, noise)
+    k4 = _rates(s4, t + ts, step, u, plant, disturbance)
     w = ts / 6.0
     return (
         s[0] + w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
@@ -196,18 +219,21 @@ def _closed_loop(
     theta_max,
     lqr_k,
     u_max,
-    dist_kind,
-    dist,
-    noise,
+    inputs,
     ts,
     steps,
     every,
     tolerance,
     out,
+    levels,
+    last_above,
 ):
-    """The loop over control periods. Fills ``out`` and returns (stop, rows, stop time,
-    θ at stop, first settled step or −1, [peak |u|, ∫u² dt, IAE x, IAE θ, max |x|, Ĝ])."""
+    """The loop over control periods. Fills ``out`` and ``last_above`` (per level, the last
+    step whose error was above it, −1 if none) and returns (stop, rows, stop time, θ at stop,
+    first settled step or −1, [peak |u|, ∫u² dt, IAE x, IAE θ, max |x|, Ĝ])."""
     s = (state0[0], state0[1], state0[2], state0[3])
+    kind_d, params, noise, kicks = inputs
+    disturbance = (kind_d, params, noise)
     z = np.empty(4)
     g_hat = g_hat0
     peak = energy = iae_x = iae_theta = excursion = 0.0
@@ -232,8 +258,15 @@ def _closed_loop(
         if k % every == 0 or k == steps:
             _record(out, rows, t, s, z, u, g_hat)
             rows += 1
-        if max(abs(s[0] - x_ref), abs(s[2])) > tolerance:
+        else:  # u_k is applied within the last recorded row's output bin
+            out[rows - 1, U_MIN] = min(out[rows - 1, U_MIN], u)
+            out[rows - 1, U_MAX] = max(out[rows - 1, U_MAX], u)
+        error = max(abs(s[0] - x_ref), abs(s[2]))
+        if error > tolerance:
             settled = k + 1
+        for j in range(levels.shape[0]):
+            if error > levels[j]:
+                last_above[j] = k
         excursion = max(excursion, abs(s[0]))
         if k == steps:
             break
@@ -241,7 +274,8 @@ def _closed_loop(
         energy += u * u * ts
         iae_x += abs(s[0] - x_ref) * ts
         iae_theta += abs(s[2]) * ts
-        following = _rk4_step(s, t, k, u, plant, ts, dist_kind, dist, noise)
+        pushed = u + held_kick_force(t, ts, kicks)  # held over the period, as u is
+        following = _rk4_step(s, t, k, pushed, plant, ts, disturbance)
         g_hat += ts * gamma * abs(sigma)
         if not _bounded(following):
             stop = 1  # s is the last bounded state, at t
@@ -266,3 +300,4 @@ def _record(out, row, t, s, z, u, g_hat):
     out[row, 5], out[row, 6], out[row, 7], out[row, 8] = z[0], z[1], z[2], z[3]
     out[row, 9] = u
     out[row, 10] = g_hat
+    out[row, U_MIN] = out[row, U_MAX] = u

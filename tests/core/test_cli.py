@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from cartpole_ftc.cli import main
+from cartpole_ftc.results import simulate
 
 
 def test_simulate_a_preset_prints_status_and_metrics(capsys):
@@ -64,3 +65,32 @@ def test_unknown_output_format_is_refused(tmp_path, capsys):
 def test_presets_lists_them(capsys):
     assert main(["presets"]) == 0
     assert "paper-gains" in capsys.readouterr().out
+
+
+def test_a_kicked_run_is_replayed_from_the_command_line(tmp_path):
+    path = tmp_path / "run.json"
+    kicks = '[{"time": 1, "force": 20, "duration": 0.1}]'
+    assert (
+        main(["simulate", "--set", "duration=2", "--set", f"kicks={kicks}", "--out", str(path)])
+        == 0
+    )
+    data = json.loads(path.read_text())
+    assert data["request"]["kicks"] == [{"time": 1.0, "force": 20.0, "duration": 0.1}]
+    assert data == simulate(data["request"]).model_dump(mode="json") | {"version": data["version"]}
+
+
+def test_a_bad_kick_is_one_line_naming_it(capsys):
+    assert (
+        main(
+            [
+                "simulate",
+                "--set",
+                "duration=2",
+                "--set",
+                'kicks=[{"time": 3, "force": 1, "duration": 1}]',
+            ]
+        )
+        == 2
+    )
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "kicks.0.time" in err

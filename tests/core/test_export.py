@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 
 from cartpole_ftc import simulate
 from cartpole_ftc.export import result_to_csv
@@ -34,3 +35,22 @@ def test_undefined_z_values_are_empty_fields():
     )
     first = [line for line in result_to_csv(result).splitlines() if not line.startswith("#")][1]
     assert first.split(",")[5:9] == ["", "", "", ""]
+
+
+def metadata(text: str) -> dict[str, str]:
+    lines = [line[2:] for line in text.splitlines() if line.startswith("# ")]
+    return dict(line.split(": ", 1) for line in lines if ": " in line)
+
+
+def test_csv_metadata_holds_the_error_decades_and_the_kicks_and_rows_the_envelope():
+    kicks = [{"time": 0.5, "force": 20.0, "duration": 0.1}]
+    result = simulate({"preset": "lqr-baseline", "duration": 2.0, "kicks": kicks})
+    text = result_to_csv(result)
+    meta = metadata(text)
+    assert json.loads(meta["error_decades"]) == [
+        d.model_dump() for d in result.metrics.error_decades
+    ]
+    assert json.loads(meta["request"])["kicks"] == kicks
+    rows = list(csv.DictReader(line for line in text.splitlines() if not line.startswith("#")))
+    assert [float(row["u_min"]) for row in rows] == result.trajectory.u_min
+    assert [float(row["u_max"]) for row in rows] == result.trajectory.u_max

@@ -74,6 +74,38 @@ BAD_REQUESTS = [
     ({"colour": "red"}, ("colour",), "extra_forbidden"),
     ({"plant": {"mass": 1.0}}, ("plant", "mass"), "extra_forbidden"),
     ({"duration": "long"}, ("duration",), "float_parsing"),
+    (
+        {"duration": 5.0, "kicks": [{"time": 5.0, "force": 20.0, "duration": 0.1}]},
+        ("kicks", 0, "time"),
+        "kick_after_end",
+    ),
+    (
+        {"kicks": [{"time": -1.0, "force": 20.0, "duration": 0.1}]},
+        ("kicks", 0, "time"),
+        "greater_than_equal",
+    ),
+    (
+        {"kicks": [{"time": 1.0, "force": 20.0, "duration": 0.0}]},
+        ("kicks", 0, "duration"),
+        "greater_than",
+    ),
+    (
+        {"kicks": [{"time": 1.0, "force": 20.0, "duration": 11.0}]},
+        ("kicks", 0, "duration"),
+        "less_than_equal",
+    ),
+    (
+        {"kicks": [{"time": 1.0, "force": 2e4, "duration": 0.1}]},
+        ("kicks", 0, "force"),
+        "less_than_equal",
+    ),
+    ({"kicks": [{"time": 1.0, "duration": 0.1}]}, ("kicks", 0, "force"), "missing"),
+    (
+        {"kicks": [{"time": 1.0, "force": 1.0, "duration": 0.1, "x": 1}]},
+        ("kicks", 0, "x"),
+        "extra_forbidden",
+    ),
+    ({"kicks": [{"time": 1.0, "force": 1.0, "duration": 0.1}] * 101}, ("kicks",), "too_long"),
 ]
 
 
@@ -92,3 +124,11 @@ def test_the_limits_are_in_the_json_schema():
     schema = SimulationRequest.model_json_schema()
     duration = schema["properties"]["duration"]
     assert duration["maximum"] == 600.0 and "s" in duration["description"]
+
+
+def test_kicks_default_to_none_and_round_trip():
+    assert SimulationRequest().kicks == []
+    kicks = [{"time": 39.9, "force": -20.0, "duration": 5.0}]  # may end after the run does
+    request = resolve({"kicks": kicks})
+    assert request.model_dump(mode="json")["kicks"] == kicks
+    assert resolve(request.model_dump(mode="json")) == request

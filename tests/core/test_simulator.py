@@ -263,3 +263,144 @@ def test_noise_is_reproducible_from_its_seed():
     other = simulate({**request, "disturbance": {**request["disturbance"], "seed": 8}})
     assert first.trajectory.x == again.trajectory.x
     assert first.trajectory.x != other.trajectory.x
+
+
+# --- time per decade ------------------------------------------------------------------------
+
+LEVELS = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
+
+
+def last_times_above(result) -> list[float | None]:
+    """By hand from a dense trajectory (one sample per control period): per level, the last
+    sample time whose error is above it; None if the last sample is; 0 if none is."""
+    t, e = error(result)
+    times = []
+    for level in LEVELS:
+        above = np.flatnonzero(e > level)
+        if above.size and above[-1] == len(t) - 1:
+            times.append(None)
+        else:
+            times.append(float(t[above[-1]]) if above.size else 0.0)
+    return times
+
+
+def decade_times(result) -> np.ndarray:
+    """Seconds from each level to the next, for the levels the run reached."""
+    times = [d.time for d in result.metrics.error_decades if d.time is not None]
+    return np.diff(times)
+
+
+@pytest.mark.parametrize(
+    "request_",
+    [
+        {"preset": "scenario-1", "controller": {"gamma": 0.0}, "duration": 25.0},
+        {"preset": "lqr-baseline", "duration": 12.0},  # stops before the smallest levels
+    ],
+)
+def test_error_decades_agree_with_a_hand_computation_on_a_dense_trajectory(request_):
+    result = simulate({**request_, "output_period": 0.001})
+    decades = result.metrics.error_decades
+    assert [d.level for d in decades] == list(LEVELS)
+    assert [d.time for d in decades] == pytest.approx(last_times_above(result), abs=1e-12)
+
+
+def test_error_decades_are_null_when_a_level_is_never_left_and_zero_when_never_exceeded():
+    lqr = simulate({"preset": "lqr-baseline", "duration": 12.0}).metrics.error_decades
+    assert lqr[0].time is not None and lqr[-1].time is None
+    at_rest = simulate(
+        {"controller": {"kind": "none"}, "initial_state": {"theta": 0.0, "x": 0.0}, "duration": 1}
+    )
+    assert [d.time for d in at_rest.metrics.error_decades] == [0.0] * len(LEVELS)
+    away = simulate(
+        {"controller": {"kind": "none"}, "initial_state": {"theta": 0.0, "x": 2.0}, "duration": 1}
+    )
+    assert [d.time for d in away.metrics.error_decades] == [None] * len(LEVELS)
+
+
+def test_a_diverged_run_has_no_error_decades():
+    decades = simulate({"preset": "paper-gains"}).metrics.error_decades
+    assert [d.time for d in decades] == [None] * len(LEVELS)
+
+
+def test_decade_times_shrink_under_the_finite_time_law_and_stay_constant_under_lqr():
+    finite = decade_times(simulate({"preset": "scenario-1", "controller": {"gamma": 0.0}}))
+    lqr = decade_times(simulate({"preset": "lqr-baseline"}))
+    assert len(finite) >= 6 and len(lqr) >= 6
+    tail = finite[1:6]  # from 1e-2 down: each decade takes at least 15 % less than the last
+    assert np.all(tail[1:] < 0.85 * tail[:-1])
+    assert np.ptp(lqr[1:6]) < 0.05 * lqr[1:6].mean()  # exponential: the same time each
+
+
+# --- kicks ----------------------------------------------------------------------------------
+
+KICK = {"time": 1.0, "force": 20.0, "duration": 0.1}
+
+
+def test_a_kick_changes_the_run_from_its_time_on_and_not_before():
+    base = {"preset": "scenario-1", "duration": 3.0}
+    calm, kicked = columns(simulate(base)), columns(simulate({**base, "kicks": [KICK]}))
+    before, after = calm["t"] <= 1.0, calm["t"] > 1.0
+    for name in ("x", "x_dot", "theta", "theta_dot", "u"):
+        np.testing.assert_array_equal(kicked[name][before], calm[name][before], err_msg=name)
+        assert np.all(kicked[name][after][:5] != calm[name][after][:5]), name
+
+
+def test_kicks_add_up():
+    base = {"preset": "scenario-1", "duration": 2.0}
+    one = columns(simulate({**base, "kicks": [KICK]}))
+    halves = [{**KICK, "duration": 0.05}, {**KICK, "time": 1.05, "duration": 0.05}]
+    two = columns(simulate({**base, "kicks": halves}))
+    for name in ("x", "x_dot", "theta", "theta_dot", "u"):
+        np.testing.assert_allclose(two[name], one[name], rtol=0, atol=1e-9, err_msg=name)
+
+
+def horizontal_momentum(c: dict[str, np.ndarray], M=2.0, m=1.0, l=0.5) -> np.ndarray:
+    """(M + m)ẋ + m l θ̇ cos θ: only external horizontal forces change it (8.71)."""
+    return (M + m) * c["x_dot"] + m * l * c["theta_dot"] * np.cos(c["theta"])
+
+
+@pytest.mark.parametrize("start", [1.0, 1.00037])
+def test_a_kick_changes_the_momentum_by_its_impulse(start):
+    # No controller, pole hanging at rest: the 20 N, 0.1 s pulse is the only horizontal force,
+    # so the cart–pole's horizontal momentum steps from 0 to 2 N·s and stays there, whether
+    # or not the pulse starts on a control instant.
+    result = simulate(
+        {
+            "controller": {"kind": "none"},
+            "initial_state": {"x": 0.0, "x_dot": 0.0, "theta": math.pi, "theta_dot": 0.0},
+            "kicks": [{**KICK, "time": start}],
+            "duration": 2.0,
+            "output_period": 0.001,
+        }
+    )
+    c = columns(result)
+    p = horizontal_momentum(c)
+    assert np.all(np.abs(p[c["t"] <= 1.0]) < 1e-15)  # sin(π) is not exactly 0 in floats
+    after = p[c["t"] >= start + 0.1 + 0.001]
+    assert after == pytest.approx(2.0, abs=1e-9)
+
+
+# --- the force's envelope -------------------------------------------------------------------
+
+
+def test_the_envelope_bounds_u_over_each_output_bin():
+    base = {"preset": "scenario-1", "duration": 2.0}
+    dense = columns(simulate({**base, "output_period": 0.001}))
+    coarse = columns(simulate({**base, "output_period": 0.01}))
+    u = dense["u"]
+    bins = [u[k : k + 10] for k in range(0, len(u) - 1, 10)] + [u[-1:]]
+    np.testing.assert_array_equal(coarse["u_min"], [b.min() for b in bins])
+    np.testing.assert_array_equal(coarse["u_max"], [b.max() for b in bins])
+    np.testing.assert_array_equal(dense["u_min"], u)
+    np.testing.assert_array_equal(dense["u_max"], u)
+
+
+def test_the_envelope_shows_the_chattering_that_sampled_u_aliases():
+    # Between 0.67 and 0.76 s of scenario-1, u alternates every control period between about
+    # +8 and −6 N. Samples every 10 ms all fall on the same phase of it, so u alone is smooth;
+    # the envelope shows the 14 N band.
+    c = columns(simulate({"preset": "scenario-1", "duration": 1.0, "output_period": 0.01}))
+    window = (c["t"] >= 0.67) & (c["t"] < 0.76)
+    band = (c["u_max"] - c["u_min"])[window]
+    assert band.min() > 10.0 and band.max() > 14.0
+    assert np.abs(np.diff(c["u"][window], 2)).max() < 1.0

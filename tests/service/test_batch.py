@@ -50,6 +50,8 @@ async def test_a_run_has_status_reason_and_metrics_but_no_trajectory_by_default(
     assert second["status"] == "diverged"
     assert second["reason"]
     assert first["metrics"]["settling_time"] > 0
+    assert len(first["metrics"]["error_decades"]) == 8
+    assert [d["time"] for d in second["metrics"]["error_decades"]] == [None] * 8  # diverged
     assert first["trajectory"] is None
 
 

@@ -134,3 +134,33 @@ async def test_an_unexpected_failure_is_a_clean_json_500(monkeypatch: pytest.Mon
     assert response.status_code == 500
     assert response.json()["detail"][0]["type"] == "internal_error"
     assert "secret internals" not in response.text  # they stay in the log
+
+
+async def test_a_kicked_run_downloaded_as_json_replays_exactly(client: httpx.AsyncClient) -> None:
+    body = {
+        "preset": "scenario-1",
+        "duration": 4.0,
+        "kicks": [{"time": 2.5, "force": -20, "duration": 0.1}],
+    }
+    first = (await client.post("/api/simulate", json=body)).json()
+    assert first["request"]["kicks"] == [{"time": 2.5, "force": -20.0, "duration": 0.1}]
+    again = (await client.post("/api/simulate", json=first["request"])).json()
+    assert again["trajectory"] == first["trajectory"]
+    calm = (await client.post("/api/simulate", json={**body, "kicks": []})).json()
+    assert calm["trajectory"]["x"][-1] != first["trajectory"]["x"][-1]
+
+
+async def test_the_result_holds_the_error_decades(client: httpx.AsyncClient) -> None:
+    metrics = (await client.post("/api/simulate", json={"preset": "lqr-baseline"})).json()[
+        "metrics"
+    ]
+    decades = metrics["error_decades"]
+    assert [d["level"] for d in decades] == [10.0**-k for k in range(1, 9)]
+    assert decades[2]["time"] == pytest.approx(metrics["settling_time"] - 0.001)
+
+
+async def test_a_kick_after_the_end_is_refused_naming_it(client: httpx.AsyncClient) -> None:
+    body = {"duration": 2.0, "kicks": [{"time": 2.0, "force": 20, "duration": 0.1}]}
+    response = await client.post("/api/simulate", json=body)
+    assert response.status_code == 422
+    assert response.json()["detail"][0]["loc"] == ["body", "kicks", 0, "time"]

@@ -62,6 +62,7 @@ def test_a_run_is_meta_then_frames_then_done(test_client: TestClient) -> None:
         "reason": expected.reason,
         "metrics": expected.metrics.model_dump(),
     }
+    assert [d["level"] for d in done["metrics"]["error_decades"]] == [10.0**-k for k in range(1, 9)]
 
 
 def test_a_diverged_run_is_streamed_to_its_end(test_client: TestClient) -> None:

@@ -1,8 +1,8 @@
 """One simulated run as the page plays it: the core's samples plus the disturbance force.
 
 The samples are the core's (:func:`cartpole_ftc.simulator.run`), in the order of
-``TRAJECTORY_COLUMNS``; the disturbance column d(t) (N) is evaluated with the core's own
-:func:`~cartpole_ftc.disturbances.disturbance_force`, so the arrow shows the force the
+``TRAJECTORY_COLUMNS``; the disturbance column d(t) (N, kicks included) is evaluated with the
+core's own :func:`~cartpole_ftc.disturbances.external_force`, so the arrow shows the force the
 simulation added. Between samples the pose is interpolated linearly.
 """
 
@@ -77,5 +77,4 @@ class Recording:
 
 def disturbance_column(request: SimulationRequest, times: np.ndarray) -> np.ndarray:
     """d(t_k) in N at the sample times, as the simulator adds it to the cart force."""
-    kind, params, noise = loop_inputs(request.disturbance, request.control_steps)
-    return forces_at(times, request.control_period, kind, params, noise)
+    return forces_at(times, request.control_period, *loop_inputs(request))
