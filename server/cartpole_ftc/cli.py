@@ -115,6 +115,11 @@ def _summary(result: SimulationResult) -> str:
         f"iae_theta: {m.iae_theta:.4g} rad s",
         f"max_cart_excursion: {m.max_cart_excursion:.4g} m",
         f"final_g_hat: {m.final_g_hat:.4g} N",
+        "error_decades: last above "
+        + ", ".join(
+            f"{d.level:.0e}: " + ("not settled" if d.time is None else f"{d.time:.3f} s")
+            for d in m.error_decades
+        ),
     ]
     return "\n".join(lines)
 

@@ -94,3 +94,11 @@ def test_a_bad_kick_is_one_line_naming_it(capsys):
     )
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "kicks.0.time" in err
+
+
+def test_simulate_prints_when_the_error_last_left_each_decade(capsys):
+    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=8"]) == 0
+    line = capsys.readouterr().out.splitlines()[-1]
+    decades = simulate({"preset": "lqr-baseline", "duration": 8}).metrics.error_decades
+    assert line.startswith("error_decades: last above 1e-01: ")
+    assert f"1e-03: {decades[2].time:.3f} s" in line and "1e-04: not settled" in line
