@@ -33,8 +33,14 @@ PRESETS: dict[str, Preset] = {
                 "The chapter's cart–pole (M = 2 kg, m = 1 kg, l = 0.5 m) starts at x = 1 m with "
                 "the pole tilted π/3 rad (60°). The finite-time controller (adding a power "
                 "integrator, ℓ = 1, adaptive Ĝ with γ = 1) uses gains β = (0.65, 0.23, 1.26, 97) "
-                "that do converge: small outer gains and a large inner one. The pole is caught "
-                "first; the cart then swings out several metres before it returns to x = 0."
+                "that do converge: small outer gains and a large inner one. The cart runs out "
+                "to x ≈ 8 m within 1.5 s while the pole swings the other way, then both swing "
+                "back and settle together: max(|x|, |θ|) stays below 1e-3 from t ≈ 15.1 s, "
+                "with a peak force near 130 N. The time per decade of the error shrinks from "
+                "1e-2 to 1e-4 (2.8 s, then 2.1 s: the finite-time signature); then the sign "
+                "term Ĝ·sign(σ) of the sampled loop slows the fall and stops it near 1e-5. "
+                "With γ = 0 the decades keep shrinking, to 0.7 s below 1e-7. See the "
+                "convergence view."
             ),
             overrides={"duration": 40.0},
         ),
@@ -43,9 +49,10 @@ PRESETS: dict[str, Preset] = {
             title="Scenario 2: the same, with a sinusoidal disturbance",
             description=(
                 "Scenario 1 plus the chapter's external force d(t) = sin(2t) N on the cart for "
-                "20 s ≤ t < 35 s. The adaptive gain Ĝ grows while the disturbance acts and "
-                "the state stays within about 1e-2 of the origin, then settles again once "
-                "the disturbance stops."
+                "20 s ≤ t < 35 s. The continuous part of the law rejects it: max(|x|, |θ|) "
+                "stays within 9.4e-4 throughout 20–40 s. The adaptive gain barely moves: Ĝ "
+                "goes from 0.21885 to 0.21893 N (about 8e-5 N) while the disturbance acts, "
+                "because σ stays tiny."
             ),
             overrides={
                 "duration": 40.0,
@@ -64,11 +71,14 @@ PRESETS: dict[str, Preset] = {
             title="The chapter's printed gains β = (13, 12, 11, 20): they diverge",
             description=(
                 "The gains printed with the chapter's example. Simulated as printed, the "
-                "closed loop diverges within a fraction of a second: the first control is "
-                "thousands of newtons and the pole falls past θ_max. Near the origin the law "
-                "tends to a linear one whose characteristic polynomial is s⁴ + β4 s³ + β4β3 s² "
-                "+ β4β3β2 s + β4β3β2β1; Routh–Hurwitz needs β3(β4 − β2) > β4β1, and the printed "
-                "gains give 88 < 260, so they fail even from small initial states."
+                "closed loop diverges at once: the first force is about 4,800 N and the pole "
+                "passes θ_max at t ≈ 0.03 s. Near upright, with ℓ large, the law tends to a "
+                "linear one, and the cart–pole's closed loop then has the characteristic "
+                "polynomial s⁴ + β4/(Ml) s³ + (β3β4 − (M+m)g)/(Ml) s² + gβ2β3β4/(Ml) s "
+                "+ gβ1β2β3β4/(Ml). For the printed gains it has the roots 11.87 ± 25.99j: "
+                "unstable, so Routh–Hurwitz fails and the loop diverges even from small "
+                "initial states. (The ideal chain's own test, β3(β4 − β2) > β4β1, fails too: "
+                "88 < 260.)"
             ),
             overrides={"duration": 10.0, "controller": {"kind": "api", "beta": PAPER_BETA}},
         ),
@@ -78,10 +88,11 @@ PRESETS: dict[str, Preset] = {
             description=(
                 "A linear-quadratic regulator designed on the nominal model linearised about "
                 "the upright position, Q = diag(1, 1, 10, 1), R = 0.01, started from the "
-                "chapter's initial state. It converges only asymptotically (exponentially, not "
-                "in finite time). From θ0 = π/3 it settles sooner than scenario 1 with a "
-                "similar peak force; compare them, and try larger initial angles, where the "
-                "linear design fails first."
+                "chapter's initial state. It converges exponentially, not in finite time: the "
+                "error takes the same ≈ 1.9 s to fall each decade. It reaches 1e-3 first "
+                "(t ≈ 7.1 s against scenario 1's 15.1 s); the finite-time law's decades "
+                "shrink, so it wins in the tail, not at the start. From θ0 = 1.2 rad this LQR "
+                "diverges while scenario 1's law still converges."
             ),
             overrides={"duration": 40.0, "controller": {"kind": "lqr"}},
         ),

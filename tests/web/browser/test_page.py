@@ -46,3 +46,21 @@ def test_the_api_docs_render_offline(browser, server_url):
         assert watched.foreign_requests() == []
     finally:
         context.close()
+
+
+def test_the_about_page_loads_with_no_failed_request_and_its_icon(browser, server_url):
+    context, watched = open_page(browser, server_url)
+    failed: list[str] = []
+    watched.page.on("response", lambda r: r.status >= 400 and failed.append(r.url))
+    try:
+        watched.page.goto(server_url + "/about")
+        watched.page.get_by_text("Finite time in a sampled loop").first.wait_for()
+        icon = watched.page.evaluate(
+            "async () => { const link = document.querySelector('link[rel=icon]');"
+            " const r = await fetch(link.href); return [r.status, r.headers.get('content-type')]; }"
+        )
+        assert icon == [200, "image/svg+xml"]
+        assert failed == [] and watched.errors == []
+        assert watched.foreign_requests() == []
+    finally:
+        context.close()

@@ -54,3 +54,11 @@ def test_the_about_page_covers_the_printing_errors_and_the_failing_gains(app_cli
     for equation in ("(8.73)", "(8.75)", "(8.76)", "(8.64)", "(8.65)"):
         assert equation in text
     assert "κ" in text and "88" in text and "260" in text
+
+
+def test_the_about_page_links_a_favicon_that_is_served(app_client):
+    link = re.search(r'<link rel="icon" href="([^"]+)"', app_client.get("/about").text)
+    assert link is not None
+    icon = app_client.get(link.group(1))
+    assert icon.status_code == 200 and icon.headers["content-type"] == "image/svg+xml"
+    assert icon.text.lstrip().startswith("<svg")

@@ -1,0 +1,161 @@
+"""Facts about the method page's text: every number it quotes is re-measured here.
+
+The numbers are computed from fresh runs (and, for the linear limit, from the polynomial's
+coefficients as the page writes them), then looked for in the page's text with its tags
+removed, so that a change of the method or of a default shows up as a failing sentence.
+"""
+
+from __future__ import annotations
+
+import re
+from importlib.resources import files
+
+import numpy as np
+import pytest
+
+from cartpole_ftc import simulate
+
+DEFAULT_BETA = [0.65, 0.23, 1.26, 97.0]
+CHAPTER = {"controller": {"beta": DEFAULT_BETA}, "duration": 40.0}
+
+
+@pytest.fixture(scope="module")
+def text() -> str:
+    """about.html as a reader sees it: tags removed, whitespace collapsed."""
+    html = files("cartpole_ftc.web").joinpath("about.html").read_text(encoding="utf-8")
+    return " ".join(re.sub(r"<[^>]+>", "", html).split())
+
+
+def column(result, name: str) -> np.ndarray:
+    return np.array(getattr(result.trajectory, name), dtype=float)
+
+
+def error(result) -> np.ndarray:
+    return np.maximum(np.abs(column(result, "x")), np.abs(column(result, "theta")))
+
+
+def listed(values, digits: int = 2) -> str:
+    """1.85, 1.93 and 1.96, as the page lists numbers."""
+    parts = [f"{v:.{digits}f}" for v in values]
+    return ", ".join(parts[:-1]) + " and " + parts[-1]
+
+
+def decade_times(request: dict) -> np.ndarray:
+    times = [d.time for d in simulate(request).metrics.error_decades if d.time is not None]
+    return np.diff(times)
+
+
+def biggest_jump(request: dict) -> float:
+    """The largest change of u between consecutive control periods in the first second."""
+    result = simulate({**CHAPTER, "duration": 1.0, "output_period": 0.001, **request})
+    return float(np.abs(np.diff(column(result, "u"))).max())
+
+
+def test_the_wrong_explanations_are_gone(text):
+    assert "whatever ℓ" not in text
+    assert "stay there" not in text
+    assert "settles from the end" not in text and "climbs" not in text
+
+
+def test_time_per_decade_shrinks_for_finite_time_and_is_constant_for_lqr(text):
+    finite = decade_times({**CHAPTER, "controller": {"beta": DEFAULT_BETA, "gamma": 0.0}})
+    lqr = decade_times({"controller": {"kind": "lqr"}})
+    assert f"{listed(finite[:6])} s for the six decades" in text
+    assert f"LQR baseline: {listed(lqr[:6])} s" in text
+
+
+def test_the_floors_and_who_reaches_1e_3_first(text):
+    finite, lqr = simulate(CHAPTER), simulate({"controller": {"kind": "lqr"}})
+    assert (
+        f"at {lqr.metrics.settling_time:.1f} s against {finite.metrics.settling_time:.1f} s" in text
+    )
+    sign_term = simulate({**CHAPTER, "output_period": 0.001})
+    tail = column(sign_term, "t") >= 30.0
+    assert sign_term.metrics.error_decades[5].time is None  # never stays below 1e-6
+    peak = f"{error(sign_term)[tail].max():.0e}".split("e")
+    assert f"peaking at about {peak[0]} × 10−{int(peak[1][1:])}" in text
+    jumps = np.abs(np.diff(column(sign_term, "u")[tail])).max()
+    assert f"alternating by about {jumps:.1f} N" in text
+    no_sign = simulate(
+        {**CHAPTER, "controller": {"beta": DEFAULT_BETA, "gamma": 0.0}, "output_period": 0.001}
+    )
+    assert 1e-10 < error(no_sign)[tail].max() < 1e-9 and "floor near 10−9" in text
+
+
+def test_what_ell_trades(text):
+    times = [
+        simulate({**CHAPTER, "controller": {"beta": DEFAULT_BETA, "ell": ell}}).metrics
+        for ell in (1, 2, 5)
+    ]
+    s1, s2, s5 = (f"{m.settling_time:.1f}" for m in times)
+    assert f"from {s1} s, {s2} s and {s5} s for ℓ = 1, 2 and 5" in text
+    one, two = biggest_jump({}), biggest_jump({"controller": {"beta": DEFAULT_BETA, "ell": 2}})
+    assert f"falls from {one:.1f} N (ℓ = 1) to {two:.1f} N (ℓ = 2)" in text
+
+
+def test_chattering_is_mostly_the_continuous_term_under_sampling(text):
+    with_sign = biggest_jump({})
+    without = biggest_jump({"controller": {"beta": DEFAULT_BETA, "gamma": 0.0}})
+    faster = biggest_jump({"control_period": 0.0001, "output_period": 0.0001})
+    assert (
+        f"reaches {with_sign:.1f} N with γ = 1 and still {without:.1f} N with γ = 0, "
+        f"and falls to {faster:.1f} N at Ts = 0.1 ms"
+    ) in text
+
+
+def test_the_settling_order_of_the_z(text):
+    result = simulate({**CHAPTER, "output_period": 0.001})
+    t = column(result, "t")
+    last = {i: t[np.flatnonzero(np.abs(column(result, f"z{i}")) > 1e-3)[-1]] for i in range(1, 5)}
+    order = sorted(last, key=last.get)
+    assert order == [1, 3, 2, 4]
+    quoted = ", ".join(f"z{i} {last[i]:.2f} s" for i in order[:-1])
+    assert f"{quoted} and z{order[-1]} {last[order[-1]]:.2f} s" in text
+
+
+def test_g_hat_barely_moves_under_the_disturbance(text):
+    window = {"kind": "sine", "amplitude": 1.0, "frequency": 2.0, "t_start": 20.0, "t_end": 35.0}
+    result = simulate({**CHAPTER, "disturbance": window, "output_period": 0.001})
+    t, g_hat = column(result, "t"), column(result, "g_hat")
+    assert f"from {g_hat[t <= 20][-1]:.5f} to {g_hat[t <= 35][-1]:.5f} N" in text
+    peak = error(result)[t >= 20.0].max()
+    mantissa, exponent = f"{peak:.1e}".split("e")
+    assert f"within {mantissa} × 10−{int(exponent[1:])} throughout 20–40 s" in text
+
+
+def linear_limit_roots(beta, M=2.0, m=1.0, l=0.5, g=9.81) -> np.ndarray:
+    """The polynomial as the page writes it, sorted by real part."""
+    b1, b2, b3, b4 = beta
+    ml = M * l
+    coefficients = [1, b4 / ml, (b3 * b4 - (M + m) * g) / ml, g * b2 * b3 * b4 / ml]
+    return np.sort_complex(np.roots([*coefficients, g * b1 * b2 * b3 * b4 / ml]))
+
+
+def test_the_cart_poles_linear_limit_roots(text):
+    printed = linear_limit_roots([13, 12, 11, 20])
+    assert f"−{-printed[0].real:.2f}, −{-printed[1].real:.2f} and" in text
+    assert f"{printed[2].real:.2f} ± {abs(printed[2].imag):.2f}j" in text
+    default = linear_limit_roots(DEFAULT_BETA)
+    assert (
+        f"gives −{-default[0].real:.2f}, −{-default[1].real:.3f} and "
+        f"−{-default[2].real:.2f} ± {abs(default[2].imag):.3f}j, all stable"
+    ) in text
+    passing = linear_limit_roots([1, 1, 3, 20])
+    assert f"unstable pair {passing[2].real:.3f} ± {abs(passing[2].imag):.2f}j" in text
+
+
+def test_a_linear_limit_is_a_guide_for_large_ell_only(text):
+    near = {"x": 0.01, "theta": 0.0}
+    outcomes = {
+        ell: simulate(
+            {"controller": {"beta": [1, 1, 3, 20], "ell": ell}, "initial_state": near}
+        ).status
+        for ell in (1, 5, 50)
+    }
+    assert outcomes == {1: "converged", 5: "diverged", 50: "diverged"}
+    assert "converges with ℓ = 1 and diverges with ℓ = 5 and ℓ = 50" in text
+
+
+def test_the_errata_include_the_lyapunov_sign_and_the_missing_factor(text):
+    assert "(8.70)" in text and "V̇ ≤ −μVα" in text
+    assert "(8.17) and (8.21)" in text
