@@ -2,8 +2,15 @@
 
 from __future__ import annotations
 
+import os
+import socket
+import subprocess
+import time
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import AbstractContextManager, contextmanager
 from pathlib import Path
 
+import httpx
 import pytest
 
 REFERENCE_DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
@@ -16,6 +23,60 @@ def reference_data() -> Path:
     if not folder.is_dir():
         pytest.skip(f"reference trajectories not found at {folder}")
     return folder
+
+
+@pytest.fixture
+def cli_server(tmp_path: Path) -> Callable[..., AbstractContextManager[str]]:
+    """Start ``<command> serve --port <free port>`` as a process, as a user would; a context
+    manager yielding its URL once ``/api/health`` answers, stopping it on exit."""
+    return lambda command, **kw: _cli_server(command, log=tmp_path / "serve.log", **kw)
+
+
+@contextmanager
+def _cli_server(
+    command: Sequence[str],
+    *,
+    log: Path,
+    env: dict[str, str] | None = None,
+    cwd: Path | None = None,
+    timeout: float = 120,
+) -> Iterator[str]:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    url = f"http://127.0.0.1:{port}"
+    with log.open("w") as out:
+        process = subprocess.Popen(
+            [*command, "serve", "--port", str(port)],
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            env=env if env is not None else dict(os.environ),
+            cwd=cwd,
+        )
+        try:
+            _wait_for_health(url, process, log, timeout)
+            yield url
+        finally:
+            process.terminate()
+            try:
+                process.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+
+
+def _wait_for_health(url: str, process: subprocess.Popen, log: Path, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            pytest.fail(f"serve exited with {process.returncode}:\n{log.read_text()}")
+        try:
+            if httpx.get(f"{url}/api/health", timeout=2).status_code == 200:
+                return
+        except httpx.TransportError:
+            pass
+        time.sleep(0.2)
+    pytest.fail(f"serve did not answer /api/health within {timeout} s:\n{log.read_text()}")
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:

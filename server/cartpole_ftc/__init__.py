@@ -11,6 +11,11 @@ try:
 except PackageNotFoundError:  # running from a source tree that was not installed
     __version__ = "0.0.0"
 
-from cartpole_ftc.results import simulate
+from cartpole_ftc import numba_cache
+
+# Before anything imports numba: its cache goes to a per-user directory, not into this package.
+numba_cache.configure()
+
+from cartpole_ftc.results import simulate  # noqa: E402
 
 __all__ = ["__version__", "simulate"]
