@@ -16,6 +16,7 @@ from typing import Any
 
 from pydantic import Field, ValidationError, model_validator
 
+from cartpole_ftc.field_paths import unknown_path_message
 from cartpole_ftc.merge import deep_merge, set_path
 from cartpole_ftc.results import metrics_of, resolve, trajectory_of
 from cartpole_ftc.schema import (
@@ -40,7 +41,9 @@ class BatchRequest(Strict):
         default_factory=dict, description="a simulation request (a preset name alone will do)"
     )
     runs: list[Overrides] | None = Field(
-        None, description="one partial request or {field path: value} per run"
+        None,
+        description="one partial request or {field path: value} per run; a run's preset "
+        "replaces the base's as its starting point",
     )
     grid: dict[str, list[Any]] | None = Field(
         None,
@@ -78,13 +81,18 @@ class BatchRequest(Strict):
                 yield dict(zip(paths, values, strict=True))
 
     def expand(self) -> list[tuple[Overrides, SimulationRequest]]:
-        """Validate every run; errors are located as ``base…``, ``runs[i]…`` or ``grid…``."""
-        base = _validated(self.base, ("base",)).model_dump()
+        """Validate every run; errors are located as ``base…``, ``runs[i]…`` or ``grid…``.
+
+        A run that names a ``preset`` starts from the base with that preset instead of the
+        base's (the base's other fields, then the run's, over it)."""
+        starts = {_BASE_PRESET: _validated(self.base, ("base",)).model_dump()}
         planned, errors = [], []
         for index, overrides in enumerate(self.overrides()):
             where = ("runs", index) if index < len(self.runs or ()) else ("grid", index)
             try:
-                planned.append((overrides, resolve(apply_overrides(base, overrides))))
+                start = self._start(starts, overrides)
+                rest = {key: value for key, value in overrides.items() if key != "preset"}
+                planned.append((overrides, resolve(apply_overrides(start, rest))))
             except ValidationError as error:
                 errors += [_relocated(e, where) for e in error.errors()]
             if len(errors) >= 20:  # enough to act on; the rest would only repeat
@@ -92,6 +100,21 @@ class BatchRequest(Strict):
         if errors:
             raise ValidationError.from_exception_data(type(self).__name__, errors)
         return planned
+
+    def _start(self, starts: dict[Any, dict[str, Any]], overrides: Overrides) -> dict[str, Any]:
+        """The resolved request a run's overrides are laid over: the base, or the base with
+        the run's preset in place of its own (one per preset name, kept in ``starts``)."""
+        name = overrides.get("preset", _BASE_PRESET)
+        if name is not _BASE_PRESET and not isinstance(
+            name, str | None
+        ):  # not a preset name: let validation say so
+            return resolve({**self.base, "preset": name}).model_dump()
+        if name not in starts:
+            starts[name] = resolve({**self.base, "preset": name}).model_dump()
+        return starts[name]
+
+
+_BASE_PRESET = object()  # the key of a run that keeps the base's preset
 
 
 class RunSummary(Strict):
@@ -116,6 +139,9 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
     merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
     for path, value in overrides.items():
         if _is_path(path):
+            unknown = unknown_path_message(path, SimulationRequest)
+            if unknown is not None:
+                raise _path_error(path, value, unknown)
             try:
                 set_path(merged, path, value)
             except ValueError as error:

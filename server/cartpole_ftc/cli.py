@@ -4,7 +4,8 @@
     cartpole-ftc presets
     cartpole-ftc serve --host 127.0.0.1 --port 8000
 
-A bad ``--set`` or request is reported on one line and the exit code is 2.
+A bad ``--set`` or request is reported on one line and the exit code is 2; with
+``simulate --check`` the exit code is 1 when the run did not converge.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.schema import SimulationResult
 
 USAGE_ERROR = 2
+CHECK_FAILED = 1  # simulate --check: the run did not converge
+OUTPUT_FORMATS = (".json", ".csv")
 
 
 class UsageError(Exception):
@@ -42,11 +45,17 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
+    out = _output_path(args.out) if args.out else None  # refused before a long run, not after
     request = _build_request(args)
     result = simulate(request)
     print(_summary(result))
-    if args.out:
-        _write(result, Path(args.out))
+    if out:
+        _write(result, out)
+    if args.check and result.status != "converged":
+        print(
+            f"cartpole-ftc: check failed: the run {result.status}, not converged", file=sys.stderr
+        )
+        return CHECK_FAILED
     return 0
 
 
@@ -81,7 +90,10 @@ def _parse_assignment(text: str) -> tuple[str, Any]:
     path, sep, value = text.partition("=")
     if not sep or not path:
         raise UsageError(f"--set {text!r}: expected FIELD=VALUE, e.g. controller.gamma=2")
-    return path.strip(), parse_value(value)  # a bare word such as lqr stays a string
+    try:
+        return path.strip(), parse_value(value)  # a bare word such as lqr stays a string
+    except ValueError as error:
+        raise UsageError(f"--set {path.strip()}: {error}") from None
 
 
 def _read_json(path: Path) -> dict[str, Any]:
@@ -119,13 +131,17 @@ def _summary(result: SimulationResult) -> str:
     return "\n".join(lines)
 
 
-def _write(result: SimulationResult, path: Path) -> None:
-    if path.suffix == ".csv":
-        text = result_to_csv(result)
-    elif path.suffix == ".json":
-        text = result.model_dump_json()
-    else:
+def _output_path(name: str) -> Path:
+    path = Path(name)
+    if path.suffix not in OUTPUT_FORMATS:
         raise UsageError(f"--out {path}: the file name must end in .json or .csv")
+    if not path.parent.is_dir():
+        raise UsageError(f"--out {path}: the folder {path.parent} does not exist")
+    return path
+
+
+def _write(result: SimulationResult, path: Path) -> None:
+    text = result_to_csv(result) if path.suffix == ".csv" else result.model_dump_json()
     try:
         path.write_text(text)
     except OSError as error:
@@ -152,6 +168,11 @@ def _parser() -> argparse.ArgumentParser:
         "initial_state.theta=0.8 (repeatable; VALUE is JSON)",
     )
     sim.add_argument("--out", metavar="FILE", help="write the run to FILE.json or FILE.csv")
+    sim.add_argument(
+        "--check",
+        action="store_true",
+        help=f"exit with {CHECK_FAILED} unless the run converged (for scripts and grading)",
+    )
     sim.set_defaults(command=_simulate)
 
     listing = commands.add_parser("presets", help="list the presets")

@@ -77,8 +77,15 @@ def _child(node: Any, key: str | int, path: str, make: type) -> Any:
 
 
 def parse_value(text: str) -> Any:
-    """A CLI value: JSON if it parses (numbers, lists, null, quoted strings), else the text."""
+    """A CLI value: JSON if it parses (numbers, lists, null, quoted strings), else the text.
+
+    Text that starts like a JSON list, object or string must be valid JSON: ValueError says
+    what is wrong and at which character (1-based)."""
     try:
         return json.loads(text)
-    except json.JSONDecodeError:
+    except json.JSONDecodeError as error:
+        if text.lstrip()[:1] in ("[", "{", '"'):
+            raise ValueError(
+                f"{text!r} is not valid JSON: {error.msg} at character {error.pos + 1}"
+            ) from None
         return text

@@ -27,6 +27,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from cartpole_ftc import presets
 from cartpole_ftc.controllers.lqr import lqr_gain
+from cartpole_ftc.field_paths import unknown_field_message
 from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.settings import get_settings
 
@@ -65,9 +66,39 @@ def _preset_overrides(name: Any) -> dict[str, Any]:
 
 
 class Strict(BaseModel):
-    """Base: unknown fields and NaN/Infinity are refused."""
+    """Base: unknown fields and NaN/Infinity are refused; an unknown field's error names the
+    closest valid one."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _name_unknown_fields(cls, data: Any, handler: ModelWrapValidatorHandler) -> Any:
+        try:
+            return handler(data)
+        except ValidationError as error:
+            items = error.errors(include_url=False)
+            if not any(_unknown_here(item) for item in items):
+                raise
+            rewritten = [
+                _suggesting(cls, item) if _unknown_here(item) else _kept(item) for item in items
+            ]
+            raise ValidationError.from_exception_data(error.title, rewritten) from None
+
+
+def _unknown_here(item: Any) -> bool:
+    """An unknown field of the model being validated itself (nested ones are named there)."""
+    return item["type"] == "extra_forbidden" and len(item["loc"]) == 1
+
+
+def _suggesting(model: type[BaseModel], item: Any) -> InitErrorDetails:
+    message = unknown_field_message(str(item["loc"][0]), model.model_fields)
+    return field_error(item["loc"], "extra_forbidden", message, item["input"])
+
+
+def _kept(item: Any) -> InitErrorDetails:
+    kind = PydanticCustomError(item["type"], item["msg"], item.get("ctx"))
+    return InitErrorDetails(type=kind, loc=item["loc"], input=item["input"])
 
 
 # Positive, and no smaller than a gram or a millimetre: below that the model means nothing.

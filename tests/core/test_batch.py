@@ -80,3 +80,51 @@ def test_get_path_reads_what_set_path_writes():
     set_path(tree, "controller.beta[1]", 5.0)
     assert get_path(tree, "controller.beta[1]") == 5.0
     assert get_path(tree, "plant.cart_mass") is None
+
+
+def test_a_runs_preset_is_its_starting_point_with_its_other_fields_over_it():
+    batch = BatchRequest(
+        base={"preset": "scenario-1", "duration": 5.0},
+        runs=[{}, {"preset": "paper-gains"}, {"preset": "lqr-baseline", "controller.r": 0.1}],
+    )
+    same, paper, lqr = (request for _, request in batch.expand())
+    assert same.controller.beta == [0.65, 0.23, 1.26, 97.0]
+    assert paper.preset == "paper-gains" and paper.controller.beta == [13.0, 12.0, 11.0, 20.0]
+    assert paper.duration == 5.0  # the base's own fields still lie over the run's preset
+    assert (lqr.controller.kind, lqr.controller.r) == ("lqr", 0.1)
+    result = evaluate(batch)
+    assert [run.status for run in result.runs] == ["completed", "diverged", "completed"]
+    assert result.runs[1].metrics == simulate({"preset": "paper-gains", "duration": 5.0}).metrics
+
+
+def test_a_grid_over_presets_runs_each_preset():
+    batch = BatchRequest(base={"duration": 1.0}, grid={"preset": ["scenario-2", "lqr-baseline"]})
+    disturbed, lqr = (request for _, request in batch.expand())
+    assert disturbed.disturbance.kind == "sine" and lqr.controller.kind == "lqr"
+    assert disturbed.duration == lqr.duration == 1.0
+
+
+def test_an_unknown_preset_in_a_run_is_located():
+    batch = BatchRequest(base={}, runs=[{}, {"preset": "scenario-9"}])
+    with pytest.raises(ValidationError) as caught:
+        batch.expand()
+    (error,) = caught.value.errors()
+    assert (error["loc"], error["type"]) == (("runs", 1, "preset"), "unknown_preset")
+
+
+@pytest.mark.parametrize(
+    ("path", "suggestion"),
+    [
+        ("controller.betta[0]", "controller.beta[0]"),
+        ("controler.gamma", "controller.gamma"),
+        ("initial_state.tehta", "initial_state.theta"),
+    ],
+)
+def test_a_mistyped_grid_path_names_the_closest_field(path, suggestion):
+    batch = BatchRequest(base={}, grid={path: [1.0]})
+    with pytest.raises(ValidationError) as caught:
+        batch.expand()
+    (error,) = caught.value.errors()
+    assert error["type"] == "bad_path"
+    assert error["msg"].endswith(f"did you mean {suggestion}?")
+    assert "out of range" not in error["msg"]

@@ -64,3 +64,43 @@ def test_unknown_output_format_is_refused(tmp_path, capsys):
 def test_presets_lists_them(capsys):
     assert main(["presets"]) == 0
     assert "paper-gains" in capsys.readouterr().out
+
+
+def test_a_set_value_that_is_not_valid_json_says_so_and_where(capsys):
+    assert main(["simulate", "--set", "controller.beta=[1,2,3"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (
+        "cartpole-ftc: error: --set controller.beta: '[1,2,3' is not valid JSON: "
+        "Expecting ',' delimiter at character 7"
+    )
+
+
+def test_a_bare_word_is_still_a_string(capsys):
+    code = main(["simulate", "--set", "controller.kind=lqr", "--set", "duration=0.1"])
+    assert code == 0
+
+
+def test_an_unknown_field_suggests_the_closest(capsys):
+    assert main(["simulate", "--set", "controller.betta=[1,2,3,4]"]) == 2
+    assert "did you mean controller.beta?" in capsys.readouterr().err
+    assert main(["simulate", "--set", "controller.betta[0]=1"]) == 2
+    assert "did you mean controller.beta[0]?" in capsys.readouterr().err
+
+
+def test_a_bad_out_is_refused_before_the_run(tmp_path, capsys, monkeypatch):
+    ran = []
+    monkeypatch.setattr("cartpole_ftc.cli.simulate", lambda request: ran.append(request))
+    assert main(["simulate", "--out", str(tmp_path / "run.xlsx")]) == 2
+    assert main(["simulate", "--out", str(tmp_path / "missing" / "run.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "must end in .json or .csv" in err and "does not exist" in err
+    assert ran == []
+
+
+def test_check_exits_1_unless_the_run_converged(capsys):
+    assert main(["simulate", "--preset", "paper-gains", "--check"]) == 1
+    assert "check failed: the run diverged" in capsys.readouterr().err
+    assert main(["simulate", "--preset", "scenario-1", "--set", "duration=2", "--check"]) == 1
+    assert "the run completed, not converged" in capsys.readouterr().err
+    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=12", "--check"]) == 0
+    assert capsys.readouterr().out.startswith("status: converged")

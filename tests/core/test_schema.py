@@ -92,3 +92,31 @@ def test_the_limits_are_in_the_json_schema():
     schema = SimulationRequest.model_json_schema()
     duration = schema["properties"]["duration"]
     assert duration["maximum"] == 600.0 and "s" in duration["description"]
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"controler": {}}, "unknown field 'controler'; did you mean 'controller'?"),
+        (
+            {"plant": {"pole_lenght": 1.0}},
+            "unknown field 'pole_lenght'; did you mean 'pole_length'?",
+        ),
+        ({"disturbance": {"ampl": 1}}, "unknown field 'ampl'; did you mean 'amplitude'?"),
+    ],
+)
+def test_an_unknown_field_is_refused_with_the_closest_name(data, message):
+    errors = [e for e in refusal(data) if e["type"] == "extra_forbidden"]
+    assert [e["msg"] for e in errors] == [message]
+
+
+def test_an_unknown_field_with_no_close_name_lists_the_fields():
+    (error,) = refusal({"initial_state": {"colour": "red"}})
+    assert error["msg"] == "unknown field 'colour'; the fields here are x, x_dot, theta, theta_dot"
+
+
+def test_other_errors_beside_an_unknown_field_keep_their_rule_and_context():
+    errors = {e["loc"]: e for e in refusal({"colour": "red", "duration": -1.0})}
+    assert errors[("duration",)]["type"] == "greater_than"
+    assert errors[("duration",)]["ctx"] == {"gt": 0.0}
+    assert errors[("duration",)]["msg"] == "Input should be greater than 0"

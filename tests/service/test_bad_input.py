@@ -326,8 +326,33 @@ async def test_a_body_over_the_size_limit_is_refused_413(client: httpx.AsyncClie
     assert response.status_code == 413
 
 
-async def test_a_wrong_content_type_is_refused(client: httpx.AsyncClient) -> None:
-    response = await client.post(
-        "/api/simulate", content="{}", headers={"content-type": "text/plain"}
+@pytest.mark.parametrize("path", ["/api/simulate", "/api/batch"])
+@pytest.mark.parametrize("content_type", ["text/plain", "application/x-www-form-urlencoded", None])
+async def test_a_body_that_is_not_sent_as_json_is_refused_415_saying_so(
+    client: httpx.AsyncClient, path: str, content_type: str | None
+) -> None:
+    headers = {"content-type": content_type} if content_type else {}
+    response = await client.post(path, content='{"runs": [{}]}', headers=headers)
+    assert response.status_code == 415
+    error = refused_at(response.json()["detail"], "header.content-type", "unsupported_media_type")
+    assert "Content-Type: application/json" in error["msg"]
+    assert (repr(content_type) if content_type else "none") in error["msg"]
+
+
+async def test_a_json_media_type_with_a_charset_is_json(client: httpx.AsyncClient) -> None:
+    headers = {"content-type": "application/json; charset=utf-8"}
+    response = await client.post("/api/simulate", content='{"duration": 0.1}', headers=headers)
+    assert response.status_code == 200
+
+
+async def test_unknown_fields_are_answered_with_the_closest_name(
+    client: httpx.AsyncClient,
+) -> None:
+    response = await client.post("/api/simulate", json={"controller": {"betta": [1, 2, 3, 4]}})
+    error = refused_at(response.json()["detail"], "body.controller.betta", "extra_forbidden")
+    assert error["msg"] == "unknown field 'betta'; did you mean 'beta'?"
+    response = await client.post("/api/batch", json={"grid": {"controller.betta[0]": [1, 2]}})
+    error = refused_at(
+        response.json()["detail"], ["body", "grid", 0, "controller.betta[0]"], "bad_path"
     )
-    assert response.status_code == 422
+    assert error["msg"] == "unknown field 'betta'; did you mean controller.beta[0]?"

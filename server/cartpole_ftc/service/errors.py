@@ -86,8 +86,24 @@ def echo(value: Any, depth: int = 0) -> Any:
     return echo(str(value), depth)
 
 
-async def _invalid_request(_: Request, exc: RequestValidationError) -> JSONResponse:
-    return JSONResponse({"detail": detail(exc.errors())}, status_code=422)
+async def _invalid_request(request: Request, exc: RequestValidationError) -> JSONResponse:
+    errors = exc.errors()
+    sent = request.headers.get("content-type")
+    unread = [e for e in errors if tuple(e.get("loc", ())) == ("body",) and e["type"] != "missing"]
+    if unread and not is_json(sent):
+        # Without the JSON media type the body was read as bytes, not parsed: say why.
+        got = f"{sent!r}" if sent else "none"
+        message = f"the body must be JSON sent with Content-Type: application/json (got {got})"
+        return refusal(415, ("header", "content-type"), "unsupported_media_type", message)
+    return JSONResponse({"detail": detail(errors)}, status_code=422)
+
+
+def is_json(content_type: str | None) -> bool:
+    """Whether a Content-Type header names JSON (application/json or application/*+json)."""
+    media = (content_type or "").split(";")[0].strip().lower()
+    return media == "application/json" or (
+        media.startswith("application/") and media.endswith("+json")
+    )
 
 
 async def _http_error(request: Request, exc: HTTPException) -> Any:

@@ -22,3 +22,9 @@ TOO_LARGE: dict[int | str, dict[str, Any]] = {
         "content": {"application/json": {"schema": {"type": "object"}}},
     }
 }
+NOT_JSON: dict[int | str, dict[str, Any]] = {
+    415: {
+        "description": "the body was not sent with Content-Type: application/json",
+        "content": {"application/json": {"schema": _DETAIL}},
+    }
+}

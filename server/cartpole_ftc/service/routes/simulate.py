@@ -10,7 +10,7 @@ from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import SimulationRequest, SimulationResult
 from cartpole_ftc.service.deps import Jobs
-from cartpole_ftc.service.openapi import BUSY, TOO_LARGE
+from cartpole_ftc.service.openapi import BUSY, NOT_JSON, TOO_LARGE
 
 router = APIRouter(prefix="/api", tags=["simulate"])
 
@@ -29,7 +29,7 @@ CSV_RESPONSE = {
 @router.post(
     "/simulate",
     response_model=SimulationResult,
-    responses={200: CSV_RESPONSE, **BUSY, **TOO_LARGE},
+    responses={200: CSV_RESPONSE, **BUSY, **TOO_LARGE, **NOT_JSON},
 )
 async def simulate_run(
     request: SimulationRequest,
