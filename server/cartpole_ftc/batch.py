@@ -120,18 +120,20 @@ _BASE_PRESET = object()  # the key of a run that keeps the base's preset
 class RunSummary(Strict):
     """One run of a batch: what it changed, how it ended, its metrics."""
 
-    overrides: Overrides
-    status: str
-    reason: str | None
-    metrics: Metrics
-    trajectory: Trajectory | None = None
+    overrides: Overrides = Field(description="the run's overrides of the base, as given")
+    status: str = Field(description="converged, completed or diverged, as for one run")
+    reason: str | None = Field(description="why the run diverged, in words; null otherwise")
+    metrics: Metrics = Field(description="summary numbers of the run")
+    trajectory: Trajectory | None = Field(
+        None, description="the samples, with include_trajectories; null otherwise"
+    )
 
 
 class BatchResult(Strict):
     """The runs of a batch, in the order they were given."""
 
-    count: int
-    runs: list[RunSummary]
+    count: int = Field(description="number of runs")
+    runs: list[RunSummary] = Field(description="one summary per run, in the order given")
 
 
 def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any]:

@@ -208,13 +208,19 @@ class SimulationRequest(Strict):
     """
 
     preset: str | None = Field(None, description="name of a preset to start from")
-    plant: Plant = Field(default_factory=Plant)
+    plant: Plant = Field(default_factory=Plant, description="the true cart–pole (8.71), SI units")
     model: NominalModel | None = Field(
         None, description="the controller's nominal model; null means it equals the plant"
     )
-    controller: Controller = Field(default_factory=Controller)
-    initial_state: InitialState = Field(default_factory=InitialState)
-    disturbance: Disturbance = Field(default_factory=Disturbance)
+    controller: Controller = Field(
+        default_factory=Controller, description="the control law, its gains and u_max"
+    )
+    initial_state: InitialState = Field(
+        default_factory=InitialState, description="the state at t = 0 (m, m/s, rad, rad/s)"
+    )
+    disturbance: Disturbance = Field(
+        default_factory=Disturbance, description="an external force on the cart, N, in a window"
+    )
     duration: float = Field(40.0, gt=0, le=MAX_DURATION, description="simulated time, s")
     control_period: float = Field(
         0.001,
@@ -398,17 +404,17 @@ class Trajectory(Strict):
     applied over [t_k, t_k + Ts). z1..z4 (8.73) use the nominal l; they are null where
     |θ| ≥ π/2, outside the transform's domain."""
 
-    t: list[float]
-    x: list[float]
-    x_dot: list[float]
-    theta: list[float]
-    theta_dot: list[float]
-    z1: list[float | None]
-    z2: list[float | None]
-    z3: list[float | None]
-    z4: list[float | None]
-    u: list[float]
-    g_hat: list[float]
+    t: list[float] = Field(description="sample times t_k, every output_period from 0, s")
+    x: list[float] = Field(description="cart position x, m")
+    x_dot: list[float] = Field(description="cart velocity ẋ, m/s")
+    theta: list[float] = Field(description="pole angle θ from upright, rad")
+    theta_dot: list[float] = Field(description="pole angular velocity θ̇, rad/s")
+    z1: list[float | None] = Field(description="z1 = x + l·ln(sec θ + tan θ) (8.73), m")
+    z2: list[float | None] = Field(description="z2 = ẋ + l·θ̇·sec θ (8.73), m/s")
+    z3: list[float | None] = Field(description="z3 = θ (8.73), rad")
+    z4: list[float | None] = Field(description="z4 = θ̇ (8.73), rad/s")
+    u: list[float] = Field(description="the controller's force on the cart over [t_k, t_k + Ts), N")
+    g_hat: list[float] = Field(description="adaptive gain Ĝ (8.65) at t_k, N")
 
 
 class SimulationResult(Strict):
@@ -419,7 +425,7 @@ class SimulationResult(Strict):
     )
     reason: str | None = Field(description="why the run diverged, in words")
     t_end: float = Field(description="time of the last sample, s")
-    metrics: Metrics
-    trajectory: Trajectory
+    metrics: Metrics = Field(description="summary numbers of the run")
+    trajectory: Trajectory = Field(description="the samples, column-wise")
     request: SimulationRequest = Field(description="the fully resolved request")
     version: str = Field(description="version of cartpole-ftc that computed this")

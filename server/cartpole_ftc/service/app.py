@@ -15,7 +15,7 @@ from fastapi import APIRouter, FastAPI
 from fastapi_offline import FastAPIOffline
 
 import cartpole_ftc
-from cartpole_ftc.service import errors
+from cartpole_ftc.service import errors, openapi
 from cartpole_ftc.service.jobs import JobPool
 from cartpole_ftc.service.routes import batch, health, presets, simulate, stream
 from cartpole_ftc.service.streaming import StreamRegistry
@@ -65,6 +65,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
     )
     app.state.settings = settings
     errors.install(app)
+    openapi.install(app)
     for router in routers:
         app.include_router(router)
     return app

@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Response
+from typing import Annotated
+
+from fastapi import APIRouter, Body, Response
 
 from cartpole_ftc.batch import BatchRequest, BatchResult
+from cartpole_ftc.service import examples
 from cartpole_ftc.service.batches import run_batch
 from cartpole_ftc.service.deps import Jobs, Limits
 from cartpole_ftc.service.openapi import BUSY, NOT_JSON, TOO_LARGE
 
 router = APIRouter(prefix="/api", tags=["batch"])
 
+Batch = Annotated[BatchRequest, Body(openapi_examples=examples.BATCH)]
+
 
 @router.post("/batch", response_model=BatchResult, responses={**BUSY, **TOO_LARGE, **NOT_JSON})
-async def batch(body: BatchRequest, jobs: Jobs, limits: Limits) -> Response:
+async def batch(body: Batch, jobs: Jobs, limits: Limits) -> Response:
     """Run a base request with each run's overrides, or over a grid's cartesian product."""
     return Response(await run_batch(body, jobs, limits), media_type="application/json")

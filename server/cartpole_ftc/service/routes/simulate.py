@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Query, Response
+from fastapi import APIRouter, Body, Query, Response
 
 from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import SimulationRequest, SimulationResult
+from cartpole_ftc.service import examples
 from cartpole_ftc.service.deps import Jobs
 from cartpole_ftc.service.openapi import BUSY, NOT_JSON, TOO_LARGE
 
@@ -16,8 +17,14 @@ router = APIRouter(prefix="/api", tags=["simulate"])
 
 Format = Literal["json", "csv"]
 FormatQuery = Annotated[
-    Format, Query(alias="format", description="json: the result; csv: its trajectory as CSV")
+    Format,
+    Query(
+        alias="format",
+        description="json: the result; csv: its trajectory as CSV",
+        openapi_examples=examples.FORMAT,
+    ),
 ]
+RequestBody = Annotated[SimulationRequest, Body(openapi_examples=examples.SIMULATE)]
 MEDIA_TYPES = {"json": "application/json", "csv": "text/csv; charset=utf-8"}
 CSV_RESPONSE = {
     "description": "with ?format=csv: a # block of metadata (status, version, metrics, the "
@@ -32,7 +39,7 @@ CSV_RESPONSE = {
     responses={200: CSV_RESPONSE, **BUSY, **TOO_LARGE, **NOT_JSON},
 )
 async def simulate_run(
-    request: SimulationRequest,
+    request: RequestBody,
     jobs: Jobs,
     fmt: FormatQuery = "json",
 ) -> Response:
