@@ -7,7 +7,11 @@ Needs the test extra (Playwright's Python package) and Debian's Chromium at
 - the time from a click on Run to the first motion of the cart in the 3D scene (goal
   ≤ 100 ms), median of several clicks;
 - the pose and chart update rates while a 40 s run plays at 8× (goals ~60 Hz, 10–15 Hz),
-  the largest chart update and the bytes per second sent to the browser.
+  the largest chart update and the bytes per second sent to the browser;
+- the time from a click on Kick → (playback paused) to the first changed cart pose in the
+  scene (goal ≤ 100 ms): the click re-simulates the run with the kick and plays on;
+- what a reference run costs each chart update: the server's time to compute and send
+  one update of every chart, and its bytes, without and with the LQR reference overlaid.
 
 The browser tests use the same probes to check the behaviour (the cart moves, charts are
 decimated and slower than poses) without asserting on wall time.
@@ -39,13 +43,14 @@ CART_X = (
     " return pose && pose.position ? pose.position[0] : null; }"
 )
 
-# Clicks Run and resolves with the ms until the scene's cart pose first changes (null if it
-# has not after 5 s); polled at every animation frame, as the user would see it.
-FIRST_MOTION = """() => new Promise((resolve) => {
+# Clicks a button (Run unless named) and resolves with the ms until the scene's cart pose
+# first changes (null if it has not after 5 s); polled at every animation frame, as the
+# user would see it.
+FIRST_MOTION = """(name) => new Promise((resolve) => {
     const read = READ_CART_X;
     const start = read();
     const button = [...document.querySelectorAll('button')]
-        .find((b) => b.textContent.trim() === 'Run');
+        .find((b) => b.textContent.trim() === (name ?? 'Run'));
     const clicked = performance.now();
     button.click();
     const poll = () => {
@@ -81,6 +86,42 @@ def first_motion_ms(page: Any, clicks: int = 3) -> list[float | None]:
     return latencies
 
 
+def kick_ms(page: Any, kicks: int = 3) -> list[float | None]:
+    """For each of ``kicks``: play, pause, then ms from a click on Kick → to the first
+    changed cart pose (the kicked run, re-simulated, plays on)."""
+    latencies = []
+    for _ in range(kicks):
+        page.get_by_role("button", name="Reset").click()
+        page.get_by_role("button", name="Run").click()
+        page.wait_for_timeout(700)
+        page.get_by_role("button", name="Pause").click()
+        page.wait_for_timeout(500)
+        latencies.append(page.evaluate(FIRST_MOTION, "Kick →"))
+    return latencies
+
+
+@dataclass(frozen=True)
+class ChartCost:
+    """Server time (s) and bytes of one update of every chart, mean over a run."""
+
+    seconds: float
+    bytes: float
+
+
+def chart_cost(app: FastAPI, page: Any, seconds: float = 4.0) -> ChartCost:
+    """Play the current settings at 8× for ``seconds`` and average the chart updates."""
+    page.get_by_role("button", name="Run").click()
+    page.wait_for_timeout(seconds * 1000)
+    stats = newest_stats(app)
+    return ChartCost(statistics.mean(stats.chart_seconds), statistics.mean(stats.chart_bytes))
+
+
+def newest_stats(app: FastAPI) -> Any:
+    """The stats of the tab whose run started last."""
+    sessions = list(app.state.viewer_sessions.open.values())
+    return max(sessions, key=lambda s: s.stats.run_clicked).stats
+
+
 def measure_playback(app: FastAPI, page: Any, seconds: float = 5.5) -> Playback:
     """Play the current preset at 8× for ``seconds`` of wall time and count what was sent."""
     received: list[int] = []
@@ -95,8 +136,7 @@ def measure_playback(app: FastAPI, page: Any, seconds: float = 5.5) -> Playback:
     received.clear()
     page.get_by_role("button", name="Run").click()
     page.wait_for_timeout(seconds * 1000)
-    sessions = list(app.state.viewer_sessions.open.values())
-    stats = max(sessions, key=lambda s: s.stats.run_clicked).stats
+    stats = newest_stats(app)
     return Playback(
         pose_rate=stats.rate(stats.frames),
         chart_rate=stats.rate(stats.charts),
@@ -136,6 +176,26 @@ def main(argv: list[str] | None = None) -> None:
             f"{played.chart_rate:.1f} Hz [10-15], largest chart update "
             f"{played.largest_chart_update / 1e3:.0f} kB, "
             f"{played.bytes_per_second / 1e6:.2f} MB/s to the browser"
+        )
+        bare = chart_cost(app, page)
+        page.get_by_role("button", name="Compare with LQR").click()
+        page.wait_for_timeout(500)
+        overlaid = chart_cost(app, page)
+        print(
+            f"one update of every chart: {bare.seconds * 1e3:.2f} ms, {bare.bytes / 1e3:.0f} kB"
+            f" alone; {overlaid.seconds * 1e3:.2f} ms, {overlaid.bytes / 1e3:.0f} kB with the "
+            f"reference overlaid (+{(overlaid.seconds - bare.seconds) * 1e3:.2f} ms, "
+            f"+{(overlaid.bytes - bare.bytes) / 1e3:.0f} kB)"
+        )
+        page.get_by_label("Speed", exact=True).click()
+        page.get_by_role("option", name="1×", exact=True).click()
+        kicked = [ms for ms in kick_ms(page, args.clicks) if ms is not None]
+        server = newest_stats(app).first_kicked_pose
+        print(
+            f"Kick click to first changed cart pose: median {statistics.median(kicked):.0f} ms, "
+            f"max {max(kicked):.0f} ms over {len(kicked)} kicks   [goal <= 100 ms]; "
+            f"on the server, click to the kicked run's first new pose "
+            f"{(server or 0) * 1e3:.1f} ms"
         )
         browser.close()
 

@@ -9,6 +9,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
+SHORT_RUN = 1.0  # s: a run that ends sooner is played in slow motion
+SHORT_RUN_WALL = 4.0  # s of wall time a short run takes to play at least
+
+
+def playback_speed(chosen: float, end: float) -> float:
+    """The speed to play a run ending at ``end`` s: the ``chosen`` one, or slow enough that
+    a run shorter than SHORT_RUN (a divergence in a few frames) lasts SHORT_RUN_WALL."""
+    if 0.0 < end < SHORT_RUN:
+        return min(chosen, end / SHORT_RUN_WALL)
+    return chosen
 
 
 @dataclass
@@ -30,6 +40,12 @@ class Clock:
         self.end = max(0.0, end)
         self.t = 0.0
         self.playing = True
+
+    def load(self, end: float) -> None:
+        """A run that ends at ``end`` s is shown at t = 0, not playing; the slider spans it."""
+        self.end = max(0.0, end)
+        self.t = 0.0
+        self.playing = False
 
     def stop(self) -> None:
         """Back to t = 0, not playing (the Reset button)."""

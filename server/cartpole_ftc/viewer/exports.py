@@ -58,8 +58,8 @@ def file_stem(request: dict[str, Any]) -> str:
     return f"cartpole-{preset}" + ("-custom" if changed else "")
 
 
-def copyable(title: str, text: str, rows: int, test_id: str) -> str:
-    """A read-only text area with the text and a Copy button under it."""
+def copyable(title: str, text: str, rows: int, test_id: str, button: str = "Copy") -> str:
+    """A read-only text area with the text and a Copy button (labelled ``button``) under it."""
     return (
         f'<div style="margin:0 0 8px 0"><div style="font-size:12px;color:#555">{title}</div>'
         f'<textarea readonly rows="{rows}" data-testid="{test_id}" '
@@ -67,7 +67,8 @@ def copyable(title: str, text: str, rows: int, test_id: str) -> str:
         'resize:vertical;white-space:pre;overflow:auto">'
         f"{html.escape(text)}</textarea>"
         f'<button type="button" onclick="{html.escape(_COPY)}" '
-        'style="font-size:12px;padding:2px 10px;margin-top:2px;cursor:pointer">Copy</button>'
+        'style="font-size:12px;padding:2px 10px;margin-top:2px;cursor:pointer">'
+        f"{html.escape(button)}</button>"
         "</div>"
     )
 

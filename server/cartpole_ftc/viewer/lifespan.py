@@ -12,7 +12,7 @@ import contextlib
 import io
 import threading
 import warnings
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Mapping
 from contextlib import asynccontextmanager
 
 import viser
@@ -20,8 +20,14 @@ from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.address import css_width
 from cartpole_ftc.viewer.events import close_lane
-from cartpole_ftc.viewer.relay import FORWARDED_HOST, FORWARDED_PROTO
+from cartpole_ftc.viewer.relay import (
+    FORWARDED_HOST,
+    FORWARDED_PAGE,
+    FORWARDED_PROTO,
+    FORWARDED_WIDTH,
+)
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA
 from cartpole_ftc.viewer.session import Session
 
@@ -48,7 +54,13 @@ class Sessions:
 
     def connect(self, client: viser.ClientHandle) -> None:
         """Build a new tab's private page and start its threads."""
-        session = Session(client, self.origin_of(client.client_id))
+        headers = self.headers_of(client.client_id)
+        session = Session(
+            client,
+            self.origin_of(client.client_id),
+            headers.get(FORWARDED_PAGE, ""),
+            css_width(headers.get(FORWARDED_WIDTH)),
+        )
         with self.lock:
             if client.client_id in self.gone:
                 self.gone.discard(client.client_id)
@@ -75,19 +87,19 @@ class Sessions:
 
     def origin_of(self, client_id: int) -> str:
         """The origin the tab's browser used (``http://host:port``), from the headers the
-        relay forwards, for the ``curl`` commands it shows.
-
-        viser does not expose a client's handshake, so this reads its connection table;
-        viser is pinned to one version.
-        """
-        connections = getattr(self.server._websock_server, "_live_connections", {})
-        connection = connections.get(client_id)
-        request = getattr(connection, "request", None)
-        if request is None:
-            return FALLBACK_ORIGIN
-        host = request.headers.get(FORWARDED_HOST)
-        proto = request.headers.get(FORWARDED_PROTO, "http")
+        relay forwards, for the ``curl`` commands it shows."""
+        headers = self.headers_of(client_id)
+        host = headers.get(FORWARDED_HOST)
+        proto = headers.get(FORWARDED_PROTO, "http")
         return f"{proto}://{host}" if host else FALLBACK_ORIGIN
+
+    def headers_of(self, client_id: int) -> Mapping[str, str]:
+        """The headers of a tab's websocket handshake as the relay sent them; empty if
+        unknown. viser does not expose them, so this reads its connection table; viser is
+        pinned to one version."""
+        connections = getattr(self.server._websock_server, "_live_connections", {})
+        request = getattr(connections.get(client_id), "request", None)
+        return request.headers if request is not None else {}
 
 
 def start_viser() -> viser.ViserServer:

@@ -23,10 +23,15 @@ def final_outcome(run: Run) -> str:
     )
 
 
-def playing(t: float, end: float, paused: bool = False) -> str:
-    """The status line while a run plays or is paused."""
+def playing(t: float, end: float, paused: bool = False, slow: float | None = None) -> str:
+    """The status line while a run plays or is paused; ``slow`` names the speed of a short
+    run played in slow motion."""
     state = "paused" if paused else "running"
-    return f"**Outcome:** {state} — t = {t:.2f} s of {end:.2f} s."
+    digits = 2 if end >= 1 else 3
+    line = f"**Outcome:** {state} — t = {t:.{digits}f} s of {end:.{digits}f} s"
+    if slow is not None:
+        line += f", in slow motion ({slow:.2g}×: the run is shorter than a second)"
+    return line + "."
 
 
 READY = "**Outcome:** press **Run** to play these settings."

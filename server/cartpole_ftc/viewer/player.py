@@ -64,11 +64,11 @@ class Player:
         """Label the pause button for what it will do next."""
         self.transport.options = ("Resume" if paused else "Pause", "Reset")
 
-    def set_range(self, end: float, step: float) -> None:
-        """Let the slider span a run of ``end`` s sampled every ``step`` s."""
-        self.time.value = 0.0
+    def set_range(self, end: float, step: float, t: float = 0.0) -> None:
+        """Let the slider span a run of ``end`` s sampled every ``step`` s, standing at ``t``."""
         self.time.step = step
         self.time.max = max(end, step)
+        self.time.value = min(t, self.time.max)
 
     def set_enabled(self, enabled: bool) -> None:
         """Run is disabled while an input is invalid."""

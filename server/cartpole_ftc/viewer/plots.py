@@ -1,42 +1,72 @@
-"""Live uPlot charts of one tab: x and θ, z1..z4, u and d, Ĝ; and the preview of x and θ.
+"""Live uPlot charts of one tab: x and θ, z1..z4, u, d, Ĝ; the preview of x and θ.
 
 The live charts grow with playback: each update sends the samples up to the playback time,
-decimated by min/max buckets to at most ``MAX_POINTS`` points per chart, so every peak of
-a chattering force survives. Bucket edges are fixed for a whole run, so a chart does not
-shimmer as it grows. Time is in s; every axis names its unit.
+decimated by min/max buckets to at most ``MAX_POINTS`` points per chart, so every peak
+survives. Bucket edges are fixed for a whole run, so a chart does not shimmer as it grows.
+u is drawn as its envelope over each output bin (the core's ``u_min`` and ``u_max``), so a
+force that alternates every control period shows as a band, not as an aliased constant.
+Every y axis is fixed for the run by :mod:`cartpole_ftc.viewer.ticks`. While the tab has a
+reference run, each line gets a dashed grey twin that draws the reference on the same axes.
+Time is in s; every axis names its unit.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 from viser import GuiApi, GuiUplotHandle, uplot
 
+from cartpole_ftc.viewer import ticks
 from cartpole_ftc.viewer.recording import Recording
 
 MAX_POINTS = 1200
 CHART_HEIGHT = 150  # px
+PADDING = (12, 6, 0, 0)  # px top, right, bottom, left: room for the top tick's label
+REFERENCE_COLOUR = "#868e96"
+REFERENCE_DASH = (6.0, 4.0)
+LINEAR, SYMMETRIC, LOG = "linear", "symmetric", "log"
 
 
 @dataclass(frozen=True)
 class Line:
-    """One plotted series: a column of the recording (``d`` is the disturbance)."""
+    """One plotted series: a column of the recording, or a value ``derive``d from it."""
 
     column: str
     label: str
     color: str
     scale: str
+    derive: Callable[[Recording], np.ndarray] | None = None
+    width: float = 1.5
+    points: bool = False  # draw markers, not a line (a single marked instant)
+    referenced: bool = True  # overlaid by the reference's own values
+
+    def values(self, recording: Recording) -> np.ndarray:
+        """The series over every sample of ``recording``."""
+        if self.derive is not None:
+            return self.derive(recording)
+        if self.column == "d":
+            return recording.disturbance
+        return recording.column(self.column)
 
 
 @dataclass(frozen=True)
 class Chart:
-    """A chart: its title, its lines and the label of each y scale, in order."""
+    """A chart: its title, lines, y scales as (scale, axis label), how its axes are fitted
+    (LINEAR: to the data; SYMMETRIC: about a shared zero; LOG: decades) and its bands
+    (pairs of line indices whose area between is filled)."""
 
     title: str
     lines: tuple[Line, ...]
-    axes: tuple[tuple[str, str], ...]  # (scale, axis label)
+    axes: tuple[tuple[str, str], ...]
+    fit: str = LINEAR
+    bands: tuple[tuple[int, int], ...] = field(default=())
+
+
+def _external(recording: Recording) -> np.ndarray:
+    return recording.disturbance
 
 
 X_THETA = Chart(
@@ -46,6 +76,16 @@ X_THETA = Chart(
         Line("theta", "θ (rad)", "#e8590c", "rad"),
     ),
     (("m", "x (m)"), ("rad", "θ (rad)")),
+    fit=SYMMETRIC,
+)
+U_ENVELOPE = Chart(
+    "Control force u: least and greatest in each sample bin",
+    (
+        Line("u_max", "u max (N)", "#f08c00", "N", width=1.0),
+        Line("u_min", "u min (N)", "#e67700", "N", width=1.0),
+    ),
+    (("N", "u (N)"),),
+    bands=((0, 1),),
 )
 CHARTS = (
     X_THETA,
@@ -59,16 +99,14 @@ CHARTS = (
         ),
         (("z", "z (SI)"),),
     ),
+    U_ENVELOPE,
     Chart(
-        "Force on the cart: control u and disturbance d",
-        (
-            Line("u", "u (N)", "#f08c00", "N"),
-            Line("d", "d (N)", "#7048e8", "N"),
-        ),
-        (("N", "u, d (N)"),),
+        "Disturbance and kicks d on the cart",
+        (Line("d", "d (N)", "#7048e8", "N", derive=_external),),
+        (("N", "d (N)"),),
     ),
     Chart(
-        "Adaptive gain Ĝ (8.65)",
+        "Adaptive gain Ĝ (8.65), on its own range",
         (Line("g_hat", "Ĝ (N)", "#2f9e44", "N"),),
         (("N", "Ĝ (N)"),),
     ),
@@ -80,6 +118,7 @@ PREVIEW = Chart(
         Line("theta", "θ (rad)", "#ffa94d", "rad"),
     ),
     (("m", "x (m)"), ("rad", "θ (rad)")),
+    fit=SYMMETRIC,
 )
 
 
@@ -117,21 +156,33 @@ def decimate(values: np.ndarray, width: int) -> np.ndarray:
     return np.unique(np.minimum(keep, rows - 1))
 
 
-def chart_values(recording: Recording, chart: Chart) -> np.ndarray:
-    """The columns a chart shows, shape (rows, lines)."""
-    return np.column_stack(
-        [
-            recording.disturbance if line.column == "d" else recording.column(line.column)
+def resampled(reference: Recording, times: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """A reference series (sampled at ``reference.t``) at ``times``; NaN after its end."""
+    return np.interp(times, reference.t, values, right=np.nan)
+
+
+def chart_values(
+    recording: Recording, chart: Chart, reference: Recording | None = None
+) -> np.ndarray:
+    """The values a chart shows at the run's samples, shape (rows, series): its lines, then
+    the reference's twins of the lines it overlays."""
+    columns = [line.values(recording) for line in chart.lines]
+    if reference is not None:
+        columns += [
+            resampled(reference, recording.t, line.values(reference))
             for line in chart.lines
+            if line.referenced
         ]
-    )
+    return np.column_stack(columns)
 
 
-def chart_data(recording: Recording, chart: Chart, rows: int, width: int) -> tuple[np.ndarray, ...]:
-    """(t, series…) of the first ``rows`` samples, decimated with bucket ``width``."""
-    values = chart_values(recording, chart)[:rows]
-    keep = decimate(values, width)
-    return (recording.t[keep], *values[keep].T)
+def chart_data(
+    recording: Recording, values: np.ndarray, rows: int, width: int
+) -> tuple[np.ndarray, ...]:
+    """(t, series…) of the first ``rows`` samples of ``values``, decimated with ``width``."""
+    shown = values[:rows]
+    keep = decimate(shown, width)
+    return (recording.t[keep], *shown[keep].T)
 
 
 def time_scale(end: float) -> dict[str, uplot.Scale]:
@@ -139,58 +190,136 @@ def time_scale(end: float) -> dict[str, uplot.Scale]:
     return {"x": {"time": False, "range": (0.0, max(end, 1e-6))}}
 
 
+def series_of(chart: Chart, referenced: bool) -> tuple[uplot.Series, ...]:
+    """uPlot's series: t, the lines, and the reference's dashed grey twins if wanted."""
+    series: list[uplot.Series] = [{"label": "t (s)"}]
+    for line in chart.lines:
+        item: uplot.Series = {
+            "label": line.label,
+            "stroke": line.color,
+            "width": 0.0 if line.points else line.width,
+            "scale": line.scale,
+        }
+        if line.points:
+            item["points"] = {"show": True, "size": 9.0, "fill": line.color}
+        series.append(item)
+    if referenced:
+        series += [
+            {
+                "label": f"reference {line.label}",
+                "stroke": REFERENCE_COLOUR,
+                "width": 1.2,
+                "dash": REFERENCE_DASH,
+                "scale": line.scale,
+            }
+            for line in chart.lines
+            if line.referenced
+        ]
+    return tuple(series)
+
+
+def axis_ticks(chart: Chart, values: np.ndarray) -> list[ticks.Ticks]:
+    """Each y scale's fixed axis for ``values`` (rows, series) of ``chart``."""
+    scales = [line.scale for line in chart.lines]
+    scales += [line.scale for line in chart.lines if line.referenced]
+    scales = scales[: values.shape[1]]
+    found = []
+    for scale, _ in chart.axes:
+        mine = values[:, [i for i, s in enumerate(scales) if s == scale]]
+        if chart.fit == LOG:
+            found.append(ticks.log_ticks())
+            continue
+        fit = ticks.symmetric_range if chart.fit == SYMMETRIC else ticks.fitted_range
+        found.append(ticks.linear_ticks(*fit(mine)))
+    return found
+
+
+def scales_and_axes(
+    chart: Chart, end: float, fitted: list[ticks.Ticks]
+) -> tuple[dict[str, uplot.Scale], tuple[uplot.Axis, ...]]:
+    """uPlot's scales and axes: x over [0, end] s, each y scale fixed to its ticks."""
+    scales = time_scale(end)
+    axes: list[uplot.Axis] = [{"label": "t (s)", "labelSize": 16, "size": 34}]
+    for i, ((scale, title), found) in enumerate(zip(chart.axes, fitted, strict=True)):
+        scales[scale] = {"range": (found.low, found.high), "auto": False}
+        if chart.fit == LOG:
+            scales[scale].update({"distr": 3, "log": 10})
+        axes.append(
+            {
+                "scale": scale,
+                "label": title,
+                "side": 3 if i == 0 else 1,
+                "grid": {"show": i == 0},
+                "splits": found.splits,
+                "values": found.labels,
+                "size": found.size,
+                "labelSize": 18,
+                "labelGap": 2,
+            }
+        )
+    return scales, tuple(axes)
+
+
 def add_chart(gui: GuiApi, chart: Chart, height: int = CHART_HEIGHT) -> GuiUplotHandle:
     """A uPlot chart for ``chart`` with a single point at t = 0 until data arrives."""
     empty = tuple(np.zeros(1) for _ in range(len(chart.lines) + 1))
-    series: list[uplot.Series] = [{"label": "t (s)"}]
-    series += [
-        {"label": line.label, "stroke": line.color, "width": 1.5, "scale": line.scale}
-        for line in chart.lines
-    ]
-    axes: list[uplot.Axis] = [{"label": "t (s)", "labelSize": 16, "size": 34}]
-    axes += [
-        {
-            "scale": scale,
-            "label": label,
-            "side": 3 if i == 0 else 1,
-            "grid": {"show": i == 0},
-            "space": 18,
-            "labelSize": 18,
-        }
-        for i, (scale, label) in enumerate(chart.axes)
-    ]
+    scales, axes = scales_and_axes(chart, 1.0, axis_ticks(chart, np.zeros((1, 1))))
     return gui.add_uplot(
         empty,
-        tuple(series),
+        series_of(chart, False),
         title=chart.title,
-        scales=time_scale(1.0),
-        axes=tuple(axes),
+        scales=scales,
+        axes=axes,
+        bands=tuple({"series": (a + 1, b + 1), "fill": "#f08c0033"} for a, b in chart.bands),
         height=height,
         aspect=2.0,
+        padding=PADDING,
     )
 
 
 class ChartSet:
-    """Charts that show a recording up to a time; one tab's live plots or its preview."""
+    """Charts that show a recording up to a time, with an optional reference run; one tab's
+    live plots, its convergence view or its preview."""
 
     def __init__(self, gui: GuiApi, charts: tuple[Chart, ...], height: int = CHART_HEIGHT):
         self.charts = charts
         self.handles = [add_chart(gui, chart, height) for chart in charts]
         self.widths = [1] * len(charts)
+        self.values: list[np.ndarray] = [np.zeros((1, len(c.lines))) for c in charts]
+        self.referenced = False
 
-    def load(self, recording: Recording) -> None:
-        """Prepare for a new recording: its time axis and its bucket widths."""
+    def load(self, recording: Recording, reference: Recording | None = None) -> None:
+        """Prepare for a new recording (and reference): values, axes and bucket widths."""
         total = len(recording.t)
-        self.widths = [bucket_width(total, len(chart.lines)) for chart in self.charts]
-        for handle in self.handles:
-            handle.scales = time_scale(recording.end)
+        self.values = [chart_values(recording, chart, reference) for chart in self.charts]
+        self.widths = [bucket_width(total, v.shape[1]) for v in self.values]
+        referenced = reference is not None
+        for handle, chart, values in zip(self.handles, self.charts, self.values, strict=True):
+            scales, axes = scales_and_axes(chart, recording.end, axis_ticks(chart, values))
+            handle.scales = scales
+            handle.axes = axes
+            if referenced != self.referenced:
+                self._reseries(handle, chart, values.shape[1], referenced)
+        self.referenced = referenced
+
+    @staticmethod
+    def _reseries(handle: GuiUplotHandle, chart: Chart, count: int, referenced: bool) -> None:
+        """Add or drop the reference's twins. uPlot must never hold fewer data columns than
+        series: the columns grow before the series, and shrink after them."""
+        placeholder = tuple(np.zeros(1) for _ in range(count + 1))
+        if referenced:
+            handle.data = placeholder
+            handle.series = series_of(chart, True)
+        else:
+            handle.series = series_of(chart, False)
+            handle.data = placeholder
 
     def show(self, recording: Recording, t: float) -> int:
         """Show the samples up to ``t`` s; returns the bytes of data sent (8 per value)."""
         rows = recording.rows_until(t)
         sent = 0
-        for handle, chart, width in zip(self.handles, self.charts, self.widths, strict=True):
-            data = chart_data(recording, chart, rows, width)
+        for handle, values, width in zip(self.handles, self.values, self.widths, strict=True):
+            data = chart_data(recording, values, rows, width)
             handle.data = data
             sent += sum(column.nbytes for column in data)
         return sent

@@ -6,7 +6,8 @@ otherwise), opens the same to the viser server on 127.0.0.1 without compression 
 without a message-size limit, and forwards every message unchanged in both directions;
 close codes and reasons pass through, and when either side ends the other is closed.
 The browser's Host header travels upstream so that a tab can show commands that name
-the address its user typed.
+the address its user typed, and so do the page's address and width (cookies set by
+``web/page.js``), so that a tab opens the settings its link names.
 """
 
 from __future__ import annotations
@@ -23,6 +24,9 @@ from websockets.typing import Subprotocol
 SUBPROTOCOL_PREFIX = "viser-v"
 FORWARDED_HOST = "X-Forwarded-Host"
 FORWARDED_PROTO = "X-Forwarded-Proto"
+# The page's own address and width, from the cookies web/page.js sets (see viewer/address.py).
+FORWARDED_PAGE = "X-Cartpole-Page"
+FORWARDED_WIDTH = "X-Cartpole-Width"
 # Codes a peer may not send in a close frame (RFC 6455 §7.4.1); they become 1000 / 1011.
 _RESERVED = {1005: 1000, 1006: 1011, 1015: 1011}
 
@@ -57,6 +61,8 @@ async def relay(browser: WebSocket, port: int) -> None:
     headers = {
         FORWARDED_HOST: browser.headers.get("host", ""),
         FORWARDED_PROTO: "https" if browser.url.scheme == "wss" else "http",
+        FORWARDED_PAGE: browser.cookies.get("cartpole_page", ""),
+        FORWARDED_WIDTH: browser.cookies.get("cartpole_width", ""),
     }
     try:
         async with connect(

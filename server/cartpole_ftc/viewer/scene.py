@@ -36,14 +36,17 @@ PHONE_WIDTH = 576  # px: viser's breakpoint for its mobile layout
 FORCE_COLOUR = (240, 140, 0)
 DISTURBANCE_COLOUR = (112, 72, 232)
 CART_COLOUR = (52, 98, 178)
-POLE_COLOUR = (200, 60, 40)
+POLE_COLOUR = (214, 150, 40)
+FAILED_COLOUR = (230, 20, 20)  # the pole of a run that diverged, at its end
 
 
 def camera_pose(
-    width_px: int,
+    css_width: int,
 ) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-    """Where the camera starts for a canvas ``width_px`` wide: (position, look-at), m."""
-    return PHONE_CAMERA if 0 < width_px < PHONE_WIDTH else DESKTOP_CAMERA
+    """Where the camera starts for a window ``css_width`` CSS pixels wide (not device
+    pixels: a 390 px phone at device-pixel ratio 3 has a 1170 px canvas): (position,
+    look-at), m."""
+    return PHONE_CAMERA if 0 < css_width < PHONE_WIDTH else DESKTOP_CAMERA
 
 
 def pole_wxyz(theta: float) -> tuple[float, float, float, float]:
@@ -141,6 +144,13 @@ class CartPoleScene:
         self.clock = scene.add_label(
             "/time", "t = 0.00 s", position=(0.0, 0.0, 1.45), anchor="bottom-center"
         )
+        self.failure = scene.add_icosphere(
+            "/track/failure", radius=0.07, color=FAILED_COLOUR, opacity=0.6, visible=False
+        )
+        self.failure_label = scene.add_label(
+            "/track/failure/label", "", position=(0.0, 0.0, 0.12), anchor="bottom-center"
+        )
+        self.failed = False
         self.set_pole_length(0.5)
         self.set_rail(MIN_RAIL_HALF_LENGTH)
 
@@ -214,7 +224,27 @@ class CartPoleScene:
         self.force_scale = newtons_per_metre(float(np.abs(recording.column("u")).max()))
         self.disturbance_scale = newtons_per_metre(float(np.abs(recording.disturbance).max()))
         self.offset = 0.0
+        self.show_failure(None)
         self.show(recording.pose(0.0))
+
+    def show_failure(self, pose: Pose | None, text: str = "") -> None:
+        """Mark where a diverged run failed: the pole turns red and a red marker with
+        ``text`` sits at its tip at the last pose; None takes the cue away."""
+        failed = pose is not None
+        if failed == self.failed:
+            return
+        self.failed = failed
+        colour = FAILED_COLOUR if failed else POLE_COLOUR
+        self.rod.color = self.bob.color = colour
+        if pose is not None:
+            tip = (
+                pose.x + self.pole_length * math.sin(pose.theta),
+                0.0,
+                PIVOT + self.pole_length * math.cos(pose.theta),
+            )
+            self.failure.position = tip
+            self.failure_label.text = text
+        self.failure.visible = failed
 
     def show(self, pose: Pose) -> None:
         """Move the nodes to ``pose``; call inside the client's ``atomic()``."""

@@ -27,14 +27,20 @@ from viser import ClientHandle
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import outcome
-from cartpole_ftc.viewer.clock import Clock
+from cartpole_ftc.viewer.address import Address, requested
+from cartpole_ftc.viewer.clock import Clock, playback_speed
 from cartpole_ftc.viewer.controls import Controls, describe, preset_request, problems
+from cartpole_ftc.viewer.convergence import ConvergenceView
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.exports import Exports
+from cartpole_ftc.viewer.ghost import Ghost
+from cartpole_ftc.viewer.kicks import KickPanel, kick, with_kick
 from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
-from cartpole_ftc.viewer.recording import Recording
+from cartpole_ftc.viewer.recording import Pose, Recording
+from cartpole_ftc.viewer.reference import ReferencePanel, describe_run, lqr_request
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
 
 LOG = logging.getLogger(__name__)
@@ -53,8 +59,12 @@ class Stats:
     frames: list[float] = field(default_factory=list)
     charts: list[float] = field(default_factory=list)
     chart_bytes: list[int] = field(default_factory=list)
+    chart_seconds: list[float] = field(default_factory=list)  # server time per update
     run_clicked: float = 0.0
     first_frame: float | None = None  # s from the Run click's arrival to the first frame
+    kick_clicked: float = 0.0
+    kicked_from: Recording | None = None  # the run a kick replaced
+    first_kicked_pose: float | None = None  # s from a kick's arrival to its first new pose
 
     def rate(self, times: list[float]) -> float:
         """Mean rate (Hz) of the events at ``times``."""
@@ -66,8 +76,12 @@ class Stats:
 class Session:
     """The state and the threads of one tab."""
 
-    def __init__(self, client: ClientHandle, origin: str) -> None:
+    def __init__(
+        self, client: ClientHandle, origin: str, address: str = "", css_width: int = 0
+    ) -> None:
         self.client = client
+        self.address_given = address  # the page's address when the tab opened
+        self.css_width = css_width  # px; 0 when the browser did not say
         self.lock = threading.RLock()
         self.clock = Clock()
         self.stats = Stats()
@@ -77,6 +91,9 @@ class Session:
         self.recording: Recording | None = None
         self.preview: Recording | None = None
         self.dirty = False
+        self.kicks: list[dict[str, float]] = []
+        self.reference: Recording | None = None
+        self.speed = 1.0  # the chosen playback speed
         self.charted: Recording | None = None  # the run the charts are set up for
         self.chart_due = 0.0  # perf_counter time of the next chart update
         self.stopped = threading.Event()
@@ -102,13 +119,18 @@ class Session:
         self.player = Player(
             gui, Actions(self.run, self.pause, self.reset, self.set_speed, self.seek)
         )
+        self.kick_panel = KickPanel(gui, self.kick, self.clear_kicks)
         self.status = gui.add_markdown(outcome.READY)
         self.metrics = gui.add_markdown("")
+        self.reference_panel = ReferencePanel(
+            gui, self.keep_reference, self.clear_reference, self.compare_lqr
+        )
         self.notice = gui.add_markdown("", visible=False)
         self.preview_text = gui.add_markdown("Preview: …")
         self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
         self.controls = Controls(gui, self.resolved, self.edited)
-        with gui.add_folder("Export and REST API", expand_by_default=False):
+        with gui.add_folder("Export, link and REST API", expand_by_default=False):
+            self.address = Address(gui, origin)
             self.exports = Exports(gui, self.client, origin)
         panel = gui.add_panel()
         with panel.add_tab("Live plots"):
@@ -118,23 +140,28 @@ class Session:
                 "disturbance d while it acts. Read the charts: [About](/about)."
             )
             self.legend = gui.add_markdown("")
+        with panel.add_tab("Convergence"):
+            self.convergence = ConvergenceView(gui)
         panel.dock_right()
         panel.set_width(CHARTS_WIDTH)
         self.scene = CartPoleScene(self.client.scene)
+        self.ghost = Ghost(self.client.scene)
         self.exports.update(self.request, self.resolved)
 
-    def _preset_title(self) -> str:
-        return f"**{PRESETS[self.preset].title}**"
+    def _preset_title(self, modified: bool = False) -> str:
+        title = f"**{PRESETS[self.preset].title}**"
+        return title + (f" — *modified from `{self.preset}`*" if modified else "")
 
     # Lifecycle ---------------------------------------------------------------------------
 
     def start(self) -> None:
         """Show the default preset and start the tab's threads."""
         camera = self.client.camera
-        position, look_at = camera_pose(camera.image_width)
+        position, look_at = camera_pose(self.css_width or camera.image_width)
         if position != DESKTOP_CAMERA[0]:
             camera.position = position
             camera.look_at = look_at
+        self.open_address(requested(self.address_given))
         self.reset()
         for thread in self.threads:
             thread.start()
@@ -151,12 +178,30 @@ class Session:
 
     # What the user does ------------------------------------------------------------------
 
+    def open_address(self, request: dict[str, Any] | None) -> None:
+        """Show the settings the page's address named (a preset, or a whole request with
+        its kicks); a request the schema refuses opens its preset instead."""
+        if request is None:
+            self.edited()
+            return
+        preset = request.get("preset")
+        self.preset = preset if preset in PRESETS else DEFAULT_PRESET
+        self.preset_menu.value = self.preset
+        self.description.content = PRESETS[self.preset].description
+        try:
+            shown = resolve(request)
+        except (ValueError, TypeError):  # pydantic's ValidationError is a ValueError
+            shown = resolve({"preset": self.preset})
+        self.controls.apply(shown)
+        self.kicks = [kick.model_dump() for kick in shown.kicks]
+        self.edited()
+
     def pick(self, name: str) -> None:
-        """A preset was chosen: every input takes its values and playback resets."""
+        """A preset was chosen: every input takes its values, kicks go, playback resets."""
         with self.lock:
             self.preset = name
+            self.kicks = []
             self.controls.apply(resolve({"preset": name}))
-            self.title.content = self._preset_title()
             self.description.content = PRESETS[name].description
             self.recording = None
             self.edited()
@@ -166,6 +211,11 @@ class Session:
         """An input changed: validate the request, mark refusals, ask for a preview."""
         with self.lock:
             request = preset_request(self.preset, self.controls.values())
+            if self.kicks:
+                request["kicks"] = self.kicks
+            self.title.content = self._preset_title(len(request) > 1)
+            self.kick_panel.show(self.kicks)
+            self.address.show(request)
             try:
                 resolved = resolve(request)
             except ValidationError as error:
@@ -197,8 +247,79 @@ class Session:
                 recording = Recording.of(self.resolved)
             self._load(recording)
             self.clock.start(recording.end)
+            self.clock.speed = playback_speed(self.speed, recording.end)
             self.player.show_paused(False)
             self.metrics.content = ""
+            self.dirty = True
+        self.wake.set()
+
+    def kick(self, direction: int) -> None:
+        """Kick ← (−1) or → (+1) at the playback time: re-simulate the run with the pulse
+        and play on from there."""
+        with self.lock:
+            recording, t = self.recording, self.clock.t
+            if self.resolved is None or recording is None or t >= self.resolved.duration:
+                return
+            self.stats.kick_clicked = time.perf_counter()
+            self.stats.kicked_from, self.stats.first_kicked_pose = recording, None
+            force, duration = self.kick_panel.size()
+            request = with_kick(self.request, kick(t, direction, force, duration))
+            try:
+                resolved = resolve(request)
+            except ValidationError as error:
+                self.notice.content = outcome.invalid([describe(p, m) for p, m in problems(error)])
+                self.notice.visible = True
+                return
+            self.kicks = request["kicks"]
+            self.request, self.resolved = request, resolved
+            kicked = Recording.of(resolved)
+            self._load(kicked, keep_time=True)
+            self.clock.end = kicked.end
+            self.clock.speed = playback_speed(self.speed, kicked.end)
+            self.clock.playing = t < kicked.end
+            self.player.show_paused(False)
+            self.metrics.content = ""
+            self.kick_panel.show(self.kicks)
+            self.title.content = self._preset_title(True)
+            self.address.show(request)
+            self.exports.update(request, resolved)
+            self.dirty = True
+        self.wake.set()
+        self.preview_wanted.set()
+
+    def clear_kicks(self) -> None:
+        """Drop the request's kicks (the next Run plays the settings without them)."""
+        with self.lock:
+            self.kicks = []
+        self.edited()
+
+    def keep_reference(self) -> None:
+        """Pin the loaded run (or, before any Run, these settings' run) as the reference."""
+        with self.lock:
+            recording = self.recording or self.preview
+            if recording is not None:
+                self._set_reference(recording)
+
+    def compare_lqr(self) -> None:
+        """Simulate these settings under LQR and make that run the reference."""
+        with self.lock:
+            resolved = self.resolved
+        if resolved is None:
+            return
+        self._set_reference(Recording.of(resolve(lqr_request(resolved))))
+
+    def clear_reference(self) -> None:
+        """No reference any more."""
+        self._set_reference(None)
+
+    def _set_reference(self, reference: Recording | None) -> None:
+        with self.lock:
+            self.reference = reference
+            if reference is not None:
+                self.ghost.set_pole_length(reference.request.plant.pole_length)
+            self.charted = None  # the charts reload with (or without) the overlay
+            shown = self.recording.run if self.recording and self.clock.finished else None
+            self._compare(shown)
             self.dirty = True
         self.wake.set()
 
@@ -217,12 +338,14 @@ class Session:
             if self.recording is None and self.resolved is not None:
                 self._load(Recording.of(self.resolved))  # where these settings start
             self.status.content = outcome.READY
+            self.metrics.content = ""
             self.dirty = True
 
     def set_speed(self, speed: float) -> None:
         """Playback speed in simulated seconds per wall second."""
         with self.lock:
-            self.clock.speed = speed
+            self.speed = speed
+            self.clock.speed = playback_speed(speed, self.clock.end)
 
     def seek(self, t: float) -> None:
         """The time slider moved to ``t`` s."""
@@ -235,19 +358,27 @@ class Session:
 
     # Drawing -----------------------------------------------------------------------------
 
-    def _load(self, recording: Recording) -> None:
-        """Put a run in the 3D view at t = 0; the charts follow with the next chart update,
-        so that the first pose of a run reaches the browser first."""
+    def _load(self, recording: Recording, keep_time: bool = False) -> None:
+        """Put a run in the 3D view at t = 0 (or, for a kicked run, where playback stands);
+        the charts follow with the next chart update, so that the first pose of a run
+        reaches the browser first. The slider spans the new run at once."""
         self.recording = recording
+        if not keep_time:
+            self.clock.load(recording.end)
         with self.client.atomic():
             self.scene.load(recording)
+            if keep_time:
+                self.scene.show(recording.pose(self.clock.t))
         self.chart_due = time.perf_counter() + CHART_PERIOD
 
     def _chart_run(self, recording: Recording) -> None:
         """Point the charts, the slider and the arrow legend at a new run."""
         self.charted = recording
-        self.charts.load(recording)
-        self.player.set_range(recording.end, recording.request.output_period)
+        with self.client.atomic():
+            self.charts.load(recording, self.reference)
+            self.convergence.load(recording, self.reference)
+        self._compare(None)
+        self.player.set_range(recording.end, recording.request.output_period, self.clock.t)
         self.legend.content = (
             f"Arrow scale: u, 1 m ≙ {self.scene.force_scale:g} N; "
             f"d, 1 m ≙ {self.scene.disturbance_scale:g} N."
@@ -262,28 +393,62 @@ class Session:
                 return
             dirty, self.dirty = self.dirty, False
             t = self.clock.t
+            pose = recording.pose(t)
+            reference = self.reference
             with self.client.atomic():
-                self.scene.show(recording.pose(t))
+                self.scene.show(pose)
+                self.ghost.show(reference.pose(min(t, reference.end)) if reference else None)
+                self._failure_cue(recording, pose)
             now = time.perf_counter()
             if not self.stats.frames and self.stats.run_clicked:
                 self.stats.first_frame = now - self.stats.run_clicked
+            self._kick_seen(pose, now)
             self.stats.frames.append(now)
             if ended or now >= self.chart_due or (dirty and not self.clock.playing):
                 self.chart_due = now + CHART_PERIOD
                 self._charts(recording, t, now)
 
+    def _compare(self, run: Run | None) -> None:
+        """The reference table: the reference alone, or beside ``run`` once it has played."""
+        reference = self.reference
+        named = "" if reference is None else describe_run(reference.request)
+        self.reference_panel.show(run, reference.run if reference else None, named)
+
+    def _failure_cue(self, recording: Recording, pose: Pose) -> None:
+        """At the end of a diverged run, the pole turns red and a marker shows where."""
+        run = recording.run
+        if run.status == "diverged" and self.clock.finished:
+            self.scene.show_failure(pose, f"diverged at t = {run.stop_time:.3g} s")
+        else:
+            self.scene.show_failure(None)
+
+    def _kick_seen(self, pose: Pose, now: float) -> None:
+        """Time the first pose of a kicked run that differs from the run it replaced."""
+        before = self.stats.kicked_from
+        if before is None or self.stats.first_kicked_pose is not None:
+            return
+        old = before.pose(min(pose.t, before.end))
+        if abs(old.x - pose.x) > 1e-12 or abs(old.theta - pose.theta) > 1e-12:
+            self.stats.first_kicked_pose = now - self.stats.kick_clicked
+
     def _charts(self, recording: Recording, t: float, now: float) -> None:
         if self.charted is not recording:
             self._chart_run(recording)
-        self.stats.chart_bytes.append(self.charts.show(recording, t))
+        started = time.perf_counter()
+        with self.client.atomic():
+            sent = self.charts.show(recording, t) + self.convergence.show(recording, t)
+        self.stats.chart_seconds.append(time.perf_counter() - started)
+        self.stats.chart_bytes.append(sent)
         self.stats.charts.append(now)
         self.player.time.value = round(t, 6)
         if self.clock.finished:
             self.status.content = outcome.final_outcome(recording.run)
             self.metrics.content = outcome.metrics_line(recording.run)
             self.player.show_paused(False)
+            self._compare(recording.run)
         elif self.clock.playing or self.clock.t > 0:
-            self.status.content = outcome.playing(t, recording.end, not self.clock.playing)
+            slow = self.clock.speed if self.clock.speed < self.speed else None
+            self.status.content = outcome.playing(t, recording.end, not self.clock.playing, slow)
 
     def _playback(self) -> None:
         period = 1.0 / FRAME_RATE

@@ -48,3 +48,51 @@ def outcome(page, timeout: float = 60_000) -> str:
 def cart_x(page) -> float | None:
     """Where the page's 3D scene has the cart (m): viser's pose of ``/track/cart``."""
     return page.evaluate(CART_X)
+
+
+# A chart by the start of its title: its legend labels, its point count and its data.
+CHART = """(title) => {
+    const entry = Object.values(window.__viserTestpoints?.uplots ?? {})
+        .find((e) => e.chart.root.textContent.startsWith(title));
+    if (!entry) return null;
+    const chart = entry.chart;
+    return {
+        labels: chart.series.map((s) => s.label),
+        dashed: chart.series.map((s) => Boolean(s.dash && s.dash.length)),
+        points: chart.data[0].length,
+        data: chart.data.map((column) => Array.from(column)),
+        scales: Object.fromEntries(Object.entries(chart.scales)
+            .map(([key, s]) => [key, {min: s.min, max: s.max, distr: s.distr}])),
+    };
+}"""
+
+# The scene node at a path: its pose and its latest props (visible, color, opacity…).
+NODE = """(name) => {
+    const pose = window.__viserMutable?.nodePoseData?.[name];
+    const node = window.__viserSceneTree?.getState()?.[name];
+    return {
+        position: pose?.position ?? null,
+        visible: node?.effectiveVisibility ?? null,
+        props: node?.message?.props ?? null,
+    };
+}"""
+
+
+def chart(page, title: str) -> dict | None:
+    """What the browser's uPlot chart whose title starts with ``title`` holds."""
+    return page.evaluate(CHART, title)
+
+
+def node(page, name: str) -> dict:
+    """What the browser's scene holds at ``name``."""
+    return page.evaluate(NODE, name)
+
+
+def open_tab(page, name: str) -> None:
+    """Show one tab of the charts panel."""
+    page.get_by_role("tab", name=name).click()
+
+
+def play_fast(page) -> None:
+    """Playback at 8×, so a 40 s run takes 5 s."""
+    choose(page, "Speed", "8×")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from cartpole_ftc.viewer.clock import SPEEDS, Clock
+from cartpole_ftc.viewer.clock import SHORT_RUN_WALL, SPEEDS, Clock, playback_speed
 
 
 def test_speeds_span_a_quarter_to_eight_times():
@@ -55,3 +55,18 @@ def test_seek_clamps_to_the_run_and_stop_returns_to_zero():
     assert clock.t == 5.0 and clock.finished
     clock.stop()
     assert clock.t == 0.0 and not clock.playing
+
+
+def test_runs_shorter_than_a_second_play_in_slow_motion():
+    assert playback_speed(1.0, 0.031) == 0.031 / SHORT_RUN_WALL
+    assert playback_speed(0.25, 40.0) == 0.25
+    assert playback_speed(8.0, 0.5) == 0.5 / SHORT_RUN_WALL
+    assert playback_speed(0.001, 0.5) == 0.001  # a slower choice stays
+
+
+def test_loading_a_run_lets_the_slider_span_it_before_it_plays():
+    clock = Clock()
+    clock.load(15.0)
+    assert not clock.playing and clock.t == 0.0
+    clock.seek(7.5)  # before the first Run, t moves instead of snapping back to 0
+    assert clock.t == 7.5

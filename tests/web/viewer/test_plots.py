@@ -9,10 +9,16 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.viewer.plots import (
     CHARTS,
     MAX_POINTS,
+    PADDING,
+    U_ENVELOPE,
     X_THETA,
+    axis_ticks,
     bucket_width,
     chart_data,
+    chart_values,
     decimate,
+    scales_and_axes,
+    series_of,
     time_scale,
 )
 from cartpole_ftc.viewer.recording import Recording
@@ -59,10 +65,51 @@ def test_bucket_edges_do_not_move_as_the_run_grows():
 
 def test_chart_data_is_time_then_one_array_per_line_up_to_the_rows_asked():
     recording = Recording.of(resolve({"preset": "scenario-2"}))
-    data = chart_data(recording, X_THETA, 500, 1)
+    data = chart_data(recording, chart_values(recording, X_THETA), 500, 1)
     assert len(data) == 3
     assert np.array_equal(data[0], recording.t[:500])
     assert np.array_equal(data[1], recording.column("x")[:500])
+
+
+def test_a_reference_adds_a_twin_per_line_on_the_runs_times_and_ends_where_it_ends():
+    recording = Recording.of(resolve({"preset": "scenario-1"}))
+    reference = Recording.of(resolve({"preset": "scenario-1", "duration": 10.0}))
+    values = chart_values(recording, X_THETA, reference)
+    assert values.shape == (len(recording.t), 4)
+    early = recording.t <= 10.0
+    assert np.allclose(values[early, 2], values[early, 0])  # the same run, dashed
+    assert np.isnan(values[~early, 2]).all()
+    series = series_of(X_THETA, True)
+    assert [s["label"] for s in series[3:]] == ["reference x (m)", "reference θ (rad)"]
+    assert all(s["dash"] and s["stroke"] == "#868e96" for s in series[3:])
+
+
+def test_x_and_theta_share_their_zero_line():
+    recording = Recording.of(resolve({"preset": "scenario-1"}))
+    (x_axis, theta_axis) = axis_ticks(X_THETA, chart_values(recording, X_THETA))
+    for axis in (x_axis, theta_axis):
+        assert axis.low == -axis.high and 0.0 in axis.splits
+
+
+def test_u_is_an_envelope_whose_band_holds_every_control_period():
+    recording = Recording.of(resolve({"preset": "scenario-1", "duration": 2.0}))
+    values = chart_values(recording, U_ENVELOPE)
+    assert (values[:, 0] >= values[:, 1]).all()
+    # the period-2 chattering of the first second is a band ~14 N wide, not a line
+    first_second = recording.t < 1.0
+    assert (values[first_second, 0] - values[first_second, 1]).max() > 10.0
+    assert (values[:, 0] >= recording.column("u")).all()
+
+
+def test_every_y_axis_is_wide_enough_for_its_labels_and_leaves_room_at_the_top():
+    recording = Recording.of(resolve({"preset": "paper-gains"}))
+    for chart in CHARTS:
+        _, axes = scales_and_axes(
+            chart, recording.end, axis_ticks(chart, chart_values(recording, chart))
+        )
+        for axis in axes[1:]:
+            assert axis["size"] >= 7 * max(len(v) for v in axis["values"])
+    assert PADDING[0] >= 10
 
 
 def test_every_chart_names_units_on_its_axes():

@@ -70,6 +70,7 @@ def test_a_push_arrow_has_length_proportional_to_the_force_and_touches_the_cart(
 
 
 def test_phones_get_a_camera_that_keeps_the_cart_above_viser_s_control_sheet():
+    # Widths are CSS pixels: a 390 px phone at device-pixel ratio 3 is still a phone.
     assert camera_pose(1280) == DESKTOP_CAMERA
     assert camera_pose(390) == PHONE_CAMERA
     assert camera_pose(0) == DESKTOP_CAMERA  # size not yet known

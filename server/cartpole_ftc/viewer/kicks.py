@@ -1,0 +1,85 @@
+"""Kicks from the page: a short force pulse on the cart at the playback time.
+
+**Kick ←** and **Kick →** (and the keys ← →) add ``{"time": t, "force": ∓F, "duration":
+D}`` to the request's ``kicks`` at the current playback time t; the session re-simulates
+the run with it at once and playback goes on from t, so the student sees the controller
+recover. The kicked request is the tab's request from then on: export, Copy link and the
+REST API all reproduce it exactly. F (N) and D (s) are inputs, 20 N for 0.1 s at first.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from typing import Any
+
+from viser import GuiApi
+
+from cartpole_ftc.schema import MAX_KICK_DURATION, MAX_KICK_FORCE
+from cartpole_ftc.viewer.events import from_user
+
+DEFAULT_FORCE = 20.0  # N
+DEFAULT_DURATION = 0.1  # s
+LEFT, RIGHT = "Kick ←", "Kick →"
+
+
+def kick(t: float, direction: int, force: float, duration: float) -> dict[str, float]:
+    """One kick at ``t`` s pushing towards −x (``direction`` −1) or +x (+1)."""
+    return {"time": round(t, 6), "force": direction * abs(force), "duration": duration}
+
+
+def with_kick(request: dict[str, Any], added: dict[str, float]) -> dict[str, Any]:
+    """A copy of ``request`` whose ``kicks`` also hold ``added``, in time order."""
+    kicked = copy.deepcopy(request)
+    kicked["kicks"] = sorted([*kicked.get("kicks", []), added], key=lambda k: k["time"])
+    return kicked
+
+
+def kicks_line(kicks: list[dict[str, float]]) -> str:
+    """``2 kicks: −20 N at 3.20 s, +20 N at 5.00 s`` (at most four listed)."""
+    if not kicks:
+        return ""
+    listed = ", ".join(f"{k['force']:+g} N at {k['time']:.2f} s" for k in kicks[:4])
+    more = f", … {len(kicks) - 4} more" if len(kicks) > 4 else ""
+    noun = "kick" if len(kicks) == 1 else "kicks"
+    return f"<small>{len(kicks)} {noun} in this run: {listed}{more}.</small>"
+
+
+class KickPanel:
+    """The Kick buttons, the pulse's size and the list of kicks with Clear kicks."""
+
+    def __init__(
+        self, gui: GuiApi, kicked: Callable[[int], None], cleared: Callable[[], None]
+    ) -> None:
+        self.buttons = gui.add_button_group("Kick the cart (← →)", (LEFT, RIGHT))
+        self.force = gui.add_number(
+            "kick force (N)",
+            DEFAULT_FORCE,
+            min=0.0,
+            max=MAX_KICK_FORCE,
+            step=1.0,
+            hint=f"size of the pulse, 0 to {MAX_KICK_FORCE:g} N",
+        )
+        self.duration = gui.add_number(
+            "kick length (s)",
+            DEFAULT_DURATION,
+            min=0.001,
+            max=MAX_KICK_DURATION,
+            step=0.01,
+            hint=f"how long the pulse pushes, up to {MAX_KICK_DURATION:g} s",
+        )
+        self.listing = gui.add_markdown("")
+        self.clear = gui.add_button("Clear kicks", visible=False)
+        self.buttons.on_click(
+            from_user(lambda event: kicked(-1 if event.target.value == LEFT else 1))
+        )
+        self.clear.on_click(from_user(lambda _: cleared()))
+
+    def size(self) -> tuple[float, float]:
+        """(force N, duration s) of the next kick."""
+        return float(self.force.value), float(self.duration.value)
+
+    def show(self, kicks: list[dict[str, float]]) -> None:
+        """List the request's kicks."""
+        self.listing.content = kicks_line(kicks)
+        self.clear.visible = bool(kicks)

@@ -1,0 +1,114 @@
+"""The reference run of one tab: keep a run to compare against, or run LQR as one.
+
+While a tab has a reference, every chart overlays it (dashed grey), a ghost cart–pole
+plays it in step with the run, and a table compares the two runs' metrics. The reference
+lives with the tab: it survives preset changes, edits and Run, and goes on Clear reference,
+reload or tab close. **Compare with LQR** simulates the current initial state, plant,
+model, disturbance, kicks and timing under the ``lqr-baseline`` controller (keeping x_ref
+and the actuator limit), so the only difference is the control law.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from viser import GuiApi
+
+from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.simulator import Run
+from cartpole_ftc.viewer.convergence import decade_times
+from cartpole_ftc.viewer.events import from_user
+
+LQR_PRESET = "lqr-baseline"
+
+
+def lqr_request(request: SimulationRequest) -> dict[str, Any]:
+    """``request`` with the lqr-baseline controller in place of its own (same x_ref and
+    u_max), as a whole request without a preset."""
+    tree = request.model_dump(exclude={"preset"})
+    controller = resolve({"preset": LQR_PRESET}).controller.model_dump()
+    controller["x_ref"] = request.controller.x_ref
+    controller["u_max"] = request.controller.u_max
+    tree["controller"] = controller
+    return tree
+
+
+def describe_run(request: SimulationRequest) -> str:
+    """A few words naming a run's controller: ``api (ℓ = 1, γ = 0.1)`` or ``lqr``."""
+    ctrl = request.controller
+    if ctrl.kind == "api":
+        return f"api (ℓ = {ctrl.ell:g}, γ = {ctrl.gamma:g})"
+    return ctrl.kind
+
+
+def decades_text(run: Run, count: int = 6) -> str:
+    """The first ``count`` times per decade below 1e-1, e.g. ``2.73, 2.83, 2.04 s``."""
+    spans = [value for _, value in decade_times(run)[1 : count + 1]]
+    if not spans or all(value is None for value in spans):
+        return "—"
+    return ", ".join("—" if v is None else f"{v:.2f}" for v in spans) + " s"
+
+
+def metric_rows(run: Run) -> list[tuple[str, str]]:
+    """(metric, value) for the comparison table."""
+    settling = "never" if run.settling_time is None else f"{run.settling_time:.2f} s"
+    if run.status == "diverged":
+        settling = f"diverged at {run.stop_time:.3g} s"
+    return [
+        ("settling time", settling),
+        ("peak \\|u\\|", f"{run.peak_force:.4g} N"),
+        ("∫u² dt", f"{run.control_energy:.4g} N²·s"),
+        ("max \\|x\\|", f"{run.max_cart_excursion:.3g} m"),
+        ("time per decade", decades_text(run)),
+    ]
+
+
+def comparison_table(run: Run | None, reference: Run) -> str:
+    """Markdown: the metrics of this run (if played) and of the reference, side by side."""
+    theirs = metric_rows(reference)
+    if run is None:
+        lines = ["| metric | reference |", "|---|---:|"]
+        lines += [f"| {name} | {value} |" for name, value in theirs]
+        return "\n".join(lines)
+    lines = ["| metric | this run | reference |", "|---|---:|---:|"]
+    for (name, mine), (_, other) in zip(metric_rows(run), theirs, strict=True):
+        lines.append(f"| {name} | {mine} | {other} |")
+    return "\n".join(lines)
+
+
+class ReferencePanel:
+    """The three buttons and the comparison table; the session decides what they do."""
+
+    def __init__(
+        self,
+        gui: GuiApi,
+        keep: Callable[[], None],
+        clear: Callable[[], None],
+        lqr: Callable[[], None],
+    ) -> None:
+        with gui.add_folder("Compare with a reference"):
+            self.keep = gui.add_button("Keep as reference", hint="Pin this run to compare")
+            self.lqr = gui.add_button(
+                "Compare with LQR", hint="Run these settings under LQR as the reference"
+            )
+            self.clear = gui.add_button("Clear reference", disabled=True)
+            self.caption = gui.add_markdown("<small>No reference: keep a run or run LQR.</small>")
+            self.table = gui.add_markdown("")
+        self.keep.on_click(from_user(lambda _: keep()))
+        self.clear.on_click(from_user(lambda _: clear()))
+        self.lqr.on_click(from_user(lambda _: lqr()))
+
+    def show(self, run: Run | None, reference: Run | None, named: str = "") -> None:
+        """Show the comparison of ``run`` against ``reference`` (None: no reference)."""
+        self.clear.disabled = reference is None
+        if reference is None:
+            self.caption.content = "<small>No reference: keep a run or run LQR.</small>"
+            self.table.content = ""
+            return
+        self.caption.content = (
+            f"<small>Reference: {named}, dashed grey in every chart, the grey ghost in the "
+            "3D view.</small>"
+        )
+        self.table.content = comparison_table(run, reference)

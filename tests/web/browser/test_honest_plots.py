@@ -1,0 +1,49 @@
+"""Facts about honest plots: envelopes, own axes, aligned zeros, slow motion, failure cue."""
+
+from __future__ import annotations
+
+from playwright.sync_api import expect
+
+from .support import chart, choose, node, outcome, play_fast
+
+
+def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
+    page = tab.page
+    choose(page, "Preset", "scenario-2")
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    outcome(page)
+    u = chart(page, "Control force u")
+    assert u["labels"][1:] == ["u max (N)", "u min (N)"]
+    widest = max(
+        hi - lo
+        for hi, lo in zip(u["data"][1], u["data"][2], strict=True)
+        if hi is not None and lo is not None
+    )
+    assert widest > 10  # the period-2 chattering is a band, not an aliased line
+    d = chart(page, "Disturbance and kicks")
+    assert d["labels"][1:] == ["d (N)"]
+    assert d["scales"]["N"]["max"] < 5  # 1 N is not drawn on an axis scaled for 130 N
+    g = chart(page, "Adaptive gain")
+    span = g["scales"]["N"]["max"] - g["scales"]["N"]["min"]
+    assert span < 1e-3  # Ĝ moves by 8e-5 N and fills its axis
+    xt = chart(page, "Cart position x")
+    for key in ("m", "rad"):
+        assert xt["scales"][key]["min"] == -xt["scales"][key]["max"]
+    assert tab.errors == []
+
+
+def test_a_run_that_diverges_within_a_second_plays_slowly_and_ends_with_a_red_marker(tab):
+    page = tab.page
+    choose(page, "Preset", "paper-gains")
+    page.get_by_role("button", name="Run").click()
+    expect(page.locator("p").filter(has_text="slow motion")).to_be_visible(timeout=2000)
+    line = outcome(page)
+    assert line.startswith("Outcome: diverged at t = 0.031 s")
+    page.wait_for_timeout(500)
+    assert node(page, "/track/failure")["visible"] is True
+    label = node(page, "/track/failure/label")
+    assert "diverged at t = 0.031 s" in str(label["props"])
+    rod = node(page, "/track/cart/pole/rod")
+    assert tuple(rod["props"]["color"]) == (230, 20, 20)
+    assert tab.errors == []

@@ -1,0 +1,62 @@
+"""Facts about kicks: the arrow keys and buttons push the cart and the run goes on."""
+
+from __future__ import annotations
+
+import json
+
+from playwright.sync_api import expect
+
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
+
+from .conftest import keep_screenshot
+from .support import cart_x, chart, number_input, open_folder, outcome, play_fast
+
+
+def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(tab):
+    page = tab.page
+    page.get_by_role("button", name="Run").click()
+    page.wait_for_timeout(1500)
+    page.locator("body").press("ArrowRight")
+    listing = page.locator("p").filter(has_text="1 kick in this run")
+    expect(listing).to_contain_text("+20 N at")
+    open_folder(page, "Export, link and REST API")
+    request = json.loads(page.get_by_test_id("request").input_value())
+    (kicked,) = request["kicks"]
+    assert kicked["force"] == 20 and kicked["duration"] == 0.1 and 1.0 < kicked["time"] < 3.0
+    page.get_by_role("button", name="Kick ←").click()
+    expect(page.locator("p").filter(has_text="2 kicks in this run")).to_be_visible()
+    expect(page.get_by_role("button", name="Clear kicks")).to_be_visible()
+    d = chart(page, "Disturbance and kicks")
+    assert max(v for v in d["data"][1] if v is not None) == 20.0
+    play_fast(page)
+    line = outcome(page)
+    request = json.loads(page.get_by_test_id("request").input_value())
+    expected = run(resolve(request))  # the page's run is the request's run, exactly
+    assert f"t = {expected.settling_time:.3f} s" in line
+    keep_screenshot(page, "kicked-run.png")
+    assert tab.errors == []
+
+
+def test_a_kick_while_paused_resimulates_at_that_instant_and_plays_on(tab):
+    page = tab.page
+    page.get_by_role("button", name="Run").click()
+    page.wait_for_timeout(1000)
+    page.get_by_role("button", name="Pause").click()
+    paused_at = cart_x(page)
+    page.get_by_role("button", name="Kick →").click()
+    expect(page.locator("p").filter(has_text="1 kick in this run")).to_be_visible()
+    page.wait_for_timeout(500)
+    assert cart_x(page) != paused_at  # it plays on from the kick
+    assert tab.errors == []
+
+
+def test_arrows_typed_into_an_input_do_not_kick(tab):
+    page = tab.page
+    page.get_by_role("button", name="Run").click()
+    field = number_input(page, "x(0)")
+    field.click()
+    field.press("ArrowRight")
+    field.press("ArrowLeft")
+    page.wait_for_timeout(500)
+    expect(page.locator("p").filter(has_text="in this run")).to_have_count(0)

@@ -1,0 +1,132 @@
+"""Facts about the page's own behaviour: camera on phones, stale text, the slider, the
+heading, invalid typing, the address, and the keys."""
+
+from __future__ import annotations
+
+import json
+import re
+from urllib.parse import unquote
+
+from playwright.sync_api import expect
+
+from cartpole_ftc.viewer.scene import PHONE_CAMERA
+
+from .conftest import PHONE, open_page
+from .support import choose, number_input, open_folder, outcome, play_fast, set_number, wait_ready
+
+SLIDER = "[role=slider]"
+
+
+def status(page) -> str:
+    return page.locator("p").filter(has_text="Outcome:").first.inner_text()
+
+
+def slider_to_end(page) -> float:
+    thumb = page.locator(SLIDER).first
+    thumb.focus()
+    thumb.press("End")
+    page.wait_for_timeout(600)
+    return float(thumb.get_attribute("aria-valuenow"))
+
+
+def test_a_phone_at_device_pixel_ratio_3_gets_the_phone_camera(app, browser, server_url):
+    context = browser.new_context(viewport=PHONE, device_scale_factor=3)
+    try:
+        page = context.new_page()
+        page.goto(server_url + "/")
+        wait_ready(page)
+        page.wait_for_timeout(500)
+        newest = max(app.state.viewer_sessions.open.values(), key=lambda s: s.client.client_id)
+        assert newest.css_width == PHONE["width"]
+        assert tuple(newest.client.camera.position) == PHONE_CAMERA[0]
+    finally:
+        context.close()
+
+
+def test_a_preset_change_or_reset_leaves_no_old_metrics_outcome_or_end_time(tab):
+    page = tab.page
+    choose(page, "Preset", "paper-gains")
+    page.get_by_role("button", name="Run").click()
+    outcome(page)
+    metrics = page.locator("p").filter(has_text="peak |u|").filter(has_text="∫u²")
+    expect(metrics).to_be_visible()
+    choose(page, "Preset", "scenario-1")
+    expect(metrics).to_have_count(0)
+    assert "press Run" in status(page)
+    assert slider_to_end(page) == 40.0  # not the old run's 0.031 s
+    assert "diverged" not in status(page)
+    page.get_by_role("button", name="Run").click()
+    page.wait_for_timeout(300)
+    page.get_by_role("button", name="Reset").click()
+    page.wait_for_timeout(300)
+    expect(metrics).to_have_count(0)
+
+
+def test_before_the_first_run_the_slider_scrubs_the_preview_instead_of_snapping_back(tab):
+    page = tab.page
+    assert slider_to_end(page) == 40.0
+
+
+def test_the_heading_says_when_the_settings_are_modified_from_the_preset(tab):
+    page = tab.page
+    heading = page.locator("p").filter(has_text="Scenario 1").first
+    expect(heading).not_to_contain_text("modified")
+    set_number(page, "β1", "0.7")
+    expect(heading).to_contain_text("modified from scenario-1")
+    choose(page, "Preset", "scenario-2")
+    expect(page.locator("p").filter(has_text="modified from")).to_have_count(0)
+
+
+def test_letters_in_a_number_input_are_marked_invalid_not_taken_as_zero(tab):
+    page = tab.page
+    field = number_input(page, "β1")
+    field.click()
+    field.press_sequentially("abc")
+    field.press("Tab")
+    expect(field).to_have_attribute("aria-invalid", "true")
+    field.fill("0.65")
+    field.press("Tab")
+    expect(field).not_to_have_attribute("aria-invalid", "true")
+
+
+def test_the_address_holds_the_request_and_a_reload_or_link_restores_it(browser, server_url):
+    context, watched = open_page(browser, server_url)
+    try:
+        page = watched.page
+        wait_ready(page)
+        set_number(page, "β1", "0.7")
+        page.wait_for_function("() => location.hash.length > 1")
+        request = json.loads(unquote(page.evaluate("location.hash"))[1:])
+        assert request == {"preset": "scenario-1", "controller": {"beta": [0.7, 0.23, 1.26, 97]}}
+        open_folder(page, "Export, link and REST API")
+        link = page.get_by_test_id("link").input_value()
+        assert link.startswith(server_url + "/#") and json.loads(link.split("#", 1)[1]) == request
+        expect(page.get_by_role("button", name="Copy link")).to_be_visible()
+        page.reload()
+        wait_ready(page)
+        expect(number_input(page, "β1")).to_have_value("0.7")
+        page.goto(server_url + "/?preset=paper-gains")
+        wait_ready(page)
+        expect(page.get_by_label("Preset", exact=True)).to_have_value("paper-gains")
+        assert watched.errors == []
+    finally:
+        context.close()
+
+
+def test_space_runs_and_pauses_r_resets_and_typing_is_left_alone(tab):
+    page = tab.page
+    play_fast(page)
+    body = page.locator("body")
+    body.press(" ")
+    expect(page.locator("p").filter(has_text=re.compile("Outcome: running"))).to_be_visible()
+    body.press(" ")
+    expect(page.get_by_role("button", name="Resume")).to_be_visible()
+    body.press(" ")
+    expect(page.get_by_role("button", name="Pause")).to_be_visible()
+    body.press("r")
+    expect(page.locator("p").filter(has_text="press Run")).to_be_visible()
+    field = number_input(page, "x(0)")
+    field.click()
+    field.press(" ")
+    page.wait_for_timeout(400)
+    assert "press Run" in status(page)

@@ -1,0 +1,36 @@
+"""Facts about the reference run: LQR from the same settings, and the comparison table."""
+
+from __future__ import annotations
+
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.reference import comparison_table, describe_run, lqr_request
+
+
+def test_compare_with_lqr_changes_only_the_control_law():
+    mine = resolve(
+        {
+            "preset": "scenario-2",
+            "initial_state": {"theta": 0.5},
+            "controller": {"x_ref": 0.5},
+            "kicks": [{"time": 1.0, "force": 20, "duration": 0.1}],
+        }
+    )
+    lqr = resolve(lqr_request(mine))
+    assert lqr.controller.kind == "lqr"
+    assert lqr.controller.q == resolve({"preset": "lqr-baseline"}).controller.q
+    assert lqr.controller.x_ref == 0.5
+    for part in ("plant", "model", "initial_state", "disturbance", "kicks", "duration"):
+        assert getattr(lqr, part) == getattr(mine, part)
+    assert describe_run(lqr) == "lqr" and describe_run(mine).startswith("api (ℓ = 1")
+
+
+def test_the_table_puts_this_run_beside_the_reference():
+    finite = run(resolve({"preset": "scenario-1"}))
+    lqr = run(resolve({"preset": "lqr-baseline"}))
+    table = comparison_table(finite, lqr)
+    assert "| metric | this run | reference |" in table
+    assert f"| settling time | {finite.settling_time:.2f} s | {lqr.settling_time:.2f} s |" in table
+    for name in ("peak \\|u\\|", "∫u² dt", "max \\|x\\|", "time per decade"):
+        assert f"| {name} |" in table
+    assert "this run" not in comparison_table(None, lqr)
