@@ -27,7 +27,7 @@ from cartpole_ftc.viewer.recording import Recording
 HOW_TO_READ = (
     "<small>Read it on the log axis: **shrinking** times per decade mean finite-time "
     "convergence, **constant** times an exponential one (LQR); a **floor** is where the "
-    "sampled loop (Ts) and the sign term stop it. [More](/about#convergence)</small>"
+    "sampled loop (Ts) and the sign term stop it. [More](/about#reading)</small>"
 )
 
 

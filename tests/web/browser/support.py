@@ -78,6 +78,11 @@ NODE = """(name) => {
 }"""
 
 
+def present(value: float | None) -> bool:
+    """Whether a chart value is drawn (not a gap: None or NaN)."""
+    return value is not None and value == value
+
+
 def chart(page, title: str) -> dict | None:
     """What the browser's uPlot chart whose title starts with ``title`` holds."""
     return page.evaluate(CHART, title)

@@ -10,7 +10,7 @@ from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.ticks import LOG_FLOOR
 
 from .conftest import keep_screenshot
-from .support import chart, choose, open_tab, outcome, play_fast
+from .support import chart, choose, open_tab, outcome, play_fast, present
 
 
 def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(tab):
@@ -23,11 +23,11 @@ def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(t
     assert shown["labels"][1:] == ["max(|x − x_ref|, |θ|)", "‖z − z_ref‖", "tolerance", "settled"]
     assert shown["scales"]["e"]["distr"] == 3  # logarithmic
     assert shown["scales"]["e"]["min"] <= 1e-12 and shown["scales"]["e"]["max"] >= 10
-    errors = [v for v in shown["data"][1] if v is not None]
+    errors = [v for v in shown["data"][1] if present(v)]
     assert min(errors) >= LOG_FLOOR and max(errors) > 0.5
     assert shown["data"][3][0] == 1e-3  # the tolerance line
     expected = run(resolve({"preset": "scenario-1"}))
-    settled = [t for t, v in zip(shown["data"][0], shown["data"][4], strict=True) if v is not None]
+    settled = [t for t, v in zip(shown["data"][0], shown["data"][4], strict=True) if present(v)]
     assert abs(settled[0] - expected.settling_time) < 0.02
     table = page.locator("table").filter(has_text="error falls")
     for span, seconds in decade_times(expected)[1:4]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from playwright.sync_api import expect
 
-from .support import chart, choose, node, outcome, play_fast
+from .support import chart, choose, node, outcome, play_fast, present
 
 
 def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
@@ -18,7 +18,7 @@ def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
     widest = max(
         hi - lo
         for hi, lo in zip(u["data"][1], u["data"][2], strict=True)
-        if hi is not None and lo is not None
+        if present(hi) and present(lo)
     )
     assert widest > 10  # the period-2 chattering is a band, not an aliased line
     d = chart(page, "Disturbance and kicks")

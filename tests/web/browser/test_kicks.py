@@ -10,7 +10,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
 from .conftest import keep_screenshot
-from .support import cart_x, chart, number_input, open_folder, outcome, play_fast
+from .support import cart_x, chart, number_input, open_folder, outcome, play_fast, present
 
 
 def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(tab):
@@ -28,7 +28,7 @@ def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(ta
     expect(page.locator("p").filter(has_text="2 kicks in this run")).to_be_visible()
     expect(page.get_by_role("button", name="Clear kicks")).to_be_visible()
     d = chart(page, "Disturbance and kicks")
-    assert max(v for v in d["data"][1] if v is not None) == 20.0
+    assert max(v for v in d["data"][1] if present(v)) == 20.0
     play_fast(page)
     line = outcome(page)
     request = json.loads(page.get_by_test_id("request").input_value())
