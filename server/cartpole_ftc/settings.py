@@ -50,6 +50,21 @@ class Settings(BaseSettings):
     )
     max_streams: int = Field(64, gt=0, description="concurrent websocket streams")
     stream_fps: float = Field(30.0, gt=0, le=240, description="frames messages per second")
+    max_tabs: int = Field(
+        50,
+        gt=0,
+        description="browser tabs the page holds at once; a further one is told the class is full",
+    )
+    frame_rate: float = Field(
+        60.0, gt=0, le=240, description="the page's poses per second per playing tab, at most"
+    )
+    frame_budget: float = Field(
+        0.5,
+        gt=0,
+        le=1,
+        description="share of one core the page's frames may take; past it the playing tabs' "
+        "frame rate drops evenly",
+    )
 
 
 @lru_cache

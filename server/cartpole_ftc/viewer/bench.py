@@ -111,7 +111,18 @@ def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its numbers."""
     parser = argparse.ArgumentParser(prog="python -m cartpole_ftc.viewer.bench")
     parser.add_argument("--clicks", type=int, default=7, help="Run clicks to time")
+    parser.add_argument(
+        "--tabs",
+        help="instead: a class of browserless tabs, e.g. 1,25,50 (see viewer/tabsbench.py)",
+    )
+    parser.add_argument("--idle", type=int, default=0, help="with --tabs: idle tabs to add")
+    parser.add_argument("--seconds", type=float, default=8.0, help="with --tabs: each window")
     args = parser.parse_args(argv)
+    if args.tabs:
+        from cartpole_ftc.viewer import tabsbench
+
+        tabsbench.run([int(n) for n in args.tabs.split(",")], args.idle, args.seconds)
+        return
     if not CHROMIUM.exists():
         raise SystemExit(f"Chromium not found at {CHROMIUM}: apt-get install chromium")
     from playwright.sync_api import sync_playwright  # the test extra

@@ -2,7 +2,9 @@
 
 The viser server listens on 127.0.0.1 only, on a port the OS picks; browsers reach it
 through :mod:`cartpole_ftc.viewer.relay` on the app's own port. Each tab that connects
-gets a :class:`~cartpole_ftc.viewer.session.Session`, closed when the tab goes.
+gets a :class:`~cartpole_ftc.viewer.session.Session`, closed when the tab goes. The tabs
+share one :class:`~cartpole_ftc.viewer.frames.FrameScheduler` (``app.state.frames``) and
+the service's workers (``app.state.jobs``) for their simulations.
 """
 
 from __future__ import annotations
@@ -12,7 +14,8 @@ import contextlib
 import io
 import threading
 import warnings
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable, Mapping
+from concurrent.futures import Future
 from contextlib import asynccontextmanager
 
 import viser
@@ -20,10 +23,12 @@ from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
-from cartpole_ftc.viewer.events import close_lane
-from cartpole_ftc.viewer.relay import FORWARDED_HOST, FORWARDED_PROTO
+from cartpole_ftc.viewer.capacity import Capacity
+from cartpole_ftc.viewer.events import LANES, close_lane
+from cartpole_ftc.viewer.frames import FrameScheduler
+from cartpole_ftc.viewer.relay import FORWARDED_FOR, FORWARDED_HOST, FORWARDED_PROTO
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA
-from cartpole_ftc.viewer.session import Session
+from cartpole_ftc.viewer.session import Session, Submit
 
 FALLBACK_ORIGIN = "http://127.0.0.1:8000"
 TITLEBAR: viser.theme.TitlebarConfig = {
@@ -35,33 +40,53 @@ TITLEBAR: viser.theme.TitlebarConfig = {
 }
 
 
+Workers = Callable[[str], Submit]  # a tab's client address → its way onto the workers
+
+
 class Sessions:
     """The open tabs of one viser server, by client id."""
 
-    def __init__(self, server: viser.ViserServer) -> None:
+    def __init__(self, server: viser.ViserServer, frames: FrameScheduler, workers: Workers) -> None:
         self.server = server
+        self.frames = frames
+        self.workers = workers
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
+        self.building: dict[int, Future] = {}  # tabs whose page is queued or being built
         self.gone: set[int] = set()  # tabs that left while their page was being built
         server.on_client_connect(self.connect)
         server.on_client_disconnect(self.disconnect)
 
-    def connect(self, client: viser.ClientHandle) -> None:
-        """Build a new tab's private page and start its threads."""
-        session = Session(client, self.origin_of(client.client_id))
+    async def connect(self, client: viser.ClientHandle) -> None:
+        """Build a new tab's private page in its lane (see :mod:`.events`): on the page's
+        shared threads, not one of viser's, and before any of the tab's own events."""
         with self.lock:
+            self.building[client.client_id] = LANES.submit(client.client_id, self.build, client)
+
+    def build(self, client: viser.ClientHandle) -> None:
+        """Build a tab's page and show its default preset."""
+        headers = self.handshake(client.client_id)
+        session = Session(
+            client,
+            origin_of(headers),
+            self.frames,
+            self.workers(headers.get(FORWARDED_FOR, "unknown")),
+        )
+        with self.lock:
+            self.building.pop(client.client_id, None)
             if client.client_id in self.gone:
                 self.gone.discard(client.client_id)
                 return
             self.open[client.client_id] = session
         session.start()
 
-    def disconnect(self, client: viser.ClientHandle) -> None:
-        """Stop a tab's threads when it closes or reloads."""
+    async def disconnect(self, client: viser.ClientHandle) -> None:
+        """A tab has closed or reloaded: nothing more is drawn or simulated for it."""
         with self.lock:
             session = self.open.pop(client.client_id, None)
-            if session is None:
-                self.gone.add(client.client_id)
+            building = self.building.pop(client.client_id, None)
+            if building is not None and not building.cancel():
+                self.gone.add(client.client_id)  # being built: dropped once it is
         close_lane(client.client_id)
         if session is not None:
             session.close()
@@ -73,21 +98,30 @@ class Sessions:
         for session in sessions:
             session.close()
 
-    def origin_of(self, client_id: int) -> str:
-        """The origin the tab's browser used (``http://host:port``), from the headers the
-        relay forwards, for the ``curl`` commands it shows.
+    def handshake(self, client_id: int) -> Mapping[str, str]:
+        """The headers of a tab's websocket handshake with viser (those the relay adds).
 
         viser does not expose a client's handshake, so this reads its connection table;
         viser is pinned to one version.
         """
         connections = getattr(self.server._websock_server, "_live_connections", {})
-        connection = connections.get(client_id)
-        request = getattr(connection, "request", None)
-        if request is None:
-            return FALLBACK_ORIGIN
-        host = request.headers.get(FORWARDED_HOST)
-        proto = request.headers.get(FORWARDED_PROTO, "http")
-        return f"{proto}://{host}" if host else FALLBACK_ORIGIN
+        request = getattr(connections.get(client_id), "request", None)
+        return request.headers if request is not None else {}
+
+
+def origin_of(headers: Mapping[str, str]) -> str:
+    """The origin the tab's browser used (``http://host:port``), from the headers the relay
+    forwards, for the ``curl`` commands it shows."""
+    host = headers.get(FORWARDED_HOST)
+    proto = headers.get(FORWARDED_PROTO, "http")
+    return f"{proto}://{host}" if host else FALLBACK_ORIGIN
+
+
+def page_workers(app: FastAPI) -> Workers:
+    """A tab's simulations go to the service's bounded workers (``app.state.jobs``), the
+    same threads as the API's runs."""
+    executor = app.state.jobs._executor
+    return lambda client: executor.submit
 
 
 def start_viser() -> viser.ViserServer:
@@ -120,12 +154,17 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     # A frame drawn while a tab is closing cannot be delivered; viser warns of each one.
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     server = await asyncio.to_thread(start_viser)
-    sessions = Sessions(server)
+    settings = app.state.settings
+    frames = FrameScheduler(settings.frame_rate, settings.frame_budget)
+    sessions = Sessions(server, frames, page_workers(app))
     app.state.viser = server
+    app.state.frames = frames
+    app.state.capacity = Capacity(settings.max_tabs)
     app.state.viewer_sessions = sessions
     await asyncio.to_thread(warm_up)
     try:
         yield
     finally:
         sessions.close()
+        frames.stop()
         await asyncio.to_thread(server.stop)

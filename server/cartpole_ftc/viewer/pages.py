@@ -2,7 +2,8 @@
 
 ``/`` is viser's own single-file client from the installed package (its version must match
 the server's exactly), sent with ``Cache-Control: no-cache`` so that an upgrade is never
-mixed with a cached page; only its title is ours. The files of ``web/`` ship inside the
+mixed with a cached page; only its title is ours. Once the class is full it is the page
+that says so instead. The files of ``web/`` ship inside the
 package as ``cartpole_ftc.web``: ``/about`` is the method page and ``/web/<name>`` any
 other file there (styles, images). Nothing here links outside the server.
 """
@@ -16,7 +17,9 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 
 import viser
-from fastapi import APIRouter, HTTPException, Response
+from fastapi import APIRouter, HTTPException, Request, Response
+
+from cartpole_ftc.viewer.capacity import RETRY_AFTER
 
 VISER_INDEX = Path(viser.__file__).parent / "client" / "build" / "index.html"
 TITLE = "cartpole-ftc — finite-time stabilisation of the cart–pole"
@@ -59,8 +62,13 @@ def web_file(name: str) -> Response:
 
 
 @router.get("/")
-def index() -> Response:
-    """The interactive page: viser's client, which then opens its websocket on ``/``."""
+def index(request: Request) -> Response:
+    """The interactive page: viser's client, which then opens its websocket on ``/``; or,
+    once the class is full, the page that says so (503)."""
+    capacity = request.app.state.capacity
+    if capacity.full:
+        headers = {**NO_CACHE, "Retry-After": str(RETRY_AFTER)}
+        return Response(capacity.full_page(), 503, media_type="text/html", headers=headers)
     return Response(viewer_index(), media_type="text/html", headers=NO_CACHE)
 
 

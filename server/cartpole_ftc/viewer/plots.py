@@ -109,12 +109,43 @@ def decimate(values: np.ndarray, width: int) -> np.ndarray:
     buckets = math.ceil(rows / width)
     padded = np.full((buckets * width, values.shape[1]), np.nan)
     padded[:rows] = values
-    blocks = padded.reshape(buckets, width, values.shape[1])
+    keep = np.concatenate([extremes(padded, width).ravel(), [0, rows - 1]])
+    return np.unique(np.minimum(keep, rows - 1))
+
+
+def extremes(values: np.ndarray, width: int) -> np.ndarray:
+    """Row indices of each series' min and max in every bucket of ``width`` rows of
+    ``values`` (rows a multiple of ``width``), shape (buckets, 2·series), sorted per bucket;
+    an all-NaN bucket gives its first row."""
+    buckets = values.shape[0] // width
+    blocks = values.reshape(buckets, width, values.shape[1])
     starts = np.arange(buckets)[:, None] * width
     low = np.where(np.isnan(blocks), np.inf, blocks).argmin(axis=1) + starts
     high = np.where(np.isnan(blocks), -np.inf, blocks).argmax(axis=1) + starts
-    keep = np.concatenate([low.ravel(), high.ravel(), [0, rows - 1]])
-    return np.unique(np.minimum(keep, rows - 1))
+    return np.sort(np.concatenate([low, high], axis=1), axis=1)
+
+
+class Prefixes:
+    """:func:`decimate` of every prefix ``values[:rows]`` of one run, each in time
+    proportional to the points kept, not to ``rows``: the extremes of the run's complete
+    buckets are found once, and only the bucket that is still filling is searched again."""
+
+    def __init__(self, values: np.ndarray, width: int) -> None:
+        self.values = values
+        self.width = width
+        complete = values.shape[0] // width if width > 1 else 0
+        self.complete = extremes(values[: complete * width], width).ravel() if complete else None
+
+    def keep(self, rows: int) -> np.ndarray:
+        """The same indices as ``decimate(values[:rows], width)``."""
+        if self.width <= 1 or rows <= 2 or self.complete is None:
+            return decimate(self.values[:rows], self.width)
+        done = rows // self.width
+        parts = [self.complete[: done * 2 * self.values.shape[1]], [0, rows - 1]]
+        if rows > done * self.width:
+            filling = self.values[done * self.width : rows]
+            parts.append(extremes(filling, len(filling)).ravel() + done * self.width)
+        return np.unique(np.concatenate(parts))
 
 
 def chart_values(recording: Recording, chart: Chart) -> np.ndarray:
@@ -132,6 +163,12 @@ def chart_data(recording: Recording, chart: Chart, rows: int, width: int) -> tup
     values = chart_values(recording, chart)[:rows]
     keep = decimate(values, width)
     return (recording.t[keep], *values[keep].T)
+
+
+def prefix_data(recording: Recording, prefixes: Prefixes, rows: int) -> tuple[np.ndarray, ...]:
+    """:func:`chart_data` from a run's :class:`Prefixes`: the same arrays."""
+    keep = prefixes.keep(rows)
+    return (recording.t[keep], *prefixes.values[keep].T)
 
 
 def time_scale(end: float) -> dict[str, uplot.Scale]:
@@ -177,11 +214,16 @@ class ChartSet:
         self.charts = charts
         self.handles = [add_chart(gui, chart, height) for chart in charts]
         self.widths = [1] * len(charts)
+        self.prefixes: list[Prefixes] = []
 
     def load(self, recording: Recording) -> None:
-        """Prepare for a new recording: its time axis and its bucket widths."""
+        """Prepare for a new recording: its time axis, its bucket widths, its extremes."""
         total = len(recording.t)
         self.widths = [bucket_width(total, len(chart.lines)) for chart in self.charts]
+        self.prefixes = [
+            Prefixes(chart_values(recording, chart), width)
+            for chart, width in zip(self.charts, self.widths, strict=True)
+        ]
         for handle in self.handles:
             handle.scales = time_scale(recording.end)
 
@@ -189,8 +231,8 @@ class ChartSet:
         """Show the samples up to ``t`` s; returns the bytes of data sent (8 per value)."""
         rows = recording.rows_until(t)
         sent = 0
-        for handle, chart, width in zip(self.handles, self.charts, self.widths, strict=True):
-            data = chart_data(recording, chart, rows, width)
+        for handle, prefixes in zip(self.handles, self.prefixes, strict=True):
+            data = prefix_data(recording, prefixes, rows)
             handle.data = data
             sent += sum(column.nbytes for column in data)
         return sent

@@ -6,7 +6,7 @@ otherwise), opens the same to the viser server on 127.0.0.1 without compression 
 without a message-size limit, and forwards every message unchanged in both directions;
 close codes and reasons pass through, and when either side ends the other is closed.
 The browser's Host header travels upstream so that a tab can show commands that name
-the address its user typed.
+the address its user typed, and its address so that its simulations are its client's.
 """
 
 from __future__ import annotations
@@ -20,8 +20,11 @@ from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed, InvalidHandshake
 from websockets.typing import Subprotocol
 
+from cartpole_ftc.viewer.capacity import TRY_AGAIN_LATER
+
 SUBPROTOCOL_PREFIX = "viser-v"
 FORWARDED_HOST = "X-Forwarded-Host"
+FORWARDED_FOR = "X-Forwarded-For"
 FORWARDED_PROTO = "X-Forwarded-Proto"
 # Codes a peer may not send in a close frame (RFC 6455 §7.4.1); they become 1000 / 1011.
 _RESERVED = {1005: 1000, 1006: 1011, 1015: 1011}
@@ -31,8 +34,21 @@ router = APIRouter()
 
 @router.websocket("/")
 async def viewer_socket(websocket: WebSocket) -> None:
-    """The viser client's websocket, relayed to the app's loopback viser server."""
-    await relay(websocket, websocket.app.state.viser.get_port())
+    """The viser client's websocket, relayed to the app's loopback viser server; refused
+    with 1013 once the class is full (see :mod:`cartpole_ftc.viewer.capacity`)."""
+    capacity = websocket.app.state.capacity
+    if not capacity.enter():
+        await websocket.accept(subprotocol=chosen_subprotocol(_offered(websocket)))
+        await websocket.close(code=TRY_AGAIN_LATER, reason=capacity.refusal())
+        return
+    try:
+        await relay(websocket, websocket.app.state.viser.get_port())
+    finally:
+        capacity.leave()
+
+
+def _offered(websocket: WebSocket) -> list[str]:
+    return list(websocket.scope.get("subprotocols", []))
 
 
 def chosen_subprotocol(offered: list[str]) -> str | None:
@@ -49,7 +65,7 @@ def sendable(code: int | None) -> int:
 
 async def relay(browser: WebSocket, port: int) -> None:
     """Relay one browser websocket to ws://127.0.0.1:``port`` until either side closes."""
-    protocol = chosen_subprotocol(list(browser.scope.get("subprotocols", [])))
+    protocol = chosen_subprotocol(_offered(browser))
     if protocol is None:
         await browser.close(code=1002, reason="expected a viser-v<version> subprotocol")
         return
@@ -57,6 +73,7 @@ async def relay(browser: WebSocket, port: int) -> None:
     headers = {
         FORWARDED_HOST: browser.headers.get("host", ""),
         FORWARDED_PROTO: "https" if browser.url.scheme == "wss" else "http",
+        FORWARDED_FOR: browser.client.host if browser.client else "unknown",
     }
     try:
         async with connect(

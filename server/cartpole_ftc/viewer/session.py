@@ -1,16 +1,18 @@
 """One browser tab: its inputs, its request, its run, its playback; private to its client.
 
 Everything is built on the tab's own ``client.gui`` and ``client.scene``, so two tabs never
-see each other's cart, charts or status. Two threads serve a tab while it is open:
+see each other's cart, charts or status. A tab owns no thread:
 
-* the playback loop, ~60 frames per second: the pose of the cart and pole inside
-  ``client.atomic()``; at 12 Hz the live charts, the time slider and the status line.
-  It writes nothing while nothing moves;
-* the preview worker: after each edit it simulates the whole run for the new settings
-  (milliseconds) and redraws the preview of x and θ. Edits made while it works are
-  coalesced into one more simulation of the latest settings.
+* its frames are drawn by the server's one
+  :class:`~cartpole_ftc.viewer.frames.FrameScheduler`, up to ~60 per second: the pose of
+  the cart and pole inside ``client.atomic()``; at 12 Hz the live charts, the time slider
+  and the status line. It is drawn only while something moves or a change waits to be shown;
+* its simulations — the preview after each edit (the whole run for the new settings, in
+  milliseconds) and a Run whose settings have no preview yet — run on the service's shared
+  workers (``submit``). One preview at a time: edits made while it works are coalesced
+  into one more simulation of the latest settings.
 
-Both stop when the tab disconnects.
+Nothing is drawn or simulated for it once the tab disconnects.
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from __future__ import annotations
 import logging
 import threading
 import time
+from collections.abc import Callable
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,17 +36,21 @@ from cartpole_ftc.viewer.clock import Clock
 from cartpole_ftc.viewer.controls import Controls, describe, preset_request, problems
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.exports import Exports
+from cartpole_ftc.viewer.frames import FrameScheduler
 from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
 
 LOG = logging.getLogger(__name__)
-FRAME_RATE = 60.0  # Hz
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
+CHARTS_EVERY = 5  # frames per chart update at least
 DEFAULT_PRESET = "scenario-1"
 CONTROLS_WIDTH = 340  # px
 CHARTS_WIDTH = 400  # px
+BUSY = "The server is busy: press Run again in a moment."
+
+Submit = Callable[..., "Future[Recording]"]  # submit(fn, *args) on the shared workers
 
 
 @dataclass
@@ -64,10 +72,14 @@ class Stats:
 
 
 class Session:
-    """The state and the threads of one tab."""
+    """The state of one tab; drawn by ``frames``, simulated by ``submit``."""
 
-    def __init__(self, client: ClientHandle, origin: str) -> None:
+    def __init__(
+        self, client: ClientHandle, origin: str, frames: FrameScheduler, submit: Submit
+    ) -> None:
         self.client = client
+        self.frames = frames
+        self.submit = submit
         self.lock = threading.RLock()
         self.clock = Clock()
         self.stats = Stats()
@@ -80,13 +92,10 @@ class Session:
         self.charted: Recording | None = None  # the run the charts are set up for
         self.chart_due = 0.0  # perf_counter time of the next chart update
         self.stopped = threading.Event()
-        self.wake = threading.Event()  # draw now rather than at the next frame time
-        self.preview_wanted = threading.Event()
+        self.previewing: Future[Recording] | None = None  # the preview being simulated
+        self.preview_again = False  # settings changed while it was
+        self.running: Future[Recording] | None = None  # a Run's simulation, if it needs one
         self._build(origin)
-        self.threads = [
-            threading.Thread(target=self._playback, name=f"playback-{client.client_id}"),
-            threading.Thread(target=self._previews, name=f"preview-{client.client_id}"),
-        ]
 
     def _build(self, origin: str) -> None:
         gui = self.client.gui
@@ -129,25 +138,23 @@ class Session:
     # Lifecycle ---------------------------------------------------------------------------
 
     def start(self) -> None:
-        """Show the default preset and start the tab's threads."""
+        """Show the default preset and ask for its preview."""
         camera = self.client.camera
         position, look_at = camera_pose(camera.image_width)
         if position != DESKTOP_CAMERA[0]:
             camera.position = position
             camera.look_at = look_at
         self.reset()
-        for thread in self.threads:
-            thread.start()
-        self.preview_wanted.set()
+        self._want_preview()
 
     def close(self) -> None:
-        """Stop the threads (the tab has gone); nothing is written to it afterwards."""
+        """The tab has gone: nothing is drawn, simulated or written for it afterwards."""
         self.stopped.set()
-        self.wake.set()
-        self.preview_wanted.set()
-        for thread in self.threads:
-            if thread.is_alive() and thread is not threading.current_thread():
-                thread.join(timeout=2.0)
+        self.frames.discard(self)
+        with self.lock:
+            pending = [f for f in (self.previewing, self.running) if f is not None]
+        for future in pending:
+            future.cancel()  # not started yet: dropped from the workers' queue
 
     # What the user does ------------------------------------------------------------------
 
@@ -182,32 +189,58 @@ class Session:
             self.request, self.resolved = request, resolved
             self.player.set_enabled(True)
             self.exports.update(request, resolved)
-        self.preview_wanted.set()
+        self._want_preview()
 
     def run(self) -> None:
-        """Run: simulate the current settings (or reuse their preview) and play from 0."""
+        """Run: play the current settings from 0, simulated on a worker unless their
+        preview has simulated them already."""
         with self.lock:
             if self.resolved is None:
                 return
             self.stats = Stats(run_clicked=time.perf_counter())
             preview = self.preview
             if preview is not None and preview.request == self.resolved:
-                recording = preview  # the preview already simulated these settings
-            else:
-                recording = Recording.of(self.resolved)
-            self._load(recording)
-            self.clock.start(recording.end)
-            self.player.show_paused(False)
-            self.metrics.content = ""
-            self.dirty = True
-        self.wake.set()
+                self._play(preview)  # the preview already simulated these settings
+                return
+            if self.running is not None:
+                self.running.cancel()  # an earlier Run's settings are not wanted any more
+            try:
+                self.running = future = self.submit(Recording.of, self.resolved)
+            except Exception:  # the workers refuse more work from this client for now
+                self.notice.content, self.notice.visible = BUSY, True
+                return
+        future.add_done_callback(self._ran)
+
+    def _ran(self, future: Future[Recording]) -> None:
+        """A Run's simulation has ended (on a worker): play it if it is still wanted."""
+        if future.cancelled() or self.stopped.is_set():
+            return
+        with self.lock:
+            if future is not self.running:
+                return  # a newer Run or edit replaced it
+            self.running = None
+            try:
+                recording = future.result()
+            except Exception:
+                LOG.exception("a run of tab %s failed", self.client.client_id)
+                self.notice.content, self.notice.visible = BUSY, True
+                return
+            self._play(recording)  # the settings of the click, as when it ran at once
+
+    def _play(self, recording: Recording) -> None:
+        """Load ``recording`` and play it from 0 (holding the lock)."""
+        self._load(recording)
+        self.clock.start(recording.end)
+        self.player.show_paused(False)
+        self.metrics.content = ""
+        self._redraw()
 
     def pause(self) -> None:
         """Pause or resume playback."""
         with self.lock:
             self.clock.toggle_pause()
             self.player.show_paused(not self.clock.playing and not self.clock.finished)
-            self.dirty = True
+            self._redraw()
 
     def reset(self) -> None:
         """Back to t = 0 of the loaded run, or to the initial state of the settings."""
@@ -217,7 +250,7 @@ class Session:
             if self.recording is None and self.resolved is not None:
                 self._load(Recording.of(self.resolved))  # where these settings start
             self.status.content = outcome.READY
-            self.dirty = True
+            self._redraw()
 
     def set_speed(self, speed: float) -> None:
         """Playback speed in simulated seconds per wall second."""
@@ -230,10 +263,22 @@ class Session:
             if self.recording is None:
                 return
             self.clock.seek(t)
-            self.dirty = True
-        self.wake.set()
+            self._redraw()
 
     # Drawing -----------------------------------------------------------------------------
+
+    def _redraw(self) -> None:
+        """Show the current state at once (and keep drawing while it plays)."""
+        self.dirty = True
+        if not self.stopped.is_set():
+            self.frames.wake(self)
+
+    def frame(self, wall_seconds: float) -> bool:
+        """One frame (called by the scheduler); True while there is more to draw."""
+        if self.stopped.is_set():
+            return False
+        self._frame(wall_seconds)
+        return self.clock.playing or self.dirty
 
     def _load(self, recording: Recording) -> None:
         """Put a run in the 3D view at t = 0; the charts follow with the next chart update,
@@ -262,15 +307,17 @@ class Session:
                 return
             dirty, self.dirty = self.dirty, False
             t = self.clock.t
-            with self.client.atomic():
-                self.scene.show(recording.pose(t))
             now = time.perf_counter()
+            with self.client.atomic():  # one websocket message for the whole frame
+                self.scene.show(recording.pose(t))
+                if ended or now >= self.chart_due or (dirty and not self.clock.playing):
+                    # Charts every CHARTS_EVERY frames at most: when many tabs play and
+                    # their frames slow down, their charts slow down with them.
+                    self.chart_due = now + max(CHART_PERIOD, CHARTS_EVERY * self.frames.period())
+                    self._charts(recording, t, now)
             if not self.stats.frames and self.stats.run_clicked:
                 self.stats.first_frame = now - self.stats.run_clicked
             self.stats.frames.append(now)
-            if ended or now >= self.chart_due or (dirty and not self.clock.playing):
-                self.chart_due = now + CHART_PERIOD
-                self._charts(recording, t, now)
 
     def _charts(self, recording: Recording, t: float, now: float) -> None:
         if self.charted is not recording:
@@ -285,37 +332,41 @@ class Session:
         elif self.clock.playing or self.clock.t > 0:
             self.status.content = outcome.playing(t, recording.end, not self.clock.playing)
 
-    def _playback(self) -> None:
-        period = 1.0 / FRAME_RATE
-        last = time.perf_counter()
-        while not self.stopped.is_set():
-            start = time.perf_counter()
-            try:
-                self._frame(start - last)
-            except Exception:  # one bad frame must not freeze the tab
-                LOG.exception("a frame of tab %s failed", self.client.client_id)
-            last = start
-            self.wake.wait(max(0.0, period - (time.perf_counter() - start)))
-            self.wake.clear()
+    # Previews ----------------------------------------------------------------------------
 
-    def _previews(self) -> None:
-        while True:
-            self.preview_wanted.wait()
-            if self.stopped.is_set():
-                return
-            self.preview_wanted.clear()
-            try:
-                self._preview()
-            except Exception:  # the next edit asks again
-                LOG.exception("a preview of tab %s failed", self.client.client_id)
-
-    def _preview(self) -> None:
-        """Simulate the current settings and show them in the preview chart."""
+    def _want_preview(self) -> None:
+        """Simulate the current settings for the preview, once the one in progress (if any)
+        has ended: edits meanwhile collapse into one simulation of the latest settings."""
         with self.lock:
-            resolved = self.resolved
-        if resolved is None:
+            if self.stopped.is_set() or self.resolved is None:
+                return
+            if self.previewing is not None:
+                self.preview_again = True
+                return
+            self.preview_again = False
+            try:
+                self.previewing = future = self.submit(Recording.of, self.resolved)
+            except Exception:  # refused for now: the next edit asks again
+                self.preview_text.content = "Preview: the server is busy; edit to retry."
+                return
+        future.add_done_callback(self._previewed)
+
+    def _previewed(self, future: Future[Recording]) -> None:
+        """A preview's simulation has ended (on a worker): show it, then the next one."""
+        with self.lock:
+            self.previewing = None
+            again = self.preview_again
+        if future.cancelled() or self.stopped.is_set():
             return
-        recording = Recording.of(resolved)
+        try:
+            self._preview(future.result())
+        except Exception:  # the next edit asks again
+            LOG.exception("a preview of tab %s failed", self.client.client_id)
+        if again:
+            self._want_preview()
+
+    def _preview(self, recording: Recording) -> None:
+        """Show a simulation of the settings in the preview chart."""
         with self.lock:
             if self.stopped.is_set():
                 return
@@ -325,5 +376,4 @@ class Session:
             self.preview_text.content = outcome.preview_line(recording.run)
             if not self.clock.playing and self.clock.t == 0.0:
                 self._load(recording)  # the 3D view shows where the new settings start
-                self.dirty = True
-        self.wake.set()
+                self._redraw()

@@ -76,7 +76,7 @@ def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(app, brows
         first.close()
         second.close()
     deadline = time.monotonic() + 10
-    while any(t.is_alive() for s in sessions for t in s.threads):
-        assert time.monotonic() < deadline, "a closed tab's threads kept running"
+    while any(s in app.state.frames or not s.stopped.is_set() for s in sessions):
+        assert time.monotonic() < deadline, "a closed tab was still drawn"
         time.sleep(0.1)
     assert not set(app.state.viewer_sessions.open.values()) & set(sessions)

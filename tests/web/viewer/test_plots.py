@@ -10,9 +10,12 @@ from cartpole_ftc.viewer.plots import (
     CHARTS,
     MAX_POINTS,
     X_THETA,
+    Prefixes,
     bucket_width,
     chart_data,
+    chart_values,
     decimate,
+    prefix_data,
     time_scale,
 )
 from cartpole_ftc.viewer.recording import Recording
@@ -74,3 +77,23 @@ def test_every_chart_names_units_on_its_axes():
 def test_the_time_axis_spans_the_whole_run_and_is_not_a_date():
     scale = time_scale(40.0)["x"]
     assert scale["time"] is False and scale["range"] == (0.0, 40.0)
+
+
+@pytest.mark.parametrize("width", [1, 2, 7, 13])
+def test_a_growing_run_is_decimated_as_if_each_prefix_were_decimated_afresh(width):
+    values = np.random.default_rng(2).standard_normal((500, 3))
+    values[40:90, 1] = np.nan  # z is undefined while |θ| ≥ π/2
+    values[100:140] = np.nan
+    prefixes = Prefixes(values, width)
+    for rows in [1, 2, 3, 12, 13, 14, 99, 100, 101, 139, 140, 141, 499, 500]:
+        assert np.array_equal(prefixes.keep(rows), decimate(values[:rows], width)), rows
+
+
+def test_prefix_data_is_chart_data():
+    recording = Recording.of(resolve({"preset": "scenario-2"}))
+    width = bucket_width(len(recording.t), len(X_THETA.lines))
+    prefixes = Prefixes(chart_values(recording, X_THETA), width)
+    for rows in (1, 500, 2345, len(recording.t)):
+        fast = prefix_data(recording, prefixes, rows)
+        slow = chart_data(recording, X_THETA, rows, width)
+        assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(fast, slow, strict=True))
