@@ -12,10 +12,11 @@ import itertools
 import math
 from collections.abc import Iterator, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, StringConstraints, ValidationError, model_validator
 
+from cartpole_ftc.bounds import MAX_FIELD_PATH, at_most
 from cartpole_ftc.merge import deep_merge, set_path
 from cartpole_ftc.results import metrics_of, resolve, trajectory_of
 from cartpole_ftc.schema import (
@@ -29,20 +30,38 @@ from cartpole_ftc.settings import get_settings
 from cartpole_ftc.simulator import run
 
 MAX_BATCH_RUNS = get_settings().max_batch_runs
+# A request has about 40 settable numbers (beta and q count 4 each): a run's overrides, a
+# base or a grid naming more keys than this is not a real variation of one request.
+MAX_OVERRIDES = 64
+MAX_GRID_AXES = 16
 
+FieldPath = Annotated[str, StringConstraints(max_length=MAX_FIELD_PATH)]
 Overrides = dict[str, Any]
+BoundedOverrides = Annotated[
+    dict[FieldPath, Any], at_most(MAX_OVERRIDES, "too_many_overrides", "fields overridden")
+]
 
 
 class BatchRequest(Strict):
     """A base request and the runs that vary it: ``runs`` or ``grid``, or both (runs first)."""
 
-    base: dict[str, Any] = Field(
+    base: BoundedOverrides = Field(
         default_factory=dict, description="a simulation request (a preset name alone will do)"
     )
-    runs: list[Overrides] | None = Field(
-        None, description="one partial request or {field path: value} per run"
+    runs: Annotated[
+        list[BoundedOverrides] | None,
+        at_most(MAX_BATCH_RUNS, "too_many_runs", "runs requested"),
+    ] = Field(
+        None,
+        description="one partial request or {field path: value} per run (at most "
+        f"{MAX_BATCH_RUNS})",
     )
-    grid: dict[str, list[Any]] | None = Field(
+    grid: Annotated[
+        # The values need no bound of their own: _bounded refuses a product of more than
+        # MAX_BATCH_RUNS, and values of type Any cost nothing to validate.
+        dict[FieldPath, list[Any]] | None,
+        at_most(MAX_GRID_AXES, "too_many_axes", "grid axes"),
+    ] = Field(
         None,
         description="field path → values, e.g. {'controller.beta[0]': [0.5, 0.65]}; "
         "the runs are the cartesian product",

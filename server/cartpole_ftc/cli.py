@@ -18,6 +18,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.bounds import capped, more_errors_message
 from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.merge import parse_value
 from cartpole_ftc.presets import PRESETS
@@ -96,9 +97,12 @@ def _read_json(path: Path) -> dict[str, Any]:
 
 def _one_line(error: ValidationError) -> str:
     parts = []
-    for item in error.errors():
+    shown, more = capped(error.errors())
+    for item in shown:
         where = ".".join(str(part) for part in item["loc"]) or "request"
         parts.append(f"{where}: {item['msg']}")
+    if more:
+        parts.append(more_errors_message(more))
     return "; ".join(parts)
 
 

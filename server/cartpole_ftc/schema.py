@@ -26,6 +26,7 @@ from pydantic import (
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from cartpole_ftc import presets
+from cartpole_ftc.bounds import MAX_ERRORS, exactly, too_many_fields
 from cartpole_ftc.controllers.lqr import lqr_gain
 from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.settings import get_settings
@@ -64,10 +65,50 @@ def _preset_overrides(name: Any) -> dict[str, Any]:
     raise ValidationError.from_exception_data("SimulationRequest", [error])
 
 
+def booleans_as_numbers(data: Any, fields: dict[str, Any]) -> list[InitErrorDetails]:
+    """Errors for true/false given to a field (or an item of a list field) that is not a
+    boolean."""
+    if not isinstance(data, dict):
+        return []
+    errors = []
+    for name, value in data.items():
+        field = fields.get(name)
+        if field is None or field.annotation is bool:
+            continue
+        items = enumerate(value) if isinstance(value, list) else [(None, value)]
+        for index, item in items:
+            if isinstance(item, bool):
+                loc = (name,) if index is None else (name, index)
+                errors.append(
+                    field_error(loc, "bool_type", "a number is expected, not a boolean", item)
+                )
+    return errors[:MAX_ERRORS]
+
+
+def _gain_count_message(count: int) -> str:
+    return (
+        f"the cart–pole's chain has n = {CHAIN_ORDER} states, so beta needs {CHAIN_ORDER} "
+        f"gains, got {count}"
+    )
+
+
 class Strict(BaseModel):
     """Base: unknown fields and NaN/Infinity are refused."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _sized_and_no_booleans(cls, data: Any) -> Any:
+        # Counted before the fields are: each unknown key would otherwise be one error.
+        error = too_many_fields(data, len(cls.model_fields))
+        if error is not None:
+            raise error
+        # pydantic reads true as 1 in a number field; a boolean there is a mistake.
+        errors = booleans_as_numbers(data, cls.model_fields)
+        if errors:
+            raise ValidationError.from_exception_data(cls.__name__, errors)
+        return data
 
 
 # Positive, and no smaller than a gram or a millimetre: below that the model means nothing.
@@ -103,11 +144,15 @@ class Controller(Strict):
     kind: Literal["api", "lqr", "none"] = Field(
         "api", description="api: the chapter's law; lqr: linear baseline; none: u = 0"
     )
-    beta: list[Annotated[float, Field(gt=0, le=1e6)]] = Field(
+    beta: Annotated[
+        list[Annotated[float, Field(gt=0, le=1e6)]],
+        # Exactly n, whatever the kind (the simulator derives the api law's exponents from
+        # beta for every run), counted before the items so a long list is one error.
+        exactly(CHAIN_ORDER, "wrong_gain_count", _gain_count_message),
+    ] = Field(
         default_factory=lambda: list(DEFAULT_BETA),
-        # Never empty, whatever the kind: the simulator derives the api law's exponents from
-        # beta for every run, and an empty list has no β_n.
-        min_length=1,
+        min_length=CHAIN_ORDER,
+        max_length=CHAIN_ORDER,
         description="api: β1..βn, one per state of the chain (n = 4 for the cart–pole), > 0",
     )
     ell: int = Field(1, ge=1, le=50, description="api: precision parameter ℓ ≥ 1 of the q_m")
@@ -156,7 +201,9 @@ class Disturbance(Strict):
     t_end: float | None = Field(
         None, ge=0, le=MAX_DURATION, description="window end, s; null for the end of the run"
     )
-    seed: int = Field(0, ge=0, le=2**32 - 1, description="seed of the noise generator")
+    seed: int = Field(
+        0, ge=0, le=2**32 - 1, strict=True, description="seed of the noise generator"
+    )  # strict: true and false are not seeds
 
     @model_validator(mode="wrap")
     @classmethod
@@ -286,16 +333,6 @@ class SimulationRequest(Strict):
     def _api_errors(self) -> list[InitErrorDetails]:
         errors = []
         gains = self.controller
-        if len(gains.beta) != CHAIN_ORDER:
-            errors.append(
-                field_error(
-                    ("controller", "beta"),
-                    "wrong_gain_count",
-                    f"the cart–pole's chain has n = {CHAIN_ORDER} states, so beta needs "
-                    f"{CHAIN_ORDER} gains, got {len(gains.beta)}",
-                    gains.beta,
-                )
-            )
         theta0 = self.initial_state.theta
         if abs(theta0) >= gains.theta_max:
             errors.append(

@@ -3,8 +3,9 @@
 Every field can be set as ``CARTPOLE_FTC_<NAME>`` (for instance
 ``CARTPOLE_FTC_MAX_BATCH_RUNS=2000``). They are read once, when the package is imported.
 The limits of one request (duration, steps, samples, batch runs) are fixed then, in the
-schema; the service's own fields (workers, queue, batch cost, body size, streams) are read by
-``create_app`` from the settings it is given, so a test may pass other values.
+schema; the service's own fields (workers, per-client limits, batch cost, body, header and
+message sizes, streams, proxies and origins) are read by ``create_app`` and ``serve`` from
+the settings they are given, so a test may pass other values.
 """
 
 from __future__ import annotations
@@ -27,8 +28,17 @@ class Settings(BaseSettings):
     max_output_samples: int = Field(200_001, gt=0, description="most samples returned per run")
     max_batch_runs: int = Field(10_000, gt=0, description="most runs in one batch request")
     workers: int = Field(2, gt=0, description="threads that run simulations")
-    max_pending_jobs: int = Field(
-        8, ge=0, description="jobs that may wait for a worker before the service answers 503"
+    max_client_jobs: int = Field(
+        10,
+        gt=0,
+        description="requests of one client (an address) being served at once, running or "
+        "waiting for a worker; beyond it that client gets 503",
+    )
+    max_client_queue: int = Field(
+        32,
+        gt=0,
+        description="calls one client may have waiting for a worker through the pool's "
+        "submit (the page's runs, jobs' chunks); beyond it that client gets 503",
     )
     max_batch_steps: int = Field(
         400_000_000,
@@ -46,10 +56,54 @@ class Settings(BaseSettings):
         1, gt=0, description="seconds a client is told to wait (Retry-After) after a 503"
     )
     max_body_bytes: int = Field(
-        8 * 1024 * 1024, gt=0, description="largest request body, bytes; larger gets 413"
+        2 * 1024 * 1024,
+        gt=0,
+        description="largest request body, bytes; larger gets 413 (a batch of 10,000 runs "
+        "each overriding six numbers at full precision is about 1.2 MB)",
+    )
+    max_header_bytes: int = Field(
+        32 * 1024,
+        ge=1024,
+        description="largest request line plus headers, bytes; larger gets 400",
+    )
+    max_message_bytes: int = Field(
+        64 * 1024,
+        ge=1024,
+        description="largest websocket message from a browser or client, bytes (a start "
+        "message is about 1 kB); larger closes the socket (1009)",
     )
     max_streams: int = Field(64, gt=0, description="concurrent websocket streams")
+    max_client_streams: int = Field(
+        4, gt=0, description="concurrent websocket streams of one client (an address)"
+    )
+    stream_idle_timeout: float = Field(
+        300.0,
+        gt=0,
+        description="s a stream may stay silent with nothing playing before it is closed",
+    )
+    trusted_proxies: str = Field(
+        "",
+        description="comma-separated addresses of reverse proxies whose X-Forwarded-For "
+        "and X-Forwarded-Proto are believed; empty: none (a client is its own address)",
+    )
+    allowed_origins: str = Field(
+        "",
+        description="comma-separated origins (https://name[:port]) whose pages may open "
+        "the websockets besides the server's own, e.g. behind a reverse proxy",
+    )
     stream_fps: float = Field(30.0, gt=0, le=240, description="frames messages per second")
+
+    def proxies(self) -> list[str]:
+        """The trusted reverse proxies' addresses."""
+        return _items(self.trusted_proxies)
+
+    def origins(self) -> list[str]:
+        """The allowed origins besides the server's own."""
+        return [origin.rstrip("/") for origin in _items(self.allowed_origins)]
+
+
+def _items(text: str) -> list[str]:
+    return [item.strip() for item in text.split(",") if item.strip()]
 
 
 @lru_cache

@@ -17,6 +17,8 @@ from cartpole_ftc.service.app import create_app
 from cartpole_ftc.service.server import serving
 from cartpole_ftc.settings import Settings
 
+ADDRESS = "127.0.0.1"  # the client address httpx's in-process transport reports
+
 
 def make_app(**limits: Any) -> FastAPI:
     """The API alone (no 3D page), with settings overridden by ``limits``."""

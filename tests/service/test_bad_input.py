@@ -112,7 +112,7 @@ SIMULATE_CASES = [
         "no gains under lqr",
         '{"controller": {"kind": "lqr", "beta": []}}',
         "body.controller.beta",
-        "too_short",
+        "wrong_gain_count",
     ),
     (
         "non-positive gain",

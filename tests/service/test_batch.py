@@ -12,7 +12,7 @@ from cartpole_ftc.batch import BatchRequest, evaluate
 from cartpole_ftc.results import resolve
 from cartpole_ftc.service.batches import chunks
 
-from .support import api_client, make_app, strict_json
+from .support import ADDRESS, api_client, make_app, strict_json
 
 pytestmark = pytest.mark.anyio
 
@@ -118,11 +118,11 @@ async def test_trajectories_of_too_many_samples_are_refused() -> None:
         assert (await client.post("/api/batch", json=body)).status_code == 200
 
 
-async def test_a_batch_is_refused_503_when_the_pool_is_full() -> None:
-    app = make_app(workers=1, max_pending_jobs=0)
+async def test_a_batch_is_refused_503_when_its_client_is_at_its_limit() -> None:
+    app = make_app(workers=1, max_client_jobs=1)
     async with api_client(app) as client:
         release = threading.Event()
-        blocker = asyncio.create_task(app.state.jobs.run(release.wait, 10))
+        blocker = asyncio.create_task(app.state.pool.run(ADDRESS, release.wait, 10))
         await asyncio.sleep(0.05)
         try:
             response = await client.post("/api/batch", json={"base": {}, "runs": [{}]})
@@ -135,7 +135,7 @@ async def test_a_batch_is_refused_503_when_the_pool_is_full() -> None:
 
 async def test_a_batch_leaves_the_pool_idle(app, client: httpx.AsyncClient) -> None:
     await post(client, {"base": BASE, "grid": {"controller.gamma": [1.0, 2.0, 3.0, 4.0]}})
-    assert app.state.jobs.in_flight == 0
+    assert app.state.pool.in_flight == 0
 
 
 def test_chunks_group_consecutive_runs_by_control_steps() -> None:

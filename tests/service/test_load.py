@@ -34,8 +34,8 @@ async def test_health_keeps_answering_while_a_1000_run_batch_executes() -> None:
     assert len(latencies) >= 20
 
 
-async def test_a_saturated_pool_refuses_instead_of_queueing() -> None:
-    app = make_app(workers=2, max_pending_jobs=2)
+async def test_a_saturated_client_is_refused_instead_of_queueing() -> None:
+    app = make_app(workers=2, max_client_jobs=4)
     heavy = {"duration": 300.0, "output_period": 0.1}  # 300,000 control steps each
     async with api_client(app) as client:
         answers = await asyncio.gather(
@@ -43,9 +43,9 @@ async def test_a_saturated_pool_refuses_instead_of_queueing() -> None:
         )
     statuses = sorted(response.status_code for response in answers)
     assert set(statuses) == {200, 503}
-    assert statuses.count(200) >= 4  # workers + pending were admitted
+    assert statuses.count(200) >= 4  # the client's four jobs were admitted
     assert all(r.headers["retry-after"] == "1" for r in answers if r.status_code == 503)
-    assert app.state.jobs.in_flight == 0
+    assert app.state.pool.in_flight == 0
 
 
 async def stream_one(address: str, request: dict[str, Any]) -> tuple[list[dict], float]:
@@ -62,7 +62,7 @@ async def stream_one(address: str, request: dict[str, Any]) -> tuple[list[dict],
 @pytest.mark.usefixtures("frozen")
 async def test_50_streams_at_speed_1_deliver_every_frame_in_order() -> None:
     expected_t = simulate(STREAM_REQUEST).trajectory.t
-    with live_server(make_app()) as address:
+    with live_server(make_app(max_client_streams=STREAMS)) as address:
         outcomes = await asyncio.gather(
             *(stream_one(address, STREAM_REQUEST) for _ in range(STREAMS))
         )
@@ -94,5 +94,5 @@ async def test_a_disconnect_over_tcp_stops_the_run_within_half_a_second() -> Non
         elapsed = time.perf_counter() - gone
         assert run.cancelled()
         assert not app.state.streams.sessions
-        assert app.state.jobs.in_flight == 0
+        assert app.state.pool.in_flight == 0
     assert elapsed < 0.5

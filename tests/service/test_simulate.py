@@ -17,7 +17,7 @@ from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS
 from cartpole_ftc.service.routes import simulate as simulate_route
 
-from .support import api_client, make_app, strict_json
+from .support import ADDRESS, api_client, make_app, strict_json
 
 pytestmark = pytest.mark.anyio
 
@@ -107,17 +107,26 @@ async def test_an_unknown_format_is_refused(client: httpx.AsyncClient) -> None:
     assert response.json()["detail"][0]["loc"] == ["query", "format"]
 
 
-async def test_a_full_pool_answers_503_with_retry_after() -> None:
-    app = make_app(workers=1, max_pending_jobs=0, retry_after=3)
+async def test_a_client_at_its_limit_is_answered_503_naming_it_others_are_served() -> None:
+    app = make_app(workers=1, max_client_jobs=1, retry_after=3)
     async with api_client(app) as client:
         release = threading.Event()
-        blocker = asyncio.create_task(app.state.jobs.run(release.wait, 10))
-        await asyncio.sleep(0.05)  # the blocker holds the only slot
+        blocker = asyncio.create_task(app.state.pool.run(ADDRESS, release.wait, 10))
+        await asyncio.sleep(0.05)  # the blocker is this client's one job
         try:
             response = await client.post("/api/simulate", json={"duration": 1.0})
             assert response.status_code == 503
             assert response.headers["retry-after"] == "3"
-            assert response.json()["detail"][0]["type"] == "busy"
+            (error,) = response.json()["detail"]
+            assert error["type"] == "busy"
+            assert ADDRESS in error["msg"]
+            assert "CARTPOLE_FTC_MAX_CLIENT_JOBS" in error["msg"]
+            other = httpx.ASGITransport(app=app, client=("10.0.0.7", 4000))
+            async with httpx.AsyncClient(transport=other, base_url="http://test") as neighbour:
+                waiting = asyncio.create_task(neighbour.post("/api/simulate", json={}))
+                await asyncio.sleep(0.1)
+                release.set()  # the one worker frees: the neighbour's run is next
+                assert (await waiting).status_code == 200
         finally:
             release.set()
             await blocker

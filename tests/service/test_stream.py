@@ -217,7 +217,7 @@ def test_a_disconnect_mid_run_cancels_it_within_half_a_second(
         elapsed = wait_until(lambda: run.done() and not app.state.streams.sessions, timeout=2)
     assert run.cancelled()
     assert elapsed < 0.5
-    assert app.state.jobs.in_flight == 0
+    assert app.state.pool.in_flight == 0
 
 
 @pytest.mark.usefixtures("frozen")
@@ -226,11 +226,11 @@ def test_a_disconnect_drops_a_simulation_still_waiting_for_a_worker(
 ) -> None:
     calls = []
     monkeypatch.setattr(streaming, "run", lambda request: calls.append(request))
-    app = make_app(workers=1, max_pending_jobs=0)
+    app = make_app(workers=1)
     with TestClient(app) as client:
         release = threading.Event()
-        blocker = client.portal.start_task_soon(app.state.jobs.run, release.wait, 10)
-        wait_until(lambda: app.state.jobs.in_flight == 1, timeout=2)
+        blocker = client.portal.start_task_soon(app.state.pool.run, "other", release.wait, 10)
+        wait_until(lambda: app.state.pool.in_flight == 1, timeout=2)
         with client.websocket_connect("/api/stream") as ws:
             ws.send_json({"type": "start", "request": SHORT})
             wait_until(lambda: only_session(app).task is not None, timeout=2)
@@ -239,6 +239,6 @@ def test_a_disconnect_drops_a_simulation_still_waiting_for_a_worker(
             elapsed = wait_until(run.done, timeout=2)
         release.set()
         blocker.result(timeout=5)
-        wait_until(lambda: app.state.jobs.in_flight == 0, timeout=2)
+        wait_until(lambda: app.state.pool.in_flight == 0, timeout=2)
     assert elapsed < 0.5
     assert calls == []  # the simulation never ran

@@ -1,7 +1,7 @@
 """The FastAPI application: the REST API and the stream under ``/api``, the 3D page at ``/``.
 
-``create_app(settings, viewer=...)`` builds it. Its lifespan owns the worker pool
-(``app.state.jobs``, which the viewer may share) and the stream registry
+``create_app(settings, viewer=...)`` builds it. Its lifespan owns the fair worker pool
+(``app.state.pool``, which the viewer and long jobs share) and the stream registry
 (``app.state.streams``); with ``viewer=True`` it also enters the viewer's lifespan, and the
 viewer's router, which serves ``/`` and the pages beside it, is included last.
 """
@@ -16,7 +16,8 @@ from fastapi_offline import FastAPIOffline
 
 import cartpole_ftc
 from cartpole_ftc.service import errors
-from cartpole_ftc.service.jobs import JobPool
+from cartpole_ftc.service.headers import SecurityHeaders
+from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.service.routes import batch, health, presets, simulate, stream
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings, get_settings
@@ -28,7 +29,9 @@ Finite-time stabilisation of the cart–pole: simulate the chapter's controller 
 power integrator with an adaptive compensator) or an LQR baseline, one run or a batch.
 
 SI units throughout (m, kg, s, N; angles in rad). Every invalid request is answered 422 with
-the field path and the rule; when every worker is busy the answer is 503 with Retry-After.
+the field path and the rule (at most 20 errors, then how many more). Work is queued per
+client and served in turn; a client with too much queued already is answered 503 with
+Retry-After.
 
 `WS /api/stream` streams a run: send `{"type": "start", "request": {...}, "speed": 1}`,
 receive `meta`, then `frames` (samples in column form, paced at speed × wall time; speed 0
@@ -64,6 +67,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
         max_body_size=settings.max_body_bytes,
     )
     app.state.settings = settings
+    app.add_middleware(SecurityHeaders)  # outermost: error answers carry the headers too
     errors.install(app)
     for router in routers:
         app.include_router(router)
@@ -74,10 +78,15 @@ def _lifespan(settings: Settings, viewer_lifespan: Lifespan | None) -> Lifespan:
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         async with AsyncExitStack() as stack:
-            jobs = JobPool(settings.workers, settings.max_pending_jobs, settings.retry_after)
-            stack.callback(jobs.shutdown)
-            app.state.jobs = jobs
-            app.state.streams = StreamRegistry(settings.max_streams)
+            pool = FairPool(
+                settings.workers,
+                client_queue=settings.max_client_queue,
+                client_jobs=settings.max_client_jobs,
+                retry_after=settings.retry_after,
+            )
+            stack.callback(pool.shutdown)
+            app.state.pool = pool
+            app.state.streams = StreamRegistry(settings.max_streams, settings.max_client_streams)
             if viewer_lifespan is not None:
                 await stack.enter_async_context(viewer_lifespan(app))
             yield

@@ -1,27 +1,33 @@
 """A batch on the worker pool: plan it, run it in chunks, encode the answer, all off the loop.
 
-A batch is one job of the pool. Its runs are validated on a worker (``BatchRequest.expand``,
-about 50 µs a run), checked against what a batch may cost (``max_batch_steps`` control
-periods in all, ``max_batch_samples`` returned samples when trajectories are asked for),
-then run in chunks of about :data:`CHUNK_STEPS` control periods, at most one chunk per
-worker at a time, so single runs arriving meanwhile wait for a chunk, not for the batch.
+A batch is one job of its client in the fair pool. Its runs are validated on a worker
+(``BatchRequest.expand``, about 50 µs a run), checked against what a batch may cost
+(``max_batch_steps`` control periods in all, ``max_batch_samples`` returned samples when
+trajectories are asked for), then run in chunks of about :data:`CHUNK_STEPS` control
+periods, at most one chunk per worker at a time, so other clients' work waits for a chunk,
+not for the batch. Each chunk is encoded to JSON on its worker. A batch of summaries is
+answered whole; a batch with trajectories (up to ~100 MB of JSON) is streamed chunk by
+chunk once its first chunk is done, so the server holds a few chunks of it, not all of it.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import AsyncIterator, Iterator
 from concurrent.futures import Executor, Future
+from contextlib import AsyncExitStack
 from functools import partial
 from typing import Any
 
+from fastapi import Response
 from fastapi.exceptions import RequestValidationError
+from fastapi.responses import StreamingResponse
 from pydantic import ValidationError
 
-from cartpole_ftc.batch import BatchRequest, BatchResult, Overrides, RunSummary, evaluate_planned
+from cartpole_ftc.batch import BatchRequest, Overrides, RunSummary, evaluate_planned
 from cartpole_ftc.schema import SimulationRequest, field_error
 from cartpole_ftc.service.errors import body_errors
-from cartpole_ftc.service.jobs import JobPool
+from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.settings import Settings
 
 Planned = list[tuple[Overrides, SimulationRequest]]
@@ -29,15 +35,47 @@ Planned = list[tuple[Overrides, SimulationRequest]]
 # Control periods per worker call: about 50 ms of one core, short enough for other jobs to
 # interleave with a long batch, long enough that handing chunks over costs nothing.
 CHUNK_STEPS = 250_000
+JSON = "application/json"
 
 
-async def run_batch(batch: BatchRequest, jobs: JobPool, limits: Settings) -> str:
-    """The batch's result as JSON text; RequestValidationError (422) if a run is invalid."""
-    async with jobs.job() as job:
+async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Settings) -> Response:
+    """The batch's answer (BatchResult's JSON); RequestValidationError (422) if a run is
+    invalid, PoolFullError (503) if the client is busy or the server shuts down before the
+    first chunk is done."""
+    async with AsyncExitStack() as stack:
+        job = await stack.enter_async_context(pool.job(client))
         planned = await job.call(plan, batch, limits)
-        evaluate = partial(evaluate_chunk, batch=batch)
-        parts = await job.map(evaluate, chunks(planned), window=jobs.workers)
-        return await job.call(encode, [summary for part in parts for summary in part])
+        evaluate = partial(encode_chunk, batch=batch)
+        parts = job.imap(evaluate, chunks(planned), window=pool.workers)
+        stack.push_async_callback(parts.aclose)
+        head = f'{{"count":{len(planned)},"runs":['
+        first = await anext(parts)
+        if not batch.include_trajectories:
+            rest = [part async for part in parts]
+            return Response(head + ",".join([first, *rest]) + "]}", media_type=JSON)
+        return _StreamedBatch(_streamed(head, first, parts), stack.pop_all())
+
+
+async def _streamed(head: str, first: str, parts: AsyncIterator[str]) -> AsyncIterator[str]:
+    yield head + first
+    async for part in parts:
+        yield "," + part
+    yield "]}"
+
+
+class _StreamedBatch(StreamingResponse):
+    """A batch's answer sent as its chunks finish; the job ends when the answer does, sent
+    or not (a client that leaves cancels the chunks not started)."""
+
+    def __init__(self, content: AsyncIterator[str], job: AsyncExitStack) -> None:
+        super().__init__(content, media_type=JSON)
+        self._job = job
+
+    async def __call__(self, scope: Any, receive: Any, send: Any) -> None:
+        try:
+            await super().__call__(scope, receive, send)
+        finally:
+            await self._job.aclose()
 
 
 def plan(batch: BatchRequest, limits: Settings) -> Planned:
@@ -93,9 +131,10 @@ def evaluate_chunk(chunk: Planned, batch: BatchRequest) -> list[RunSummary]:
     return evaluate_planned(chunk, batch, executor=_INLINE)
 
 
-def encode(summaries: Sequence[RunSummary]) -> str:
-    """The batch's answer as JSON (NaN cannot occur: the core's numbers are finite)."""
-    return BatchResult(count=len(summaries), runs=list(summaries)).model_dump_json()
+def encode_chunk(chunk: Planned, batch: BatchRequest) -> str:
+    """Run one chunk and encode its summaries as the JSON items of BatchResult's ``runs``
+    (NaN cannot occur: the core's numbers are finite)."""
+    return ",".join(summary.model_dump_json() for summary in evaluate_chunk(chunk, batch))
 
 
 class _InlineExecutor(Executor):

@@ -1,4 +1,5 @@
-"""What a route may ask for: the app's worker pool, its settings and its stream registry."""
+"""What a route may ask for: the app's worker pool, its settings, its stream registry and
+the client asking."""
 
 from __future__ import annotations
 
@@ -7,13 +8,14 @@ from typing import Annotated
 from fastapi import Depends
 from starlette.requests import HTTPConnection
 
-from cartpole_ftc.service.jobs import JobPool
+from cartpole_ftc.service.clients import client_of
+from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings
 
 
-def _jobs(connection: HTTPConnection) -> JobPool:
-    return connection.app.state.jobs
+def _pool(connection: HTTPConnection) -> FairPool:
+    return connection.app.state.pool
 
 
 def _limits(connection: HTTPConnection) -> Settings:
@@ -24,6 +26,7 @@ def _streams(connection: HTTPConnection) -> StreamRegistry:
     return connection.app.state.streams
 
 
-Jobs = Annotated[JobPool, Depends(_jobs)]
+Pool = Annotated[FairPool, Depends(_pool)]
+Client = Annotated[str, Depends(client_of)]
 Limits = Annotated[Settings, Depends(_limits)]
 Streams = Annotated[StreamRegistry, Depends(_streams)]

@@ -3,14 +3,15 @@
 Every refusal of input has FastAPI's standard shape, ``{"detail": [{"loc", "msg", "type"},
 ...]}``, with ``loc`` naming the field path from ``body``. Error details echo the offending
 input, made JSON-safe (NaN and Infinity become the strings ``"nan"`` and ``"inf"``, deep or
-long structures are cut short), so an answer never contains a NaN.
+long structures are cut short), so an answer never contains a NaN. An answer lists at most
+20 errors, then says how many more there were.
 """
 
 from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -20,7 +21,8 @@ from fastapi.responses import JSONResponse
 from pydantic import ValidationError
 from starlette.exceptions import HTTPException
 
-from cartpole_ftc.service.jobs import PoolFullError
+from cartpole_ftc.bounds import capped, more_errors_message
+from cartpole_ftc.service.pool import PoolFullError
 
 log = logging.getLogger(__name__)
 
@@ -46,10 +48,13 @@ def body_errors(error: ValidationError, prefix: tuple[str | int, ...] = ("body",
     ]
 
 
-def detail(errors: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """Validation errors as JSON-safe ``{loc, msg, type[, input][, ctx]}`` dictionaries."""
+def detail(errors: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Validation errors as JSON-safe ``{loc, msg, type[, input][, ctx]}`` dictionaries, at
+    most :data:`~cartpole_ftc.bounds.MAX_ERRORS` of them, then one ``more_errors`` item
+    saying how many were left out."""
+    shown, more = capped(errors)
     out = []
-    for error in errors:
+    for error in shown:
         item = {
             "type": str(error.get("type", "value_error")),
             "loc": [part if isinstance(part, int) else str(part) for part in error.get("loc", ())],
@@ -59,6 +64,8 @@ def detail(errors: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
             if key in error:
                 item[key] = echo(error[key])
         out.append(item)
+    if more:
+        out.append({"type": "more_errors", "loc": [], "msg": more_errors_message(more)})
     return out
 
 

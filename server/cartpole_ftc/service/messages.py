@@ -30,10 +30,13 @@ from pydantic_core import to_json
 from cartpole_ftc.results import metrics_of, trajectory_of
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest, Strict
 from cartpole_ftc.service.errors import detail
+from cartpole_ftc.settings import get_settings
 from cartpole_ftc.simulator import Run
 
 MAX_SPEED = 1000.0  # simulated seconds per wall second
-MAX_MESSAGE_CHARS = 1 << 20  # a start message with a full request is about 1 kB
+# A start message with a full request is about 1 kB; uvicorn closes a socket sending more
+# than this, and the check here holds wherever else the protocol is served.
+MAX_MESSAGE_CHARS = get_settings().max_message_bytes
 
 Speed = Annotated[
     float, Field(ge=0, le=MAX_SPEED, description="simulated s per wall s; 0: as fast as possible")

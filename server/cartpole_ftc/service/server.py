@@ -2,19 +2,22 @@
 
 from __future__ import annotations
 
+import asyncio
 import gc
 import socket
 import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import Any
 
 import uvicorn
 from fastapi import FastAPI
+from uvicorn import Config
 
 from cartpole_ftc.results import simulate
 from cartpole_ftc.service.app import create_app
-from cartpole_ftc.settings import get_settings
+from cartpole_ftc.settings import Settings, get_settings
 
 
 def serve(host: str = "127.0.0.1", port: int = 8000, *, viewer: bool = True) -> None:
@@ -23,15 +26,48 @@ def serve(host: str = "127.0.0.1", port: int = 8000, *, viewer: bool = True) -> 
     app = create_app(settings, viewer=viewer)
     warm_up()
     freeze_startup_heap()
-    uvicorn.run(
+    Server(uvicorn_config(app, settings, host, port)).run()
+
+
+def uvicorn_config(app: FastAPI, settings: Settings, host: str, port: int, **extra: Any) -> Config:
+    """uvicorn's configuration of the app, with the settings' bounds on what a client sends.
+
+    HTTP is parsed by h11, whose ``max_incomplete_event_size`` bounds the request line and
+    headers (``max_header_bytes``; beyond it the answer is 400 and the connection closes):
+    httptools, uvicorn's default when installed, reads headers of any size. X-Forwarded-*
+    headers are believed only from ``trusted_proxies`` (uvicorn believes 127.0.0.1 by
+    default, which would let any local process claim to be any client).
+    """
+    proxies = settings.proxies()
+    return Config(
         app,
         host=host,
         port=port,
+        http="h11",
+        h11_max_incomplete_event_size=settings.max_header_bytes,
+        proxy_headers=bool(proxies),
+        forwarded_allow_ips=proxies or None,
         # Compression tripled the server's CPU for a plot stream, for little gain on a LAN.
         ws_per_message_deflate=False,
-        ws_max_size=settings.max_body_bytes,
+        ws_max_size=settings.max_message_bytes,
         timeout_graceful_shutdown=5,
+        **extra,
     )
+
+
+class Server(uvicorn.Server):
+    """uvicorn's server, which at shutdown first answers the work still waiting 503.
+
+    uvicorn stops accepting connections, then waits for the open requests (at most
+    ``timeout_graceful_shutdown`` s) before the app's lifespan ends; closing the pool first
+    lets those requests end at once with 503 + Retry-After instead of being cut off.
+    """
+
+    async def shutdown(self, sockets: Any = None) -> None:
+        pool = getattr(self.config.app.state, "pool", None)
+        if pool is not None:
+            await asyncio.to_thread(pool.shutdown)  # running calls end within a chunk
+        await super().shutdown(sockets)
 
 
 def warm_up() -> None:
@@ -56,10 +92,8 @@ def serving(app: FastAPI) -> Iterator[str]:
     sock = socket.socket()
     sock.bind(("127.0.0.1", 0))
     port = sock.getsockname()[1]
-    config = uvicorn.Config(
-        app, host="127.0.0.1", port=port, ws_per_message_deflate=False, log_level="warning"
-    )
-    server = uvicorn.Server(config)
+    settings = app.state.settings
+    server = Server(uvicorn_config(app, settings, "127.0.0.1", port, log_level="warning"))
     thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
     thread.start()
     deadline = time.monotonic() + 30

@@ -6,6 +6,9 @@ samples are sent in ``frames`` messages, paced by a :class:`~.clock.SimClock` ti
 session has at most one run: ``start`` replaces it, ``stop`` ends it, and a disconnect
 cancels it at once (the pacing task is cancelled; a simulation not yet started is dropped
 from the pool's queue). The protocol's messages are in :mod:`.messages`.
+
+The server holds at most ``max_streams`` sessions, and ``max_client_streams`` of one client;
+a session silent for ``stream_idle_timeout`` s with nothing playing is closed (1001).
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from starlette.websockets import WebSocketDisconnect
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service import messages
 from cartpole_ftc.service.clock import SimClock
-from cartpole_ftc.service.jobs import JobPool
+from cartpole_ftc.service.pool import FairPool, PoolFullError
 from cartpole_ftc.simulator import run
 
 log = logging.getLogger(__name__)
@@ -31,50 +34,77 @@ log = logging.getLogger(__name__)
 BURST_ROWS = 1000  # most samples in one frames message (about 200 kB of JSON)
 TIME_EPS = 1e-9  # s: a sample at exactly the clock's time is due
 TRY_AGAIN_LATER = 1013  # websocket close code
+GOING_AWAY = 1001  # websocket close code: the server ends an idle session
 
 
 class StreamRegistry:
-    """The sessions streaming now, at most ``limit`` of them."""
+    """The sessions streaming now: at most ``limit`` in all, ``client_limit`` per client."""
 
-    def __init__(self, limit: int) -> None:
+    def __init__(self, limit: int, client_limit: int | None = None) -> None:
         self.limit = limit
-        self.sessions: set[StreamSession] = set()
+        self.client_limit = client_limit or limit
+        self.sessions: dict[StreamSession, str] = {}  # session → its client
 
-    def full(self) -> bool:
-        """Whether a new client must be turned away."""
-        return len(self.sessions) >= self.limit
+    def refusal(self, client: str) -> str | None:
+        """Why a new session of ``client`` must be turned away, or None."""
+        if len(self.sessions) >= self.limit:
+            return (
+                f"the server is streaming to {self.limit} clients, its limit "
+                "(CARTPOLE_FTC_MAX_STREAMS); retry later"
+            )
+        if sum(1 for owner in self.sessions.values() if owner == client) >= self.client_limit:
+            return (
+                f"{client} has {self.client_limit} streams open, its limit "
+                "(CARTPOLE_FTC_MAX_CLIENT_STREAMS); close one first"
+            )
+        return None
 
     @contextmanager
-    def holding(self, session: StreamSession) -> Iterator[None]:
-        """Count ``session`` as streaming while the block runs."""
-        self.sessions.add(session)
+    def holding(self, session: StreamSession, client: str) -> Iterator[None]:
+        """Count ``session`` as ``client``'s while the block runs."""
+        self.sessions[session] = client
         try:
             yield
         finally:
-            self.sessions.discard(session)
+            self.sessions.pop(session, None)
 
 
 async def serve_stream(
-    websocket: WebSocket, jobs: JobPool, streams: StreamRegistry, fps: float
+    websocket: WebSocket,
+    pool: FairPool,
+    client: str,
+    streams: StreamRegistry,
+    fps: float,
+    idle_timeout: float,
 ) -> None:
-    """Accept a client and serve it until it leaves; turn it away when the limit is reached."""
+    """Accept a client and serve it until it leaves; turn it away when a limit is reached."""
     await websocket.accept()
-    if streams.full():
-        refusal = [{"type": "too_many_streams", "loc": [], "msg": _full_message(streams)}]
+    reason = streams.refusal(client)
+    if reason is not None:
+        refusal = [{"type": "too_many_streams", "loc": [], "msg": reason}]
         await websocket.send_text(messages.encode(messages.error(refusal)))
         await websocket.close(code=TRY_AGAIN_LATER)
         return
-    session = StreamSession(websocket, jobs, fps)
-    with streams.holding(session):
+    session = StreamSession(websocket, pool, client, fps, idle_timeout)
+    with streams.holding(session, client):
         await session.serve()
 
 
 class StreamSession:
     """A client's commands, and at most one run being played to it."""
 
-    def __init__(self, websocket: WebSocket, jobs: JobPool, fps: float) -> None:
+    def __init__(
+        self,
+        websocket: WebSocket,
+        pool: FairPool,
+        client: str,
+        fps: float,
+        idle_timeout: float = 300.0,
+    ) -> None:
         self._ws = websocket
-        self._jobs = jobs
+        self._pool = pool
+        self._client = client
+        self._idle_timeout = idle_timeout  # s without a message or a run before closing
         self._tick = 1.0 / fps  # wall s between two frames messages
         self.clock = SimClock()
         self.task: asyncio.Task | None = None  # the run being played
@@ -87,7 +117,13 @@ class StreamSession:
         """Answer the client's commands until it disconnects, then cancel its run."""
         try:
             while True:
-                message = await self._ws.receive()
+                try:
+                    message = await asyncio.wait_for(self._ws.receive(), self._idle_timeout)
+                except TimeoutError:
+                    if self.task is not None and not self.task.done():
+                        continue  # a run is playing: the client is watching, not idle
+                    await self._ws.close(GOING_AWAY, "idle for too long")
+                    return
                 if message["type"] == "websocket.disconnect":
                     return
                 await self._handle(message.get("text") or message.get("bytes") or "")
@@ -124,11 +160,14 @@ class StreamSession:
 
     async def _play(self, request: SimulationRequest) -> None:
         try:
-            # Streams wait for a worker instead of being refused: they are few (max_streams).
-            outcome = await self._jobs.run(run, request, wait=True)
+            # Not limited as a job: a client's streams are bounded (max_client_streams), and
+            # each has at most one run.
+            outcome = await self._pool.run(self._client, run, request, limited=False)
             await self._send(messages.meta(request, outcome))
             await self._pace(outcome.samples)
             await self._send(messages.done(outcome))
+        except PoolFullError as busy:
+            await self._send(messages.error([{"type": "busy", "loc": [], "msg": str(busy)}]))
         except Exception:
             log.exception("stream run failed")
             failure = [{"type": "internal_error", "loc": [], "msg": "the run failed; a bug"}]
@@ -172,7 +211,3 @@ class StreamSession:
         if task is not None and not task.done():
             task.cancel()
             await asyncio.wait([task])
-
-
-def _full_message(streams: StreamRegistry) -> str:
-    return f"the server is streaming to {streams.limit} clients, its limit; retry later"

@@ -6,7 +6,9 @@ otherwise), opens the same to the viser server on 127.0.0.1 without compression 
 without a message-size limit, and forwards every message unchanged in both directions;
 close codes and reasons pass through, and when either side ends the other is closed.
 The browser's Host header travels upstream so that a tab can show commands that name
-the address its user typed.
+the address its user typed, and its client key (its address) so that the tab's work is
+queued as that client's. A page of another origin is refused before the relay opens
+(:mod:`cartpole_ftc.service.origins`).
 """
 
 from __future__ import annotations
@@ -20,7 +22,11 @@ from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed, InvalidHandshake
 from websockets.typing import Subprotocol
 
+from cartpole_ftc.service.clients import client_of
+from cartpole_ftc.service.origins import refuse_foreign
+
 SUBPROTOCOL_PREFIX = "viser-v"
+FORWARDED_FOR = "X-Forwarded-For"
 FORWARDED_HOST = "X-Forwarded-Host"
 FORWARDED_PROTO = "X-Forwarded-Proto"
 # Codes a peer may not send in a close frame (RFC 6455 §7.4.1); they become 1000 / 1011.
@@ -32,6 +38,8 @@ router = APIRouter()
 @router.websocket("/")
 async def viewer_socket(websocket: WebSocket) -> None:
     """The viser client's websocket, relayed to the app's loopback viser server."""
+    if await refuse_foreign(websocket, websocket.app.state.settings):
+        return
     await relay(websocket, websocket.app.state.viser.get_port())
 
 
@@ -55,6 +63,7 @@ async def relay(browser: WebSocket, port: int) -> None:
         return
     await browser.accept(subprotocol=protocol)
     headers = {
+        FORWARDED_FOR: client_of(browser),
         FORWARDED_HOST: browser.headers.get("host", ""),
         FORWARDED_PROTO: "https" if browser.url.scheme == "wss" else "http",
     }

@@ -6,13 +6,13 @@ from fastapi import APIRouter, Response
 
 from cartpole_ftc.batch import BatchRequest, BatchResult
 from cartpole_ftc.service.batches import run_batch
-from cartpole_ftc.service.deps import Jobs, Limits
+from cartpole_ftc.service.deps import Client, Limits, Pool
 from cartpole_ftc.service.openapi import BUSY, TOO_LARGE
 
 router = APIRouter(prefix="/api", tags=["batch"])
 
 
 @router.post("/batch", response_model=BatchResult, responses={**BUSY, **TOO_LARGE})
-async def batch(body: BatchRequest, jobs: Jobs, limits: Limits) -> Response:
+async def batch(body: BatchRequest, pool: Pool, client: Client, limits: Limits) -> Response:
     """Run a base request with each run's overrides, or over a grid's cartesian product."""
-    return Response(await run_batch(body, jobs, limits), media_type="application/json")
+    return await run_batch(body, pool, client, limits)

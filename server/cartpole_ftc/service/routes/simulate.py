@@ -9,7 +9,7 @@ from fastapi import APIRouter, Query, Response
 from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import SimulationRequest, SimulationResult
-from cartpole_ftc.service.deps import Jobs
+from cartpole_ftc.service.deps import Client, Pool
 from cartpole_ftc.service.openapi import BUSY, TOO_LARGE
 
 router = APIRouter(prefix="/api", tags=["simulate"])
@@ -33,11 +33,12 @@ CSV_RESPONSE = {
 )
 async def simulate_run(
     request: SimulationRequest,
-    jobs: Jobs,
+    pool: Pool,
+    client: Client,
     fmt: FormatQuery = "json",
 ) -> Response:
     """Run one simulation (a preset name alone is a valid body) and return its result."""
-    text = await jobs.run(render, request, fmt)
+    text = await pool.run(client, render, request, fmt)
     headers = {"Content-Disposition": 'attachment; filename="run.csv"'} if fmt == "csv" else {}
     return Response(text, media_type=MEDIA_TYPES[fmt], headers=headers)
 

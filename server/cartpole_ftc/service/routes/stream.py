@@ -4,13 +4,19 @@ from __future__ import annotations
 
 from fastapi import APIRouter, WebSocket
 
-from cartpole_ftc.service.deps import Jobs, Limits, Streams
+from cartpole_ftc.service.deps import Client, Limits, Pool, Streams
+from cartpole_ftc.service.origins import refuse_foreign
 from cartpole_ftc.service.streaming import serve_stream
 
 router = APIRouter(prefix="/api", tags=["stream"])
 
 
 @router.websocket("/stream")
-async def stream(websocket: WebSocket, jobs: Jobs, limits: Limits, streams: Streams) -> None:
-    """Stream runs to one client until it disconnects."""
-    await serve_stream(websocket, jobs, streams, limits.stream_fps)
+async def stream(
+    websocket: WebSocket, pool: Pool, client: Client, limits: Limits, streams: Streams
+) -> None:
+    """Stream runs to one client until it disconnects (a page of another origin is refused)."""
+    if await refuse_foreign(websocket, limits):
+        return
+    fps, idle = limits.stream_fps, limits.stream_idle_timeout
+    await serve_stream(websocket, pool, client, streams, fps, idle)

@@ -1,0 +1,281 @@
+"""The fair worker pool: every piece of CPU work, queued per client and served in turn.
+
+A fixed set of worker threads runs the CPU work (the compiled loop releases the GIL, so they
+run in parallel). Work is queued per *client* (its address, see :mod:`.clients`) and the
+workers serve the clients round-robin: one call of the next client in turn, then the next
+client's. However much one client has queued, another client's call waits for at most the
+calls already running, about one chunk of work (~50 ms) each.
+
+Two limits, both per client, so a full queue refuses only the client that filled it:
+
+- ``client_queue``: calls a client may have waiting (not yet started) through
+  :meth:`FairPool.submit`, the thread-safe entry for any caller (jobs' chunks, the page's
+  runs); beyond it :class:`ClientQueueFullError`.
+- ``client_jobs``: requests of one client being served at once through :meth:`FairPool.job`
+  (the routes' async entry: a simulate, a batch); beyond it :class:`ClientBusyError`. A
+  job's calls are not counted against ``client_queue``: a job queues at most ``window``
+  calls at a time.
+
+Both are :class:`PoolFullError`, answered 503 with ``Retry-After``. At shutdown the calls
+still waiting fail with :class:`PoolClosedError` (also 503); running calls finish.
+
+A job keeps its place until both its coroutine has ended and every call it queued has
+finished, so a cancelled request cannot leave uncounted work behind; a call not yet
+started is dropped from its queue when its future is cancelled.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+from collections import deque
+from collections.abc import AsyncIterator, Callable, Iterable
+from concurrent.futures import Future
+from contextlib import asynccontextmanager, suppress
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+
+class PoolFullError(Exception):
+    """Work refused for now; the answer is 503 with ``Retry-After: retry_after``."""
+
+    def __init__(self, message: str, retry_after: int) -> None:
+        super().__init__(message)
+        self.retry_after = retry_after
+
+
+class ClientLimitError(PoolFullError):
+    """One client has reached one of its limits (``limit`` of ``what``)."""
+
+    what = ""
+    setting = ""
+
+    def __init__(self, client: str, limit: int, retry_after: int) -> None:
+        super().__init__(
+            f"{client} has {limit} {self.what}, its limit (CARTPOLE_FTC_{self.setting}); "
+            f"retry after {retry_after} s",
+            retry_after,
+        )
+        self.client = client
+        self.limit = limit
+
+
+class ClientQueueFullError(ClientLimitError):
+    """One client has ``limit`` calls waiting already."""
+
+    what, setting = "calls waiting for a worker", "MAX_CLIENT_QUEUE"
+
+
+class ClientBusyError(ClientLimitError):
+    """One client has ``limit`` requests being served already."""
+
+    what, setting = "requests being served", "MAX_CLIENT_JOBS"
+
+
+class PoolClosedError(PoolFullError):
+    """The server is shutting down; the work was not run."""
+
+    def __init__(self, retry_after: int) -> None:
+        super().__init__(f"the server is shutting down; retry after {retry_after} s", retry_after)
+
+
+@dataclass(eq=False)
+class _Call:
+    future: Future
+    fn: Callable[..., Any]
+    args: tuple[Any, ...]
+
+
+class FairPool:
+    """``workers`` threads serving per-client queues round-robin."""
+
+    def __init__(
+        self,
+        workers: int,
+        client_queue: int = 32,
+        client_jobs: int = 10,
+        retry_after: int = 1,
+    ) -> None:
+        self.workers = workers
+        self.client_queue = client_queue
+        self.client_jobs = client_jobs
+        self.retry_after = retry_after
+        self.jobs: dict[str, int] = {}  # admitted jobs per client (touched on the loop only)
+        self._ready = threading.Condition()
+        self._queues: dict[str, deque[_Call]] = {}  # waiting calls, only of clients with some
+        self._turns: deque[str] = deque()  # clients with waiting calls, in serving order
+        self._closed = False
+        self._threads = [
+            threading.Thread(target=self._work, name=f"cartpole-ftc-worker-{i}", daemon=True)
+            for i in range(workers)
+        ]
+        for thread in self._threads:
+            thread.start()
+
+    def submit(self, client: str, fn: Callable[..., T], *args: Any) -> Future[T]:
+        """Queue ``fn(*args)`` as ``client``'s; thread-safe. Raises ClientQueueFullError if
+        the client has ``client_queue`` calls waiting, PoolClosedError after shutdown."""
+        return self._enqueue(client, fn, args, limited=True)
+
+    @property
+    def in_flight(self) -> int:
+        """Admitted jobs whose coroutine or calls have not ended, over all clients."""
+        return sum(self.jobs.values())
+
+    def waiting(self, client: str) -> int:
+        """Calls of ``client`` not started yet."""
+        with self._ready:
+            return len(self._queues.get(client, ()))
+
+    @asynccontextmanager
+    async def job(self, client: str, limited: bool = True) -> AsyncIterator[Job]:
+        """Admit one job of ``client``: ClientBusyError if it has ``client_jobs`` already
+        (unless not ``limited``: a caller that bounds its own jobs, such as a stream)."""
+        if self._closed:
+            raise PoolClosedError(self.retry_after)
+        if limited and self.jobs.get(client, 0) >= self.client_jobs:
+            raise ClientBusyError(client, self.client_jobs, self.retry_after)
+        self.jobs[client] = self.jobs.get(client, 0) + 1
+        job = Job(self, client, asyncio.get_running_loop())
+        try:
+            yield job
+        finally:
+            job.end()
+
+    async def run(self, client: str, fn: Callable[..., T], *args: Any, limited: bool = True) -> T:
+        """``fn(*args)`` on a worker, as a job of ``client``'s own."""
+        async with self.job(client, limited) as job:
+            return await job.call(fn, *args)
+
+    def shutdown(self) -> None:
+        """Fail the calls still waiting with PoolClosedError; wait for the running ones
+        (at most one chunk each)."""
+        with self._ready:
+            self._closed = True
+            waiting = [call for queue in self._queues.values() for call in queue]
+            self._queues.clear()
+            self._turns.clear()
+            self._ready.notify_all()
+        for call in waiting:
+            with suppress(Exception):  # a future cancelled meanwhile is already settled
+                call.future.set_exception(PoolClosedError(self.retry_after))
+        for thread in self._threads:
+            if thread is not threading.current_thread():
+                thread.join()
+
+    def _enqueue(
+        self, client: str, fn: Callable[..., T], args: tuple[Any, ...], limited: bool
+    ) -> Future[T]:
+        future: Future[T] = Future()
+        call = _Call(future, fn, args)
+        with self._ready:
+            if self._closed:
+                raise PoolClosedError(self.retry_after)
+            queue = self._queues.get(client)
+            if limited and queue is not None and len(queue) >= self.client_queue:
+                raise ClientQueueFullError(client, self.client_queue, self.retry_after)
+            if queue is None:
+                queue = self._queues[client] = deque()
+                self._turns.append(client)
+            queue.append(call)
+            self._ready.notify()
+        future.add_done_callback(lambda f: self._dropped(client, call) if f.cancelled() else None)
+        return future
+
+    def _dropped(self, client: str, call: _Call) -> None:
+        """A waiting call was cancelled: give its place back at once."""
+        with self._ready:
+            queue = self._queues.get(client)
+            if queue is None or call not in queue:
+                return  # already taken by a worker, which skips it
+            queue.remove(call)
+            if not queue:
+                del self._queues[client]
+                self._turns.remove(client)
+
+    def _next(self) -> _Call | None:
+        """The next call to run: the first of the client whose turn it is (None: closed)."""
+        with self._ready:
+            while True:
+                while not self._turns and not self._closed:
+                    self._ready.wait()
+                if not self._turns:
+                    return None
+                client = self._turns.popleft()
+                queue = self._queues[client]
+                call = queue.popleft()
+                if queue:
+                    self._turns.append(client)  # its next call waits for the others' turns
+                else:
+                    del self._queues[client]
+                if call.future.set_running_or_notify_cancel():
+                    return call
+
+    def _work(self) -> None:
+        while (call := self._next()) is not None:
+            try:
+                result = call.fn(*call.args)
+            except BaseException as error:
+                call.future.set_exception(error)
+            else:
+                call.future.set_result(result)
+            del call  # drop the result's reference before waiting for the next call
+
+
+class Job:
+    """One admitted job of a client: its calls are queued as the client's; its place frees
+    when the coroutine and all its calls have ended."""
+
+    def __init__(self, pool: FairPool, client: str, loop: asyncio.AbstractEventLoop) -> None:
+        self._pool = pool
+        self.client = client
+        self._loop = loop
+        self._holds = 1  # the job's own coroutine, plus one per unfinished call
+
+    def call(self, fn: Callable[..., T], *args: Any) -> asyncio.Future[T]:
+        """``fn(*args)`` on a worker; cancelling the returned future drops a call not started."""
+        future = self._pool._enqueue(self.client, fn, args, limited=False)
+        self._holds += 1
+        future.add_done_callback(self._call_finished)
+        return asyncio.wrap_future(future, loop=self._loop)
+
+    async def imap(self, fn: Callable[[T], R], items: Iterable[T], window: int) -> AsyncIterator[R]:
+        """``fn`` over ``items`` on the workers, yielded in order, at most ``window`` calls
+        queued or running at once (so other clients' calls interleave, and results are held
+        only until the consumer takes them)."""
+        pending: deque[asyncio.Future[R]] = deque()
+        try:
+            for item in items:
+                if len(pending) >= window:
+                    yield await pending.popleft()
+                pending.append(self.call(fn, item))
+            while pending:
+                yield await pending.popleft()
+        finally:
+            for future in pending:
+                future.cancel()
+
+    async def map(self, fn: Callable[[T], R], items: Iterable[T], window: int) -> list[R]:
+        """``fn`` over ``items``, in order, as a list (see :meth:`imap`)."""
+        return [result async for result in self.imap(fn, items, window)]
+
+    def end(self) -> None:
+        """The job's coroutine is done; its place frees once its calls have finished too."""
+        self._drop()
+
+    def _call_finished(self, _: Future) -> None:
+        # Runs on a worker thread (or wherever the call was cancelled): hand over to the loop.
+        with suppress(RuntimeError):  # the loop has closed: the process is shutting down
+            self._loop.call_soon_threadsafe(self._drop)
+
+    def _drop(self) -> None:
+        self._holds -= 1
+        if self._holds == 0:
+            count = self._pool.jobs.get(self.client, 0) - 1
+            if count > 0:
+                self._pool.jobs[self.client] = count
+            else:
+                self._pool.jobs.pop(self.client, None)
