@@ -35,6 +35,7 @@ Planned = list[tuple[Overrides, SimulationRequest]]
 # Control periods per worker call: about 50 ms of one core, short enough for other jobs to
 # interleave with a long batch, long enough that handing chunks over costs nothing.
 CHUNK_STEPS = 250_000
+CHUNK_SAMPLES = 10_000  # returned samples per worker call: ~2 MB of JSON, ~20 ms to encode
 JSON = "application/json"
 
 
@@ -46,7 +47,10 @@ async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Se
         job = await stack.enter_async_context(pool.job(client))
         planned = await job.call(plan, batch, limits)
         evaluate = partial(encode_chunk, batch=batch)
-        parts = job.imap(evaluate, chunks(planned), window=pool.workers)
+        # With trajectories a chunk is bounded by its samples too: encoding them to JSON
+        # costs more than running them, and holds the interpreter while it does.
+        limit = CHUNK_SAMPLES if batch.include_trajectories else None
+        parts = job.imap(evaluate, chunks(planned, samples=limit), window=pool.workers)
         stack.push_async_callback(parts.aclose)
         head = f'{{"count":{len(planned)},"runs":['
         first = await anext(parts)
@@ -100,7 +104,7 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
             steps,
         )
     if batch.include_trajectories:
-        samples = sum(math.ceil(r.control_steps / r.steps_per_output) + 1 for _, r in planned)
+        samples = sum(_samples(request) for _, request in planned)
         if samples > limits.max_batch_samples:
             _refuse(
                 "include_trajectories",
@@ -111,19 +115,26 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
             )
 
 
-def chunks(planned: Planned, steps: int = CHUNK_STEPS) -> Iterator[Planned]:
-    """Consecutive runs grouped into chunks of at least ``steps`` control periods (the last
-    may hold fewer)."""
+def chunks(
+    planned: Planned, steps: int = CHUNK_STEPS, samples: int | None = None
+) -> Iterator[Planned]:
+    """Consecutive runs grouped into chunks of at least ``steps`` control periods, or of
+    ``samples`` output samples when given (the last may hold fewer)."""
     chunk: Planned = []
-    total = 0
+    total, returned = 0, 0
     for item in planned:
         chunk.append(item)
         total += item[1].control_steps
-        if total >= steps:
+        returned += _samples(item[1])
+        if total >= steps or (samples is not None and returned >= samples):
             yield chunk
-            chunk, total = [], 0
+            chunk, total, returned = [], 0, 0
     if chunk:
         yield chunk
+
+
+def _samples(request: SimulationRequest) -> int:
+    return math.ceil(request.control_steps / request.steps_per_output) + 1
 
 
 def evaluate_chunk(chunk: Planned, batch: BatchRequest) -> list[RunSummary]:

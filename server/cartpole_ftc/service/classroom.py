@@ -1,0 +1,420 @@
+"""A classroom under load: ``python -m cartpole_ftc.service.classroom``.
+
+Starts the whole app (or targets ``--url``, with ``--pid`` for its memory and CPU) and
+plays, for ``--seconds``, a class at once, each member from an address of its own on the
+loopback network (127.0.x.y), so that the server sees them as distinct clients:
+
+- ``--tabs`` (50) tabs of the 3D page, spoken as viser's websocket protocol (msgpack +
+  zstd) instead of browsers: each presses Run and counts its *pose updates* (the messages
+  that move the cart);
+- ``--users`` (10) REST users, each simulating a preset in a loop;
+- one abusive client doing the attacks of a bad student, each timed with its answer's
+  size: a body of a million gains, a batch of 100,000 runs, a 1 MB websocket message, a
+  100 MB header, websockets from a foreign origin, ten maximal batches at once and legal
+  batches whose trajectories weigh ~100 MB;
+- a health probe every 50 ms.
+
+It prints the tabs' pose rates (min / median), health latency (p50 / p99 / max), each REST
+user's latencies and 503s, each attack's outcome, and the server's peak RSS and CPU.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import contextlib
+import json
+import os
+import socket
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Awaitable, Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import httpx
+import msgspec
+import viser
+import zstandard
+from websockets.asyncio.client import connect
+from websockets.exceptions import ConnectionClosed, InvalidHandshake, InvalidStatus
+from websockets.typing import Origin, Subprotocol
+
+SUBPROTOCOL = Subprotocol(f"viser-v{viser.__version__}")
+CAMERA = {
+    "type": "ViewerCameraMessage",
+    "wxyz": (1.0, 0.0, 0.0, 0.0),
+    "position": (0.0, -2.9, 0.95),
+    "fov": 1.0,
+    "near": 0.01,
+    "far": 1000.0,
+    "image_height": 720,
+    "image_width": 1280,
+    "look_at": (0.0, 0.0, 0.4),
+    "up_direction": (0.0, 0.0, 1.0),
+}
+POSE_MESSAGES = {"SetPositionMessage", "SetOrientationMessage"}
+HEALTH_PERIOD = 0.05  # s between two health probes
+JSON = {"content-type": "application/json"}
+ATTACKER = "127.0.9.9"
+MAXIMAL_BATCH = {"base": {"duration": 40.0}, "grid": {"initial_state.x": [0.5] * 10_000}}
+HEAVY_ANSWER = {  # ~1 kB asking for ~500,000 samples of trajectories
+    "base": {"duration": 10.0, "output_period": 0.001},
+    "grid": {"controller.gamma": [1.0 + i / 100 for i in range(49)]},
+    "include_trajectories": True,
+}
+
+
+def address(group: int, index: int) -> str:
+    """The loopback address of member ``index`` of a group (tabs 1, users 2)."""
+    return f"127.0.{group}.{index + 1}"
+
+
+@dataclass
+class Recorder:
+    """What the class saw: health latencies, REST outcomes per user, attack outcomes."""
+
+    health: list[float] = field(default_factory=list)
+    rest: dict[str, list[tuple[int, float]]] = field(default_factory=dict)
+    attacks: list[tuple[str, str, float, int]] = field(default_factory=list)
+
+
+@dataclass
+class Tab:
+    """One tab: its pose updates' times and why it ended, if it did."""
+
+    poses: list[float] = field(default_factory=list)
+    failure: str | None = None
+
+    def rate(self, start: float, end: float) -> float:
+        return sum(1 for t in self.poses if start <= t < end) / (end - start)
+
+
+async def play_tab(ws_url: str, origin: str, source: str, tab: Tab, stop: asyncio.Event) -> None:
+    """Open the page's websocket as ``source``, press Run, count pose updates until stopped."""
+    try:
+        async with connect(
+            ws_url,
+            subprotocols=[SUBPROTOCOL],
+            origin=Origin(origin),
+            max_size=None,
+            compression=None,
+            open_timeout=60,
+            local_addr=(source, 0),
+        ) as ws:
+            await ws.send(msgspec.msgpack.encode(CAMERA))
+            decompressor = zstandard.ZstdDecompressor()
+            pressed, run = False, None
+            reader = asyncio.ensure_future(ws.recv())
+            waiter = asyncio.ensure_future(stop.wait())
+            while not stop.is_set():
+                done, _ = await asyncio.wait({reader, waiter}, return_when="FIRST_COMPLETED")
+                if reader not in done:
+                    break
+                messages = _window(reader.result(), decompressor)
+                reader = asyncio.ensure_future(ws.recv())
+                run = run or next((m["uuid"] for m in messages if _is_run_button(m)), None)
+                if any(m.get("type") in POSE_MESSAGES for m in messages):
+                    tab.poses.append(time.perf_counter())
+                    # The page is built once its cart has moved: Run may be pressed.
+                    if run is not None and not pressed:
+                        update = {
+                            "type": "GuiUpdateMessage",
+                            "uuid": run,
+                            "updates": {"value": True},
+                        }
+                        await ws.send(msgspec.msgpack.encode(update))
+                        pressed = True
+            reader.cancel()
+            waiter.cancel()
+    except (OSError, InvalidHandshake, ConnectionClosed, TimeoutError) as error:
+        tab.failure = f"{type(error).__name__}: {error}"[:120]
+
+
+def _window(raw: Any, decompressor: zstandard.ZstdDecompressor) -> list[dict]:
+    if not isinstance(raw, bytes) or len(raw) < 16:
+        return []
+    size = int.from_bytes(raw[0:8], "little")
+    compressed = int.from_bytes(raw[8:16], "little")
+    inner = decompressor.decompress(raw[16 : 16 + compressed], max_output_size=size)
+    return msgspec.msgpack.decode(inner).get("messages", [])
+
+
+def _is_run_button(message: dict) -> bool:
+    props = message.get("props")
+    return (
+        message.get("type") == "GuiButtonMessage"
+        and isinstance(props, dict)
+        and props.get("label") == "Run"
+    )
+
+
+async def probe_health(url: str, record: Recorder, stop: asyncio.Event) -> None:
+    """GET /api/health every HEALTH_PERIOD s; a probe unanswered in 10 s counts as 10 s."""
+    transport = httpx.AsyncHTTPTransport(local_address="127.0.8.1")
+    async with httpx.AsyncClient(transport=transport, timeout=10) as client:
+        while not stop.is_set():
+            start = time.perf_counter()
+            with contextlib.suppress(httpx.HTTPError):
+                await client.get(url + "/api/health")
+            record.health.append(time.perf_counter() - start)
+            await asyncio.sleep(HEALTH_PERIOD)
+
+
+async def rest_user(url: str, source: str, record: Recorder, stop: asyncio.Event) -> None:
+    """Simulate scenario-1 (40 s, 40,000 steps) again and again, a second apart."""
+    outcomes = record.rest.setdefault(source, [])
+    transport = httpx.AsyncHTTPTransport(local_address=source)
+    async with httpx.AsyncClient(transport=transport, timeout=60) as client:
+        while not stop.is_set():
+            start = time.perf_counter()
+            try:
+                answer = await client.post(url + "/api/simulate", json={"preset": "scenario-1"})
+                status = answer.status_code
+            except httpx.HTTPError:
+                status = 0
+            outcomes.append((status, time.perf_counter() - start))
+            await asyncio.sleep(1.0)
+
+
+async def attack(record: Recorder, name: str, action: Callable[[], Awaitable[tuple[str, int]]]):
+    """Run one attack; record its outcome, seconds and answer size."""
+    start = time.perf_counter()
+    try:
+        outcome, size = await action()
+    except Exception as error:  # an attack may end in any way; the record says how
+        outcome, size = f"{type(error).__name__}", 0
+    record.attacks.append((name, outcome, time.perf_counter() - start, size))
+
+
+async def abuse(url: str, record: Recorder, stop: asyncio.Event) -> None:
+    """The bad student's attacks, one after another, while ten maximal batches run."""
+    transport = httpx.AsyncHTTPTransport(local_address=ATTACKER)
+    host = url.removeprefix("http://")
+    async with httpx.AsyncClient(transport=transport, timeout=120) as client:
+
+        async def post(path: str, body: Any) -> tuple[str, int]:
+            text = json.dumps(body, separators=(",", ":"))
+            answer = await client.post(url + path, content=text, headers=JSON)
+            return str(answer.status_code), len(answer.content)
+
+        async def streamed(path: str, body: Any) -> tuple[str, int]:
+            size = 0
+            async with client.stream("POST", url + path, json=body) as answer:
+                async for chunk in answer.aiter_bytes():
+                    size += len(chunk)
+            return str(answer.status_code), size
+
+        batches = [
+            asyncio.create_task(
+                attack(record, "maximal batch", lambda: post("/api/batch", MAXIMAL_BATCH))
+            )
+            for _ in range(10)
+        ]
+        await asyncio.sleep(1)
+        gains = {"controller": {"beta": [0] * 900_000}}  # 1.8 MB
+        await attack(record, "900,000 gains (1.8 MB)", lambda: post("/api/simulate", gains))
+        runs = {"runs": [{}] * 100_000}
+        await attack(record, "batch of 100,000 runs", lambda: post("/api/batch", runs))
+        await attack(record, "1 MB stream message", lambda: big_message(host))
+        await attack(record, "100 MB header", lambda: big_header(host))
+        await attack(record, "stream from Origin evil", lambda: foreign(host, "/api/stream"))
+        await attack(record, "page socket from Origin evil", lambda: foreign(host, "/"))
+        heavy = [
+            attack(record, "~100 MB trajectories", lambda: streamed("/api/batch", HEAVY_ANSWER))
+            for _ in range(4)
+        ]
+        await asyncio.gather(*heavy)
+        await stop.wait()
+        for task in batches:
+            task.cancel()
+
+
+async def big_message(host: str) -> tuple[str, int]:
+    """A start message of 1 MB on /api/stream: what comes back."""
+    async with connect(f"ws://{host}/api/stream", max_size=None, local_addr=(ATTACKER, 0)) as ws:
+        body = {"type": "start", "request": {"controller": {"beta": [0] * 500_000}}}
+        try:
+            await ws.send(json.dumps(body))
+            answer = await asyncio.wait_for(ws.recv(), 30)
+        except ConnectionClosed as closed:
+            return f"closed {closed.rcvd.code if closed.rcvd else '?'}", 0
+        return json.loads(answer)["type"], len(answer)
+
+
+async def big_header(host: str) -> tuple[str, int]:
+    """A request whose one header is 100 MB: how the server answers, and when."""
+    name, port = host.rsplit(":", 1)
+    reader, writer = await asyncio.open_connection(name, int(port), local_addr=(ATTACKER, 0))
+    writer.write(b"GET /api/health HTTP/1.1\r\nHost: " + host.encode() + b"\r\nX-Big: ")
+    chunk = b"a" * (1 << 20)
+    answer = b""
+    try:
+        for _ in range(100):
+            writer.write(chunk)
+            await writer.drain()
+            with contextlib.suppress(TimeoutError):
+                answer += await asyncio.wait_for(reader.read(65536), 0.001)
+            if answer:
+                break
+        else:
+            writer.write(b"\r\n\r\n")
+            await writer.drain()
+            answer = await asyncio.wait_for(reader.read(65536), 60)
+    except (ConnectionError, OSError):
+        pass
+    finally:
+        writer.close()
+    status = answer.split(b"\r\n", 1)[0].decode(errors="replace") or "connection closed"
+    return status, len(answer)
+
+
+async def foreign(host: str, path: str) -> tuple[str, int]:
+    """A websocket opened by a page of another site: accepted or refused."""
+    protocols = [SUBPROTOCOL] if path == "/" else None
+    try:
+        async with connect(
+            f"ws://{host}{path}",
+            origin=Origin("http://evil.example"),
+            subprotocols=protocols,
+            local_addr=(ATTACKER, 0),
+        ):
+            return "accepted", 0
+    except InvalidStatus as refused:
+        return f"refused {refused.response.status_code}", 0
+
+
+class Usage:
+    """The server's peak RSS and CPU time, sampled from /proc."""
+
+    def __init__(self, pid: int) -> None:
+        self.pid = pid
+        self.peak_rss = 0
+        self.start_cpu = self.cpu_seconds()
+        self.start = time.perf_counter()
+
+    def cpu_seconds(self) -> float:
+        fields = Path(f"/proc/{self.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+    def sample(self) -> None:
+        for line in Path(f"/proc/{self.pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                self.peak_rss = max(self.peak_rss, int(line.split()[1]) * 1024)
+
+    def cpu_percent(self) -> float:
+        return 100 * (self.cpu_seconds() - self.start_cpu) / (time.perf_counter() - self.start)
+
+
+async def watch(usage: Usage, stop: asyncio.Event) -> None:
+    while not stop.is_set():
+        usage.sample()
+        await asyncio.sleep(0.2)
+
+
+async def classroom(url: str, pid: int, tabs: int, users: int, seconds: float) -> None:
+    """Play the class for ``seconds`` and print what it saw."""
+    record, stop, usage = Recorder(), asyncio.Event(), Usage(pid)
+    host = url.removeprefix("http://")
+    tab_list = [Tab() for _ in range(tabs)]
+    tasks = [asyncio.create_task(watch(usage, stop))]
+    tasks += [
+        asyncio.create_task(play_tab(f"ws://{host}/", url, address(1, i), tab, stop))
+        for i, tab in enumerate(tab_list)
+    ]
+    await asyncio.sleep(5)  # the tabs' pages are built before the rest of the class arrives
+    start = time.perf_counter()
+    tasks.append(asyncio.create_task(probe_health(url, record, stop)))
+    tasks += [
+        asyncio.create_task(rest_user(url, address(2, i), record, stop)) for i in range(users)
+    ]
+    tasks.append(asyncio.create_task(abuse(url, record, stop)))
+    await asyncio.sleep(seconds)
+    end = time.perf_counter()
+    stop.set()
+    await asyncio.wait(tasks, timeout=30)
+    report(record, tab_list, usage, start, end)
+
+
+def report(record: Recorder, tabs: list[Tab], usage: Usage, start: float, end: float) -> None:
+    rates = sorted(tab.rate(start, end) for tab in tabs)
+    failed = [tab.failure for tab in tabs if tab.failure]
+    print(f"measured over {end - start:.0f} s")
+    if rates:
+        print(
+            f"tabs: {len(tabs)}, pose updates/s per tab: min {rates[0]:.1f}, "
+            f"median {statistics.median(rates):.1f}, max {rates[-1]:.1f}"
+            + (f"; {len(failed)} failed ({failed[0]})" if failed else "")
+        )
+    health = sorted(record.health) or [0.0]
+    print(
+        f"health: {len(record.health)} probes, p50 {_ms(_pct(health, 50))}, "
+        f"p99 {_ms(_pct(health, 99))}, max {_ms(health[-1])}"
+    )
+    for source, outcomes in sorted(record.rest.items()):
+        ok = sorted(t for status, t in outcomes if status == 200)
+        busy = sum(1 for status, _ in outcomes if status == 503)
+        other = sum(1 for status, _ in outcomes if status not in (200, 503))
+        latency = f"p50 {_ms(_pct(ok, 50))}, max {_ms(ok[-1])}" if ok else "none answered"
+        print(f"REST {source}: {len(ok)} ok ({latency}), {busy} x 503, {other} other")
+    for name, outcome, seconds, size in record.attacks:
+        print(f"attack {name}: {outcome} in {seconds:.2f} s, {size / 1e3:.1f} kB")
+    print(f"server: peak RSS {usage.peak_rss / 1e6:.0f} MB, CPU {usage.cpu_percent():.0f} %")
+
+
+def _pct(values: list[float], q: float) -> float:
+    return values[min(len(values) - 1, int(len(values) * q / 100))] if values else 0.0
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1000:.0f} ms"
+
+
+@contextlib.contextmanager
+def server() -> Iterator[tuple[str, int]]:
+    """``cartpole-ftc serve`` in a process of its own on a free port; yields (url, pid)."""
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+    sock.close()
+    code = f"from cartpole_ftc.service.server import serve; serve('127.0.0.1', {port})"
+    process = subprocess.Popen([sys.executable, "-c", code])
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 120
+        while True:
+            with contextlib.suppress(httpx.HTTPError):
+                if httpx.get(url + "/api/health", timeout=1).status_code == 200:
+                    break
+            if process.poll() is not None or time.monotonic() > deadline:
+                raise SystemExit("the server did not start")
+            time.sleep(0.2)
+        yield url, process.pid
+    finally:
+        process.terminate()
+        process.wait(30)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Parse the command line and play the class."""
+    parser = argparse.ArgumentParser(prog="python -m cartpole_ftc.service.classroom")
+    parser.add_argument("--tabs", type=int, default=50, help="tabs of the 3D page playing")
+    parser.add_argument("--users", type=int, default=10, help="REST users")
+    parser.add_argument("--seconds", type=float, default=30.0, help="how long to measure")
+    parser.add_argument("--url", help="a running server (default: start one)")
+    parser.add_argument("--pid", type=int, help="with --url: the server's process id")
+    args = parser.parse_args(argv)
+    if args.url:
+        if args.pid is None:
+            parser.error("--url needs --pid (to read the server's memory and CPU)")
+        asyncio.run(classroom(args.url.rstrip("/"), args.pid, args.tabs, args.users, args.seconds))
+        return
+    with server() as (url, pid):
+        asyncio.run(classroom(url, pid, args.tabs, args.users, args.seconds))
+
+
+if __name__ == "__main__":
+    main()
