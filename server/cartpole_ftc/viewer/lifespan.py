@@ -4,13 +4,14 @@ The viser server listens on 127.0.0.1 only, on a port the OS picks; browsers rea
 through :mod:`cartpole_ftc.viewer.relay` on the app's own port. Each tab that connects
 gets a :class:`~cartpole_ftc.viewer.session.Session`, closed when the tab goes. The tabs
 share one :class:`~cartpole_ftc.viewer.frames.FrameScheduler` (``app.state.frames``) and
-the service's workers (``app.state.jobs``) for their simulations.
+the service's fair worker pool (``app.state.pool``) for their simulations.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+import functools
 import io
 import threading
 import warnings
@@ -118,10 +119,10 @@ def origin_of(headers: Mapping[str, str]) -> str:
 
 
 def page_workers(app: FastAPI) -> Workers:
-    """A tab's simulations go to the service's bounded workers (``app.state.jobs``), the
-    same threads as the API's runs."""
-    executor = app.state.jobs._executor
-    return lambda client: executor.submit
+    """A tab's simulations go to the service's fair pool (``app.state.pool``) as its
+    client's: the same bounded threads as the API's runs, served in turn with them."""
+    pool = app.state.pool
+    return lambda client: functools.partial(pool.submit, client)
 
 
 def start_viser() -> viser.ViserServer:

@@ -6,7 +6,10 @@ otherwise), opens the same to the viser server on 127.0.0.1 without compression 
 without a message-size limit, and forwards every message unchanged in both directions;
 close codes and reasons pass through, and when either side ends the other is closed.
 The browser's Host header travels upstream so that a tab can show commands that name
-the address its user typed, and its address so that its simulations are its client's.
+the address its user typed, and its client key (its address) so that the tab's work is
+queued as that client's. A page of another origin is refused before the relay opens
+(:mod:`cartpole_ftc.service.origins`), and so is a tab past the page's capacity
+(:mod:`cartpole_ftc.viewer.capacity`).
 """
 
 from __future__ import annotations
@@ -20,11 +23,13 @@ from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed, InvalidHandshake
 from websockets.typing import Subprotocol
 
+from cartpole_ftc.service.clients import client_of
+from cartpole_ftc.service.origins import refuse_foreign
 from cartpole_ftc.viewer.capacity import TRY_AGAIN_LATER
 
 SUBPROTOCOL_PREFIX = "viser-v"
-FORWARDED_HOST = "X-Forwarded-Host"
 FORWARDED_FOR = "X-Forwarded-For"
+FORWARDED_HOST = "X-Forwarded-Host"
 FORWARDED_PROTO = "X-Forwarded-Proto"
 # Codes a peer may not send in a close frame (RFC 6455 §7.4.1); they become 1000 / 1011.
 _RESERVED = {1005: 1000, 1006: 1011, 1015: 1011}
@@ -36,6 +41,8 @@ router = APIRouter()
 async def viewer_socket(websocket: WebSocket) -> None:
     """The viser client's websocket, relayed to the app's loopback viser server; refused
     with 1013 once the class is full (see :mod:`cartpole_ftc.viewer.capacity`)."""
+    if await refuse_foreign(websocket, websocket.app.state.settings):
+        return
     capacity = websocket.app.state.capacity
     if not capacity.enter():
         await websocket.accept(subprotocol=chosen_subprotocol(_offered(websocket)))
@@ -71,9 +78,9 @@ async def relay(browser: WebSocket, port: int) -> None:
         return
     await browser.accept(subprotocol=protocol)
     headers = {
+        FORWARDED_FOR: client_of(browser),
         FORWARDED_HOST: browser.headers.get("host", ""),
         FORWARDED_PROTO: "https" if browser.url.scheme == "wss" else "http",
-        FORWARDED_FOR: browser.client.host if browser.client else "unknown",
     }
     try:
         async with connect(
