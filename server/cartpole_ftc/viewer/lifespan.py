@@ -24,10 +24,17 @@ from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.address import css_width
 from cartpole_ftc.viewer.capacity import Capacity
 from cartpole_ftc.viewer.events import LANES, close_lane
 from cartpole_ftc.viewer.frames import FrameScheduler
-from cartpole_ftc.viewer.relay import FORWARDED_FOR, FORWARDED_HOST, FORWARDED_PROTO
+from cartpole_ftc.viewer.relay import (
+    FORWARDED_FOR,
+    FORWARDED_HOST,
+    FORWARDED_PAGE,
+    FORWARDED_PROTO,
+    FORWARDED_WIDTH,
+)
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA
 from cartpole_ftc.viewer.session import Session, Submit
 
@@ -66,12 +73,14 @@ class Sessions:
 
     def build(self, client: viser.ClientHandle) -> None:
         """Build a tab's page and show its default preset."""
-        headers = self.handshake(client.client_id)
+        headers = self.headers_of(client.client_id)
         session = Session(
             client,
             origin_of(headers),
             self.frames,
             self.workers(headers.get(FORWARDED_FOR, "unknown")),
+            headers.get(FORWARDED_PAGE, ""),
+            css_width(headers.get(FORWARDED_WIDTH)),
         )
         with self.lock:
             self.building.pop(client.client_id, None)
@@ -99,12 +108,10 @@ class Sessions:
         for session in sessions:
             session.close()
 
-    def handshake(self, client_id: int) -> Mapping[str, str]:
-        """The headers of a tab's websocket handshake with viser (those the relay adds).
-
-        viser does not expose a client's handshake, so this reads its connection table;
-        viser is pinned to one version.
-        """
+    def headers_of(self, client_id: int) -> Mapping[str, str]:
+        """The headers of a tab's websocket handshake as the relay sent them; empty if
+        unknown. viser does not expose them, so this reads its connection table; viser is
+        pinned to one version."""
         connections = getattr(self.server._websock_server, "_live_connections", {})
         request = getattr(connections.get(client_id), "request", None)
         return request.headers if request is not None else {}
