@@ -128,3 +128,11 @@ def test_a_mistyped_grid_path_names_the_closest_field(path, suggestion):
     assert error["type"] == "bad_path"
     assert error["msg"].endswith(f"did you mean {suggestion}?")
     assert "out of range" not in error["msg"]
+
+
+@pytest.mark.parametrize("value", [0, 1, "yes"])
+def test_include_trajectories_takes_only_true_or_false(value):
+    with pytest.raises(ValidationError) as caught:
+        BatchRequest(runs=[{}], include_trajectories=value)
+    assert caught.value.errors()[0]["loc"] == ("include_trajectories",)
+    assert BatchRequest(runs=[{}], include_trajectories=True).include_trajectories

@@ -15,6 +15,7 @@ import math
 import numpy as np
 from viser import SceneApi
 
+from cartpole_ftc.viewer import poses
 from cartpole_ftc.viewer.recording import Pose, Recording
 
 BODY = (0.40, 0.24, 0.14)  # cart body, m
@@ -36,14 +37,17 @@ PHONE_WIDTH = 576  # px: viser's breakpoint for its mobile layout
 FORCE_COLOUR = (240, 140, 0)
 DISTURBANCE_COLOUR = (112, 72, 232)
 CART_COLOUR = (52, 98, 178)
-POLE_COLOUR = (200, 60, 40)
+POLE_COLOUR = (214, 150, 40)
+FAILED_COLOUR = (230, 20, 20)  # the pole of a run that diverged, at its end
 
 
 def camera_pose(
-    width_px: int,
+    css_width: int,
 ) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-    """Where the camera starts for a canvas ``width_px`` wide: (position, look-at), m."""
-    return PHONE_CAMERA if 0 < width_px < PHONE_WIDTH else DESKTOP_CAMERA
+    """Where the camera starts for a window ``css_width`` CSS pixels wide (not device
+    pixels: a 390 px phone at device-pixel ratio 3 has a 1170 px canvas): (position,
+    look-at), m."""
+    return PHONE_CAMERA if 0 < css_width < PHONE_WIDTH else DESKTOP_CAMERA
 
 
 def pole_wxyz(theta: float) -> tuple[float, float, float, float]:
@@ -141,6 +145,13 @@ class CartPoleScene:
         self.clock = scene.add_label(
             "/time", "t = 0.00 s", position=(0.0, 0.0, 1.45), anchor="bottom-center"
         )
+        self.failure = scene.add_icosphere(
+            "/track/failure", radius=0.07, color=FAILED_COLOUR, opacity=0.6, visible=False
+        )
+        self.failure_label = scene.add_label(
+            "/track/failure/label", "", position=(0.0, 0.0, 0.12), anchor="bottom-center"
+        )
+        self.failed = False
         self.set_pole_length(0.5)
         self.set_rail(MIN_RAIL_HALF_LENGTH)
 
@@ -214,25 +225,46 @@ class CartPoleScene:
         self.force_scale = newtons_per_metre(float(np.abs(recording.column("u")).max()))
         self.disturbance_scale = newtons_per_metre(float(np.abs(recording.disturbance).max()))
         self.offset = 0.0
+        self.show_failure(None)
         self.show(recording.pose(0.0))
 
+    def show_failure(self, pose: Pose | None, text: str = "") -> None:
+        """Mark where a diverged run failed: the pole turns red and a red marker with
+        ``text`` sits at its tip at the last pose; None takes the cue away."""
+        failed = pose is not None
+        if failed == self.failed:
+            return
+        self.failed = failed
+        colour = FAILED_COLOUR if failed else POLE_COLOUR
+        self.rod.color = self.bob.color = colour
+        if pose is not None:
+            tip = (
+                pose.x + self.pole_length * math.sin(pose.theta),
+                0.0,
+                PIVOT + self.pole_length * math.cos(pose.theta),
+            )
+            self.failure.position = tip
+            self.failure_label.text = text
+        self.failure.visible = failed
+
     def show(self, pose: Pose) -> None:
-        """Move the nodes to ``pose``; call inside the client's ``atomic()``."""
+        """Move the nodes to ``pose``; call inside the client's ``atomic()``. Written
+        with :mod:`~cartpole_ftc.viewer.poses`: this runs for every frame of every tab."""
         self.offset = follow(self.offset, pose.x)
-        self.track.position = (-self.offset, 0.0, 0.0)
-        self.cart.position = (pose.x, 0.0, 0.0)
-        self.pole.wxyz = pole_wxyz(pose.theta)
+        poses.move(self.track, (-self.offset, 0.0, 0.0))
+        poses.move(self.cart, (pose.x, 0.0, 0.0))
+        poses.turn(self.pole, pole_wxyz(pose.theta))
         self._point(self.force, push_arrow(pose.u, self.force_scale, 0.0, BODY_CENTRE))
         self._point(
             self.disturbance,
             push_arrow(pose.d, self.disturbance_scale, -BODY[1] / 2 - 0.04, BODY_CENTRE - 0.04),
         )
-        self.clock.text = f"t = {pose.t:.2f} s"
+        poses.text(self.clock, f"t = {pose.t:.2f} s")
 
     @staticmethod
     def _point(arrow, points: np.ndarray | None) -> None:
         if points is None:
-            arrow.visible = False
+            poses.show(arrow, False)
             return
-        arrow.points = points
-        arrow.visible = True
+        poses.points(arrow, points)
+        poses.show(arrow, True)
