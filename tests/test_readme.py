@@ -17,7 +17,6 @@ import os
 import re
 import subprocess
 import sys
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -247,9 +246,7 @@ def test_every_runnable_block_runs_as_written_and_its_claims_hold(tmp_path, cli_
         failures = []
         for block in runnable:
             try:
-                started = time.perf_counter()
                 RUNNERS[block.key](block, ctx)
-                print(f"line {block.line}: {time.perf_counter() - started:.1f} s")
             except AssertionError as error:
                 failures.append(f"README line {block.line} ({block.key}): {error}")
     assert failures == []

@@ -141,7 +141,7 @@ async def test_every_operation_has_examples_that_validate_and_run(
 async def test_simulate_and_batch_offer_real_examples_first(document: dict) -> None:
     simulate = document["paths"]["/api/simulate"]["post"]
     first = next(iter(simulate["requestBody"]["content"]["application/json"]["examples"].values()))
-    assert first["value"] == {"preset": "scenario-1"}
+    assert first["value"]["preset"] == "scenario-1"
     batch = document["paths"]["/api/batch"]["post"]["requestBody"]["content"]["application/json"]
     assert "grid" in next(iter(batch["examples"].values()))["value"]
     (fmt,) = simulate["parameters"]

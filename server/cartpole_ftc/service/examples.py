@@ -1,7 +1,9 @@
 """Requests for the "Try it out" of ``/docs``: real ones, each answered 200 as it stands.
 
 FastAPI's ``openapi_examples``: Swagger UI offers them in a menu and fills in the first, so
-Execute works out of the box. They are what a student would send first.
+Execute works out of the box. They are what a student would send first. The long runs
+return a sample every 0.1 s (401 rows, not 4,001): Swagger UI renders an answer of
+half a megabyte slowly.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ SIMULATE: dict[str, Example] = {
     "scenario-1": {
         "summary": "scenario-1: the chapter's plant from x0 = [1, 0, π/3, 0]",
         "description": "Converges: settles within 1e-3 at t ≈ 15.1 s.",
-        "value": {"preset": "scenario-1"},
+        "value": {"preset": "scenario-1", "output_period": 0.1},
     },
     "paper-gains-limited": {
         "summary": "the printed gains with an override: a 100 N actuator limit",
@@ -23,7 +25,7 @@ SIMULATE: dict[str, Example] = {
     },
     "scenario-2-faster-adaptation": {
         "summary": "scenario-2 (a sine disturbance for 20 s ≤ t < 35 s) with γ = 2",
-        "value": {"preset": "scenario-2", "controller": {"gamma": 2}},
+        "value": {"preset": "scenario-2", "controller": {"gamma": 2}, "output_period": 0.1},
     },
     "lqr-short": {
         "summary": "the LQR baseline for 10 s",

@@ -46,3 +46,22 @@ def test_the_api_docs_render_offline(browser, server_url):
         assert watched.foreign_requests() == []
     finally:
         context.close()
+
+
+def test_try_it_out_runs_the_first_example_of_simulate_and_batch(browser, server_url):
+    """In /docs, Try it out then Execute, untouched, answers 200: the body is pre-filled with
+    a real request, not a placeholder."""
+    context, watched = open_page(browser, server_url)
+    try:
+        page = watched.page
+        page.goto(server_url + "/docs")
+        for path in ("/api/simulate", "/api/batch"):
+            block = page.locator(".opblock", has=page.locator(f'[data-path="{path}"]'))
+            block.locator(".opblock-summary").first.click()
+            block.get_by_role("button", name="Try it out").click()
+            block.get_by_role("button", name="Execute").click()
+            status = block.locator(".live-responses-table tbody .response-col_status").first
+            status.wait_for(timeout=60_000)
+            assert status.inner_text().strip().startswith("200")
+    finally:
+        context.close()
