@@ -24,6 +24,7 @@ from pathlib import Path
 import pytest
 
 import cartpole_ftc
+from cartpole_ftc import simulate
 from cartpole_ftc.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -251,3 +252,12 @@ def test_every_runnable_block_runs_as_written_and_its_claims_hold(tmp_path, cli_
                 failures.append(f"README line {block.line} ({block.key}): {error}")
     assert failures == []
     assert len(runnable) == len(RUNNERS)
+
+
+def test_the_settling_times_the_readme_compares_are_the_simulations():
+    """'the LQR reaches the 1e-3 band first (t ≈ 7.1 s against 15.1 s)'."""
+    stated = re.search(r"first \(t ≈ ([\d.]+) s against ([\d.]+) s\)", README.read_text())
+    assert stated, "README.md no longer compares the settling times of LQR and scenario-1"
+    lqr, finite = (float(value) for value in stated.groups())
+    assert round(simulate({"preset": "lqr-baseline"}).metrics.settling_time, 1) == lqr
+    assert round(simulate({"preset": "scenario-1"}).metrics.settling_time, 1) == finite
