@@ -19,7 +19,7 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Mapping, MutableMapping
 from pathlib import Path
 
 APP = "cartpole-ftc"
@@ -52,7 +52,7 @@ def cache_dir(environ: Mapping[str, str] = os.environ) -> Path | None:
     return None
 
 
-def configure(environ: os._Environ | dict[str, str] = os.environ) -> str | None:
+def configure(environ: MutableMapping[str, str] = os.environ) -> str | None:
     """Set ``NUMBA_CACHE_DIR`` (and numba's config, if numba was imported before us).
 
     Returns the directory numba will cache in, or None when it is left to numba.
