@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from cartpole_ftc.cli import main
+from cartpole_ftc.results import simulate
 
 
 def test_simulate_a_preset_prints_status_and_metrics(capsys):
@@ -104,3 +105,40 @@ def test_check_exits_1_unless_the_run_converged(capsys):
     assert "the run completed, not converged" in capsys.readouterr().err
     assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=12", "--check"]) == 0
     assert capsys.readouterr().out.startswith("status: converged")
+
+
+def test_a_kicked_run_is_replayed_from_the_command_line(tmp_path):
+    path = tmp_path / "run.json"
+    kicks = '[{"time": 1, "force": 20, "duration": 0.1}]'
+    assert (
+        main(["simulate", "--set", "duration=2", "--set", f"kicks={kicks}", "--out", str(path)])
+        == 0
+    )
+    data = json.loads(path.read_text())
+    assert data["request"]["kicks"] == [{"time": 1.0, "force": 20.0, "duration": 0.1}]
+    assert data == simulate(data["request"]).model_dump(mode="json") | {"version": data["version"]}
+
+
+def test_a_bad_kick_is_one_line_naming_it(capsys):
+    assert (
+        main(
+            [
+                "simulate",
+                "--set",
+                "duration=2",
+                "--set",
+                'kicks=[{"time": 3, "force": 1, "duration": 1}]',
+            ]
+        )
+        == 2
+    )
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "kicks.0.time" in err
+
+
+def test_simulate_prints_when_the_error_last_left_each_decade(capsys):
+    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=8"]) == 0
+    line = capsys.readouterr().out.splitlines()[-1]
+    decades = simulate({"preset": "lqr-baseline", "duration": 8}).metrics.error_decades
+    assert line.startswith("error_decades: last above 1e-01: ")
+    assert f"1e-03: {decades[2].time:.3f} s" in line and "1e-04: not settled" in line

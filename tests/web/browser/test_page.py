@@ -65,3 +65,21 @@ def test_try_it_out_runs_the_first_example_of_simulate_and_batch(browser, server
             assert status.inner_text().strip().startswith("200")
     finally:
         context.close()
+
+
+def test_the_about_page_loads_with_no_failed_request_and_its_icon(browser, server_url):
+    context, watched = open_page(browser, server_url)
+    failed: list[str] = []
+    watched.page.on("response", lambda r: r.status >= 400 and failed.append(r.url))
+    try:
+        watched.page.goto(server_url + "/about")
+        watched.page.get_by_text("Finite time in a sampled loop").first.wait_for()
+        icon = watched.page.evaluate(
+            "async () => { const link = document.querySelector('link[rel=icon]');"
+            " const r = await fetch(link.href); return [r.status, r.headers.get('content-type')]; }"
+        )
+        assert icon == [200, "image/svg+xml"]
+        assert failed == [] and watched.errors == []
+        assert watched.foreign_requests() == []
+    finally:
+        context.close()
