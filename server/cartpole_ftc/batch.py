@@ -67,7 +67,11 @@ class BatchRequest(Strict):
         description="field path → values, e.g. {'controller.beta[0]': [0.5, 0.65]}; "
         "the runs are the cartesian product",
     )
-    include_trajectories: bool = Field(False, description="return each run's trajectory too")
+    include_trajectories: bool = Field(
+        False,
+        strict=True,  # true or false only: 0, 1 or "yes" is a mistake, not a boolean
+        description="return each run's trajectory too",
+    )
 
     @model_validator(mode="after")
     def _bounded(self) -> BatchRequest:

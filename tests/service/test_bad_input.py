@@ -195,6 +195,12 @@ BATCH_CASES = [
     ),
     ("grid values not a list", {"grid": {"duration": 3}}, "body.grid.duration", "list_type"),
     (
+        "a number for a boolean",
+        {"runs": [{}], "include_trajectories": 0},
+        "body.include_trajectories",
+        "bool_type",
+    ),
+    (
         "over 10,000 runs in a grid",
         {"grid": {"duration": [1.0] * 10_001}},
         "body.grid",
