@@ -2,9 +2,19 @@
 
 from __future__ import annotations
 
+import atexit
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
+
+# Jobs the tests submit are stored in a folder of their own, never in the user's data folder;
+# set before any settings are read.
+_DATA_DIR = tempfile.mkdtemp(prefix="cartpole-ftc-tests-")
+os.environ["CARTPOLE_FTC_DATA_DIR"] = _DATA_DIR
+atexit.register(shutil.rmtree, _DATA_DIR, ignore_errors=True)
 
 REFERENCE_DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
 

@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
+from functools import partial
 from typing import Any
 
 from pydantic import Field, ValidationError, model_validator
 
+from cartpole_ftc import executors
 from cartpole_ftc.merge import deep_merge, set_path
 from cartpole_ftc.results import metrics_of, resolve, trajectory_of
 from cartpole_ftc.schema import (
@@ -25,12 +28,18 @@ from cartpole_ftc.schema import (
     Trajectory,
     field_error,
 )
-from cartpole_ftc.settings import get_settings
+from cartpole_ftc.settings import Settings, get_settings
 from cartpole_ftc.simulator import run
 
 MAX_BATCH_RUNS = get_settings().max_batch_runs
 
+# Control periods per chunk: about 50 ms of one core, short enough for other work to
+# interleave with a long batch and for a cancel to take hold, long enough that handing
+# chunks over (to a thread or a cluster) costs nothing.
+CHUNK_STEPS = 250_000
+
 Overrides = dict[str, Any]
+Planned = list[tuple[Overrides, SimulationRequest]]
 
 
 class BatchRequest(Strict):
@@ -138,22 +147,88 @@ def evaluate_planned(
     executor: Executor | None = None,
 ) -> list[RunSummary]:
     """Run already-validated runs; used when validation happened elsewhere."""
-
-    def one(item: tuple[Overrides, SimulationRequest]) -> RunSummary:
-        overrides, request = item
-        outcome = run(request)
-        return RunSummary.model_construct(
-            overrides=overrides,
-            status=outcome.status,
-            reason=outcome.reason,
-            metrics=metrics_of(outcome),
-            trajectory=trajectory_of(outcome.samples) if batch.include_trajectories else None,
-        )
-
+    one = partial(summarise, include_trajectory=batch.include_trajectories)
     if executor is not None:
         return list(executor.map(one, planned))
     with ThreadPoolExecutor(workers or get_settings().workers) as pool:
         return list(pool.map(one, planned))
+
+
+def summarise(item: tuple[Overrides, SimulationRequest], include_trajectory: bool) -> RunSummary:
+    """Run one planned run and summarise it."""
+    overrides, request = item
+    outcome = run(request)
+    return RunSummary.model_construct(
+        overrides=overrides,
+        status=outcome.status,
+        reason=outcome.reason,
+        metrics=metrics_of(outcome),
+        trajectory=trajectory_of(outcome.samples) if include_trajectory else None,
+    )
+
+
+def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
+    """Raise ValidationError if the runs, together, are more work than a batch may be."""
+    steps = sum(request.control_steps for _, request in planned)
+    if steps > limits.max_batch_steps:
+        _refuse(
+            "grid" if batch.grid else "runs",
+            "too_many_steps",
+            f"the runs add up to {steps} control steps; a batch may have at most "
+            f"{limits.max_batch_steps} (fewer runs, shorter durations or a longer control_period)",
+            steps,
+        )
+    if batch.include_trajectories:
+        samples = sum(math.ceil(r.control_steps / r.steps_per_output) + 1 for _, r in planned)
+        if samples > limits.max_batch_samples:
+            _refuse(
+                "include_trajectories",
+                "too_many_samples",
+                f"the trajectories would hold {samples} samples; a batch may return at most "
+                f"{limits.max_batch_samples} (fewer runs or a longer output_period)",
+                samples,
+            )
+
+
+def chunks(planned: Planned, steps: int = CHUNK_STEPS) -> Iterator[Planned]:
+    """Consecutive runs grouped into chunks of at least ``steps`` control periods (the last
+    may hold fewer)."""
+    chunk: Planned = []
+    total = 0
+    for item in planned:
+        chunk.append(item)
+        total += item[1].control_steps
+        if total >= steps:
+            yield chunk
+            chunk, total = [], 0
+    if chunk:
+        yield chunk
+
+
+def evaluate_chunk(chunk: Planned, include_trajectories: bool = False) -> list[RunSummary]:
+    """Run one chunk on the calling thread (module-level and given only the chunk, so it is
+    cheap to send to a cluster)."""
+    return [summarise(item, include_trajectories) for item in chunk]
+
+
+def evaluate_on(
+    executor: executors.Executor,
+    planned: Planned,
+    batch: BatchRequest,
+    *,
+    on_runs: Callable[[int], None] | None = None,
+    cancel: threading.Event | None = None,
+) -> list[RunSummary]:
+    """Run planned runs in chunks on an executor of :mod:`cartpole_ftc.executors`;
+    ``on_runs(n)`` is told each time n more runs have finished. Raises CancelledError."""
+
+    def finished(_: int, part: object) -> None:
+        if on_runs is not None:
+            on_runs(len(part))  # type: ignore[arg-type]
+
+    evaluate = partial(evaluate_chunk, include_trajectories=batch.include_trajectories)
+    parts = executor.map(evaluate, list(chunks(planned)), on_done=finished, cancel=cancel)
+    return [summary for part in parts for summary in part]
 
 
 def _is_path(key: str) -> bool:
@@ -171,6 +246,12 @@ def _validated(data: dict[str, Any], where: tuple[str | int, ...]) -> Simulation
 
 def _relocated(error: Any, prefix: tuple[str | int, ...]) -> Any:
     return field_error(prefix + tuple(error["loc"]), error["type"], error["msg"], error["input"])
+
+
+def _refuse(field: str, kind: str, message: str, value: Any) -> None:
+    raise ValidationError.from_exception_data(
+        "BatchRequest", [field_error((field,), kind, message, value)]
+    )
 
 
 def _path_error(path: str, value: Any, message: str) -> ValidationError:

@@ -9,7 +9,9 @@ schema; the service's own fields (workers, queue, batch cost, body size, streams
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
+from pathlib import Path
 
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -50,6 +52,34 @@ class Settings(BaseSettings):
     )
     max_streams: int = Field(64, gt=0, description="concurrent websocket streams")
     stream_fps: float = Field(30.0, gt=0, le=240, description="frames messages per second")
+    data_dir: Path | None = Field(
+        None,
+        description="where finished jobs are kept (a SQLite file); unset: "
+        "$XDG_DATA_HOME/cartpole-ftc or ~/.local/share/cartpole-ftc",
+    )
+    max_queued_jobs: int = Field(
+        8, ge=0, description="background jobs that may wait to start before POST /api/jobs is 503"
+    )
+    running_jobs: int = Field(1, gt=0, description="background jobs that run at the same time")
+    job_max_age_days: float = Field(
+        7.0, gt=0, description="finished jobs older than this are deleted, days"
+    )
+    job_store_max_mb: float = Field(
+        256.0, gt=0, description="the stored results' total size above which the oldest go, MB"
+    )
+    dask_scheduler: str | None = Field(
+        None,
+        description="address of a Dask scheduler (tcp://host:8786) to run jobs on; unset: "
+        "the local worker threads",
+    )
+
+    @property
+    def data_path(self) -> Path:
+        """The folder of the job store: ``data_dir``, else the user's data directory."""
+        if self.data_dir is not None:
+            return self.data_dir
+        base = os.environ.get("XDG_DATA_HOME") or str(Path.home() / ".local" / "share")
+        return Path(base) / "cartpole-ftc"
 
 
 @lru_cache

@@ -8,9 +8,8 @@ import threading
 import httpx
 import pytest
 
-from cartpole_ftc.batch import BatchRequest, evaluate
+from cartpole_ftc.batch import BatchRequest, chunks, evaluate
 from cartpole_ftc.results import resolve
-from cartpole_ftc.service.batches import chunks
 
 from .support import api_client, make_app, strict_json
 

@@ -1,9 +1,10 @@
 """The FastAPI application: the REST API and the stream under ``/api``, the 3D page at ``/``.
 
 ``create_app(settings, viewer=...)`` builds it. Its lifespan owns the worker pool
-(``app.state.jobs``, which the viewer may share) and the stream registry
-(``app.state.streams``); with ``viewer=True`` it also enters the viewer's lifespan, and the
-viewer's router, which serves ``/`` and the pages beside it, is included last.
+(``app.state.jobs``, which the viewer may share), the stream registry
+(``app.state.streams``) and the background jobs (``app.state.background``); with
+``viewer=True`` it also enters the viewer's lifespan, and the viewer's router, which serves
+``/`` and the pages beside it, is included last.
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ from fastapi_offline import FastAPIOffline
 
 import cartpole_ftc
 from cartpole_ftc.service import errors
+from cartpole_ftc.service.background import JobService
 from cartpole_ftc.service.jobs import JobPool
-from cartpole_ftc.service.routes import batch, health, presets, simulate, stream
+from cartpole_ftc.service.routes import batch, health, jobs, presets, simulate, stream
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings, get_settings
 
@@ -45,6 +47,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
         presets.router,
         simulate.router,
         batch.router,
+        jobs.router,
         stream.router,
     ]
     viewer_lifespan = None
@@ -78,6 +81,8 @@ def _lifespan(settings: Settings, viewer_lifespan: Lifespan | None) -> Lifespan:
             stack.callback(jobs.shutdown)
             app.state.jobs = jobs
             app.state.streams = StreamRegistry(settings.max_streams)
+            app.state.background = JobService(settings, jobs)
+            stack.callback(app.state.background.close)
             if viewer_lifespan is not None:
                 await stack.enter_async_context(viewer_lifespan(app))
             yield

@@ -20,6 +20,7 @@ from fastapi.responses import JSONResponse
 from pydantic import ValidationError
 from starlette.exceptions import HTTPException
 
+from cartpole_ftc.jobs.runner import JobsFullError
 from cartpole_ftc.service.jobs import PoolFullError
 
 log = logging.getLogger(__name__)
@@ -35,6 +36,7 @@ def install(app: FastAPI) -> None:
     app.add_exception_handler(HTTPException, _http_error)
     app.add_exception_handler(RecursionError, _too_deep)
     app.add_exception_handler(PoolFullError, _busy)
+    app.add_exception_handler(JobsFullError, _busy)
     app.add_exception_handler(Exception, _internal)
 
 
@@ -104,7 +106,7 @@ async def _too_deep(_: Request, exc: RecursionError) -> JSONResponse:
     return refusal(422, ("body",), "too_deep", "the body is nested too deeply to process")
 
 
-async def _busy(_: Request, exc: PoolFullError) -> JSONResponse:
+async def _busy(_: Request, exc: PoolFullError | JobsFullError) -> JSONResponse:
     response = refusal(503, (), "busy", str(exc))
     response.headers["Retry-After"] = str(exc.retry_after)
     return response

@@ -1,0 +1,309 @@
+"""Robustness Monte Carlo: how often the controller works when the plant or the disturbance
+is uncertain.
+
+A base request, a number of samples N, a seed, and a distribution for any numeric field
+(uniform on [low, high] or normal with mean and std; *absolute*, the drawn value is the
+field's value, or *relative*, the field's base value times 1 + the draw). All N × k draws
+are made up front by numpy's PCG64 generator from the seed, field by field in the order
+given, so the same spec gives the same runs and the same result wherever they execute.
+
+The result: the success rate (converged runs / N) with its 95 % Wilson score interval
+p̂ ± … = (p̂ + z²/2N ± z·√(p̂(1−p̂)/N + z²/4N²)) / (1 + z²/N), z = 1.96; quantiles and a
+histogram of the settling time (s, converged runs) and of the peak force (N, all runs);
+and the worst case's full request, replayable as it is. The worst case is a diverged run
+if there is one (the largest peak force among them), else a run that never settled (the
+same rule), else the converged run that took longest to settle.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import Field, ValidationError, model_validator
+
+from cartpole_ftc import executors
+from cartpole_ftc.batch import (
+    MAX_BATCH_RUNS,
+    BatchRequest,
+    Overrides,
+    Planned,
+    RunSummary,
+    check_cost,
+    evaluate_on,
+)
+from cartpole_ftc.merge import get_path, parse_path
+from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import Metrics, Strict, field_error
+from cartpole_ftc.settings import Settings
+
+Z_95 = 1.959963984540054  # two-sided 95 % quantile of the standard normal
+QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
+MAX_VARIED = 32
+RANK = {"diverged": 0, "completed": 1, "converged": 2}
+
+
+class Distribution(Strict):
+    """How one field is drawn."""
+
+    dist: Literal["uniform", "normal"] = Field(description="uniform on [low, high], or normal")
+    low: float | None = Field(None, description="uniform: lower end")
+    high: float | None = Field(None, description="uniform: upper end")
+    mean: float = Field(0.0, description="normal: mean")
+    std: float | None = Field(None, ge=0, description="normal: standard deviation")
+    relative: bool = Field(
+        False, description="true: value = base × (1 + draw); false: value = draw"
+    )
+
+    @model_validator(mode="after")
+    def _complete(self) -> Distribution:
+        if self.dist == "uniform":
+            if self.low is None or self.high is None:
+                _refuse(
+                    ("low" if self.low is None else "high",),
+                    "missing",
+                    "uniform needs low and high",
+                )
+            if self.high < self.low:  # type: ignore[operator]
+                _refuse(("high",), "range_order", "high must not be below low")
+        elif self.std is None:
+            _refuse(("std",), "missing", "normal needs std")
+        return self
+
+    def draw(self, rng: np.random.Generator, n: int, base: float) -> np.ndarray:
+        """``n`` values of the field around its ``base`` value."""
+        if self.dist == "uniform":
+            values = rng.uniform(self.low, self.high, n)
+        else:
+            values = rng.normal(self.mean, self.std, n)
+        return base * (1.0 + values) if self.relative else values
+
+
+class MonteCarloSpec(Strict):
+    """What to sample: a base request, N samples, a seed and the fields' distributions."""
+
+    kind: Literal["montecarlo"] = "montecarlo"
+    base: dict[str, Any] = Field(
+        default_factory=dict, description="a simulation request (a preset name alone will do)"
+    )
+    samples: int = Field(1000, ge=1, le=MAX_BATCH_RUNS, description="number of runs N")
+    seed: int = Field(0, ge=0, le=2**63 - 1, description="seed of the draws")
+    vary: dict[str, Distribution] = Field(
+        min_length=1,
+        max_length=MAX_VARIED,
+        description="field path → distribution, e.g. {'plant.cart_mass': {'dist': 'uniform', "
+        "'low': -0.2, 'high': 0.2, 'relative': true}}",
+    )
+    bins: int = Field(20, ge=1, le=200, description="bars of each histogram")
+
+    def draws(self, base: dict[str, Any]) -> list[Overrides]:
+        """Each sample's field values, all drawn up front from the seed."""
+        rng = np.random.default_rng(self.seed)
+        columns = {
+            path: dist.draw(rng, self.samples, float(get_path(base, path)))
+            for path, dist in self.vary.items()
+        }
+        return [
+            {path: float(values[i]) for path, values in columns.items()}
+            for i in range(self.samples)
+        ]
+
+    def prepare(self, limits: Settings) -> MonteCarloWork:
+        """Every sample drawn and validated, the cost checked (ValidationError naming the field)."""
+        base = self._checked_base()
+        batch = BatchRequest(base=base, runs=self.draws(base))
+        try:
+            planned = batch.expand()
+            check_cost(batch, planned, limits)
+        except ValidationError as error:
+            raise self._relocated(error) from None
+        return MonteCarloWork(self, planned, batch)
+
+    def _checked_base(self) -> dict[str, Any]:
+        try:
+            base = resolve(self.base).model_dump()
+        except ValidationError as error:
+            errors = [
+                field_error(("base", *e["loc"]), e["type"], e["msg"], e.get("input"))
+                for e in error.errors()
+            ]
+            raise ValidationError.from_exception_data("MonteCarloSpec", errors) from None
+        for path in self.vary:
+            try:
+                current = get_path(base, path)
+            except (ValueError, KeyError, IndexError, TypeError):
+                current = None
+            if isinstance(current, bool) or not isinstance(current, float):
+                _refuse(
+                    ("vary", path),
+                    "not_a_number_field",
+                    f"{path!r} is not a real-valued field of the request "
+                    "(for example plant.cart_mass, disturbance.amplitude, controller.beta[3])",
+                )
+        return base
+
+    def _relocated(self, error: ValidationError) -> ValidationError:
+        """Errors of drawn samples located at the distribution that drew the bad value."""
+        errors = []
+        for e in error.errors():
+            loc = tuple(e["loc"])
+            field = ".".join(str(part) for part in loc[2:])
+            path = next((p for p in self.vary if _same_path(p, loc[2:])), None)
+            where = ("vary", path) if path else ("samples",)
+            message = f"sample {loc[1]} draws {field} = {e.get('input')}: {e['msg']}"
+            errors.append(field_error(where, e["type"], message, e.get("input")))
+        return ValidationError.from_exception_data("MonteCarloSpec", errors)
+
+
+class Summary(Strict):
+    """Quantiles (5, 25, 50, 75, 95 %) and extremes of one quantity, and its histogram."""
+
+    count: int = Field(description="how many runs the numbers summarise")
+    quantiles: dict[str, float] = Field(description="'p5', 'p25', 'p50', 'p75', 'p95'")
+    min: float | None
+    max: float | None
+    edges: list[float] = Field(description="histogram bin edges (bins + 1)")
+    counts: list[int] = Field(description="runs per bin")
+
+
+class WorstCase(Strict):
+    """The sample that did worst, with the full request that replays it."""
+
+    index: int = Field(description="sample number, from 0")
+    values: Overrides = Field(description="the drawn field values")
+    status: str
+    reason: str | None
+    metrics: Metrics
+    request: dict[str, Any] = Field(description="the full request of this run")
+
+
+class MonteCarloResult(Strict):
+    """Success rate with its Wilson interval, summaries of settling time and peak force, and
+    the worst case."""
+
+    kind: Literal["montecarlo"] = "montecarlo"
+    samples: int
+    seed: int
+    counts: dict[str, int] = Field(description="runs per status")
+    success_rate: float = Field(description="converged runs / samples")
+    success_interval: list[float] = Field(description="95 % Wilson score interval [low, high]")
+    settling_time: Summary = Field(description="of the converged runs, s")
+    peak_force: Summary = Field(description="of all runs, N")
+    worst_case: WorstCase
+    values: list[Overrides] = Field(description="every sample's drawn values, in order")
+    statuses: list[str] = Field(description="every sample's status, in order")
+
+
+@dataclass
+class MonteCarloWork:
+    """A drawn and validated Monte Carlo, ready to run."""
+
+    spec: MonteCarloSpec
+    planned: Planned
+    batch: BatchRequest
+
+    @property
+    def total(self) -> int:
+        """Runs to do."""
+        return len(self.planned)
+
+    def execute(
+        self,
+        executor: executors.Executor,
+        on_runs: Callable[[int], None] | None = None,
+        cancel: threading.Event | None = None,
+    ) -> MonteCarloResult:
+        """Run every sample on ``executor``; raises CancelledError when cancelled."""
+        runs = evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
+        return summarise(self.spec, self.planned, runs)
+
+
+def summarise(spec: MonteCarloSpec, planned: Planned, runs: list[RunSummary]) -> MonteCarloResult:
+    """The statistics of finished runs."""
+    counts = Counter(run.status for run in runs)
+    successes = counts.get("converged", 0)
+    settling = [r.metrics.settling_time for r in runs if r.metrics.settling_time is not None]
+    worst = min(range(len(runs)), key=lambda i: (_badness(runs[i]), i))
+    return MonteCarloResult.model_construct(
+        kind="montecarlo",
+        samples=len(runs),
+        seed=spec.seed,
+        counts={s: counts.get(s, 0) for s in RANK},
+        success_rate=successes / len(runs),
+        success_interval=list(wilson_interval(successes, len(runs))),
+        settling_time=summary_of(settling, spec.bins),
+        peak_force=summary_of([r.metrics.peak_force for r in runs], spec.bins),
+        worst_case=WorstCase.model_construct(
+            index=worst,
+            values=runs[worst].overrides,
+            status=runs[worst].status,
+            reason=runs[worst].reason,
+            metrics=runs[worst].metrics,
+            request=planned[worst][1].model_dump(),
+        ),
+        values=[run.overrides for run in runs],
+        statuses=[run.status for run in runs],
+    )
+
+
+def wilson_interval(successes: int, n: int, z: float = Z_95) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion (95 % for the default z)."""
+    p = successes / n
+    denominator = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denominator
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denominator
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def summary_of(values: list[float], bins: int) -> Summary:
+    """Quantiles, extremes and a histogram of ``values`` (all None/empty when there are none)."""
+    if not values:
+        return Summary(count=0, quantiles={}, min=None, max=None, edges=[], counts=[])
+    data = np.asarray(values)
+    counts, edges = np.histogram(data, bins=bins)
+    quantiles = np.quantile(data, QUANTILES)
+    return Summary.model_construct(
+        count=len(values),
+        quantiles={
+            f"p{round(q * 100)}": float(v) for q, v in zip(QUANTILES, quantiles, strict=True)
+        },
+        min=float(data.min()),
+        max=float(data.max()),
+        edges=edges.tolist(),
+        counts=counts.tolist(),
+    )
+
+
+def run_montecarlo(
+    spec: MonteCarloSpec,
+    executor: executors.Executor,
+    limits: Settings,
+    on_runs: Callable[[int], None] | None = None,
+    cancel: threading.Event | None = None,
+) -> MonteCarloResult:
+    """Draw, validate and run a Monte Carlo (the Python entry point)."""
+    return spec.prepare(limits).execute(executor, on_runs, cancel)
+
+
+def _badness(run: RunSummary) -> tuple[int, float]:
+    if run.status == "converged":
+        return RANK["converged"], -(run.metrics.settling_time or 0.0)
+    return RANK[run.status], -run.metrics.peak_force
+
+
+def _same_path(path: str, loc: tuple[Any, ...]) -> bool:
+    try:
+        return tuple(parse_path(path)) == tuple(loc)
+    except ValueError:
+        return False
+
+
+def _refuse(loc: tuple[str | int, ...], kind: str, message: str) -> None:
+    raise ValidationError.from_exception_data(
+        "MonteCarloSpec", [field_error(loc, kind, message, None)]
+    )

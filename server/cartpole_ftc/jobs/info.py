@@ -1,0 +1,58 @@
+"""How a job is reported: its status, progress (runs done of total, elapsed and ETA in
+seconds) and where to find it; the same shape for REST answers and websocket events."""
+
+from __future__ import annotations
+
+import time
+from typing import Literal
+
+from pydantic import BaseModel, Field
+
+from cartpole_ftc.executors import Progress
+from cartpole_ftc.jobs.store import JobRecord
+
+Status = Literal["queued", "running", "done", "failed", "cancelled", "interrupted"]
+
+
+class JobProgress(BaseModel):
+    """Runs done of the total, and time."""
+
+    done: int
+    total: int
+    fraction: float = Field(description="done / total, 0 to 1")
+    elapsed: float = Field(description="seconds the job has run")
+    eta: float | None = Field(description="seconds still to go at the rate so far; null if unknown")
+
+
+class JobInfo(BaseModel):
+    """One job, without its result."""
+
+    id: str
+    kind: str
+    status: Status
+    progress: JobProgress
+    created: float = Field(description="when it was submitted, Unix time (s)")
+    error: str | None = Field(description="why it failed or was interrupted")
+    urls: dict[str, str] = Field(description="'self': this job; 'events': its progress websocket")
+
+
+def job_info(record: JobRecord) -> JobInfo:
+    """The report of a stored job."""
+    elapsed = record.elapsed
+    progress = Progress(record.total, record.done, started=time.monotonic() - elapsed)
+    running = record.status == "running"
+    return JobInfo(
+        id=record.id,
+        kind=record.kind,
+        status=record.status,  # type: ignore[arg-type]
+        progress=JobProgress(
+            done=record.done,
+            total=record.total,
+            fraction=progress.fraction,
+            elapsed=elapsed,
+            eta=progress.eta if running else (0.0 if record.status == "done" else None),
+        ),
+        created=record.created,
+        error=record.error,
+        urls={"self": f"/api/jobs/{record.id}", "events": f"/api/jobs/{record.id}/events"},
+    )

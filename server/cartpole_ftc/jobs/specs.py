@@ -1,0 +1,80 @@
+"""What a job can be: one pydantic model per kind, told apart by its ``kind`` field.
+
+Every kind has the same two steps. ``spec.prepare(limits)`` validates all of the job's runs
+and checks their cost (raising ValidationError naming the field, so the service answers 422
+before the job is accepted) and returns its :class:`Work`; ``work.execute(executor,
+on_runs, cancel)`` runs it through an executor of :mod:`cartpole_ftc.executors` and returns
+the result model. A new kind (a tuner, say) is a model with a ``kind`` literal and those two
+methods, added to :data:`KINDS`.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Annotated, Literal, Protocol
+
+from pydantic import BaseModel, Field, TypeAdapter
+
+from cartpole_ftc import executors
+from cartpole_ftc.analysis.map import MapSpec
+from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
+from cartpole_ftc.batch import BatchRequest, BatchResult, Planned, check_cost, evaluate_on
+from cartpole_ftc.settings import Settings
+
+
+class Work(Protocol):
+    """A validated job: how many runs it holds, and how to run them."""
+
+    @property
+    def total(self) -> int: ...
+
+    def execute(
+        self,
+        executor: executors.Executor,
+        on_runs: Callable[[int], None] | None = None,
+        cancel: threading.Event | None = None,
+    ) -> BaseModel: ...
+
+
+class BatchJob(BatchRequest):
+    """``POST /api/batch``'s body as a background job."""
+
+    kind: Literal["batch"] = "batch"
+
+    def prepare(self, limits: Settings) -> BatchWork:
+        """Every run validated and the batch's cost checked."""
+        planned = self.expand()
+        check_cost(self, planned, limits)
+        return BatchWork(self, planned)
+
+
+@dataclass
+class BatchWork:
+    """A validated batch, ready to run."""
+
+    batch: BatchJob
+    planned: Planned
+
+    @property
+    def total(self) -> int:
+        """Runs to do."""
+        return len(self.planned)
+
+    def execute(
+        self,
+        executor: executors.Executor,
+        on_runs: Callable[[int], None] | None = None,
+        cancel: threading.Event | None = None,
+    ) -> BatchResult:
+        """Run the batch on ``executor``; raises CancelledError when cancelled."""
+        runs = evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
+        return BatchResult.model_construct(count=len(runs), runs=runs)
+
+
+KINDS = (BatchJob, MapSpec, MonteCarloSpec)
+
+JobSpec = Annotated[BatchJob | MapSpec | MonteCarloSpec, Field(discriminator="kind")]
+
+job_spec = TypeAdapter(JobSpec)
