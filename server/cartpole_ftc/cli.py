@@ -2,6 +2,8 @@
 
     cartpole-ftc simulate --preset scenario-2 --set controller.beta=[0.6,0.2,1.3,97] --out run.csv
     cartpole-ftc presets
+    cartpole-ftc map --preset scenario-1 --set duration=20 --out map.csv
+    cartpole-ftc montecarlo --preset scenario-1 --vary plant.cart_mass=uniform:-0.2:0.2:relative
     cartpole-ftc serve --host 127.0.0.1 --port 8000
 
 A bad ``--set`` or request is reported on one line and the exit code is 2.
@@ -11,18 +13,26 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from pydantic import ValidationError
 
+from cartpole_ftc.analysis.map import MapSpec
+from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
 from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.executors.choice import open_executor
 from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.merge import parse_value
 from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.progress import progress_bar
 from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.schema import SimulationResult
+from cartpole_ftc.settings import get_settings
 
 USAGE_ERROR = 2
 
@@ -59,8 +69,114 @@ def _presets(_: argparse.Namespace) -> int:
 def _serve(args: argparse.Namespace) -> int:
     from cartpole_ftc.service.server import serve  # the web layer loads only when asked for
 
+    if args.dask:
+        os.environ["CARTPOLE_FTC_DASK_SCHEDULER"] = args.dask
+        get_settings.cache_clear()
     serve(host=args.host, port=args.port)
     return 0
+
+
+def _map(args: argparse.Namespace) -> int:
+    spec = _spec(MapSpec, args, {"axes": [_axis(text) for text in args.axis] or None})
+    result = _run(spec, args, "map")
+    n = spec.axes[1].steps
+    print(f"map of {spec.cells} cells ({spec.axes[0].path} × {spec.axes[1].path}, {n} a row)")
+    print(", ".join(f"{status}: {count}" for status, count in result.counts.items()))
+    if args.out:
+        _write_text(Path(args.out), {".csv": result.to_csv, ".json": _json(result)})
+    return 0
+
+
+def _montecarlo(args: argparse.Namespace) -> int:
+    vary = dict(_vary(text) for text in args.vary) or None
+    given = {"samples": args.samples, "seed": args.seed, "vary": vary, "bins": args.bins}
+    spec = _spec(MonteCarloSpec, args, given)
+    result = _run(spec, args, "montecarlo")
+    low, high = result.success_interval
+    settling = result.settling_time.quantiles
+    worst = result.worst_case
+    print(f"success rate: {result.success_rate:.4f} (95 % Wilson interval {low:.4f}–{high:.4f})")
+    print(", ".join(f"{status}: {count}" for status, count in result.counts.items()))
+    if settling:
+        print(
+            "settling_time quantiles [s]: " + ", ".join(f"{k} {v:.3f}" for k, v in settling.items())
+        )
+    print(f"worst case: sample {worst.index}, {worst.status}, values {worst.values}")
+    if args.out:
+        _write_text(Path(args.out), {".json": _json(result)})
+    return 0
+
+
+def _spec(model: Any, args: argparse.Namespace, given: dict[str, Any]) -> Any:
+    """The job spec from --spec FILE, the base request from --preset/--request/--set, and
+    the command's own options (those given)."""
+    data = _read_json(Path(args.spec)) if args.spec else {}
+    if args.preset or args.request or args.set or "base" not in data:
+        data["base"] = _build_request(args).model_dump()
+    data.update({key: value for key, value in given.items() if value is not None})
+    try:
+        return model.model_validate(data)
+    except ValidationError as error:
+        raise UsageError(_one_line(error)) from None
+
+
+def _run(spec: Any, args: argparse.Namespace, label: str) -> Any:
+    try:
+        work = spec.prepare(get_settings())
+    except ValidationError as error:
+        raise UsageError(_one_line(error)) from None
+    executor = open_executor(args.dask or get_settings().dask_scheduler, args.workers)
+    started = time.perf_counter()
+    try:
+        with progress_bar(work.total, label) as advance:
+            result = work.execute(executor, advance)
+    finally:
+        executor.close()
+    print(f"{work.total} runs in {time.perf_counter() - started:.2f} s")
+    return result
+
+
+def _axis(values: list[str]) -> dict[str, Any]:
+    path, *numbers = values
+    try:
+        start, stop, steps = float(numbers[0]), float(numbers[1]), int(numbers[2])
+    except ValueError:
+        raise UsageError(f"--axis {' '.join(values)}: expected PATH FROM TO STEPS") from None
+    return {"path": path, "from": start, "to": stop, "steps": steps}
+
+
+def _vary(text: str) -> tuple[str, dict[str, Any]]:
+    """PATH=uniform:LOW:HIGH[:relative], PATH=normal:MEAN:STD[:relative] or PATH={json}."""
+    path, sep, value = text.partition("=")
+    parsed = parse_value(value)
+    if isinstance(parsed, dict) and sep:
+        return path, parsed
+    dist, *rest = value.split(":")
+    relative = rest[-1:] == ["relative"]
+    numbers = rest[:-1] if relative else rest
+    try:
+        a, b = (float(number) for number in numbers)
+    except ValueError:
+        raise UsageError(
+            f"--vary {text!r}: expected PATH=uniform:LOW:HIGH or PATH=normal:MEAN:STD, "
+            "optionally followed by :relative"
+        ) from None
+    names = ("low", "high") if dist == "uniform" else ("mean", "std")
+    return path, {"dist": dist, names[0]: a, names[1]: b, "relative": relative}
+
+
+def _json(result: Any) -> Callable[[], str]:
+    return lambda: result.model_dump_json(by_alias=True)
+
+
+def _write_text(path: Path, writers: dict[str, Callable[[], str]]) -> None:
+    if path.suffix not in writers:
+        raise UsageError(f"--out {path}: the file name must end in {' or '.join(writers)}")
+    try:
+        path.write_text(writers[path.suffix]())
+    except OSError as error:
+        raise UsageError(f"--out {path}: {error}") from None
+    print(f"wrote {path}")
 
 
 def _build_request(args: argparse.Namespace) -> Any:
@@ -160,8 +276,49 @@ def _parser() -> argparse.ArgumentParser:
     serve = commands.add_parser("serve", help="start the web app and the REST API")
     serve.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
     serve.add_argument("--port", type=int, default=8000, help="port (default 8000)")
+    serve.add_argument("--dask", metavar="ADDRESS", help="run jobs on this Dask scheduler")
     serve.set_defaults(command=_serve)
+
+    roa = commands.add_parser("map", help="map where the controller works over two fields")
+    _request_options(roa)
+    roa.add_argument(
+        "--axis",
+        nargs=4,
+        action="append",
+        default=[],
+        metavar=("PATH", "FROM", "TO", "STEPS"),
+        help="an axis (give two; default initial_state.x -3 3 41, initial_state.theta -1.4 1.4 41)",
+    )
+    roa.add_argument("--out", metavar="FILE", help="write the cells to FILE.csv or FILE.json")
+    roa.set_defaults(command=_map)
+
+    mc = commands.add_parser("montecarlo", help="success rate under uncertain fields")
+    _request_options(mc)
+    mc.add_argument("--samples", type=int, help="number of runs (default 1000)")
+    mc.add_argument("--seed", type=int, help="seed of the draws (default 0)")
+    mc.add_argument("--bins", type=int, help="bars of each histogram (default 20)")
+    mc.add_argument(
+        "--vary",
+        action="append",
+        default=[],
+        metavar="PATH=DIST",
+        help="a field's distribution: uniform:LOW:HIGH or normal:MEAN:STD, with :relative for "
+        "base × (1 + draw), e.g. plant.cart_mass=uniform:-0.2:0.2:relative (repeatable)",
+    )
+    mc.add_argument("--out", metavar="FILE", help="write the result to FILE.json")
+    mc.set_defaults(command=_montecarlo)
     return parser
+
+
+def _request_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--preset", choices=sorted(PRESETS), help="start from this preset")
+    parser.add_argument("--request", metavar="FILE", help="start from a JSON request file")
+    parser.add_argument(
+        "--set", action="append", default=[], metavar="FIELD=VALUE", help="override a field"
+    )
+    parser.add_argument("--spec", metavar="FILE", help="start from a JSON job spec file")
+    parser.add_argument("--workers", type=int, default=get_settings().workers, help="threads")
+    parser.add_argument("--dask", metavar="ADDRESS", help="run on this Dask scheduler")
 
 
 if __name__ == "__main__":

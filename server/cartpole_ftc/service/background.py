@@ -109,8 +109,8 @@ class JobService:
 def _prepare(spec: JobSpec, limits: Settings) -> Work:
     try:
         return spec.prepare(limits)
-    except ValidationError as error:
-        raise RequestValidationError(body_errors(error)) from None
+    except ValidationError as error:  # located as pydantic locates the spec's own errors
+        raise RequestValidationError(body_errors(error, ("body", spec.kind))) from None
 
 
 def _executors(

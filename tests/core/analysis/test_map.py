@@ -1,0 +1,161 @@
+"""Facts about region-of-attraction maps."""
+
+from __future__ import annotations
+
+import csv
+import io
+
+import pytest
+from pydantic import ValidationError
+
+from cartpole_ftc.analysis.map import MapSpec, run_map
+from cartpole_ftc.executors import LocalExecutor
+from cartpole_ftc.results import simulate
+from cartpole_ftc.settings import Settings
+
+BASE = {"preset": "scenario-1", "duration": 3.0}
+
+
+def small_spec(**changes) -> MapSpec:
+    spec = {
+        "base": BASE,
+        "axes": [
+            {"path": "initial_state.x", "from": -1.0, "to": 1.0, "steps": 3},
+            {"path": "initial_state.theta", "from": -1.2, "to": 1.2, "steps": 4},
+        ],
+        **changes,
+    }
+    return MapSpec.model_validate(spec)
+
+
+@pytest.fixture(scope="module")
+def executor():
+    pool = LocalExecutor(workers=2)
+    yield pool
+    pool.close()
+
+
+def test_the_default_axes_are_cart_position_against_pole_angle():
+    spec = MapSpec()
+    assert [(a.path, a.start, a.stop) for a in spec.axes] == [
+        ("initial_state.x", -3.0, 3.0),
+        ("initial_state.theta", -1.4, 1.4),
+    ]
+    assert spec.color_by == "settling_time"
+
+
+def test_cells_span_the_grid_with_the_first_axis_slowest(executor):
+    result = run_map(small_spec(), executor, Settings())
+    flat = [value for cell in result.cells[:5] for value in cell.values]
+    expected = [-1.0, -1.2, -1.0, -0.4, -1.0, 0.4, -1.0, 1.2, 0.0, -1.2]
+    assert flat == pytest.approx(expected)
+    assert len(result.cells) == 12
+    assert sum(result.counts.values()) == 12
+
+
+def test_each_cell_is_the_run_of_its_own_request(executor):
+    result = run_map(small_spec(), executor, Settings())
+    for index in (0, 5, 11):
+        request = result.cell_request(index)
+        run = simulate(request)
+        cell = result.cells[index]
+        assert request["initial_state"]["x"] == cell.values[0]
+        assert request["initial_state"]["theta"] == cell.values[1]
+        assert (run.status, run.metrics.settling_time) == (cell.status, cell.settling_time)
+        assert run.metrics.peak_force == cell.peak_force
+
+
+def test_a_wide_map_finds_both_converging_and_diverging_starts(executor):
+    axes = [
+        {"path": "initial_state.x", "from": -3.0, "to": 3.0, "steps": 3},
+        {"path": "initial_state.theta", "from": -1.4, "to": 1.4, "steps": 3},
+    ]
+    spec = small_spec(base={"preset": "scenario-1", "duration": 20.0}, axes=axes)
+    counts = run_map(spec, executor, Settings()).counts
+    assert counts["converged"] > 0 and counts["diverged"] > 0
+
+
+def test_csv_has_one_row_per_cell_and_json_round_trips(executor):
+    result = run_map(small_spec(), executor, Settings())
+    rows = list(csv.reader(io.StringIO(result.to_csv())))
+    assert rows[0] == [
+        "initial_state.x",
+        "initial_state.theta",
+        "status",
+        "settling_time",
+        "peak_force",
+    ]
+    assert len(rows) == 13
+    assert rows[1][2] == result.cells[0].status
+    assert '"from":-1.0' in result.model_dump_json(by_alias=True)
+
+
+@pytest.mark.parametrize(
+    ("axes", "loc", "words"),
+    [
+        (
+            [
+                {"path": "initial_state.x", "from": 0, "to": 1},
+                {"path": "initial_state.x", "from": 0, "to": 1},
+            ],
+            ("axes", 1, "path"),
+            "different fields",
+        ),
+        (
+            [
+                {"path": "initial_state.y", "from": 0, "to": 1},
+                {"path": "initial_state.x", "from": 0, "to": 1},
+            ],
+            ("axes", 0, "path"),
+            "not a real-valued field",
+        ),
+        (
+            [
+                {"path": "controller.kind", "from": 0, "to": 1},
+                {"path": "initial_state.x", "from": 0, "to": 1},
+            ],
+            ("axes", 0, "path"),
+            "not a real-valued field",
+        ),
+        (
+            [
+                {"path": "initial_state.x", "from": 0, "to": 1},
+                {"path": "initial_state.theta", "from": 0, "to": 1.6},
+            ],
+            ("axes", 1, "to"),
+            "normal form",
+        ),
+        (
+            [
+                {"path": "plant.cart_mass", "from": -1, "to": 1},
+                {"path": "initial_state.x", "from": 0, "to": 1},
+            ],
+            ("axes", 0, "from"),
+            "greater than or equal",
+        ),
+    ],
+)
+def test_a_bad_axis_is_refused_naming_it(axes, loc, words):
+    with pytest.raises(ValidationError) as caught:
+        MapSpec.model_validate({"base": BASE, "axes": axes}).prepare(Settings())
+    error = caught.value.errors()[0]
+    assert error["loc"] == loc
+    assert words in error["msg"]
+
+
+def test_a_map_larger_than_a_batch_is_refused():
+    axes = [
+        {"path": "initial_state.x", "from": 0, "to": 1, "steps": 500},
+        {"path": "initial_state.theta", "from": 0, "to": 1, "steps": 500},
+    ]
+    with pytest.raises(ValidationError) as caught:
+        MapSpec.model_validate({"axes": axes})
+    assert caught.value.errors()[0]["loc"] == ("axes",)
+    assert "250000 cells" in caught.value.errors()[0]["msg"]
+
+
+def test_a_map_that_costs_too_much_is_refused_before_running():
+    with pytest.raises(ValidationError) as caught:
+        small_spec().prepare(Settings(max_batch_steps=10_000))
+    assert caught.value.errors()[0]["loc"] == ("cells",)
+    assert "control steps" in caught.value.errors()[0]["msg"]

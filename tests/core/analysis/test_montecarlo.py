@@ -1,0 +1,112 @@
+"""Facts about the robustness Monte Carlo."""
+
+from __future__ import annotations
+
+import pytest
+from pydantic import ValidationError
+
+from cartpole_ftc.analysis.montecarlo import MonteCarloSpec, run_montecarlo, wilson_interval
+from cartpole_ftc.executors import LocalExecutor
+from cartpole_ftc.results import simulate
+from cartpole_ftc.settings import Settings
+
+BASE = {"preset": "scenario-1", "duration": 20.0}
+VARY = {
+    "plant.cart_mass": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True},
+    "plant.pole_length": {"dist": "normal", "std": 0.1, "relative": True},
+    "initial_state.theta": {"dist": "uniform", "low": 0.9, "high": 1.45},
+}
+
+
+def spec(**changes) -> MonteCarloSpec:
+    return MonteCarloSpec.model_validate(
+        {"base": BASE, "samples": 24, "seed": 7, "vary": VARY, **changes}
+    )
+
+
+@pytest.fixture(scope="module")
+def executor():
+    pool = LocalExecutor(workers=2)
+    yield pool
+    pool.close()
+
+
+@pytest.fixture(scope="module")
+def result(executor):
+    return run_montecarlo(spec(), executor, Settings())
+
+
+def test_the_wilson_interval_matches_known_values():
+    low, high = wilson_interval(8, 10)
+    assert (round(low, 4), round(high, 4)) == (0.4902, 0.9433)
+    assert wilson_interval(0, 10) == (0.0, pytest.approx(0.27753, abs=1e-5))
+    assert wilson_interval(10, 10) == (pytest.approx(0.72247, abs=1e-5), 1.0)
+
+
+def test_the_same_seed_gives_the_same_result_and_another_seed_other_draws(executor, result):
+    again = run_montecarlo(spec(), executor, Settings())
+    assert again.model_dump_json() == result.model_dump_json()
+    other = spec(seed=8).draws(spec().prepare(Settings()).batch.base)
+    assert other != result.values
+
+
+def test_draws_follow_their_distributions(result):
+    masses = [values["plant.cart_mass"] for values in result.values]
+    thetas = [values["initial_state.theta"] for values in result.values]
+    assert all(1.6 <= m <= 2.4 for m in masses)  # 2 kg ± 20 %
+    assert all(0.9 <= t <= 1.45 for t in thetas)
+    assert len(set(masses)) == len(masses)
+
+
+def test_counts_rate_and_interval_agree(result):
+    assert sum(result.counts.values()) == result.samples == 24
+    assert result.success_rate == result.counts["converged"] / 24
+    low, high = result.success_interval
+    assert low <= result.success_rate <= high
+    assert 0 < result.counts["converged"] < 24  # large angles make some runs fail
+
+
+def test_summaries_describe_the_runs(result):
+    settling = result.settling_time
+    assert settling.count == result.counts["converged"] == sum(settling.counts)
+    assert settling.min <= settling.quantiles["p50"] <= settling.max
+    assert len(settling.edges) == len(settling.counts) + 1 == 21
+    assert result.peak_force.count == 24
+
+
+def test_the_worst_case_replays_as_it_ran(result):
+    worst = result.worst_case
+    assert worst.status == "diverged"
+    assert result.statuses[worst.index] == "diverged"
+    replayed = simulate(worst.request)
+    assert replayed.status == worst.status
+    assert replayed.metrics.peak_force == worst.metrics.peak_force
+    assert worst.request["plant"]["cart_mass"] == worst.values["plant.cart_mass"]
+
+
+def test_a_draw_outside_a_fields_range_is_refused_naming_the_field():
+    bad = spec(vary={"plant.cart_mass": {"dist": "normal", "mean": 0, "std": 5}})
+    with pytest.raises(ValidationError) as caught:
+        bad.prepare(Settings())
+    error = caught.value.errors()[0]
+    assert error["loc"] == ("vary", "plant.cart_mass")
+    assert "greater than or equal to 0.001" in error["msg"]
+
+
+@pytest.mark.parametrize(
+    ("vary", "loc"),
+    [
+        ({"plant.mass": {"dist": "uniform", "low": 0, "high": 1}}, ("vary", "plant.mass")),
+        ({"plant.cart_mass": {"dist": "uniform", "low": 1}}, ("vary", "plant.cart_mass", "high")),
+        (
+            {"plant.cart_mass": {"dist": "uniform", "low": 1, "high": 0}},
+            ("vary", "plant.cart_mass", "high"),
+        ),
+        ({"plant.cart_mass": {"dist": "normal"}}, ("vary", "plant.cart_mass", "std")),
+        ({}, ("vary",)),
+    ],
+)
+def test_bad_distributions_are_refused_naming_the_field(vary, loc):
+    with pytest.raises(ValidationError) as caught:
+        spec(vary=vary).prepare(Settings())
+    assert caught.value.errors()[0]["loc"] == loc

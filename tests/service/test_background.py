@@ -1,0 +1,160 @@
+"""/api/jobs: background jobs over REST and a websocket, kept across restarts."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from fastapi.testclient import TestClient
+
+from .support import make_app, strict_json
+
+SMALL_MAP = {
+    "kind": "map",
+    "base": {"preset": "scenario-1", "duration": 2.0},
+    "axes": [
+        {"path": "initial_state.x", "from": -1, "to": 1, "steps": 3},
+        {"path": "initial_state.theta", "from": -1, "to": 1, "steps": 2},
+    ],
+}
+# About 20 s of one core: long enough to watch it run and to stop it.
+LONG_MAP = {
+    **SMALL_MAP,
+    "base": {"duration": 100.0},
+    "axes": [{**axis, "steps": 20} for axis in SMALL_MAP["axes"]],
+}
+MONTECARLO = {
+    "kind": "montecarlo",
+    "base": {"preset": "scenario-1", "duration": 2.0},
+    "samples": 6,
+    "seed": 3,
+    "vary": {"plant.cart_mass": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True}},
+}
+
+
+@pytest.fixture
+def api(tmp_path):
+    with TestClient(make_app(data_dir=tmp_path)) as client:
+        yield client
+
+
+def wait_for(api: TestClient, job_id: str, statuses: tuple[str, ...], timeout: float = 60) -> dict:
+    deadline = time.monotonic() + timeout
+    while (job := strict_json(api.get(f"/api/jobs/{job_id}").text))["status"] not in statuses:
+        assert time.monotonic() < deadline, job
+        time.sleep(0.05)
+    return job
+
+
+def submit(api: TestClient, spec: dict) -> dict:
+    response = api.post("/api/jobs", json=spec)
+    assert response.status_code == 202, response.text
+    return response.json()
+
+
+def test_a_map_job_is_accepted_then_done_with_its_result(api):
+    job = submit(api, SMALL_MAP)
+    assert job["status"] in ("queued", "running")
+    assert job["urls"] == {
+        "self": f"/api/jobs/{job['id']}",
+        "events": f"/api/jobs/{job['id']}/events",
+    }
+    done = wait_for(api, job["id"], ("done",))
+    assert done["progress"]["done"] == done["progress"]["total"] == 6
+    assert done["progress"]["eta"] == 0.0 and done["progress"]["elapsed"] > 0
+    assert [cell["values"] for cell in done["result"]["cells"]][:2] == [[-1.0, -1.0], [-1.0, 1.0]]
+
+
+def test_a_montecarlo_and_a_batch_job_run_too(api):
+    mc = wait_for(api, submit(api, MONTECARLO)["id"], ("done",))
+    assert mc["result"]["samples"] == 6 and len(mc["result"]["success_interval"]) == 2
+    batch = {"kind": "batch", "base": {"duration": 1.0}, "grid": {"controller.gamma": [0.5, 2.0]}}
+    done = wait_for(api, submit(api, batch)["id"], ("done",))
+    assert [run["overrides"] for run in done["result"]["runs"]] == [
+        {"controller.gamma": 0.5},
+        {"controller.gamma": 2.0},
+    ]
+
+
+def test_the_list_shows_the_newest_first_without_results(api):
+    first = submit(api, SMALL_MAP)["id"]
+    second = submit(api, MONTECARLO)["id"]
+    listed = api.get("/api/jobs").json()
+    assert [job["id"] for job in listed[:2]] == [second, first]
+    assert "result" not in listed[0]
+
+
+def test_the_events_websocket_pushes_progress_until_the_end(api):
+    job = submit(api, LONG_MAP | {"base": {"duration": 20.0}})
+    with api.websocket_connect(job["urls"]["events"]) as ws:
+        events = []
+        while not events or events[-1]["status"] in ("queued", "running"):
+            events.append(ws.receive_json())
+    done = [event["progress"]["done"] for event in events]
+    assert events[-1]["status"] == "done"
+    assert done == sorted(done) and len(set(done)) > 2  # several steps of progress, in order
+    assert events[-1]["progress"]["done"] == 400
+
+
+def test_delete_cancels_a_running_job_quickly(api):
+    job_id = submit(api, LONG_MAP)["id"]
+    wait_for(api, job_id, ("running",))
+    asked = time.monotonic()
+    assert api.delete(f"/api/jobs/{job_id}").status_code == 200
+    job = wait_for(api, job_id, ("cancelled",), timeout=5)
+    assert time.monotonic() - asked < 2.0  # ~20 s of work were left
+    assert job["progress"]["done"] < job["progress"]["total"]
+    assert job["result"] is None
+
+
+@pytest.mark.parametrize(
+    ("spec", "loc"),
+    [
+        ({"kind": "tomography"}, ["body"]),
+        (
+            {"kind": "map", "axes": [{"path": "x", "from": 0, "to": 1}] * 2},
+            ["body", "map", "axes", 1, "path"],
+        ),
+        (
+            {**SMALL_MAP, "base": {"plant": {"cart_mass": -1}}},
+            ["body", "map", "base", "plant", "cart_mass"],
+        ),
+        ({**MONTECARLO, "samples": 0}, ["body", "montecarlo", "samples"]),
+        (
+            {**MONTECARLO, "vary": {"plant.mass": {"dist": "uniform", "low": 0, "high": 1}}},
+            ["body", "montecarlo", "vary", "plant.mass"],
+        ),
+    ],
+)
+def test_a_bad_spec_is_422_naming_the_field(api, spec, loc):
+    response = api.post("/api/jobs", json=spec)
+    assert response.status_code == 422
+    assert response.json()["detail"][0]["loc"] == loc
+
+
+def test_an_unknown_job_is_404(api):
+    assert api.get("/api/jobs/nope").status_code == 404
+    assert api.delete("/api/jobs/nope").status_code == 404
+
+
+def test_a_full_queue_is_503_with_retry_after(tmp_path):
+    with TestClient(make_app(data_dir=tmp_path, max_queued_jobs=0, retry_after=3)) as api:
+        running = submit(api, LONG_MAP)["id"]
+        response = api.post("/api/jobs", json=SMALL_MAP)
+        assert response.status_code == 503
+        assert response.headers["Retry-After"] == "3"
+        assert "MAX_QUEUED_JOBS" in response.json()["detail"][0]["msg"]
+        api.delete(f"/api/jobs/{running}")
+
+
+def test_a_restart_keeps_finished_jobs_and_reports_running_ones_interrupted(tmp_path):
+    with TestClient(make_app(data_dir=tmp_path)) as api:
+        finished = wait_for(api, submit(api, SMALL_MAP)["id"], ("done",))
+        running = submit(api, LONG_MAP)["id"]
+        wait_for(api, running, ("running",))
+    with TestClient(make_app(data_dir=tmp_path)) as api:
+        again = api.get(f"/api/jobs/{finished['id']}").json()
+        assert again["status"] == "done" and again["result"] == finished["result"]
+        interrupted = api.get(f"/api/jobs/{running}").json()
+        assert interrupted["status"] == "interrupted"
+        assert interrupted["result"] is None
