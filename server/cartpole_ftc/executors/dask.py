@@ -56,7 +56,13 @@ class _RemoteChunk(Future):
 
     def cancel(self) -> bool:
         self._remote.cancel()
-        return super().cancel()
+        return self._cancel_here()
+
+    def _cancel_here(self) -> bool:
+        if not super().cancel():
+            return False
+        self.set_running_or_notify_cancel()  # so that wait() counts it as done
+        return True
 
     def settle(self, remote: RemoteFuture) -> None:
         """Called by ``distributed`` when the chunk has ended on the cluster."""
@@ -64,6 +70,6 @@ class _RemoteChunk(Future):
             if remote.status == "finished":
                 self.set_result(remote.result())
             elif remote.status == "cancelled":
-                super().cancel()
+                self._cancel_here()
             else:
                 self.set_exception(remote.exception())

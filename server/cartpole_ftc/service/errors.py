@@ -19,6 +19,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import ValidationError
 from starlette.exceptions import HTTPException
+from starlette.routing import Match
 
 from cartpole_ftc.jobs.runner import JobsFullError
 from cartpole_ftc.service.jobs import PoolFullError
@@ -99,7 +100,18 @@ async def _http_error(request: Request, exc: HTTPException) -> Any:
     if exc.status_code == 400 and isinstance(exc.__cause__, ValueError | RecursionError):
         message = f"the body is not usable JSON: {exc.__cause__}"
         return refusal(422, ("body",), "json_invalid", message)
+    if exc.status_code == 405:  # Starlette names only the first route of the path in Allow
+        exc.headers = {"Allow": ", ".join(_allowed_methods(request))}
     return await http_exception_handler(request, exc)
+
+
+def _allowed_methods(request: Request) -> list[str]:
+    methods: set[str] = set()
+    for route in request.app.router.routes:
+        match, _ = route.matches({**request.scope, "method": "GET"})
+        if match != Match.NONE and getattr(route, "methods", None):
+            methods |= route.methods
+    return sorted(methods)
 
 
 async def _too_deep(_: Request, exc: RecursionError) -> JSONResponse:

@@ -22,3 +22,9 @@ TOO_LARGE: dict[int | str, dict[str, Any]] = {
         "content": {"application/json": {"schema": {"type": "object"}}},
     }
 }
+NOT_FOUND: dict[int | str, dict[str, Any]] = {
+    404: {
+        "description": "no such job (it never existed or has expired)",
+        "content": {"application/json": {"schema": {"type": "object"}}},
+    }
+}

@@ -17,7 +17,7 @@ from fastapi import (
 from cartpole_ftc.jobs.info import JobInfo
 from cartpole_ftc.jobs.specs import JobSpec
 from cartpole_ftc.service.deps import Background
-from cartpole_ftc.service.openapi import BUSY, TOO_LARGE
+from cartpole_ftc.service.openapi import BUSY, NOT_FOUND, TOO_LARGE
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
 
@@ -42,13 +42,13 @@ async def listing(jobs: Background) -> list[JobInfo]:
     return jobs.listing()
 
 
-@router.get("/{job_id}", response_model=JobAnswer)
+@router.get("/{job_id}", response_model=JobAnswer, responses=NOT_FOUND)
 async def report(job_id: str, jobs: Background) -> Response:
     """Status, progress and, when done, the result."""
     return Response(jobs.answer(job_id), media_type="application/json")
 
 
-@router.delete("/{job_id}", response_model=JobInfo)
+@router.delete("/{job_id}", response_model=JobInfo, responses=NOT_FOUND)
 async def cancel(job_id: str, jobs: Background) -> JobInfo:
     """Cancel the job (its CPU work stops within half a second)."""
     return jobs.cancel(job_id)
