@@ -19,6 +19,7 @@ import viser
 from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
+from cartpole_ftc.service.background import JobService
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.events import close_lane
 from cartpole_ftc.viewer.relay import FORWARDED_HOST, FORWARDED_PROTO
@@ -38,8 +39,9 @@ TITLEBAR: viser.theme.TitlebarConfig = {
 class Sessions:
     """The open tabs of one viser server, by client id."""
 
-    def __init__(self, server: viser.ViserServer) -> None:
+    def __init__(self, server: viser.ViserServer, jobs: JobService | None = None) -> None:
         self.server = server
+        self.jobs = jobs  # the app's background jobs, for the Map and Robustness panels
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
         self.gone: set[int] = set()  # tabs that left while their page was being built
@@ -48,7 +50,7 @@ class Sessions:
 
     def connect(self, client: viser.ClientHandle) -> None:
         """Build a new tab's private page and start its threads."""
-        session = Session(client, self.origin_of(client.client_id))
+        session = Session(client, self.origin_of(client.client_id), self.jobs)
         with self.lock:
             if client.client_id in self.gone:
                 self.gone.discard(client.client_id)
@@ -120,7 +122,7 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     # A frame drawn while a tab is closing cannot be delivered; viser warns of each one.
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     server = await asyncio.to_thread(start_viser)
-    sessions = Sessions(server)
+    sessions = Sessions(server, getattr(app.state, "background", None))
     app.state.viser = server
     app.state.viewer_sessions = sessions
     await asyncio.to_thread(warm_up)

@@ -27,14 +27,17 @@ from viser import ClientHandle
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer import outcome
 from cartpole_ftc.viewer.clock import Clock
 from cartpole_ftc.viewer.controls import Controls, describe, preset_request, problems
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.exports import Exports
+from cartpole_ftc.viewer.map_panel import MapPanel
 from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Recording
+from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
 
 LOG = logging.getLogger(__name__)
@@ -66,8 +69,10 @@ class Stats:
 class Session:
     """The state and the threads of one tab."""
 
-    def __init__(self, client: ClientHandle, origin: str) -> None:
+    def __init__(self, client: ClientHandle, origin: str, jobs: JobService | None = None) -> None:
         self.client = client
+        self.jobs = jobs
+        self.panels: list[MapPanel | RobustnessPanel] = []
         self.lock = threading.RLock()
         self.clock = Clock()
         self.stats = Stats()
@@ -118,10 +123,25 @@ class Session:
                 "disturbance d while it acts. Read the charts: [About](/about)."
             )
             self.legend = gui.add_markdown("")
+        if self.jobs is not None:
+            self._add_analysis_tabs(panel)
         panel.dock_right()
         panel.set_width(CHARTS_WIDTH)
         self.scene = CartPoleScene(self.client.scene)
         self.exports.update(self.request, self.resolved)
+
+    def _add_analysis_tabs(self, panel: Any) -> None:
+        assert self.jobs is not None
+        who = f"page:{self.client.client_id}"
+        with panel.add_tab("Map"):
+            self.map_panel = MapPanel(
+                self.client.gui, self.client.scene, self.jobs, who, self.current, self.play
+            )
+        with panel.add_tab("Robustness"):
+            self.robustness = RobustnessPanel(
+                self.client.gui, self.jobs, who, self.current, self.play
+            )
+        self.panels = [self.map_panel, self.robustness]
 
     def _preset_title(self) -> str:
         return f"**{PRESETS[self.preset].title}**"
@@ -145,6 +165,8 @@ class Session:
         self.stopped.set()
         self.wake.set()
         self.preview_wanted.set()
+        for panel in self.panels:
+            panel.close()
         for thread in self.threads:
             if thread.is_alive() and thread is not threading.current_thread():
                 thread.join(timeout=2.0)
@@ -161,6 +183,20 @@ class Session:
             self.recording = None
             self.edited()
             self.reset()
+
+    def current(self) -> dict[str, Any] | None:
+        """The tab's request, or None while an input is invalid."""
+        with self.lock:
+            return None if self.resolved is None else dict(self.request)
+
+    def play(self, request: dict[str, Any]) -> None:
+        """Load a full request (a map's cell, a worst case) into the inputs and run it."""
+        resolved = resolve(request)
+        with self.lock:
+            self.controls.apply(resolved)
+            self.recording = None
+            self.edited()
+        self.run()
 
     def edited(self) -> None:
         """An input changed: validate the request, mark refusals, ask for a preview."""
