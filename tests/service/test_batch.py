@@ -8,9 +8,8 @@ import threading
 import httpx
 import pytest
 
-from cartpole_ftc.batch import BatchRequest, evaluate
+from cartpole_ftc.batch import BatchRequest, chunks, evaluate
 from cartpole_ftc.results import resolve
-from cartpole_ftc.service.batches import chunks
 
 from .support import ADDRESS, api_client, make_app, strict_json
 
@@ -50,6 +49,8 @@ async def test_a_run_has_status_reason_and_metrics_but_no_trajectory_by_default(
     assert second["status"] == "diverged"
     assert second["reason"]
     assert first["metrics"]["settling_time"] > 0
+    assert len(first["metrics"]["error_decades"]) == 8
+    assert [d["time"] for d in second["metrics"]["error_decades"]] == [None] * 8  # diverged
     assert first["trajectory"] is None
 
 

@@ -1,5 +1,5 @@
-"""What a route may ask for: the app's worker pool, its settings, its stream registry and
-the client asking."""
+"""What a route may ask for: the app's worker pool, its settings, its stream registry, its
+background jobs and the client asking."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from typing import Annotated
 from fastapi import Depends
 from starlette.requests import HTTPConnection
 
+from cartpole_ftc.service.background import JobService
 from cartpole_ftc.service.clients import client_of
 from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.service.streaming import StreamRegistry
@@ -22,6 +23,10 @@ def _limits(connection: HTTPConnection) -> Settings:
     return connection.app.state.settings
 
 
+def _background(connection: HTTPConnection) -> JobService:
+    return connection.app.state.background
+
+
 def _streams(connection: HTTPConnection) -> StreamRegistry:
     return connection.app.state.streams
 
@@ -29,4 +34,5 @@ def _streams(connection: HTTPConnection) -> StreamRegistry:
 Pool = Annotated[FairPool, Depends(_pool)]
 Client = Annotated[str, Depends(client_of)]
 Limits = Annotated[Settings, Depends(_limits)]
+Background = Annotated[JobService, Depends(_background)]
 Streams = Annotated[StreamRegistry, Depends(_streams)]
