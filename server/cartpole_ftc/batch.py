@@ -106,11 +106,13 @@ class BatchRequest(Strict):
             for values in itertools.product(*self.grid.values()):
                 yield dict(zip(paths, values, strict=True))
 
-    def expand(self) -> list[tuple[Overrides, SimulationRequest]]:
-        """Validate every run; errors are located as ``base…``, ``runs[i]…`` or ``grid…``."""
+    def expand(self, start: int = 0, stop: int | None = None) -> Planned:
+        """Validate every run (or those of index ``start`` to ``stop``, so that a long batch
+        can be planned a slice at a time); errors are located as ``base…``, ``runs[i]…`` or
+        ``grid…``."""
         base = _validated(self.base, ("base",)).model_dump()
         planned, errors = [], []
-        for index, overrides in enumerate(self.overrides()):
+        for index, overrides in itertools.islice(enumerate(self.overrides()), start, stop):
             where = ("runs", index) if index < len(self.runs or ()) else ("grid", index)
             try:
                 planned.append((overrides, resolve(apply_overrides(base, overrides))))

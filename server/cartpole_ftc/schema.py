@@ -80,7 +80,9 @@ def booleans_as_numbers(data: Any, fields: dict[str, Any]) -> list[InitErrorDeta
         field = fields.get(name)
         if field is None or field.annotation is bool:
             continue
-        items = enumerate(value) if isinstance(value, list) else [(None, value)]
+        # A long list is refused by its own bound; scanning it here would cost its length.
+        short = isinstance(value, list) and len(value) <= MAX_ERRORS
+        items = enumerate(value) if short else [(None, value)]
         for index, item in items:
             if isinstance(item, bool):
                 loc = (name,) if index is None else (name, index)

@@ -200,6 +200,37 @@ def test_clients_beyond_max_streams_are_turned_away() -> None:
         assert done["type"] == "done"
 
 
+def test_one_client_beyond_its_own_stream_limit_is_turned_away_naming_it() -> None:
+    with (
+        TestClient(make_app(max_client_streams=2)) as client,
+        client.websocket_connect("/api/stream") as first,
+        client.websocket_connect("/api/stream"),
+    ):
+        with client.websocket_connect("/api/stream") as third:
+            error = receive(third)
+            with pytest.raises(WebSocketDisconnect) as closed:
+                third.receive_text()
+        assert error["detail"][0]["type"] == "too_many_streams"
+        assert "CARTPOLE_FTC_MAX_CLIENT_STREAMS" in error["detail"][0]["msg"]
+        assert closed.value.code == streaming.TRY_AGAIN_LATER
+        *_, done = play(first, SHORT)
+        assert done["type"] == "done"
+
+
+def test_an_idle_stream_is_closed_but_a_playing_one_is_not() -> None:
+    with TestClient(make_app(stream_idle_timeout=0.3)) as client:
+        with client.websocket_connect("/api/stream") as playing:
+            # A run of 1 s at speed 1 outlasts the timeout: it plays to its end.
+            playing.send_json({"type": "start", "request": {"duration": 1.0}, "speed": 1})
+            kinds = []
+            while not kinds or kinds[-1] != "done":
+                kinds.append(receive(playing)["type"])
+            assert kinds[0] == "meta"
+            with pytest.raises(WebSocketDisconnect) as closed:
+                playing.receive_text()  # then nothing is playing, and it is idle
+        assert closed.value.code == streaming.GOING_AWAY
+
+
 def only_session(app: FastAPI) -> streaming.StreamSession:
     """The app's one streaming session."""
     (session,) = app.state.streams.sessions

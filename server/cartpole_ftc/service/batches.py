@@ -1,9 +1,9 @@
 """A batch on the worker pool: plan it, run it in chunks, encode the answer, all off the loop.
 
 A batch is one job of its client in the fair pool. Its runs are validated on a worker
-(``BatchRequest.expand``, about 50 µs a run), checked against what a batch may cost
-(``max_batch_steps`` control periods in all, ``max_batch_samples`` returned samples when
-trajectories are asked for), then run in chunks of about
+(``BatchRequest.expand``, about 50 µs a run, :data:`PLAN_RUNS` a call), checked against
+what a batch may cost (``max_batch_steps`` control periods in all, ``max_batch_samples``
+returned samples when trajectories are asked for), then run in chunks of about
 :data:`~cartpole_ftc.batch.CHUNK_STEPS` control periods (or
 :data:`~cartpole_ftc.batch.CHUNK_SAMPLES` samples of trajectories), at most one chunk per
 worker at a time, so other clients' work waits for a chunk, not for the batch. Each chunk
@@ -37,6 +37,9 @@ from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.settings import Settings
 
 JSON = "application/json"
+# Runs validated per worker call: about 25 ms (50 µs a run), so that validating a batch of
+# 10,000 runs does not hold a worker, and the interpreter, for half a second at once.
+PLAN_RUNS = 500
 
 
 async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Settings) -> Response:
@@ -45,7 +48,10 @@ async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Se
     first chunk is done."""
     async with AsyncExitStack() as stack:
         job = await stack.enter_async_context(pool.job(client))
-        planned = await job.call(plan, batch, limits)
+        planned: Planned = []
+        for start in range(0, batch.count, PLAN_RUNS):
+            planned += await job.call(plan, batch, start, start + PLAN_RUNS)
+        await job.call(check, batch, planned, limits)
         evaluate = partial(encode_chunk, include_trajectories=batch.include_trajectories)
         # With trajectories a chunk is bounded by its samples too: encoding them to JSON
         # costs more than running them, and holds the interpreter while it does.
@@ -82,14 +88,20 @@ class _StreamedBatch(StreamingResponse):
             await self._job.aclose()
 
 
-def plan(batch: BatchRequest, limits: Settings) -> Planned:
-    """Every run validated and the batch's cost checked; errors are located under ``body``."""
+def plan(batch: BatchRequest, start: int, stop: int) -> Planned:
+    """The runs of index ``start`` to ``stop`` validated; errors are located under ``body``."""
     try:
-        planned = batch.expand()
+        return batch.expand(start, stop)
+    except ValidationError as error:
+        raise RequestValidationError(body_errors(error)) from None
+
+
+def check(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
+    """The batch's cost checked against the limits; errors are located under ``body``."""
+    try:
         check_cost(batch, planned, limits)
     except ValidationError as error:
         raise RequestValidationError(body_errors(error)) from None
-    return planned
 
 
 def encode_chunk(chunk: Planned, include_trajectories: bool) -> str:

@@ -10,8 +10,8 @@ loopback network (127.0.x.y), so that the server sees them as distinct clients:
 - ``--users`` (10) REST users, each simulating a preset in a loop;
 - one abusive client doing the attacks of a bad student, each timed with its answer's
   size: a body of a million gains, a batch of 100,000 runs, a 1 MB websocket message, a
-  100 MB header, websockets from a foreign origin, ten maximal batches at once and legal
-  batches whose trajectories weigh ~100 MB;
+  100 MB header, websockets from a foreign origin, ten maximal batches at once, and (from
+  a second address) ten legal batches at once whose trajectories weigh ~100 MB each;
 - a health probe every 50 ms.
 
 It prints the tabs' pose rates (min / median), health latency (p50 / p99 / max), each REST
@@ -58,8 +58,11 @@ CAMERA = {
 }
 POSE_MESSAGES = {"SetPositionMessage", "SetOrientationMessage"}
 HEALTH_PERIOD = 0.05  # s between two health probes
+SETTLE = 2.0  # s from a tab's Run button arriving to its first press
 JSON = {"content-type": "application/json"}
 ATTACKER = "127.0.9.9"
+ACCOMPLICE = "127.0.9.10"
+HEAVY_ANSWERS = 10  # at once
 MAXIMAL_BATCH = {"base": {"duration": 40.0}, "grid": {"initial_state.x": [0.5] * 10_000}}
 HEAVY_ANSWER = {  # ~1 kB asking for ~500,000 samples of trajectories
     "base": {"duration": 10.0, "output_period": 0.001},
@@ -80,6 +83,7 @@ class Recorder:
     health: list[float] = field(default_factory=list)
     rest: dict[str, list[tuple[int, float]]] = field(default_factory=dict)
     attacks: list[tuple[str, str, float, int]] = field(default_factory=list)
+    pending: dict[int, tuple[str, float]] = field(default_factory=dict)  # unanswered attacks
 
 
 @dataclass
@@ -107,7 +111,7 @@ async def play_tab(ws_url: str, origin: str, source: str, tab: Tab, stop: asynci
         ) as ws:
             await ws.send(msgspec.msgpack.encode(CAMERA))
             decompressor = zstandard.ZstdDecompressor()
-            pressed, run = False, None
+            pressed, shown, run = 0.0, 0.0, None
             reader = asyncio.ensure_future(ws.recv())
             waiter = asyncio.ensure_future(stop.wait())
             while not stop.is_set():
@@ -116,18 +120,19 @@ async def play_tab(ws_url: str, origin: str, source: str, tab: Tab, stop: asynci
                     break
                 messages = _window(reader.result(), decompressor)
                 reader = asyncio.ensure_future(ws.recv())
-                run = run or next((m["uuid"] for m in messages if _is_run_button(m)), None)
+                now = time.perf_counter()
+                if run is None:
+                    run = next((m["uuid"] for m in messages if _is_run_button(m)), None)
+                    shown = now
                 if any(m.get("type") in POSE_MESSAGES for m in messages):
-                    tab.poses.append(time.perf_counter())
-                    # The page is built once its cart has moved: Run may be pressed.
-                    if run is not None and not pressed:
-                        update = {
-                            "type": "GuiUpdateMessage",
-                            "uuid": run,
-                            "updates": {"value": True},
-                        }
-                        await ws.send(msgspec.msgpack.encode(update))
-                        pressed = True
+                    tab.poses.append(now)
+                # Run is pressed once the page has settled (a press while it is still being
+                # built is lost), and again whenever the cart has stood still for 2 s (the
+                # run has ended, or a press was lost).
+                still = not tab.poses or now - tab.poses[-1] > 2
+                if run is not None and now - shown > SETTLE and now - pressed > 2 and still:
+                    await ws.send(msgspec.msgpack.encode(press(run)))
+                    pressed = now
             reader.cancel()
             waiter.cancel()
     except (OSError, InvalidHandshake, ConnectionClosed, TimeoutError) as error:
@@ -141,6 +146,11 @@ def _window(raw: Any, decompressor: zstandard.ZstdDecompressor) -> list[dict]:
     compressed = int.from_bytes(raw[8:16], "little")
     inner = decompressor.decompress(raw[16 : 16 + compressed], max_output_size=size)
     return msgspec.msgpack.decode(inner).get("messages", [])
+
+
+def press(uuid: str) -> dict:
+    """The message a click on the button ``uuid`` sends."""
+    return {"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": True}}
 
 
 def _is_run_button(message: dict) -> bool:
@@ -183,10 +193,14 @@ async def rest_user(url: str, source: str, record: Recorder, stop: asyncio.Event
 async def attack(record: Recorder, name: str, action: Callable[[], Awaitable[tuple[str, int]]]):
     """Run one attack; record its outcome, seconds and answer size."""
     start = time.perf_counter()
+    key = id(action)
+    record.pending[key] = (name, start)
     try:
         outcome, size = await action()
     except Exception as error:  # an attack may end in any way; the record says how
         outcome, size = f"{type(error).__name__}", 0
+    finally:
+        record.pending.pop(key, None)
     record.attacks.append((name, outcome, time.perf_counter() - start, size))
 
 
@@ -200,13 +214,6 @@ async def abuse(url: str, record: Recorder, stop: asyncio.Event) -> None:
             text = json.dumps(body, separators=(",", ":"))
             answer = await client.post(url + path, content=text, headers=JSON)
             return str(answer.status_code), len(answer.content)
-
-        async def streamed(path: str, body: Any) -> tuple[str, int]:
-            size = 0
-            async with client.stream("POST", url + path, json=body) as answer:
-                async for chunk in answer.aiter_bytes():
-                    size += len(chunk)
-            return str(answer.status_code), size
 
         batches = [
             asyncio.create_task(
@@ -223,14 +230,28 @@ async def abuse(url: str, record: Recorder, stop: asyncio.Event) -> None:
         await attack(record, "100 MB header", lambda: big_header(host))
         await attack(record, "stream from Origin evil", lambda: foreign(host, "/api/stream"))
         await attack(record, "page socket from Origin evil", lambda: foreign(host, "/"))
-        heavy = [
-            attack(record, "~100 MB trajectories", lambda: streamed("/api/batch", HEAVY_ANSWER))
-            for _ in range(4)
-        ]
-        await asyncio.gather(*heavy)
+        await asyncio.gather(*(heavy(url, record) for _ in range(HEAVY_ANSWERS)))
         await stop.wait()
         for task in batches:
             task.cancel()
+
+
+async def heavy(url: str, record: Recorder) -> None:
+    """A legal ~1 kB batch whose trajectories weigh ~100 MB, read and thrown away, from a
+    second address (the first is at its limit with its maximal batches)."""
+
+    async def read() -> tuple[str, int]:
+        size = 0
+        transport = httpx.AsyncHTTPTransport(local_address=ACCOMPLICE)
+        async with (
+            httpx.AsyncClient(transport=transport, timeout=300) as client,
+            client.stream("POST", url + "/api/batch", json=HEAVY_ANSWER) as answer,
+        ):
+            async for chunk in answer.aiter_bytes():
+                size += len(chunk)
+        return str(answer.status_code), size
+
+    await attack(record, "~100 MB of trajectories", read)
 
 
 async def big_message(host: str) -> tuple[str, int]:
@@ -362,7 +383,14 @@ def report(record: Recorder, tabs: list[Tab], usage: Usage, start: float, end: f
         print(f"REST {source}: {len(ok)} ok ({latency}), {busy} x 503, {other} other")
     for name, outcome, seconds, size in record.attacks:
         print(f"attack {name}: {outcome} in {seconds:.2f} s, {size / 1e3:.1f} kB")
+    now = time.perf_counter()
+    for name, since in record.pending.values():
+        print(f"attack {name}: no answer after {now - since:.0f} s")
     print(f"server: peak RSS {usage.peak_rss / 1e6:.0f} MB, CPU {usage.cpu_percent():.0f} %")
+    print(
+        f"this load generator: CPU {Usage(os.getpid()).start_cpu / (end - start + 5) * 100:.0f}"
+        f" % of a core; machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
+    )
 
 
 def _pct(values: list[float], q: float) -> float:

@@ -46,3 +46,22 @@ def test_viser_s_own_close_code_passes_through(app_client):
         socket.receive_bytes()
     assert closed.value.code == 1002
     assert "Version mismatch" in closed.value.reason
+
+
+@pytest.mark.parametrize(
+    "origin", ["http://evil.example", "null", "http://testserver.evil.example"]
+)
+def test_a_page_of_another_origin_cannot_open_the_page_socket(app_client, origin):
+    headers = {"origin": origin}
+    with (
+        pytest.raises(WebSocketDisconnect) as refused,
+        app_client.websocket_connect("/", subprotocols=[PROTOCOL], headers=headers),
+    ):
+        pass
+    assert refused.value.code == 1008
+
+
+def test_the_page_socket_opens_from_the_server_s_own_origin(app_client):
+    headers = {"origin": "http://127.0.0.1:8000", "host": "127.0.0.1:8000"}
+    with app_client.websocket_connect("/", subprotocols=[PROTOCOL], headers=headers) as socket:
+        assert len(socket.receive_bytes()) > 0

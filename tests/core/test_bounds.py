@@ -1,0 +1,132 @@
+"""Size bounds checked before items: one error for an oversized list or object, at once."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from pydantic import ValidationError
+
+from cartpole_ftc.batch import MAX_BATCH_RUNS, MAX_GRID_AXES, MAX_OVERRIDES, BatchRequest
+from cartpole_ftc.bounds import MAX_ERRORS, capped, more_errors_message
+from cartpole_ftc.schema import CHAIN_ORDER, SimulationRequest
+
+
+def refusal(model: type, data: dict) -> tuple[list[dict], float]:
+    """The errors of validating ``data``, and the seconds it took."""
+    start = time.perf_counter()
+    with pytest.raises(ValidationError) as refused:
+        model.model_validate(data)
+    return refused.value.errors(), time.perf_counter() - start
+
+
+@pytest.mark.parametrize(
+    ("model", "data", "loc", "kind"),
+    [
+        (
+            SimulationRequest,
+            {"controller": {"beta": [0.0] * 4_000_000}},
+            ("controller", "beta"),
+            "wrong_gain_count",
+        ),
+        (
+            SimulationRequest,
+            {"controller": {"beta": [1.0] * 3}},
+            ("controller", "beta"),
+            "wrong_gain_count",
+        ),
+        (
+            SimulationRequest,
+            {"controller": {"q": [1.0] * 1_000_000}},
+            ("controller", "q"),
+            "too_long",
+        ),
+        (SimulationRequest, {f"x{i}": 0 for i in range(300_000)}, (), "too_many_fields"),
+        (
+            SimulationRequest,
+            {"plant": {f"x{i}": 0 for i in range(300_000)}},
+            ("plant",),
+            "too_many_fields",
+        ),
+        (BatchRequest, {"runs": [{}] * 1_000_000}, ("runs",), "too_many_runs"),
+        (BatchRequest, {"runs": ["x"] * 1_000_000}, ("runs",), "too_many_runs"),
+        (
+            BatchRequest,
+            {"runs": [{f"k{i}": 0 for i in range(100_000)}]},
+            ("runs", 0),
+            "too_many_overrides",
+        ),
+        (
+            BatchRequest,
+            {"base": {f"k{i}": 0 for i in range(100_000)}},
+            ("base",),
+            "too_many_overrides",
+        ),
+        (
+            BatchRequest,
+            {"grid": {f"k{i}": [1] for i in range(100_000)}},
+            ("grid",),
+            "too_many_axes",
+        ),
+        (
+            BatchRequest,
+            {"grid": {"a" * 10_000: [1]}},
+            ("grid", "a" * 10_000, "[key]"),
+            "string_too_long",
+        ),
+    ],
+    ids=[
+        "4M gains",
+        "3 gains",
+        "1M q weights",
+        "300k unknown fields",
+        "300k unknown plant fields",
+        "1M runs",
+        "1M non-object runs",
+        "100k overrides in a run",
+        "100k base fields",
+        "100k grid axes",
+        "a 10k-character path",
+    ],
+)
+def test_an_oversized_input_is_one_error_found_at_once(
+    model: type, data: dict, loc: tuple, kind: str
+) -> None:
+    errors, seconds = refusal(model, data)
+    assert [(e["loc"], e["type"]) for e in errors] == [(loc, kind)]
+    assert seconds < 0.5  # one check of a length; validating each item would take seconds
+
+
+def test_the_limits_follow_from_what_a_request_holds() -> None:
+    assert CHAIN_ORDER == 4
+    assert len(SimulationRequest.model_fields) + MAX_ERRORS < MAX_OVERRIDES  # a full base fits
+    assert MAX_GRID_AXES >= 8
+    assert MAX_BATCH_RUNS == 10_000
+
+
+def test_a_few_unknown_fields_are_each_named() -> None:
+    errors, _ = refusal(SimulationRequest, {"durtion": 1, "speed": 2})
+    assert sorted((e["loc"], e["type"]) for e in errors) == [
+        (("durtion",), "extra_forbidden"),
+        (("speed",), "extra_forbidden"),
+    ]
+
+
+@pytest.mark.parametrize(
+    ("data", "loc"),
+    [
+        ({"duration": True}, ("duration",)),
+        ({"disturbance": {"seed": False}}, ("disturbance", "seed")),
+        ({"controller": {"beta": [1, True, 1, 1]}}, ("controller", "beta", 1)),
+    ],
+)
+def test_booleans_are_not_numbers(data: dict, loc: tuple) -> None:
+    errors, _ = refusal(SimulationRequest, data)
+    assert [(e["loc"], e["type"]) for e in errors] == [(loc, "bool_type")]
+
+
+def test_capped_keeps_the_first_errors_and_counts_the_rest() -> None:
+    assert capped(list(range(25))) == (list(range(MAX_ERRORS)), 5)
+    assert capped([1, 2]) == ([1, 2], 0)
+    assert more_errors_message(1) == "1 more error not shown; fix these first"
+    assert more_errors_message(5) == "5 more errors not shown; fix these first"
