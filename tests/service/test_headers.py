@@ -33,7 +33,7 @@ async def test_every_answer_carries_the_security_headers(
 def test_the_policy_keeps_everything_to_this_origin() -> None:
     directives = dict(part.split(" ", 1) for part in CONTENT_SECURITY_POLICY.split("; "))
     assert directives["default-src"] == "'self'"
-    assert directives["connect-src"] == "'self'"
+    assert directives["connect-src"] == "'self' data: blob:"
     assert directives["frame-ancestors"] == "'none'"
     assert directives["object-src"] == "'none'"
     assert "http" not in CONTENT_SECURITY_POLICY  # no other site is named

@@ -6,11 +6,12 @@
 - ``Referrer-Policy: no-referrer``: links out of the page do not carry its address.
 - The CSP allows only this origin's own resources: scripts, styles, images, fonts, and
   connections (its websockets included: ``'self'`` covers ``ws:``/``wss:`` to the same
-  host). Two allowances are needed by the pages as they are built: viser's client is one
-  HTML file whose inline script decompresses the application and inserts it as an inline
-  module, and Swagger UI starts from an inline script, so inline scripts are allowed
-  (``'unsafe-inline'``; none of the pages echoes user input), and WebAssembly (viser's
-  zstd decoder) may be compiled (``'wasm-unsafe-eval'``); both insert inline styles.
+  host; ``data:`` and ``blob:`` are the page's own decoded data). Swagger UI (``/docs``)
+  starts from an inline script, and viser's client is one HTML file whose inline script
+  decompresses the application and inserts it as an inline module, so inline scripts are
+  allowed (none of the pages echoes user input); both insert inline styles. The 3D page
+  (``/`` alone) may also evaluate code (``'unsafe-eval'``): the WebAssembly bindings in
+  viser's client build their calls with ``Function()`` (Emscripten's embind).
 """
 
 from __future__ import annotations
@@ -18,21 +19,28 @@ from __future__ import annotations
 from starlette.datastructures import MutableHeaders
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-CONTENT_SECURITY_POLICY = "; ".join(
-    [
-        "default-src 'self'",
-        "script-src 'self' 'unsafe-inline' 'wasm-unsafe-eval'",
-        "style-src 'self' 'unsafe-inline'",
-        "img-src 'self' data: blob:",
-        "font-src 'self' data:",
-        "connect-src 'self'",
-        "worker-src 'self' blob:",
-        "object-src 'none'",
-        "base-uri 'self'",
-        "form-action 'self'",
-        "frame-ancestors 'none'",
-    ]
-)
+
+def _policy(script_src: str) -> str:
+    return "; ".join(
+        [
+            "default-src 'self'",
+            f"script-src {script_src}",
+            "style-src 'self' 'unsafe-inline'",
+            "img-src 'self' data: blob:",
+            "font-src 'self' data:",
+            "connect-src 'self' data: blob:",
+            "worker-src 'self' blob:",
+            "object-src 'none'",
+            "base-uri 'self'",
+            "form-action 'self'",
+            "frame-ancestors 'none'",
+        ]
+    )
+
+
+CONTENT_SECURITY_POLICY = _policy("'self' 'unsafe-inline'")
+PAGE_POLICY = _policy("'self' 'unsafe-inline' 'unsafe-eval'")  # the 3D page at /
+PAGE_PATH = "/"
 SECURITY_HEADERS = {
     "X-Content-Type-Options": "nosniff",
     "X-Frame-Options": "DENY",
@@ -57,6 +65,8 @@ class SecurityHeaders:
                 headers = MutableHeaders(scope=message)
                 for name, value in SECURITY_HEADERS.items():
                     headers.setdefault(name, value)
+                if scope["path"] == PAGE_PATH:
+                    headers["Content-Security-Policy"] = PAGE_POLICY
             await send(message)
 
         await self.app(scope, receive, send_with_headers)
