@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from viser import GuiApi, GuiUplotHandle, uplot
 
-from cartpole_ftc.viewer import ticks
+from cartpole_ftc.viewer import ticks, writes
 from cartpole_ftc.viewer.recording import Recording
 
 MAX_POINTS = 1200
@@ -359,6 +359,6 @@ class ChartSet:
         sent = 0
         for handle, prefixes in zip(self.handles, self.prefixes, strict=True):
             data = prefix_data(recording, prefixes, rows)
-            handle.data = data
+            writes.data(handle, data)  # many times a second per tab: no per-array checks
             sent += sum(column.nbytes for column in data)
         return sent

@@ -15,7 +15,7 @@ import math
 import numpy as np
 from viser import SceneApi
 
-from cartpole_ftc.viewer import poses
+from cartpole_ftc.viewer import writes
 from cartpole_ftc.viewer.recording import Pose, Recording
 
 BODY = (0.40, 0.24, 0.14)  # cart body, m
@@ -249,22 +249,22 @@ class CartPoleScene:
 
     def show(self, pose: Pose) -> None:
         """Move the nodes to ``pose``; call inside the client's ``atomic()``. Written
-        with :mod:`~cartpole_ftc.viewer.poses`: this runs for every frame of every tab."""
+        with :mod:`~cartpole_ftc.viewer.writes`: this runs for every frame of every tab."""
         self.offset = follow(self.offset, pose.x)
-        poses.move(self.track, (-self.offset, 0.0, 0.0))
-        poses.move(self.cart, (pose.x, 0.0, 0.0))
-        poses.turn(self.pole, pole_wxyz(pose.theta))
+        writes.move(self.track, (-self.offset, 0.0, 0.0))
+        writes.move(self.cart, (pose.x, 0.0, 0.0))
+        writes.turn(self.pole, pole_wxyz(pose.theta))
         self._point(self.force, push_arrow(pose.u, self.force_scale, 0.0, BODY_CENTRE))
         self._point(
             self.disturbance,
             push_arrow(pose.d, self.disturbance_scale, -BODY[1] / 2 - 0.04, BODY_CENTRE - 0.04),
         )
-        poses.text(self.clock, f"t = {pose.t:.2f} s")
+        writes.text(self.clock, f"t = {pose.t:.2f} s")
 
     @staticmethod
     def _point(arrow, points: np.ndarray | None) -> None:
         if points is None:
-            poses.show(arrow, False)
+            writes.show(arrow, False)
             return
-        poses.points(arrow, points)
-        poses.show(arrow, True)
+        writes.points(arrow, points)
+        writes.show(arrow, True)

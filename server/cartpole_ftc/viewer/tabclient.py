@@ -70,6 +70,7 @@ class Tab:
     """One simulated tab: its socket, its controls by label, the times of its poses."""
 
     url: str  # ws://host:port/
+    source: str | None = None  # the local address to connect from (a client of its own)
     socket: ClientConnection | None = None
     controls: dict[str, str] = field(default_factory=dict)  # label → uuid
     values: dict[str, Any] = field(default_factory=dict)  # label → initial value
@@ -91,6 +92,7 @@ class Tab:
             max_size=None,
             compression=None,
             open_timeout=timeout,
+            local_addr=(self.source, 0) if self.source else None,
         )
         self._reader = asyncio.create_task(self._read())
         with contextlib.suppress(ConnectionClosed):  # refused at once: ``closed`` says why

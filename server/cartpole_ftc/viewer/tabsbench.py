@@ -48,6 +48,7 @@ class Sample:
     threads: int
     refused: int  # tabs the server closed (e.g. the class is full)
     client_cpu_percent: float  # of one core: this benchmark's own tabs
+    cpu_ms_per_pose: float  # server CPU per pose update delivered (robust to a busy machine)
     megabytes_per_second: float  # received by all tabs
 
     def line(self) -> str:
@@ -60,7 +61,8 @@ class Sample:
             f"{self.tabs:4d} {state:7} | pose/s min {rates[0]:5.1f} median "
             f"{statistics.median(rates):5.1f} | health ms p50 {statistics.median(health):6.1f} "
             f"p99 {p99:6.1f} max {health[-1]:6.1f} fail {self.health_failures} | CPU "
-            f"{self.cpu_percent:5.0f} % | threads {self.threads:4d} | refused {self.refused} | "
+            f"{self.cpu_percent:5.0f} % = {self.cpu_ms_per_pose:5.2f} ms/pose | threads "
+            f"{self.threads:4d} | refused {self.refused} | "
             f"tabs' client CPU {self.client_cpu_percent:3.0f} %, "
             f"{self.megabytes_per_second:.1f} MB/s"
         )
@@ -165,9 +167,15 @@ async def health_ms(port: int, timeout: float = 5.0) -> float:
 # A class of tabs ---------------------------------------------------------------------------
 
 
+def student(index: int) -> str:
+    """The loopback address tab ``index`` connects from: each tab is a client of its own,
+    as each student's machine is, for the server's per-client limits."""
+    return f"127.0.{1 + index // 250}.{1 + index % 250}"
+
+
 async def open_tabs(port: int, count: int) -> list[Tab]:
     """``count`` tabs, at most OPEN_AT_ONCE connecting at a time; refused ones included."""
-    tabs = [Tab(f"ws://127.0.0.1:{port}/") for _ in range(count)]
+    tabs = [Tab(f"ws://127.0.0.1:{port}/", source=student(i)) for i in range(count)]
     gate = asyncio.Semaphore(OPEN_AT_ONCE)
 
     async def one(tab: Tab) -> None:
@@ -197,6 +205,7 @@ async def measure(
         cpu1, own1, end = cpu_seconds(pid), time.process_time(), time.perf_counter()
         received1 = sum(tab.received for tab in live)
         threads = thread_count(pid)
+        poses = sum(sum(1 for t in tab.poses if start <= t < end) for tab in live)
         return Sample(
             tabs=count,
             playing=playing,
@@ -208,6 +217,7 @@ async def measure(
             threads=threads,
             refused=sum(1 for tab in tabs if tab not in live),
             client_cpu_percent=100 * (own1 - own0) / (end - start),
+            cpu_ms_per_pose=1000 * (cpu1 - cpu0) / max(1, poses),
             megabytes_per_second=(received1 - received0) / 1e6 / (end - start),
         )
     finally:
@@ -229,7 +239,9 @@ async def _probe_health(port: int, seconds: float) -> tuple[list[float], int]:
 
 
 def run(tab_counts: list[int], idle: int, seconds: float, env: dict[str, str] | None = None):
-    """Measure each playing class in ``tab_counts``, then ``idle`` idle tabs; print rows."""
+    """Measure each playing class in ``tab_counts``, then ``idle`` idle tabs; print rows.
+    The server's tab limit is raised to hold them all, unless ``env`` sets it."""
+    env = {"CARTPOLE_FTC_MAX_TABS": str(max([idle, *tab_counts])), **(env or {})}
     port = free_port()
     with server_process(port, env) as process:
         print(f"server pid {process.pid}, threads at rest {thread_count(process.pid)}")

@@ -1,13 +1,14 @@
-"""The writes of one frame to a tab's scene nodes, each one message and nothing more.
+"""The writes of one frame to a tab's scene nodes and charts, each one message and no more.
 
 A frame moves a few nodes of a tab (the cart, the pole, the force arrows, the time label)
-up to 60 times a second, and with a class of tabs the interpreter spends most of its time
-on viser's checks of each assignment (casting, ``np.allclose``, type-hint walks) rather
-than on the messages themselves. These helpers write a node's state and queue the one
-message viser would queue, with a plain comparison to skip unchanged values. They use
-viser's handle state (``handle._impl``) and its scope's ``_queue_scene_message``, which
-stamps the owner; viser is pinned to one version. Positions are in m, rotations are unit
-quaternions (w, x, y, z).
+up to 60 times a second and its charts' data a few times a second, and with a class of
+tabs the interpreter spends most of its time on viser's checks of each assignment
+(casting, ``np.allclose``, type-hint walks) rather than on the messages themselves. These
+helpers write a handle's state and queue the one message viser would queue, with a plain
+comparison to skip unchanged values. They use viser's handle state (``handle._impl``),
+its scene scope's ``_queue_scene_message`` (which stamps the owner) and its GUI's message
+queue; viser is pinned to one version. Positions are in m, rotations are unit quaternions
+(w, x, y, z).
 """
 
 from __future__ import annotations
@@ -67,3 +68,13 @@ def _prop(handle: Any, name: str, value: Any, unchanged: bool) -> None:
     state = handle._impl
     setattr(state.props, name, value)
     state.api._queue_scene_message(_messages.SceneNodeUpdateMessage(state.name, {name: value}))
+
+
+def data(handle: Any, columns: tuple[np.ndarray, ...]) -> None:
+    """Replace a uPlot chart's data (float64 columns, fresh arrays no one else writes)."""
+    state = handle._impl
+    columns = tuple(np.asarray(c, dtype=np.float64) for c in columns)
+    state.props.data = columns
+    state.gui_api._websock_interface.queue_message(
+        _messages.GuiUpdateMessage(state.uuid, {"data": columns})
+    )
