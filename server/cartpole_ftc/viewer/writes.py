@@ -23,22 +23,22 @@ Vector = tuple[float, ...]
 
 def move(handle: Any, position: Vector) -> None:
     """Place a node at ``position`` (m, in its parent's frame)."""
-    state = handle._impl
-    value = tuple(float(v) for v in position)
-    if state.position.tolist() == list(value):
-        return
-    state.position[:] = value
-    state.api._queue_scene_message(_messages.SetPositionMessage(state.name, value))
+    _pose(handle, "position", position, _messages.SetPositionMessage)
 
 
 def turn(handle: Any, wxyz: Vector) -> None:
     """Rotate a node to the unit quaternion ``wxyz``."""
+    _pose(handle, "wxyz", wxyz, _messages.SetOrientationMessage)
+
+
+def _pose(handle: Any, name: str, value: Vector, message: type) -> None:
     state = handle._impl
-    value = tuple(float(v) for v in wxyz)
-    if state.wxyz.tolist() == list(value):
+    value = tuple(float(v) for v in value)
+    current = getattr(state, name)
+    if current.tolist() == list(value):
         return
-    state.wxyz[:] = value
-    state.api._queue_scene_message(_messages.SetOrientationMessage(state.name, value))
+    current[:] = value
+    state.api._queue_scene_message(message(state.name, value))
 
 
 def show(handle: Any, visible: bool) -> None:
