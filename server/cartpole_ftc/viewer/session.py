@@ -31,6 +31,7 @@ from viser import ClientHandle
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.service.background import JobService
 from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import outcome
 from cartpole_ftc.viewer.address import Address, requested
@@ -42,10 +43,12 @@ from cartpole_ftc.viewer.exports import Exports
 from cartpole_ftc.viewer.frames import FrameScheduler
 from cartpole_ftc.viewer.ghost import Ghost
 from cartpole_ftc.viewer.kicks import KickPanel, kick, with_kick
+from cartpole_ftc.viewer.map_panel import MapPanel
 from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Pose, Recording
 from cartpole_ftc.viewer.reference import ReferencePanel, describe_run, lqr_request
+from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
 
 LOG = logging.getLogger(__name__)
@@ -92,12 +95,15 @@ class Session:
         submit: Submit,
         address: str = "",
         css_width: int = 0,
+        jobs: JobService | None = None,
     ) -> None:
         self.client = client
         self.frames = frames
         self.submit = submit
         self.address_given = address  # the page's address when the tab opened
         self.css_width = css_width  # px; 0 when the browser did not say
+        self.jobs = jobs  # the app's background jobs, for the Map and Robustness tabs
+        self.panels: list[MapPanel | RobustnessPanel] = []
         self.lock = threading.RLock()
         self.clock = Clock()
         self.stats = Stats()
@@ -155,11 +161,26 @@ class Session:
             self.legend = gui.add_markdown("")
         with panel.add_tab("Convergence"):
             self.convergence = ConvergenceView(gui)
+        if self.jobs is not None:
+            self._add_analysis_tabs(panel)
         panel.dock_right()
         panel.set_width(CHARTS_WIDTH)
         self.scene = CartPoleScene(self.client.scene)
         self.ghost = Ghost(self.client.scene)
         self.exports.update(self.request, self.resolved)
+
+    def _add_analysis_tabs(self, panel: Any) -> None:
+        assert self.jobs is not None
+        who = f"page:{self.client.client_id}"
+        with panel.add_tab("Map"):
+            self.map_panel = MapPanel(
+                self.client.gui, self.client.scene, self.jobs, who, self.current, self.play
+            )
+        with panel.add_tab("Robustness"):
+            self.robustness = RobustnessPanel(
+                self.client.gui, self.jobs, who, self.current, self.play
+            )
+        self.panels = [self.map_panel, self.robustness]
 
     def _preset_title(self, modified: bool = False) -> str:
         title = f"**{PRESETS[self.preset].title}**"
@@ -186,6 +207,8 @@ class Session:
             pending = [f for f in (self.previewing, self.running) if f is not None]
         for future in pending:
             future.cancel()  # not started yet: dropped from the workers' queue
+        for panel in self.panels:
+            panel.close()
 
     # What the user does ------------------------------------------------------------------
 
@@ -217,6 +240,18 @@ class Session:
             self.recording = None
             self.edited()
             self.reset()
+
+    def current(self) -> dict[str, Any] | None:
+        """The tab's request, or None while an input is invalid."""
+        with self.lock:
+            return None if self.resolved is None else dict(self.request)
+
+    def play(self, request: dict[str, Any]) -> None:
+        """Load a full request (a map's cell, a worst case) into the inputs and run it."""
+        with self.lock:
+            self.open_address(request)
+            self.recording = None
+        self.run()
 
     def edited(self) -> None:
         """An input changed: validate the request, mark refusals, ask for a preview."""
