@@ -1,0 +1,157 @@
+"""Facts about the gain check: the ideal chain, the cart–pole's linear limit, the probe."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from cartpole_ftc.analysis.gains import (
+    characteristic_polynomial,
+    check,
+    deviation,
+    ideal_chain,
+    jacobian,
+    linear_limit,
+    ordered,
+    probe,
+    verdict,
+)
+from cartpole_ftc.executors import LocalExecutor
+from cartpole_ftc.presets import PAPER_BETA
+from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import DEFAULT_BETA
+
+CHAPTER_PLANT = (2.0, 1.0, 0.5, 9.81)
+
+
+def roots(beta, plant=CHAPTER_PLANT, l_hat=0.5):
+    return ordered(np.roots(characteristic_polynomial(beta, plant, l_hat)))
+
+
+def test_the_printed_gains_are_unstable_with_11_87_plus_minus_25_99j():
+    found = roots(PAPER_BETA)
+    assert (found[-2].real, found[-2].imag) == pytest.approx((11.87, 25.99), abs=0.005)
+    assert found[-1] == found[-2].conjugate()
+    assert found.real[:2] == pytest.approx([-29.97, -13.77], abs=0.005)
+
+
+def test_the_default_gains_are_stable_with_a_slow_lightly_damped_pair():
+    found = roots(DEFAULT_BETA)
+    assert found == pytest.approx([-96.06, -0.695, -0.12 + 1.634j, -0.12 - 1.634j], abs=0.005)
+
+
+def test_the_closed_form_is_method_md_polynomial_when_the_model_is_the_plant():
+    b1, b2, b3, b4 = beta = (0.7, 0.3, 2.0, 50.0)
+    M, m, l, g = plant = (1.5, 0.4, 0.8, 9.81)
+    expected = [
+        1,
+        b4 / (M * l),
+        (b3 * b4 - (M + m) * g) / (M * l),
+        g * b2 * b3 * b4 / (M * l),
+        g * b1 * b2 * b3 * b4 / (M * l),
+    ]
+    assert characteristic_polynomial(beta, plant, l) == pytest.approx(expected, rel=1e-14)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_jacobian_of_the_closed_loop_agrees_with_the_closed_form(seed):
+    rng = np.random.default_rng(seed)
+    beta = np.exp(rng.uniform(np.log(0.1), np.log(100.0), 4))
+    plant = (*rng.uniform([0.5, 0.1, 0.2], [5.0, 3.0, 2.0]), rng.uniform(1.0, 20.0))
+    l_hat = plant[2] * rng.uniform(0.7, 1.3)  # the law's l̂ differs from the plant's l
+    x_ref = rng.uniform(-5.0, 5.0)
+    numeric = ordered(np.linalg.eigvals(jacobian(beta, plant, l_hat, x_ref)))
+    exact = roots(beta, plant, l_hat)
+    assert deviation(exact, numeric) < 1e-6
+    assert np.poly(jacobian(beta, plant, l_hat, x_ref)) == pytest.approx(
+        characteristic_polynomial(beta, plant, l_hat), rel=1e-6, abs=1e-6
+    )
+
+
+def test_the_ideal_chain_test_names_the_printed_gains_failing_condition():
+    chain = ideal_chain(PAPER_BETA)
+    assert not chain.stable
+    failing = [c for c in chain.conditions if not c.holds]
+    assert [(c.condition, c.left, c.right) for c in failing] == [
+        ("β3(β4 − β2) > β4β1", 88.0, 260.0)
+    ]
+
+
+def test_gains_that_pass_the_ideal_chain_can_fail_the_cart_poles_linear_limit():
+    result = check(resolve({"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20]}}))
+    assert result.ideal_chain.stable
+    assert not result.linear_limit.stable
+    assert result.linear_limit.slowest_mode.eigenvalue == pytest.approx((0.448, 5.37), abs=0.005)
+    assert result.verdict == "linear limit: unstable, 0.45 ± 5.37j"
+
+
+def test_a_linear_limit_unstable_gain_set_still_holds_the_set_point_at_ell_1_not_at_5():
+    request = {"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20], "ell": 1}}
+    assert probe(resolve(request)).converged
+    request["controller"]["ell"] = 5
+    at_five = probe(resolve(request))
+    assert not at_five.converged
+    assert {r.status for r in at_five.runs} == {"diverged"}
+
+
+def test_the_default_check_reads_stable_with_a_time_constant_of_8_3_s():
+    result = check(resolve({"preset": "scenario-1"}))
+    assert result.verdict == "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
+    slowest = result.linear_limit.slowest_mode
+    assert slowest.time_constant == pytest.approx(1 / 0.12048, rel=1e-4)
+    assert slowest.damping == pytest.approx(0.12048 / abs(-0.12048 + 1.63376j), rel=1e-4)
+    assert result.linear_limit.jacobian_deviation < 1e-6
+    assert result.true_plant_linear_limit is None
+    assert result.probe.converged and len(result.probe.runs) == 4
+
+
+def test_the_printed_gains_verdict_and_probe_say_unstable():
+    result = check(resolve({"preset": "paper-gains"}))
+    assert result.verdict == "linear limit: unstable, 11.87 ± 25.99j"
+    assert not result.probe.converged
+
+
+def test_a_model_unlike_the_plant_gets_a_second_linear_limit_for_the_true_plant():
+    following = resolve({"preset": "scenario-1", "plant": {"pole_length": 0.6}})
+    assert check(following).true_plant_linear_limit is None  # model null: it is the plant
+    model = {"cart_mass": 2.0, "pole_mass": 1.0, "pole_length": 0.5}
+    mismatched = resolve({"preset": "scenario-1", "plant": {"pole_length": 0.6}, "model": model})
+    result = check(mismatched)
+    true = result.true_plant_linear_limit
+    assert true is not None and true.stable
+    expected = roots(DEFAULT_BETA, (2.0, 1.0, 0.6, 9.81), l_hat=0.5)
+    assert np.array([complex(*e) for e in true.eigenvalues]) == pytest.approx(expected)
+    assert true.jacobian_deviation < 1e-6
+    nominal = np.array([complex(*e) for e in result.linear_limit.eigenvalues])
+    assert nominal == pytest.approx(roots(DEFAULT_BETA))
+    assert "; true plant: stable, slowest mode" in result.verdict
+
+
+def test_the_probe_runs_the_same_through_an_executor():
+    request = resolve({"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20]}})
+    executor = LocalExecutor(2)
+    try:
+        assert probe(request, executor) == probe(request)
+    finally:
+        executor.close()
+
+
+def test_the_probe_starts_near_the_set_point_without_the_disturbance():
+    request = resolve({"preset": "scenario-2", "controller": {"x_ref": 2.0}})
+    runs = probe(request).runs
+    assert [r.initial_state.x for r in runs] == pytest.approx([2.01, 2.0, 2.0, 2.0])
+    assert [r.initial_state.theta for r in runs] == pytest.approx([0, 0, 0.01, 0])
+
+
+def test_the_check_refuses_a_controller_that_is_not_the_api_law():
+    with pytest.raises(ValidationError) as raised:
+        check(resolve({"preset": "lqr-baseline"}))
+    assert raised.value.errors()[0]["loc"] == ("controller", "kind")
+
+
+def test_a_real_slowest_root_has_damping_one_and_no_imaginary_part_in_the_verdict():
+    limit = linear_limit(resolve({"controller": {"beta": [0.1, 1, 20, 100]}}), "nominal model")
+    assert limit.stable
+    assert limit.slowest_mode.damping == 1.0
+    assert verdict(limit) == "linear limit: stable, slowest mode −0.10 (τ = 9.9 s)"
