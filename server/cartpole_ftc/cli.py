@@ -1,6 +1,7 @@
 """The ``cartpole-ftc`` command: simulate from the shell, list presets, start the server.
 
     cartpole-ftc simulate --preset scenario-2 --set controller.beta=[0.6,0.2,1.3,97] --out run.csv
+    cartpole-ftc check --preset paper-gains
     cartpole-ftc presets
     cartpole-ftc serve --host 127.0.0.1 --port 8000
 
@@ -47,6 +48,18 @@ def _simulate(args: argparse.Namespace) -> int:
     print(_summary(result))
     if args.out:
         _write(result, Path(args.out))
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from cartpole_ftc.analysis.gains import check, report
+
+    request = _build_request(args)
+    try:
+        result = check(request)
+    except ValidationError as error:
+        raise UsageError(_one_line(error)) from None
+    print(result.model_dump_json(indent=2) if args.json else report(result))
     return 0
 
 
@@ -141,18 +154,16 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(required=True, metavar="COMMAND")
 
     sim = commands.add_parser("simulate", help="run one simulation and print its metrics")
-    sim.add_argument("--preset", choices=sorted(PRESETS), help="start from this preset")
-    sim.add_argument("--request", metavar="FILE", help="start from a JSON request file")
-    sim.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="FIELD=VALUE",
-        help="override a field, e.g. controller.beta=[0.6,0.2,1.3,97] or "
-        "initial_state.theta=0.8 (repeatable; VALUE is JSON)",
-    )
+    _request_options(sim)
     sim.add_argument("--out", metavar="FILE", help="write the run to FILE.json or FILE.csv")
     sim.set_defaults(command=_simulate)
+
+    gains = commands.add_parser(
+        "check", help="check the gains: Routh–Hurwitz, the linear limit, a probe near the set-point"
+    )
+    _request_options(gains)
+    gains.add_argument("--json", action="store_true", help="print the check as JSON")
+    gains.set_defaults(command=_check)
 
     listing = commands.add_parser("presets", help="list the presets")
     listing.set_defaults(command=_presets)
@@ -162,6 +173,20 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--port", type=int, default=8000, help="port (default 8000)")
     serve.set_defaults(command=_serve)
     return parser
+
+
+def _request_options(command: argparse.ArgumentParser) -> None:
+    """--preset, --request and --set: how every command that takes a request is given one."""
+    command.add_argument("--preset", choices=sorted(PRESETS), help="start from this preset")
+    command.add_argument("--request", metavar="FILE", help="start from a JSON request file")
+    command.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a field, e.g. controller.beta=[0.6,0.2,1.3,97] or "
+        "initial_state.theta=0.8 (repeatable; VALUE is JSON)",
+    )
 
 
 if __name__ == "__main__":

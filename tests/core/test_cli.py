@@ -64,3 +64,27 @@ def test_unknown_output_format_is_refused(tmp_path, capsys):
 def test_presets_lists_them(capsys):
     assert main(["presets"]) == 0
     assert "paper-gains" in capsys.readouterr().out
+
+
+def test_check_prints_the_verdict_first_then_each_part(capsys):
+    assert main(["check", "--preset", "paper-gains"]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[0] == "linear limit: unstable, 11.87 ± 25.99j"
+    assert "β3(β4 − β2) > β4β1: 88 vs 260 — fails" in out
+    assert "(c) probe at ℓ = 1: failed" in out
+
+
+def test_check_takes_the_same_request_options_as_simulate(tmp_path, capsys):
+    path = tmp_path / "request.json"
+    path.write_text(json.dumps({"controller": {"beta": [1, 1, 3, 20]}}))
+    assert main(["check", "--request", str(path), "--set", "controller.ell=5", "--json"]) == 0
+    answer = json.loads(capsys.readouterr().out)
+    assert answer["ideal_chain"]["stable"] is True
+    assert answer["linear_limit"]["stable"] is False
+    assert answer["probe"]["ell"] == 5 and answer["probe"]["converged"] is False
+
+
+def test_check_refuses_an_lqr_request_on_one_line(capsys):
+    assert main(["check", "--preset", "lqr-baseline"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("cartpole-ftc: error: controller.kind:")

@@ -180,7 +180,7 @@ def ideal_chain(beta: Sequence[float]) -> IdealChain:
     b1, b2, b3, b4 = beta
     coefficients = [1.0, b4, b4 * b3, b4 * b3 * b2, b4 * b3 * b2 * b1]
     conditions = [
-        _condition("β1, β2, β3, β4 > 0", min(beta), 0.0),
+        _condition("min(β1, β2, β3, β4) > 0", min(beta), 0.0),
         _condition("β4 > β2", b4, b2),
         _condition("β3(β4 − β2) > β4β1", b3 * (b4 - b2), b4 * b1),
     ]
@@ -439,3 +439,39 @@ def eigenvalue_text(value: Eigenvalue) -> str:
 def _number(value: float) -> str:
     text = f"{value:.2f}" if abs(value) >= 0.1 or value == 0 else f"{value:.2g}"
     return text.replace("-", "−")
+
+
+def report(result: GainCheck) -> str:
+    """The check as lines of plain text (the CLI's output)."""
+    chain, limits = result.ideal_chain, [result.linear_limit, result.true_plant_linear_limit]
+    lines = [result.verdict, "", f"(a) ideal chain: {'stable' if chain.stable else 'unstable'}"]
+    lines += [
+        f"    {c.condition}: {c.left:.6g} vs {c.right:.6g} — {'holds' if c.holds else 'fails'}"
+        for c in chain.conditions
+    ]
+    lines.append(f"    {chain.meaning}")
+    for limit in filter(None, limits):
+        slowest = limit.slowest_mode
+        lines += [
+            f"(b) linear limit, {limit.plant}: {'stable' if limit.stable else 'unstable'}",
+            "    coefficients: " + ", ".join(f"{c:.6g}" for c in limit.coefficients),
+            "    eigenvalues: " + ", ".join(_complex_text(e) for e in limit.eigenvalues),
+            f"    slowest mode {_complex_text(slowest.eigenvalue)}: τ = "
+            f"{slowest.time_constant:.4g} s, damping {slowest.damping:.3g}",
+            f"    Jacobian check: largest deviation {limit.jacobian_deviation:.1e}",
+            f"    {limit.meaning}",
+        ]
+    found = result.probe
+    lines.append(f"(c) probe at ℓ = {found.ell}: {'converged' if found.converged else 'failed'}")
+    for item in found.runs:
+        start = item.initial_state
+        moved = ", ".join(f"{name} = {getattr(start, name):g}" for name in PROBE_STATES)
+        settled = "" if item.settling_time is None else f" at {item.settling_time:.3f} s"
+        lines.append(f"    from {moved}: {item.status}{settled}")
+    lines.append(f"    {found.meaning}")
+    return "\n".join(lines)
+
+
+def _complex_text(value: Eigenvalue) -> str:
+    re, im = value
+    return f"{re:.4g}" if im == 0 else f"{re:.4g}{im:+.4g}j"

@@ -17,7 +17,7 @@ from fastapi_offline import FastAPIOffline
 import cartpole_ftc
 from cartpole_ftc.service import errors
 from cartpole_ftc.service.jobs import JobPool
-from cartpole_ftc.service.routes import batch, health, presets, simulate, stream
+from cartpole_ftc.service.routes import analyze, batch, health, presets, simulate, stream
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings, get_settings
 
@@ -45,6 +45,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
         presets.router,
         simulate.router,
         batch.router,
+        analyze.router,
         stream.router,
     ]
     viewer_lifespan = None
