@@ -26,6 +26,9 @@ class Settings(BaseSettings):
     )
     max_output_samples: int = Field(200_001, gt=0, description="most samples returned per run")
     max_batch_runs: int = Field(10_000, gt=0, description="most runs in one batch request")
+    max_tune_runs: int = Field(
+        100_000, gt=0, description="most runs one tuning search may spend (its budget)"
+    )
     workers: int = Field(2, gt=0, description="threads that run simulations")
     max_pending_jobs: int = Field(
         8, ge=0, description="jobs that may wait for a worker before the service answers 503"

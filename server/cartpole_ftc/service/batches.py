@@ -19,16 +19,13 @@ from fastapi.exceptions import RequestValidationError
 from pydantic import ValidationError
 
 from cartpole_ftc.batch import BatchRequest, BatchResult, Overrides, RunSummary, evaluate_planned
+from cartpole_ftc.executors.chunks import CHUNK_STEPS, chunked
 from cartpole_ftc.schema import SimulationRequest, field_error
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.jobs import JobPool
 from cartpole_ftc.settings import Settings
 
 Planned = list[tuple[Overrides, SimulationRequest]]
-
-# Control periods per worker call: about 50 ms of one core, short enough for other jobs to
-# interleave with a long batch, long enough that handing chunks over costs nothing.
-CHUNK_STEPS = 250_000
 
 
 async def run_batch(batch: BatchRequest, jobs: JobPool, limits: Settings) -> str:
@@ -76,16 +73,7 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
 def chunks(planned: Planned, steps: int = CHUNK_STEPS) -> Iterator[Planned]:
     """Consecutive runs grouped into chunks of at least ``steps`` control periods (the last
     may hold fewer)."""
-    chunk: Planned = []
-    total = 0
-    for item in planned:
-        chunk.append(item)
-        total += item[1].control_steps
-        if total >= steps:
-            yield chunk
-            chunk, total = [], 0
-    if chunk:
-        yield chunk
+    return chunked(planned, lambda item: item[1].control_steps, steps)
 
 
 def evaluate_chunk(chunk: Planned, batch: BatchRequest) -> list[RunSummary]:
