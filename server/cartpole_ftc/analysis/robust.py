@@ -29,6 +29,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field
 
+from cartpole_ftc.batch import Planned
 from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import Metrics, SimulationRequest, Strict
 from cartpole_ftc.simulator import Run, run
@@ -122,12 +123,12 @@ def itae(samples: np.ndarray, x_ref: float) -> float:
 
 
 def evaluate(
-    requests: Sequence[SimulationRequest], objective: Objective, limits: Limits
+    chunk: Planned, objective: Objective, limits: Limits
 ) -> list[tuple[str, str | None, Metrics, float | None, float]]:
-    """Run each request; (status, reason, metrics, value, violation) per run. Module-level,
-    so any executor can run a chunk of it."""
+    """Run each planned (overrides, request); (status, reason, metrics, value, violation)
+    per run. Module-level, so any executor can run a chunk of it."""
     scored = []
-    for request in requests:
+    for _, request in chunk:
         outcome = run(request)
         value, violation = score(outcome, request, objective, limits)
         scored.append((outcome.status, outcome.reason, metrics_of(outcome), value, violation))

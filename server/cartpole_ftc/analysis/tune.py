@@ -34,7 +34,7 @@ import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
-from typing import Any
+from typing import Any, Literal
 
 import cma
 import numpy as np
@@ -49,9 +49,8 @@ from cartpole_ftc.analysis.robust import (
     case_overrides,
     evaluate,
 )
-from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.batch import Planned, apply_overrides, chunks
 from cartpole_ftc.executors import Executor, LocalExecutor, Progress
-from cartpole_ftc.executors.chunks import chunked
 from cartpole_ftc.schema import (
     Controller,
     InitialState,
@@ -59,7 +58,7 @@ from cartpole_ftc.schema import (
     Strict,
     field_error,
 )
-from cartpole_ftc.settings import get_settings
+from cartpole_ftc.settings import Settings, get_settings
 
 MAX_TUNE_RUNS = get_settings().max_tune_runs
 INFEASIBLE = 1e9  # above any feasible worst case (settling ≤ 600 s, ∫u² ≤ 300²·600 N²s)
@@ -70,9 +69,10 @@ ELL_BOUNDS = (1, 10)
 
 
 class TuneSpec(Strict):
-    """What to tune, against what, and how long to search."""
+    """What to tune, against what, and how long to search (a job of kind ``tune``)."""
 
-    request: dict[str, Any] = Field(
+    kind: Literal["tune"] = "tune"
+    base: dict[str, Any] = Field(
         default_factory=lambda: {"preset": "scenario-1"},
         description="the base simulation request (api controller); its gains are the start",
     )
@@ -101,14 +101,18 @@ class TuneSpec(Strict):
         15, ge=1, le=1000, description="stop after this many generations without improvement"
     )
 
-    def base(self) -> SimulationRequest:
-        """The validated base request; errors are located under ``request``."""
+    def request(self) -> SimulationRequest:
+        """The validated base request; errors are located under ``base``."""
         try:
-            request = SimulationRequest.model_validate(self.request)
+            request = SimulationRequest.model_validate(self.base)
             require_api(request)
         except ValidationError as error:
-            raise _located(error, ("request",)) from None
+            raise _located(error, ("base",)) from None
         return request
+
+    def prepare(self, _: Settings | None = None) -> TuneWork:
+        """Everything validated — the base, every case, the budget — before any run."""
+        return TuneWork(self)
 
 
 @dataclass(frozen=True)
@@ -223,15 +227,23 @@ ProgressCallback = Callable[[TuneProgress], None]
 class Search:
     """One run of the tuner: its cases, its executor, its counts and its best so far."""
 
-    def __init__(self, spec: TuneSpec, executor: Executor, on_progress, cancel) -> None:
+    def __init__(
+        self,
+        spec: TuneSpec,
+        executor: Executor,
+        on_progress: ProgressCallback | None = None,
+        cancel: threading.Event | None = None,
+        on_runs: Callable[[int], None] | None = None,
+    ) -> None:
         self.spec = spec
-        self.request = spec.base()
+        self.request = spec.request()
         self.base = self.request.model_dump(exclude={"preset"})
         states = [s.model_dump() for s in spec.initial_states] if spec.initial_states else None
         self.cases = case_overrides(self.request, spec.mismatch, states)
         self.limits = Limits(spec.peak_force_limit, spec.excursion_limit)
         self.executor = executor
         self.on_progress = on_progress
+        self.on_runs = on_runs
         self.cancel = cancel
         self.progress = Progress(total=spec.budget)
         self.lock = threading.Lock()
@@ -239,21 +251,14 @@ class Search:
         self.best: Candidate | None = None
         self.start: Candidate | None = None
 
-    def requests(self, controller: dict[str, Any]) -> list[SimulationRequest]:
-        """One validated request per case for a controller."""
-        planned = []
-        for overrides in self.cases:
-            merged = apply_overrides(self.base, {**overrides, "controller": controller})
-            try:
-                planned.append(SimulationRequest.model_validate(merged))
-            except ValidationError as error:
-                raise _located(error, ("request",)) from None
-        return planned
+    def planned(self, controller: dict[str, Any]) -> Planned:
+        """(case overrides, validated request) per case for a controller."""
+        return [(o, _validated(self.base, {**o, "controller": controller})) for o in self.cases]
 
     def score(self, controllers: list[dict[str, Any]]) -> list[Candidate]:
         """Every controller on every case, through the executor in chunks."""
-        planned = [r for c in controllers for r in self.requests(c)]
-        parts = list(chunked(planned, lambda request: request.control_steps))
+        planned = [item for c in controllers for item in self.planned(c)]
+        parts = list(chunks(planned))
         work = partial(evaluate, objective=self.spec.objective, limits=self.limits)
         scored = self.executor.map(work, parts, on_done=self._chunk_done, cancel=self.cancel)
         flat = [item for part in scored for item in part]
@@ -281,6 +286,8 @@ class Search:
     def _chunk_done(self, _: int, part: list) -> None:
         with self.lock:
             self.progress.done += len(part)
+        if self.on_runs is not None:
+            self.on_runs(len(part))
         self.report()
 
     def report(self) -> None:
@@ -312,6 +319,38 @@ class Search:
         return improved
 
 
+class TuneWork:
+    """A validated tuning job: ``total`` is its budget of runs."""
+
+    def __init__(self, spec: TuneSpec) -> None:
+        self.spec = spec
+        request = spec.request()
+        states = [s.model_dump() for s in spec.initial_states] if spec.initial_states else None
+        self.cases = case_overrides(request, spec.mismatch, states)
+        base = request.model_dump(exclude={"preset"})
+        for overrides in self.cases:  # a case the schema refuses is refused now, not mid-way
+            _validated(base, overrides)
+        space = SearchSpace(spec, request.controller)
+        popsize = cma.CMAEvolutionStrategy(space.start, spec.sigma0, space.options(spec)).popsize
+        _check_budget(spec, (popsize + 1) * len(self.cases))
+
+    @property
+    def total(self) -> int:
+        """The budget, in runs (a search that stalls ends with fewer)."""
+        return self.spec.budget
+
+    def execute(
+        self,
+        executor: Executor,
+        on_runs: Callable[[int], None] | None = None,
+        cancel: threading.Event | None = None,
+        on_progress: ProgressCallback | None = None,
+    ) -> TuneResult:
+        """Search on ``executor``; ``on_runs(n)`` as n more runs finish. CancelledError if
+        ``cancel`` is set."""
+        return _search(Search(self.spec, executor, on_progress, cancel, on_runs))
+
+
 def tune(
     spec: TuneSpec,
     executor: Executor | None = None,
@@ -320,10 +359,11 @@ def tune(
 ) -> TuneResult:
     """Search for robust gains; see the module docstring. ``executor`` defaults to a local
     pool of the configured number of workers; CancelledError if ``cancel`` is set."""
+    work = spec.prepare()
     owned = executor is None
     pool = LocalExecutor(get_settings().workers) if owned else executor
     try:
-        return _search(Search(spec, pool, on_progress, cancel))
+        return work.execute(pool, cancel=cancel, on_progress=on_progress)
     finally:
         if owned:
             pool.close()
@@ -334,7 +374,6 @@ def _search(search: Search) -> TuneResult:
     space = SearchSpace(spec, search.request.controller)
     strategy = cma.CMAEvolutionStrategy(space.start, spec.sigma0, space.options(spec))
     per_generation = strategy.popsize * len(search.cases)
-    _check_budget(spec, per_generation + len(search.cases))
     start = search.score([space.controller(space.start)])[0]
     search.start = start
     search.offer([start])
@@ -388,6 +427,15 @@ def _check_budget(spec: TuneSpec, needed: int) -> None:
             spec.budget,
         )
         raise ValidationError.from_exception_data("TuneSpec", [error])
+
+
+def _validated(base: dict[str, Any], overrides: dict[str, Any]) -> SimulationRequest:
+    """The base request with a case's overrides; errors are located under ``base``."""
+    merged = apply_overrides(base, overrides)
+    try:
+        return SimulationRequest.model_validate(merged)
+    except ValidationError as error:
+        raise _located(error, ("base",)) from None
 
 
 def _located(error: ValidationError, prefix: tuple[str | int, ...]) -> ValidationError:
