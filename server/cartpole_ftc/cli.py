@@ -5,6 +5,7 @@
     cartpole-ftc presets
     cartpole-ftc map --preset scenario-1 --set duration=20 --out map.csv
     cartpole-ftc montecarlo --preset scenario-1 --vary plant.cart_mass=uniform:-0.2:0.2:relative
+    cartpole-ftc tune --preset scenario-1 --budget 3000 --seed 0 --out tuned.json
     cartpole-ftc serve --host 127.0.0.1 --port 8000
 
 A bad ``--set`` or request is reported on one line and the exit code is 2.
@@ -25,6 +26,7 @@ from pydantic import ValidationError
 
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
+from cartpole_ftc.analysis.tune import TuneSpec, tune_summary
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.executors.choice import open_executor
 from cartpole_ftc.export import result_to_csv
@@ -120,6 +122,33 @@ def _montecarlo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _tune(args: argparse.Namespace) -> int:
+    given = {
+        "budget": args.budget,
+        "seed": args.seed,
+        "objective": args.objective,
+        "tune_ell": args.tune_ell or None,
+        "tune_gamma": args.tune_gamma or None,
+    }
+    spec = _spec(TuneSpec, args, given)
+    try:
+        result = _run(spec, args, "tune", note=_tune_note)
+    except KeyboardInterrupt:
+        print("cartpole-ftc: tune cancelled", file=sys.stderr)
+        return 130
+    if args.out:
+        _write_text(Path(args.out), {".json": _json(result)})
+    print(tune_summary(result))
+    return 0 if result.feasible else 1
+
+
+def _tune_note(report: Any) -> str:
+    if report.best_objective is None:
+        return "no feasible gains yet"
+    beta = ", ".join(f"{b:.3g}" for b in report.best_controller["beta"])
+    return f"worst case {report.best_objective:.4g}, β = ({beta})"
+
+
 def _spec(model: Any, args: argparse.Namespace, given: dict[str, Any]) -> Any:
     """The job spec from --spec FILE, the base request from --preset/--request/--set, and
     the command's own options (those given)."""
@@ -133,19 +162,32 @@ def _spec(model: Any, args: argparse.Namespace, given: dict[str, Any]) -> Any:
         raise UsageError(_one_line(error)) from None
 
 
-def _run(spec: Any, args: argparse.Namespace, label: str) -> Any:
+def _run(
+    spec: Any, args: argparse.Namespace, label: str, note: Callable[[Any], str] | None = None
+) -> Any:
+    """Prepare and execute a job spec on the chosen executor, with a progress bar; ``note``
+    turns a job's progress report (when it gives one) into words beside the bar."""
     try:
         work = spec.prepare(get_settings())
     except ValidationError as error:
         raise UsageError(_one_line(error)) from None
     executor = open_executor(args.dask or get_settings().dask_scheduler, args.workers)
     started = time.perf_counter()
+    done = 0
+
     try:
         with progress_bar(work.total, label) as advance:
-            result = work.execute(executor, advance)
+
+            def counted(runs: int) -> None:
+                nonlocal done
+                done += runs
+                advance(runs)
+
+            extra = {"on_progress": lambda report: advance(0, note(report))} if note else {}
+            result = work.execute(executor, counted, **extra)
     finally:
         executor.close()
-    print(f"{work.total} runs in {time.perf_counter() - started:.2f} s")
+    print(f"{done} runs in {time.perf_counter() - started:.2f} s")
     return result
 
 
@@ -318,6 +360,20 @@ def _parser() -> argparse.ArgumentParser:
     )
     mc.add_argument("--out", metavar="FILE", help="write the result to FILE.json")
     mc.set_defaults(command=_montecarlo)
+
+    tuner = commands.add_parser("tune", help="search for gains whose worst case is best")
+    _job_options(tuner)
+    tuner.add_argument("--budget", type=int, help="runs the search may spend (default 3000)")
+    tuner.add_argument("--seed", type=int, help="seed of the search (default 0)")
+    tuner.add_argument(
+        "--objective",
+        choices=("settling_time", "itae", "control_energy"),
+        help="minimised worst case (default settling_time)",
+    )
+    tuner.add_argument("--tune-ell", action="store_true", help="search ℓ too")
+    tuner.add_argument("--tune-gamma", action="store_true", help="search γ too")
+    tuner.add_argument("--out", metavar="FILE", help="write the result to FILE.json")
+    tuner.set_defaults(command=_tune)
     return parser
 
 

@@ -11,8 +11,9 @@ from tqdm import tqdm
 
 
 @contextmanager
-def progress_bar(total: int, label: str) -> Iterator[Callable[[int], None]]:
-    """Yields ``advance(n)``, to call as n more of ``total`` runs finish (from any thread).
+def progress_bar(total: int, label: str) -> Iterator[Callable[..., None]]:
+    """Yields ``advance(n, note=None)``, to call as n more of ``total`` runs finish (from any
+    thread); a ``note`` (e.g. the best so far) is shown after the bar.
 
     The bar goes to stderr, and only when stderr is a terminal.
     """
@@ -21,8 +22,10 @@ def progress_bar(total: int, label: str) -> Iterator[Callable[[int], None]]:
         total=total, desc=label, unit="run", disable=not sys.stderr.isatty(), file=sys.stderr
     ) as bar:
 
-        def advance(runs: int) -> None:
+        def advance(runs: int, note: str | None = None) -> None:
             with lock:
+                if note is not None:
+                    bar.set_postfix_str(note, refresh=False)
                 bar.update(runs)
 
         yield advance

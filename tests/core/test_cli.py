@@ -88,3 +88,34 @@ def test_check_refuses_an_lqr_request_on_one_line(capsys):
     assert main(["check", "--preset", "lqr-baseline"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and err.startswith("cartpole-ftc: error: controller.kind:")
+
+
+SHORT_TUNE = [
+    "--set",
+    "duration=15",
+    "--set",
+    "control_period=0.002",
+    "--set",
+    "output_period=0.02",
+    "--set",
+    "initial_state.theta=0.3",
+]
+
+
+def test_tune_writes_the_controller_its_worst_case_and_every_case(tmp_path, capsys):
+    path = tmp_path / "tuned.json"
+    code = main(["tune", "--budget", "72", "--seed", "1", *SHORT_TUNE, "--out", str(path)])
+    assert code == 0
+    tuned = json.loads(path.read_text())
+    assert tuned["controller"]["kind"] == "api" and len(tuned["controller"]["beta"]) == 4
+    assert tuned["objective"] == max(c["metrics"]["settling_time"] for c in tuned["cases"])
+    assert len(tuned["cases"]) == 8
+    assert {"overrides", "status", "metrics"} <= tuned["cases"][0].keys()
+    out = capsys.readouterr().out
+    assert "72 runs in" in out and "worst-case settling_time:" in out
+
+
+def test_tune_refuses_a_budget_too_small_on_one_line(capsys):
+    assert main(["tune", "--budget", "10", *SHORT_TUNE]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("cartpole-ftc: error: budget:")

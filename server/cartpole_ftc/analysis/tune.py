@@ -446,3 +446,27 @@ def _located(error: ValidationError, prefix: tuple[str | int, ...]) -> Validatio
             for e in error.errors()
         ],
     )
+
+
+def tune_summary(result: TuneResult) -> str:
+    """The result in a few lines of plain text."""
+    unit = {"settling_time": "s", "itae": "m·s²", "control_energy": "N²·s"}[result.objective_kind]
+    start = "infeasible" if result.start_objective is None else f"{result.start_objective:.4g}"
+    found = "none feasible" if result.objective is None else f"{result.objective:.4g} {unit}"
+    beta = ", ".join(f"{b:.6g}" for b in result.controller.beta)
+    lines = [
+        f"worst-case {result.objective_kind}: {found} (the start: {start})",
+        f"beta = [{beta}], ell = {result.controller.ell}, gamma = {result.controller.gamma:.6g}",
+        f"{result.evaluations} runs, {result.generations} generations, "
+        f"{result.seconds:.1f} s; stopped: {result.stopped}",
+    ]
+    for case in result.cases:
+        plant = case.overrides["plant"]
+        m = case.metrics
+        settled = "never" if m.settling_time is None else f"{m.settling_time:.3f} s"
+        lines.append(
+            f"  M = {plant['cart_mass']:.4g}, m = {plant['pole_mass']:.4g}, "
+            f"l = {plant['pole_length']:.4g}: {case.status}, settling {settled}, "
+            f"peak |u| {m.peak_force:.4g} N, max |x| {m.max_cart_excursion:.3g} m"
+        )
+    return "\n".join(lines)

@@ -1,0 +1,87 @@
+"""Facts about robust scoring: the cases, feasibility and the objectives."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cartpole_ftc.analysis.robust import (
+    Limits,
+    case_overrides,
+    corner_plants,
+    evaluate,
+    itae,
+    score,
+)
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
+
+SHORT = {"duration": 15.0, "control_period": 0.002, "output_period": 0.02}
+
+
+def test_the_corners_are_the_eight_sign_patterns_of_the_mismatch_on_m_m_and_l():
+    plant = {"cart_mass": 2.0, "pole_mass": 1.0, "pole_length": 0.5, "gravity": 9.81}
+    corners = corner_plants(plant, 0.2)
+    triples = [(c["cart_mass"], c["pole_mass"], c["pole_length"]) for c in corners]
+    expected = [(M, m, l) for M in (1.6, 2.4) for m in (0.8, 1.2) for l in (0.4, 0.6)]
+    assert np.array(triples) == pytest.approx(np.array(expected))
+    assert {c["gravity"] for c in corners} == {9.81}
+    assert corner_plants(plant, 0.0) == [plant]
+
+
+def test_every_case_pins_the_model_to_the_nominal_values_and_crosses_initial_states():
+    request = resolve({"preset": "scenario-1"})  # model null: the plant is the nominal model
+    states = [{"x": 1.0, "x_dot": 0, "theta": 0.5, "theta_dot": 0}, {"x": -1.0}]
+    cases = case_overrides(request, 0.2, states)
+    assert len(cases) == 16
+    assert {tuple(c["model"].values()) for c in cases} == {(2.0, 1.0, 0.5)}
+    assert [c["initial_state"]["x"] for c in cases[:2]] == [1.0, -1.0]
+    assert case_overrides(request, 0.2)[0]["initial_state"] == request.initial_state.model_dump()
+
+
+def test_a_settled_run_within_the_limits_is_worth_its_settling_time():
+    request = resolve({"preset": "scenario-1"})
+    outcome = run(request)
+    assert score(outcome, request, "settling_time", Limits()) == (outcome.settling_time, 0.0)
+    value, _ = score(outcome, request, "control_energy", Limits())
+    assert value == outcome.control_energy
+
+
+def test_a_run_over_a_limit_is_infeasible_by_its_excess():
+    request = resolve({"preset": "scenario-1"})  # peak |u| ≈ 130 N, max |x| ≈ 8 m
+    outcome = run(request)
+    value, violation = score(outcome, request, "settling_time", Limits(peak_force=100.0))
+    assert value is None
+    assert violation == pytest.approx(outcome.peak_force / 100.0 - 1.0)
+    _, violation = score(outcome, request, "settling_time", Limits(excursion=4.0))
+    assert violation == pytest.approx(outcome.max_cart_excursion / 4.0 - 1.0)
+
+
+def test_diverging_is_worse_than_not_settling_and_diverging_sooner_is_worse_still():
+    unsettled = resolve({"preset": "scenario-1", **SHORT, "duration": 5.0})
+    early = resolve({"preset": "paper-gains"})
+    late = resolve({"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20], "ell": 5}})
+    limits = Limits(peak_force=1e6, excursion=1e6)
+    _, v_unsettled = score(run(unsettled), unsettled, "settling_time", limits)
+    _, v_early = score(run(early), early, "settling_time", limits)
+    _, v_late = score(run(late), late, "settling_time", limits)
+    assert 0 < v_unsettled < v_late < v_early
+
+
+def test_itae_integrates_time_times_the_larger_error():
+    t = np.linspace(0.0, 30.0, 30001)
+    samples = np.zeros((t.size, 11))
+    samples[:, 0] = t
+    samples[:, 1] = 2.0 + np.exp(-t)  # x − x_ref = e^(−t)
+    samples[:, 3] = 0.5 * np.exp(-t)  # smaller than the x error throughout
+    assert itae(samples, x_ref=2.0) == pytest.approx(1.0, rel=1e-6)  # ∫ t e^(−t) dt
+
+
+def test_evaluating_a_chunk_scores_each_run_in_order():
+    requests = [
+        resolve({"preset": "scenario-1", **SHORT, "initial_state": {"x": x, "theta": 0.2}})
+        for x in (0.1, 0.5)
+    ]
+    scored = evaluate([({}, r) for r in requests], "settling_time", Limits())
+    assert [s[0] for s in scored] == ["converged", "converged"]
+    assert [s[3] for s in scored] == [run(r).settling_time for r in requests]
