@@ -19,7 +19,7 @@ import cartpole_ftc
 from cartpole_ftc.service import errors
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.service.jobs import JobPool
-from cartpole_ftc.service.routes import batch, health, jobs, presets, simulate, stream
+from cartpole_ftc.service.routes import analyze, batch, health, jobs, presets, simulate, stream
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings, get_settings
 
@@ -47,6 +47,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
         presets.router,
         simulate.router,
         batch.router,
+        analyze.router,
         jobs.router,
         stream.router,
     ]
