@@ -1,5 +1,5 @@
-"""What a route may ask for: the app's worker pool, its settings, its stream registry and its
-background jobs."""
+"""What a route may ask for: the app's worker pool, its settings, its stream registry, its
+background jobs and the client asking."""
 
 from __future__ import annotations
 
@@ -9,13 +9,14 @@ from fastapi import Depends
 from starlette.requests import HTTPConnection
 
 from cartpole_ftc.service.background import JobService
-from cartpole_ftc.service.jobs import JobPool
+from cartpole_ftc.service.clients import client_of
+from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings
 
 
-def _jobs(connection: HTTPConnection) -> JobPool:
-    return connection.app.state.jobs
+def _pool(connection: HTTPConnection) -> FairPool:
+    return connection.app.state.pool
 
 
 def _limits(connection: HTTPConnection) -> Settings:
@@ -30,7 +31,8 @@ def _streams(connection: HTTPConnection) -> StreamRegistry:
     return connection.app.state.streams
 
 
-Jobs = Annotated[JobPool, Depends(_jobs)]
+Pool = Annotated[FairPool, Depends(_pool)]
+Client = Annotated[str, Depends(client_of)]
 Limits = Annotated[Settings, Depends(_limits)]
 Background = Annotated[JobService, Depends(_background)]
 Streams = Annotated[StreamRegistry, Depends(_streams)]

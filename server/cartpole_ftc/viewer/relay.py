@@ -7,7 +7,9 @@ without a message-size limit, and forwards every message unchanged in both direc
 close codes and reasons pass through, and when either side ends the other is closed.
 The browser's Host header travels upstream so that a tab can show commands that name
 the address its user typed, and so do the page's address and width (cookies set by
-``web/page.js``), so that a tab opens the settings its link names.
+``web/page.js``), so that a tab opens the settings its link names; so does its client key
+(its address), so that the tab's work is queued as that client's. A page of another origin
+is refused before the relay opens (:mod:`cartpole_ftc.service.origins`).
 """
 
 from __future__ import annotations
@@ -21,7 +23,11 @@ from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed, InvalidHandshake
 from websockets.typing import Subprotocol
 
+from cartpole_ftc.service.clients import client_of
+from cartpole_ftc.service.origins import refuse_foreign
+
 SUBPROTOCOL_PREFIX = "viser-v"
+FORWARDED_FOR = "X-Forwarded-For"
 FORWARDED_HOST = "X-Forwarded-Host"
 FORWARDED_PROTO = "X-Forwarded-Proto"
 # The page's own address and width, from the cookies web/page.js sets (see viewer/address.py).
@@ -36,6 +42,8 @@ router = APIRouter()
 @router.websocket("/")
 async def viewer_socket(websocket: WebSocket) -> None:
     """The viser client's websocket, relayed to the app's loopback viser server."""
+    if await refuse_foreign(websocket, websocket.app.state.settings):
+        return
     await relay(websocket, websocket.app.state.viser.get_port())
 
 
@@ -59,6 +67,7 @@ async def relay(browser: WebSocket, port: int) -> None:
         return
     await browser.accept(subprotocol=protocol)
     headers = {
+        FORWARDED_FOR: client_of(browser),
         FORWARDED_HOST: browser.headers.get("host", ""),
         FORWARDED_PROTO: "https" if browser.url.scheme == "wss" else "http",
         FORWARDED_PAGE: browser.cookies.get("cartpole_page", ""),

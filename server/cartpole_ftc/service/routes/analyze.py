@@ -8,7 +8,7 @@ from pydantic import ValidationError
 
 from cartpole_ftc.analysis.gains import GainCheck, check
 from cartpole_ftc.schema import SimulationRequest
-from cartpole_ftc.service.deps import Jobs
+from cartpole_ftc.service.deps import Client, Pool
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.openapi import BUSY, TOO_LARGE
 
@@ -16,11 +16,11 @@ router = APIRouter(prefix="/api/analyze", tags=["analyze"])
 
 
 @router.post("/gains", response_model=GainCheck, responses={**BUSY, **TOO_LARGE})
-async def gains(request: SimulationRequest, jobs: Jobs) -> Response:
+async def gains(request: SimulationRequest, pool: Pool, client: Client) -> Response:
     """Check an api request's gains: the ideal chain's Routh–Hurwitz conditions, the
     cart–pole's linear limit (nominal model, and true plant if it differs), a probe of the
     real loop near the set-point. The body is the same as for /api/simulate."""
-    return Response(await jobs.run(checked, request), media_type="application/json")
+    return Response(await pool.run(client, checked, request), media_type="application/json")
 
 
 def checked(request: SimulationRequest) -> str:
