@@ -1,9 +1,11 @@
 """The ``cartpole-ftc`` command: simulate from the shell, list presets, start the server.
 
     cartpole-ftc simulate --preset scenario-2 --set controller.beta=[0.6,0.2,1.3,97] --out run.csv
+    cartpole-ftc check --preset paper-gains
     cartpole-ftc presets
     cartpole-ftc map --preset scenario-1 --set duration=20 --out map.csv
     cartpole-ftc montecarlo --preset scenario-1 --vary plant.cart_mass=uniform:-0.2:0.2:relative
+    cartpole-ftc tune --preset scenario-1 --budget 3000 --seed 0 --out tuned.json
     cartpole-ftc serve --host 127.0.0.1 --port 8000
 
 A bad ``--set`` or request is reported on one line and the exit code is 2.
@@ -24,6 +26,7 @@ from pydantic import ValidationError
 
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
+from cartpole_ftc.analysis.tune import TuneSpec, tune_summary
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.bounds import capped, more_errors_message
 from cartpole_ftc.executors.choice import open_executor
@@ -58,6 +61,18 @@ def _simulate(args: argparse.Namespace) -> int:
     print(_summary(result))
     if args.out:
         _write(result, Path(args.out))
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from cartpole_ftc.analysis.gains import check, report
+
+    request = _build_request(args)
+    try:
+        result = check(request)
+    except ValidationError as error:
+        raise UsageError(_one_line(error)) from None
+    print(result.model_dump_json(indent=2) if args.json else report(result))
     return 0
 
 
@@ -108,6 +123,33 @@ def _montecarlo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _tune(args: argparse.Namespace) -> int:
+    given = {
+        "budget": args.budget,
+        "seed": args.seed,
+        "objective": args.objective,
+        "tune_ell": args.tune_ell or None,
+        "tune_gamma": args.tune_gamma or None,
+    }
+    spec = _spec(TuneSpec, args, given)
+    try:
+        result = _run(spec, args, "tune", note=_tune_note)
+    except KeyboardInterrupt:
+        print("cartpole-ftc: tune cancelled", file=sys.stderr)
+        return 130
+    if args.out:
+        _write_text(Path(args.out), {".json": _json(result)})
+    print(tune_summary(result))
+    return 0 if result.feasible else 1
+
+
+def _tune_note(report: Any) -> str:
+    if report.best_objective is None:
+        return "no feasible gains yet"
+    beta = ", ".join(f"{b:.3g}" for b in report.best_controller["beta"])
+    return f"worst case {report.best_objective:.4g}, β = ({beta})"
+
+
 def _spec(model: Any, args: argparse.Namespace, given: dict[str, Any]) -> Any:
     """The job spec from --spec FILE, the base request from --preset/--request/--set, and
     the command's own options (those given)."""
@@ -121,19 +163,32 @@ def _spec(model: Any, args: argparse.Namespace, given: dict[str, Any]) -> Any:
         raise UsageError(_one_line(error)) from None
 
 
-def _run(spec: Any, args: argparse.Namespace, label: str) -> Any:
+def _run(
+    spec: Any, args: argparse.Namespace, label: str, note: Callable[[Any], str] | None = None
+) -> Any:
+    """Prepare and execute a job spec on the chosen executor, with a progress bar; ``note``
+    turns a job's progress report (when it gives one) into words beside the bar."""
     try:
         work = spec.prepare(get_settings())
     except ValidationError as error:
         raise UsageError(_one_line(error)) from None
     executor = open_executor(args.dask or get_settings().dask_scheduler, args.workers)
     started = time.perf_counter()
+    done = 0
+
     try:
         with progress_bar(work.total, label) as advance:
-            result = work.execute(executor, advance)
+
+            def counted(runs: int) -> None:
+                nonlocal done
+                done += runs
+                advance(runs)
+
+            extra = {"on_progress": lambda report: advance(0, note(report))} if note else {}
+            result = work.execute(executor, counted, **extra)
     finally:
         executor.close()
-    print(f"{work.total} runs in {time.perf_counter() - started:.2f} s")
+    print(f"{done} runs in {time.perf_counter() - started:.2f} s")
     return result
 
 
@@ -235,6 +290,11 @@ def _summary(result: SimulationResult) -> str:
         f"iae_theta: {m.iae_theta:.4g} rad s",
         f"max_cart_excursion: {m.max_cart_excursion:.4g} m",
         f"final_g_hat: {m.final_g_hat:.4g} N",
+        "error_decades: last above "
+        + ", ".join(
+            f"{d.level:.0e}: " + ("not settled" if d.time is None else f"{d.time:.3f} s")
+            for d in m.error_decades
+        ),
     ]
     return "\n".join(lines)
 
@@ -261,18 +321,16 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(required=True, metavar="COMMAND")
 
     sim = commands.add_parser("simulate", help="run one simulation and print its metrics")
-    sim.add_argument("--preset", choices=sorted(PRESETS), help="start from this preset")
-    sim.add_argument("--request", metavar="FILE", help="start from a JSON request file")
-    sim.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="FIELD=VALUE",
-        help="override a field, e.g. controller.beta=[0.6,0.2,1.3,97] or "
-        "initial_state.theta=0.8 (repeatable; VALUE is JSON)",
-    )
+    _request_options(sim)
     sim.add_argument("--out", metavar="FILE", help="write the run to FILE.json or FILE.csv")
     sim.set_defaults(command=_simulate)
+
+    gains = commands.add_parser(
+        "check", help="check the gains: Routh–Hurwitz, the linear limit, a probe near the set-point"
+    )
+    _request_options(gains)
+    gains.add_argument("--json", action="store_true", help="print the check as JSON")
+    gains.set_defaults(command=_check)
 
     listing = commands.add_parser("presets", help="list the presets")
     listing.set_defaults(command=_presets)
@@ -284,7 +342,7 @@ def _parser() -> argparse.ArgumentParser:
     serve.set_defaults(command=_serve)
 
     roa = commands.add_parser("map", help="map where the controller works over two fields")
-    _request_options(roa)
+    _job_options(roa)
     roa.add_argument(
         "--axis",
         nargs=4,
@@ -297,7 +355,7 @@ def _parser() -> argparse.ArgumentParser:
     roa.set_defaults(command=_map)
 
     mc = commands.add_parser("montecarlo", help="success rate under uncertain fields")
-    _request_options(mc)
+    _job_options(mc)
     mc.add_argument("--samples", type=int, help="number of runs (default 1000)")
     mc.add_argument("--seed", type=int, help="seed of the draws (default 0)")
     mc.add_argument("--bins", type=int, help="bars of each histogram (default 20)")
@@ -311,18 +369,43 @@ def _parser() -> argparse.ArgumentParser:
     )
     mc.add_argument("--out", metavar="FILE", help="write the result to FILE.json")
     mc.set_defaults(command=_montecarlo)
+
+    tuner = commands.add_parser("tune", help="search for gains whose worst case is best")
+    _job_options(tuner)
+    tuner.add_argument("--budget", type=int, help="runs the search may spend (default 3000)")
+    tuner.add_argument("--seed", type=int, help="seed of the search (default 0)")
+    tuner.add_argument(
+        "--objective",
+        choices=("settling_time", "itae", "control_energy"),
+        help="minimised worst case (default settling_time)",
+    )
+    tuner.add_argument("--tune-ell", action="store_true", help="search ℓ too")
+    tuner.add_argument("--tune-gamma", action="store_true", help="search γ too")
+    tuner.add_argument("--out", metavar="FILE", help="write the result to FILE.json")
+    tuner.set_defaults(command=_tune)
     return parser
 
 
-def _request_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--preset", choices=sorted(PRESETS), help="start from this preset")
-    parser.add_argument("--request", metavar="FILE", help="start from a JSON request file")
-    parser.add_argument(
-        "--set", action="append", default=[], metavar="FIELD=VALUE", help="override a field"
+def _request_options(command: argparse.ArgumentParser) -> None:
+    """--preset, --request and --set: how every command that takes a request is given one."""
+    command.add_argument("--preset", choices=sorted(PRESETS), help="start from this preset")
+    command.add_argument("--request", metavar="FILE", help="start from a JSON request file")
+    command.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a field, e.g. controller.beta=[0.6,0.2,1.3,97] or "
+        "initial_state.theta=0.8 (repeatable; VALUE is JSON)",
     )
-    parser.add_argument("--spec", metavar="FILE", help="start from a JSON job spec file")
-    parser.add_argument("--workers", type=int, default=get_settings().workers, help="threads")
-    parser.add_argument("--dask", metavar="ADDRESS", help="run on this Dask scheduler")
+
+
+def _job_options(command: argparse.ArgumentParser) -> None:
+    """The request options, and where a job's spec and runs come from."""
+    _request_options(command)
+    command.add_argument("--spec", metavar="FILE", help="start from a JSON job spec file")
+    command.add_argument("--workers", type=int, default=get_settings().workers, help="threads")
+    command.add_argument("--dask", metavar="ADDRESS", help="run on this Dask scheduler")
 
 
 if __name__ == "__main__":

@@ -6,10 +6,11 @@ otherwise), opens the same to the viser server on 127.0.0.1 without compression 
 without a message-size limit, and forwards every message unchanged in both directions;
 close codes and reasons pass through, and when either side ends the other is closed.
 The browser's Host header travels upstream so that a tab can show commands that name
-the address its user typed, and so do the page's address and width (cookies set by
-``web/page.js``), so that a tab opens the settings its link names; so does its client key
-(its address), so that the tab's work is queued as that client's. A page of another origin
-is refused before the relay opens (:mod:`cartpole_ftc.service.origins`).
+the address its user typed, and its client key (its address) so that the tab's work is
+queued as that client's; so do the page's address and width (cookies set by
+``web/page.js``), so that a tab opens the settings its link names. A page of another
+origin is refused before the relay opens (:mod:`cartpole_ftc.service.origins`), and so
+is a tab past the page's capacity (:mod:`cartpole_ftc.viewer.capacity`).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from websockets.typing import Subprotocol
 
 from cartpole_ftc.service.clients import client_of
 from cartpole_ftc.service.origins import refuse_foreign
+from cartpole_ftc.viewer.capacity import TRY_AGAIN_LATER
 
 SUBPROTOCOL_PREFIX = "viser-v"
 FORWARDED_FOR = "X-Forwarded-For"
@@ -41,10 +43,23 @@ router = APIRouter()
 
 @router.websocket("/")
 async def viewer_socket(websocket: WebSocket) -> None:
-    """The viser client's websocket, relayed to the app's loopback viser server."""
+    """The viser client's websocket, relayed to the app's loopback viser server; refused
+    with 1013 once the class is full (see :mod:`cartpole_ftc.viewer.capacity`)."""
     if await refuse_foreign(websocket, websocket.app.state.settings):
         return
-    await relay(websocket, websocket.app.state.viser.get_port())
+    capacity = websocket.app.state.capacity
+    if not capacity.enter():
+        await websocket.accept(subprotocol=chosen_subprotocol(_offered(websocket)))
+        await websocket.close(code=TRY_AGAIN_LATER, reason=capacity.refusal())
+        return
+    try:
+        await relay(websocket, websocket.app.state.viser.get_port())
+    finally:
+        capacity.leave()
+
+
+def _offered(websocket: WebSocket) -> list[str]:
+    return list(websocket.scope.get("subprotocols", []))
 
 
 def chosen_subprotocol(offered: list[str]) -> str | None:
@@ -61,7 +76,7 @@ def sendable(code: int | None) -> int:
 
 async def relay(browser: WebSocket, port: int) -> None:
     """Relay one browser websocket to ws://127.0.0.1:``port`` until either side closes."""
-    protocol = chosen_subprotocol(list(browser.scope.get("subprotocols", [])))
+    protocol = chosen_subprotocol(_offered(browser))
     if protocol is None:
         await browser.close(code=1002, reason="expected a viser-v<version> subprotocol")
         return

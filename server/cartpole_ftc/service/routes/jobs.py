@@ -1,4 +1,4 @@
-"""``/api/jobs``: long work (batches, maps, Monte Carlo) in the background, with progress."""
+"""``/api/jobs``: long work (batches, maps, Monte Carlo, tuning) in the background."""
 
 from __future__ import annotations
 
@@ -23,8 +23,8 @@ router = APIRouter(prefix="/api/jobs", tags=["jobs"])
 
 
 class JobAnswer(JobInfo):
-    """A job's report and, once it is done, its result (a BatchResult, MapResult or
-    MonteCarloResult, by kind)."""
+    """A job's report and, once it is done, its result (a BatchResult, MapResult,
+    MonteCarloResult or TuneResult, by kind)."""
 
     result: dict[str, Any] | None
 
