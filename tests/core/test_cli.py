@@ -142,3 +142,58 @@ def test_simulate_prints_when_the_error_last_left_each_decade(capsys):
     decades = simulate({"preset": "lqr-baseline", "duration": 8}).metrics.error_decades
     assert line.startswith("error_decades: last above 1e-01: ")
     assert f"1e-03: {decades[2].time:.3f} s" in line and "1e-04: not settled" in line
+
+
+def test_check_prints_the_verdict_first_then_each_part(capsys):
+    assert main(["check", "--preset", "paper-gains"]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[0] == "linear limit: unstable, 11.87 ± 25.99j"
+    assert "β3(β4 − β2) > β4β1: 88 vs 260 — fails" in out
+    assert "(c) probe at ℓ = 1: failed" in out
+
+
+def test_check_takes_the_same_request_options_as_simulate(tmp_path, capsys):
+    path = tmp_path / "request.json"
+    path.write_text(json.dumps({"controller": {"beta": [1, 1, 3, 20]}}))
+    assert main(["check", "--request", str(path), "--set", "controller.ell=5", "--json"]) == 0
+    answer = json.loads(capsys.readouterr().out)
+    assert answer["ideal_chain"]["stable"] is True
+    assert answer["linear_limit"]["stable"] is False
+    assert answer["probe"]["ell"] == 5 and answer["probe"]["converged"] is False
+
+
+def test_check_refuses_an_lqr_request_on_one_line(capsys):
+    assert main(["check", "--preset", "lqr-baseline"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("cartpole-ftc: error: controller.kind:")
+
+
+SHORT_TUNE = [
+    "--set",
+    "duration=15",
+    "--set",
+    "control_period=0.002",
+    "--set",
+    "output_period=0.02",
+    "--set",
+    "initial_state.theta=0.3",
+]
+
+
+def test_tune_writes_the_controller_its_worst_case_and_every_case(tmp_path, capsys):
+    path = tmp_path / "tuned.json"
+    code = main(["tune", "--budget", "72", "--seed", "1", *SHORT_TUNE, "--out", str(path)])
+    assert code == 0
+    tuned = json.loads(path.read_text())
+    assert tuned["controller"]["kind"] == "api" and len(tuned["controller"]["beta"]) == 4
+    assert tuned["objective"] == max(c["metrics"]["settling_time"] for c in tuned["cases"])
+    assert len(tuned["cases"]) == 8
+    assert {"overrides", "status", "metrics"} <= tuned["cases"][0].keys()
+    out = capsys.readouterr().out
+    assert "72 runs in" in out and "worst-case settling_time:" in out
+
+
+def test_tune_refuses_a_budget_too_small_on_one_line(capsys):
+    assert main(["tune", "--budget", "10", *SHORT_TUNE]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("cartpole-ftc: error: budget:")

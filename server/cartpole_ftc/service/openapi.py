@@ -63,3 +63,9 @@ NOT_JSON: dict[int | str, dict[str, Any]] = {
         "content": {"application/json": {"schema": _DETAIL}},
     }
 }
+NOT_FOUND: dict[int | str, dict[str, Any]] = {
+    404: {
+        "description": "no such job (it never existed or has expired)",
+        "content": {"application/json": {"schema": {"type": "object"}}},
+    }
+}

@@ -2,7 +2,8 @@
 
 ``/`` is viser's own single-file client from the installed package (its version must match
 the server's exactly), sent with ``Cache-Control: no-cache`` so that an upgrade is never
-mixed with a cached page; only its title is ours. The files of ``web/`` ship inside the
+mixed with a cached page; only its title and one script (``web/page.js``) are ours. Once
+the class is full it is the page that says so instead. The files of ``web/`` ship inside the
 package as ``cartpole_ftc.web``: ``/about`` is the method page and ``/web/<name>`` any
 other file there (styles, images). Nothing here links outside the server.
 """
@@ -16,7 +17,9 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 
 import viser
-from fastapi import APIRouter, HTTPException, Response
+from fastapi import APIRouter, HTTPException, Request, Response
+
+from cartpole_ftc.viewer.capacity import RETRY_AFTER
 
 VISER_INDEX = Path(viser.__file__).parent / "client" / "build" / "index.html"
 TITLE = "cartpole-ftc — finite-time stabilisation of the cart–pole"
@@ -27,9 +30,11 @@ router = APIRouter(include_in_schema=False)
 
 @lru_cache
 def viewer_index() -> bytes:
-    """viser's client page with our title."""
+    """viser's client page with our title and ``web/page.js`` (the address and the keys),
+    which must run before viser's client reads the page's address."""
     text = VISER_INDEX.read_text(encoding="utf-8")
-    return text.replace("<title>Viser</title>", f"<title>{TITLE}</title>", 1).encode()
+    ours = f'<title>{TITLE}</title><script src="/web/page.js"></script>'
+    return text.replace("<title>Viser</title>", ours, 1).encode()
 
 
 def web_files() -> dict[str, Traversable]:
@@ -59,8 +64,13 @@ def web_file(name: str) -> Response:
 
 
 @router.get("/")
-def index() -> Response:
-    """The interactive page: viser's client, which then opens its websocket on ``/``."""
+def index(request: Request) -> Response:
+    """The interactive page: viser's client, which then opens its websocket on ``/``; or,
+    once the class is full, the page that says so (503)."""
+    capacity = request.app.state.capacity
+    if capacity.full:
+        headers = {**NO_CACHE, "Retry-After": str(RETRY_AFTER)}
+        return Response(capacity.full_page(), 503, media_type="text/html", headers=headers)
     return Response(viewer_index(), media_type="text/html", headers=NO_CACHE)
 
 

@@ -1,16 +1,18 @@
 """One browser tab: its inputs, its request, its run, its playback; private to its client.
 
 Everything is built on the tab's own ``client.gui`` and ``client.scene``, so two tabs never
-see each other's cart, charts or status. Two threads serve a tab while it is open:
+see each other's cart, charts or status. A tab owns no thread:
 
-* the playback loop, ~60 frames per second: the pose of the cart and pole inside
-  ``client.atomic()``; at 12 Hz the live charts, the time slider and the status line.
-  It writes nothing while nothing moves;
-* the preview worker: after each edit it simulates the whole run for the new settings
-  (milliseconds) and redraws the preview of x and θ. Edits made while it works are
-  coalesced into one more simulation of the latest settings.
+* its frames are drawn by the server's one
+  :class:`~cartpole_ftc.viewer.frames.FrameScheduler`, up to ~60 per second: the pose of
+  the cart and pole inside ``client.atomic()``; at 12 Hz the live charts, the time slider
+  and the status line. It is drawn only while something moves or a change waits to be shown;
+* its simulations — the preview after each edit (the whole run for the new settings, in
+  milliseconds) and a Run whose settings have no preview yet — run on the service's shared
+  workers (``submit``). One preview at a time: edits made while it works are coalesced
+  into one more simulation of the latest settings.
 
-Both stop when the tab disconnects.
+Nothing is drawn or simulated for it once the tab disconnects.
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from __future__ import annotations
 import logging
 import threading
 import time
+from collections.abc import Callable
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -27,22 +31,35 @@ from viser import ClientHandle
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.service.background import JobService
+from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import outcome
-from cartpole_ftc.viewer.clock import Clock
+from cartpole_ftc.viewer.address import Address, requested
+from cartpole_ftc.viewer.clock import Clock, playback_speed
 from cartpole_ftc.viewer.controls import Controls, describe, preset_request, problems
+from cartpole_ftc.viewer.convergence import ConvergenceView
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.exports import Exports
+from cartpole_ftc.viewer.frames import FrameScheduler
+from cartpole_ftc.viewer.ghost import Ghost
+from cartpole_ftc.viewer.kicks import KickPanel, kick, with_kick
+from cartpole_ftc.viewer.map_panel import MapPanel
 from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
-from cartpole_ftc.viewer.recording import Recording
+from cartpole_ftc.viewer.recording import Pose, Recording
+from cartpole_ftc.viewer.reference import ReferencePanel, describe_run, lqr_request
+from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
 
 LOG = logging.getLogger(__name__)
-FRAME_RATE = 60.0  # Hz
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
+CHARTS_EVERY = 5  # frames per chart update at least
 DEFAULT_PRESET = "scenario-1"
 CONTROLS_WIDTH = 340  # px
 CHARTS_WIDTH = 400  # px
+BUSY = "The server is busy: press Run again in a moment."
+
+Submit = Callable[..., "Future[Recording]"]  # submit(fn, *args) on the shared workers
 
 
 @dataclass
@@ -53,8 +70,12 @@ class Stats:
     frames: list[float] = field(default_factory=list)
     charts: list[float] = field(default_factory=list)
     chart_bytes: list[int] = field(default_factory=list)
+    chart_seconds: list[float] = field(default_factory=list)  # server time per update
     run_clicked: float = 0.0
     first_frame: float | None = None  # s from the Run click's arrival to the first frame
+    kick_clicked: float = 0.0
+    kicked_from: Recording | None = None  # the run a kick replaced
+    first_kicked_pose: float | None = None  # s from a kick's arrival to its first new pose
 
     def rate(self, times: list[float]) -> float:
         """Mean rate (Hz) of the events at ``times``."""
@@ -64,10 +85,25 @@ class Stats:
 
 
 class Session:
-    """The state and the threads of one tab."""
+    """The state of one tab; drawn by ``frames``, simulated by ``submit``."""
 
-    def __init__(self, client: ClientHandle, origin: str) -> None:
+    def __init__(
+        self,
+        client: ClientHandle,
+        origin: str,
+        frames: FrameScheduler,
+        submit: Submit,
+        address: str = "",
+        css_width: int = 0,
+        jobs: JobService | None = None,
+    ) -> None:
         self.client = client
+        self.frames = frames
+        self.submit = submit
+        self.address_given = address  # the page's address when the tab opened
+        self.css_width = css_width  # px; 0 when the browser did not say
+        self.jobs = jobs  # the app's background jobs, for the Map and Robustness tabs
+        self.panels: list[MapPanel | RobustnessPanel] = []
         self.lock = threading.RLock()
         self.clock = Clock()
         self.stats = Stats()
@@ -77,16 +113,16 @@ class Session:
         self.recording: Recording | None = None
         self.preview: Recording | None = None
         self.dirty = False
+        self.kicks: list[dict[str, float]] = []
+        self.reference: Recording | None = None
+        self.speed = 1.0  # the chosen playback speed
         self.charted: Recording | None = None  # the run the charts are set up for
         self.chart_due = 0.0  # perf_counter time of the next chart update
         self.stopped = threading.Event()
-        self.wake = threading.Event()  # draw now rather than at the next frame time
-        self.preview_wanted = threading.Event()
+        self.previewing: Future[Recording] | None = None  # the preview being simulated
+        self.preview_again = False  # settings changed while it was
+        self.running: Future[Recording] | None = None  # a Run's simulation, if it needs one
         self._build(origin)
-        self.threads = [
-            threading.Thread(target=self._playback, name=f"playback-{client.client_id}"),
-            threading.Thread(target=self._previews, name=f"preview-{client.client_id}"),
-        ]
 
     def _build(self, origin: str) -> None:
         gui = self.client.gui
@@ -102,13 +138,18 @@ class Session:
         self.player = Player(
             gui, Actions(self.run, self.pause, self.reset, self.set_speed, self.seek)
         )
+        self.kick_panel = KickPanel(gui, self.kick, self.clear_kicks)
         self.status = gui.add_markdown(outcome.READY)
         self.metrics = gui.add_markdown("")
+        self.reference_panel = ReferencePanel(
+            gui, self.keep_reference, self.clear_reference, self.compare_lqr
+        )
         self.notice = gui.add_markdown("", visible=False)
         self.preview_text = gui.add_markdown("Preview: …")
         self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
         self.controls = Controls(gui, self.resolved, self.edited)
-        with gui.add_folder("Export and REST API", expand_by_default=False):
+        with gui.add_folder("Export, link and REST API", expand_by_default=False):
+            self.address = Address(gui, origin)
             self.exports = Exports(gui, self.client, origin)
         panel = gui.add_panel()
         with panel.add_tab("Live plots"):
@@ -118,54 +159,109 @@ class Session:
                 "disturbance d while it acts. Read the charts: [About](/about)."
             )
             self.legend = gui.add_markdown("")
+        with panel.add_tab("Convergence"):
+            self.convergence = ConvergenceView(gui)
+        if self.jobs is not None:
+            self._add_analysis_tabs(panel)
         panel.dock_right()
         panel.set_width(CHARTS_WIDTH)
         self.scene = CartPoleScene(self.client.scene)
+        self.ghost = Ghost(self.client.scene)
         self.exports.update(self.request, self.resolved)
 
-    def _preset_title(self) -> str:
-        return f"**{PRESETS[self.preset].title}**"
+    def _add_analysis_tabs(self, panel: Any) -> None:
+        assert self.jobs is not None
+        who = f"page:{self.client.client_id}"
+        with panel.add_tab("Map"):
+            self.map_panel = MapPanel(
+                self.client.gui, self.client.scene, self.jobs, who, self.current, self.play
+            )
+        with panel.add_tab("Robustness"):
+            self.robustness = RobustnessPanel(
+                self.client.gui, self.jobs, who, self.current, self.play
+            )
+        self.panels = [self.map_panel, self.robustness]
+
+    def _preset_title(self, modified: bool = False) -> str:
+        title = f"**{PRESETS[self.preset].title}**"
+        return title + (f" — *modified from `{self.preset}`*" if modified else "")
 
     # Lifecycle ---------------------------------------------------------------------------
 
     def start(self) -> None:
-        """Show the default preset and start the tab's threads."""
+        """Show the default preset and ask for its preview."""
         camera = self.client.camera
-        position, look_at = camera_pose(camera.image_width)
+        position, look_at = camera_pose(self.css_width or camera.image_width)
         if position != DESKTOP_CAMERA[0]:
             camera.position = position
             camera.look_at = look_at
+        self.open_address(requested(self.address_given))
         self.reset()
-        for thread in self.threads:
-            thread.start()
-        self.preview_wanted.set()
+        self._want_preview()
 
     def close(self) -> None:
-        """Stop the threads (the tab has gone); nothing is written to it afterwards."""
+        """The tab has gone: nothing is drawn, simulated or written for it afterwards."""
         self.stopped.set()
-        self.wake.set()
-        self.preview_wanted.set()
-        for thread in self.threads:
-            if thread.is_alive() and thread is not threading.current_thread():
-                thread.join(timeout=2.0)
+        self.frames.discard(self)
+        with self.lock:
+            pending = [f for f in (self.previewing, self.running) if f is not None]
+        for future in pending:
+            future.cancel()  # not started yet: dropped from the workers' queue
+        for panel in self.panels:
+            panel.close()
 
     # What the user does ------------------------------------------------------------------
 
+    def open_address(self, request: dict[str, Any] | None) -> None:
+        """Show the settings the page's address named (a preset, or a whole request with
+        its kicks); a request the schema refuses opens its preset instead."""
+        if request is None:
+            self.edited()
+            return
+        preset = request.get("preset")
+        self.preset = preset if preset in PRESETS else DEFAULT_PRESET
+        self.preset_menu.value = self.preset
+        self.description.content = PRESETS[self.preset].description
+        try:
+            shown = resolve(request)
+        except (ValueError, TypeError):  # pydantic's ValidationError is a ValueError
+            shown = resolve({"preset": self.preset})
+        self.controls.apply(shown)
+        self.kicks = [kick.model_dump() for kick in shown.kicks]
+        self.edited()
+
     def pick(self, name: str) -> None:
-        """A preset was chosen: every input takes its values and playback resets."""
+        """A preset was chosen: every input takes its values, kicks go, playback resets."""
         with self.lock:
             self.preset = name
+            self.kicks = []
             self.controls.apply(resolve({"preset": name}))
-            self.title.content = self._preset_title()
             self.description.content = PRESETS[name].description
             self.recording = None
             self.edited()
             self.reset()
 
+    def current(self) -> dict[str, Any] | None:
+        """The tab's request, or None while an input is invalid."""
+        with self.lock:
+            return None if self.resolved is None else dict(self.request)
+
+    def play(self, request: dict[str, Any]) -> None:
+        """Load a full request (a map's cell, a worst case) into the inputs and run it."""
+        with self.lock:
+            self.open_address(request)
+            self.recording = None
+        self.run()
+
     def edited(self) -> None:
         """An input changed: validate the request, mark refusals, ask for a preview."""
         with self.lock:
             request = preset_request(self.preset, self.controls.values())
+            if self.kicks:
+                request["kicks"] = self.kicks
+            self.title.content = self._preset_title(len(request) > 1)
+            self.kick_panel.show(self.kicks)
+            self.address.show(request)
             try:
                 resolved = resolve(request)
             except ValidationError as error:
@@ -182,32 +278,142 @@ class Session:
             self.request, self.resolved = request, resolved
             self.player.set_enabled(True)
             self.exports.update(request, resolved)
-        self.preview_wanted.set()
+        self._want_preview()
 
     def run(self) -> None:
-        """Run: simulate the current settings (or reuse their preview) and play from 0."""
+        """Run: play the current settings from 0, simulated on a worker unless their
+        preview has simulated them already."""
         with self.lock:
             if self.resolved is None:
                 return
             self.stats = Stats(run_clicked=time.perf_counter())
             preview = self.preview
             if preview is not None and preview.request == self.resolved:
-                recording = preview  # the preview already simulated these settings
-            else:
-                recording = Recording.of(self.resolved)
-            self._load(recording)
-            self.clock.start(recording.end)
+                self._play(preview)  # the preview already simulated these settings
+                return
+            if self.running is not None:
+                self.running.cancel()  # an earlier Run's settings are not wanted any more
+            try:
+                self.running = future = self.submit(Recording.of, self.resolved)
+            except Exception:  # the workers refuse more work from this client for now
+                self.notice.content, self.notice.visible = BUSY, True
+                return
+        future.add_done_callback(self._ran)
+
+    def _ran(self, future: Future[Recording]) -> None:
+        """A Run's simulation has ended (on a worker): play it if it is still wanted."""
+        if future.cancelled() or self.stopped.is_set():
+            return
+        with self.lock:
+            if future is not self.running:
+                return  # a newer Run or edit replaced it
+            self.running = None
+            try:
+                recording = future.result()
+            except Exception:
+                LOG.exception("a run of tab %s failed", self.client.client_id)
+                self.notice.content, self.notice.visible = BUSY, True
+                return
+            self._play(recording)  # the settings of the click, as when it ran at once
+
+    def _play(self, recording: Recording) -> None:
+        """Load ``recording`` and play it from 0 (holding the lock)."""
+        self._load(recording)
+        self.clock.start(recording.end)
+        self.clock.speed = playback_speed(self.speed, recording.end)
+        self.player.show_paused(False)
+        self.metrics.content = ""
+        self._redraw()
+
+    def kick(self, direction: int) -> None:
+        """Kick ← (−1) or → (+1) at the playback time: re-simulate the run with the pulse
+        and play on from there."""
+        with self.lock:
+            recording, t = self.recording, self.clock.t
+            if self.resolved is None or recording is None or t >= self.resolved.duration:
+                return
+            self.stats.kick_clicked = time.perf_counter()
+            self.stats.kicked_from, self.stats.first_kicked_pose = recording, None
+            force, duration = self.kick_panel.size()
+            request = with_kick(self.request, kick(t, direction, force, duration))
+            try:
+                resolved = resolve(request)
+            except ValidationError as error:
+                self.notice.content = outcome.invalid([describe(p, m) for p, m in problems(error)])
+                self.notice.visible = True
+                return
+        kicked = self._simulate(resolved)
+        with self.lock:
+            if kicked is None or self.recording is not recording:
+                return  # refused, or another run was loaded meanwhile
+            self.kicks = request["kicks"]
+            self.request, self.resolved = request, resolved
+            self._load(kicked, keep_time=True)
+            self.clock.end = kicked.end
+            self.clock.speed = playback_speed(self.speed, kicked.end)
+            self.clock.playing = t < kicked.end
             self.player.show_paused(False)
             self.metrics.content = ""
-            self.dirty = True
-        self.wake.set()
+            self.kick_panel.show(self.kicks)
+            self.title.content = self._preset_title(True)
+            self.address.show(request)
+            self.exports.update(request, resolved)
+            self._redraw()
+        self._want_preview()
+
+    def _simulate(self, resolved: SimulationRequest) -> Recording | None:
+        """Simulate on the shared workers and wait (on this tab's lane, holding no lock);
+        None, with a notice, if the workers refuse this client's work for now."""
+        try:
+            return self.submit(Recording.of, resolved).result()
+        except Exception:
+            with self.lock:
+                self.notice.content, self.notice.visible = BUSY, True
+            return None
+
+    def clear_kicks(self) -> None:
+        """Drop the request's kicks (the next Run plays the settings without them)."""
+        with self.lock:
+            self.kicks = []
+        self.edited()
+
+    def keep_reference(self) -> None:
+        """Pin the loaded run (or, before any Run, these settings' run) as the reference."""
+        with self.lock:
+            recording = self.recording or self.preview
+            if recording is not None:
+                self._set_reference(recording)
+
+    def compare_lqr(self) -> None:
+        """Simulate these settings under LQR and make that run the reference."""
+        with self.lock:
+            resolved = self.resolved
+        if resolved is None:
+            return
+        reference = self._simulate(resolve(lqr_request(resolved)))
+        if reference is not None:
+            self._set_reference(reference)
+
+    def clear_reference(self) -> None:
+        """No reference any more."""
+        self._set_reference(None)
+
+    def _set_reference(self, reference: Recording | None) -> None:
+        with self.lock:
+            self.reference = reference
+            if reference is not None:
+                self.ghost.set_pole_length(reference.request.plant.pole_length)
+            self.charted = None  # the charts reload with (or without) the overlay
+            shown = self.recording.run if self.recording and self.clock.finished else None
+            self._compare(shown)
+            self._redraw()
 
     def pause(self) -> None:
         """Pause or resume playback."""
         with self.lock:
             self.clock.toggle_pause()
             self.player.show_paused(not self.clock.playing and not self.clock.finished)
-            self.dirty = True
+            self._redraw()
 
     def reset(self) -> None:
         """Back to t = 0 of the loaded run, or to the initial state of the settings."""
@@ -217,12 +423,14 @@ class Session:
             if self.recording is None and self.resolved is not None:
                 self._load(Recording.of(self.resolved))  # where these settings start
             self.status.content = outcome.READY
-            self.dirty = True
+            self.metrics.content = ""
+            self._redraw()
 
     def set_speed(self, speed: float) -> None:
         """Playback speed in simulated seconds per wall second."""
         with self.lock:
-            self.clock.speed = speed
+            self.speed = speed
+            self.clock.speed = playback_speed(speed, self.clock.end)
 
     def seek(self, t: float) -> None:
         """The time slider moved to ``t`` s."""
@@ -230,24 +438,49 @@ class Session:
             if self.recording is None:
                 return
             self.clock.seek(t)
-            self.dirty = True
-        self.wake.set()
+            self._redraw()
 
     # Drawing -----------------------------------------------------------------------------
 
-    def _load(self, recording: Recording) -> None:
-        """Put a run in the 3D view at t = 0; the charts follow with the next chart update,
-        so that the first pose of a run reaches the browser first."""
+    def _redraw(self) -> None:
+        """Show the current state at once (and keep drawing while it plays)."""
+        self.dirty = True
+        if not self.stopped.is_set():
+            self.frames.wake(self)
+
+    def frame(self, wall_seconds: float) -> bool:
+        """One frame (called by the scheduler); True while there is more to draw."""
+        if self.stopped.is_set():
+            return False
+        if not self.lock.acquire(blocking=False):
+            return True  # busy with an event of its own: drawn at its next turn
+        try:
+            self._frame(wall_seconds)
+            return self.clock.playing or self.dirty
+        finally:
+            self.lock.release()
+
+    def _load(self, recording: Recording, keep_time: bool = False) -> None:
+        """Put a run in the 3D view at t = 0 (or, for a kicked run, where playback stands);
+        the charts follow with the next chart update, so that the first pose of a run
+        reaches the browser first. The slider spans the new run at once."""
         self.recording = recording
+        if not keep_time:
+            self.clock.load(recording.end)
         with self.client.atomic():
             self.scene.load(recording)
+            if keep_time:
+                self.scene.show(recording.pose(self.clock.t))
         self.chart_due = time.perf_counter() + CHART_PERIOD
 
     def _chart_run(self, recording: Recording) -> None:
         """Point the charts, the slider and the arrow legend at a new run."""
         self.charted = recording
-        self.charts.load(recording)
-        self.player.set_range(recording.end, recording.request.output_period)
+        with self.client.atomic():
+            self.charts.load(recording, self.reference)
+            self.convergence.load(recording, self.reference)
+        self._compare(None)
+        self.player.set_range(recording.end, recording.request.output_period, self.clock.t)
         self.legend.content = (
             f"Arrow scale: u, 1 m ≙ {self.scene.force_scale:g} N; "
             f"d, 1 m ≙ {self.scene.disturbance_scale:g} N."
@@ -262,60 +495,100 @@ class Session:
                 return
             dirty, self.dirty = self.dirty, False
             t = self.clock.t
-            with self.client.atomic():
-                self.scene.show(recording.pose(t))
+            pose = recording.pose(t)
+            reference = self.reference
             now = time.perf_counter()
+            with self.client.atomic():  # one websocket message for the whole frame
+                self.scene.show(pose)
+                self.ghost.show(reference.pose(min(t, reference.end)) if reference else None)
+                self._failure_cue(recording, pose)
+                if ended or now >= self.chart_due or (dirty and not self.clock.playing):
+                    # Charts every CHARTS_EVERY frames at most: when many tabs play and
+                    # their frames slow down, their charts slow down with them.
+                    self.chart_due = now + max(CHART_PERIOD, CHARTS_EVERY * self.frames.period())
+                    self._charts(recording, t, now)
             if not self.stats.frames and self.stats.run_clicked:
                 self.stats.first_frame = now - self.stats.run_clicked
+            self._kick_seen(pose, now)
             self.stats.frames.append(now)
-            if ended or now >= self.chart_due or (dirty and not self.clock.playing):
-                self.chart_due = now + CHART_PERIOD
-                self._charts(recording, t, now)
+
+    def _compare(self, run: Run | None) -> None:
+        """The reference table: the reference alone, or beside ``run`` once it has played."""
+        reference = self.reference
+        named = "" if reference is None else describe_run(reference.request)
+        self.reference_panel.show(run, reference.run if reference else None, named)
+
+    def _failure_cue(self, recording: Recording, pose: Pose) -> None:
+        """At the end of a diverged run, the pole turns red and a marker shows where."""
+        run = recording.run
+        if run.status == "diverged" and self.clock.finished:
+            self.scene.show_failure(pose, f"diverged at t = {run.stop_time:.3g} s")
+        else:
+            self.scene.show_failure(None)
+
+    def _kick_seen(self, pose: Pose, now: float) -> None:
+        """Time the first pose of a kicked run that differs from the run it replaced."""
+        before = self.stats.kicked_from
+        if before is None or self.stats.first_kicked_pose is not None:
+            return
+        old = before.pose(min(pose.t, before.end))
+        if abs(old.x - pose.x) > 1e-12 or abs(old.theta - pose.theta) > 1e-12:
+            self.stats.first_kicked_pose = now - self.stats.kick_clicked
 
     def _charts(self, recording: Recording, t: float, now: float) -> None:
         if self.charted is not recording:
             self._chart_run(recording)
-        self.stats.chart_bytes.append(self.charts.show(recording, t))
+        started = time.perf_counter()
+        with self.client.atomic():
+            sent = self.charts.show(recording, t) + self.convergence.show(recording, t)
+        self.stats.chart_seconds.append(time.perf_counter() - started)
+        self.stats.chart_bytes.append(sent)
         self.stats.charts.append(now)
         self.player.time.value = round(t, 6)
         if self.clock.finished:
             self.status.content = outcome.final_outcome(recording.run)
             self.metrics.content = outcome.metrics_line(recording.run)
             self.player.show_paused(False)
+            self._compare(recording.run)
         elif self.clock.playing or self.clock.t > 0:
-            self.status.content = outcome.playing(t, recording.end, not self.clock.playing)
+            slow = self.clock.speed if self.clock.speed < self.speed else None
+            self.status.content = outcome.playing(t, recording.end, not self.clock.playing, slow)
 
-    def _playback(self) -> None:
-        period = 1.0 / FRAME_RATE
-        last = time.perf_counter()
-        while not self.stopped.is_set():
-            start = time.perf_counter()
-            try:
-                self._frame(start - last)
-            except Exception:  # one bad frame must not freeze the tab
-                LOG.exception("a frame of tab %s failed", self.client.client_id)
-            last = start
-            self.wake.wait(max(0.0, period - (time.perf_counter() - start)))
-            self.wake.clear()
+    # Previews ----------------------------------------------------------------------------
 
-    def _previews(self) -> None:
-        while True:
-            self.preview_wanted.wait()
-            if self.stopped.is_set():
-                return
-            self.preview_wanted.clear()
-            try:
-                self._preview()
-            except Exception:  # the next edit asks again
-                LOG.exception("a preview of tab %s failed", self.client.client_id)
-
-    def _preview(self) -> None:
-        """Simulate the current settings and show them in the preview chart."""
+    def _want_preview(self) -> None:
+        """Simulate the current settings for the preview, once the one in progress (if any)
+        has ended: edits meanwhile collapse into one simulation of the latest settings."""
         with self.lock:
-            resolved = self.resolved
-        if resolved is None:
+            if self.stopped.is_set() or self.resolved is None:
+                return
+            if self.previewing is not None:
+                self.preview_again = True
+                return
+            self.preview_again = False
+            try:
+                self.previewing = future = self.submit(Recording.of, self.resolved)
+            except Exception:  # refused for now: the next edit asks again
+                self.preview_text.content = "Preview: the server is busy; edit to retry."
+                return
+        future.add_done_callback(self._previewed)
+
+    def _previewed(self, future: Future[Recording]) -> None:
+        """A preview's simulation has ended (on a worker): show it, then the next one."""
+        with self.lock:
+            self.previewing = None
+            again = self.preview_again
+        if future.cancelled() or self.stopped.is_set():
             return
-        recording = Recording.of(resolved)
+        try:
+            self._preview(future.result())
+        except Exception:  # the next edit asks again
+            LOG.exception("a preview of tab %s failed", self.client.client_id)
+        if again:
+            self._want_preview()
+
+    def _preview(self, recording: Recording) -> None:
+        """Show a simulation of the settings in the preview chart."""
         with self.lock:
             if self.stopped.is_set():
                 return
@@ -325,5 +598,4 @@ class Session:
             self.preview_text.content = outcome.preview_line(recording.run)
             if not self.clock.playing and self.clock.t == 0.0:
                 self._load(recording)  # the 3D view shows where the new settings start
-                self.dirty = True
-        self.wake.set()
+                self._redraw()
