@@ -257,18 +257,27 @@ class Disturbance(Strict):
 
 class Kick(Strict):
     """A short force pulse on the cart: ``force`` for time ≤ t < time + duration, added to
-    the controller's force like the disturbance."""
+    the controller's force like the disturbance (held at its mean over each control period,
+    so its impulse is exactly force·duration)."""
 
+    # strict: a JSON true or false is not a number of seconds or newtons
     time: float = Field(
-        ge=0, le=MAX_DURATION, description="start of the pulse, s; before the run's duration"
+        strict=True,
+        ge=0,
+        le=MAX_DURATION,
+        description="start of the pulse, s; before the run's duration",
     )
     force: float = Field(
+        strict=True,
         ge=-MAX_KICK_FORCE,
         le=MAX_KICK_FORCE,
         description="force on the cart while the pulse acts, N; positive pushes towards +x",
     )
     duration: float = Field(
-        gt=0, le=MAX_KICK_DURATION, description="length of the pulse, s (impulse = force·duration)"
+        strict=True,
+        gt=0,
+        le=MAX_KICK_DURATION,
+        description="length of the pulse, s (impulse = force·duration)",
     )
 
 

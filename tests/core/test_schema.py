@@ -101,6 +101,12 @@ BAD_REQUESTS = [
     ),
     ({"kicks": [{"time": 1.0, "duration": 0.1}]}, ("kicks", 0, "force"), "missing"),
     (
+        {"kicks": [{"time": 1.0, "force": False, "duration": 0.1}]},
+        ("kicks", 0, "force"),
+        "float_type",
+    ),
+    ({"kicks": [{"time": "1", "force": 1.0, "duration": 0.1}]}, ("kicks", 0, "time"), "float_type"),
+    (
         {"kicks": [{"time": 1.0, "force": 1.0, "duration": 0.1, "x": 1}]},
         ("kicks", 0, "x"),
         "extra_forbidden",
