@@ -68,18 +68,18 @@ class Condition(Strict):
     """One Routh–Hurwitz condition ``left > right`` with its values."""
 
     condition: str = Field(description="the inequality, in the gains")
-    left: float
-    right: float
-    holds: bool
+    left: float = Field(description="the left side's value, in the gains' units")
+    right: float = Field(description="the right side's value, in the gains' units")
+    holds: bool = Field(description="left > right")
 
 
 class IdealChain(Strict):
     """(a) The ideal chain's linear limit and its Routh–Hurwitz conditions."""
 
     coefficients: list[float] = Field(description="of s⁴, s³, s², s, 1")
-    conditions: list[Condition]
-    stable: bool
-    meaning: str
+    conditions: list[Condition] = Field(description="the Routh–Hurwitz conditions, in order")
+    stable: bool = Field(description="every condition holds")
+    meaning: str = Field(description="what this part says, in words")
 
 
 class Mode(Strict):
@@ -95,7 +95,9 @@ class Mode(Strict):
 class LinearLimit(Strict):
     """(b) The cart–pole's linear limit (ℓ → ∞, Ĝ = 0) at the set-point, for one plant."""
 
-    plant: Literal["nominal model", "true plant"]
+    plant: Literal["nominal model", "true plant"] = Field(
+        description="which parameters the linearised loop uses"
+    )
     coefficients: list[float] = Field(description="of s⁴, s³, s², s, 1 (closed form), 1/s^k")
     eigenvalues: list[Eigenvalue] = Field(description="roots of the closed form, [re, im], 1/s")
     jacobian_eigenvalues: list[Eigenvalue] = Field(
@@ -106,40 +108,40 @@ class LinearLimit(Strict):
     )
     stable: bool = Field(description="every eigenvalue has Re λ < 0")
     slowest_mode: Mode = Field(description="the eigenvalue with the largest real part")
-    meaning: str
+    meaning: str = Field(description="what this part says, in words")
 
 
 class ProbeRun(Strict):
     """One run of the probe."""
 
-    initial_state: InitialState
-    status: str
-    reason: str | None
+    initial_state: InitialState = Field(description="where the run started (m, m/s, rad, rad/s)")
+    status: str = Field(description="converged, completed or diverged")
+    reason: str | None = Field(description="why it diverged, in words; null otherwise")
     settling_time: float | None = Field(description="s; null if it never settled")
 
 
 class Probe(Strict):
     """(c) Short runs of the real loop from small perturbations of the set-point."""
 
-    ell: int
+    ell: int = Field(description="the ℓ of the probed law")
     perturbation: float = Field(description="added to one state per run, SI units")
     duration: float = Field(description="of each run, s")
-    runs: list[ProbeRun]
+    runs: list[ProbeRun] = Field(description="one run per perturbed state")
     converged: bool = Field(description="every run settled")
-    meaning: str
+    meaning: str = Field(description="what this part says, in words")
 
 
 class GainCheck(Strict):
     """The gain check of one request."""
 
-    ideal_chain: IdealChain
+    ideal_chain: IdealChain = Field(description="(a) the ideal chain's Routh–Hurwitz test")
     linear_limit: LinearLimit = Field(description="the nominal model's closed loop")
     true_plant_linear_limit: LinearLimit | None = Field(
         description="the true plant under the same law; null when the model equals the plant"
     )
-    probe: Probe
+    probe: Probe = Field(description="(c) short runs of the real loop near the set-point")
     verdict: str = Field(description="the linear limit in one line")
-    version: str
+    version: str = Field(description="version of cartpole-ftc that computed this")
 
 
 def check(request: SimulationRequest, executor: Executor | None = None) -> GainCheck:

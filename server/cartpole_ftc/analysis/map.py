@@ -64,7 +64,7 @@ def _default_axes() -> list[MapAxis]:
 class MapSpec(Strict):
     """What to map: a base request, two axes, and what the cells are coloured by."""
 
-    kind: Literal["map"] = "map"
+    kind: Literal["map"] = Field("map", description="a region-of-attraction map job")
     base: dict[str, Any] = Field(
         default_factory=dict, description="a simulation request (a preset name alone will do)"
     )

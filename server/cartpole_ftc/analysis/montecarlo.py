@@ -87,7 +87,7 @@ class Distribution(Strict):
 class MonteCarloSpec(Strict):
     """What to sample: a base request, N samples, a seed and the fields' distributions."""
 
-    kind: Literal["montecarlo"] = "montecarlo"
+    kind: Literal["montecarlo"] = Field("montecarlo", description="a Monte Carlo job")
     base: dict[str, Any] = Field(
         default_factory=dict, description="a simulation request (a preset name alone will do)"
     )

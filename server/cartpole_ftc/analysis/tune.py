@@ -71,7 +71,7 @@ ELL_BOUNDS = (1, 10)
 class TuneSpec(Strict):
     """What to tune, against what, and how long to search (a job of kind ``tune``)."""
 
-    kind: Literal["tune"] = "tune"
+    kind: Literal["tune"] = Field("tune", description="a tuning job")
     base: dict[str, Any] = Field(
         default_factory=lambda: {"preset": "scenario-1"},
         description="the base simulation request (api controller); its gains are the start",

@@ -17,8 +17,8 @@ Status = Literal["queued", "running", "done", "failed", "cancelled", "interrupte
 class JobProgress(BaseModel):
     """Runs done of the total, and time."""
 
-    done: int
-    total: int
+    done: int = Field(description="runs finished")
+    total: int = Field(description="runs in the job")
     fraction: float = Field(description="done / total, 0 to 1")
     elapsed: float = Field(description="seconds the job has run")
     eta: float | None = Field(description="seconds still to go at the rate so far; null if unknown")
@@ -27,10 +27,10 @@ class JobProgress(BaseModel):
 class JobInfo(BaseModel):
     """One job, without its result."""
 
-    id: str
-    kind: str
-    status: Status
-    progress: JobProgress
+    id: str = Field(description="the job's id, as in /api/jobs/{id}")
+    kind: str = Field(description="batch, map, montecarlo or tune")
+    status: Status = Field(description="queued, running, done, failed, cancelled or interrupted")
+    progress: JobProgress = Field(description="runs done of the total, elapsed time and ETA")
     created: float = Field(description="when it was submitted, Unix time (s)")
     error: str | None = Field(description="why it failed or was interrupted")
     urls: dict[str, str] = Field(description="'self': this job; 'events': its progress websocket")

@@ -42,7 +42,7 @@ class Work(Protocol):
 class BatchJob(BatchRequest):
     """``POST /api/batch``'s body as a background job."""
 
-    kind: Literal["batch"] = "batch"
+    kind: Literal["batch"] = Field("batch", description="a batch job")
 
     def prepare(self, limits: Settings) -> BatchWork:
         """Every run validated and the batch's cost checked."""

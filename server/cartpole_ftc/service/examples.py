@@ -69,3 +69,54 @@ BATCH: dict[str, Example] = {
         },
     },
 }
+
+GAINS: dict[str, Example] = {
+    "paper-gains": {
+        "summary": "the printed gains β = (13, 12, 11, 20): why they fail",
+        "value": {"preset": "paper-gains"},
+    },
+    "scenario-1": {
+        "summary": "the default gains β = (0.65, 0.23, 1.26, 97)",
+        "value": {"preset": "scenario-1"},
+    },
+    "ideal-chain-only": {
+        "summary": "gains that pass the ideal chain's test but not the cart–pole's, at ℓ = 5",
+        "value": {"controller": {"beta": [1, 1, 3, 20], "ell": 5}},
+    },
+}
+
+JOBS: dict[str, Example] = {
+    "batch": {
+        "summary": "a batch in the background: the grid of POST /api/batch",
+        "value": {"kind": "batch", **_GRID},
+    },
+    "map": {
+        "summary": "a small region-of-attraction map: 5 × 5 initial states, 10 s each",
+        "value": {
+            "kind": "map",
+            "base": {"preset": "scenario-1", "duration": 10},
+            "axes": [
+                {"path": "initial_state.x", "from": -2, "to": 2, "steps": 5},
+                {"path": "initial_state.theta", "from": -1, "to": 1, "steps": 5},
+            ],
+        },
+    },
+    "montecarlo": {
+        "summary": "Monte Carlo: 20 runs with the cart's mass ±20 %",
+        "value": {
+            "kind": "montecarlo",
+            "base": {"preset": "scenario-1", "duration": 20},
+            "samples": 20,
+            "vary": {
+                "plant.cart_mass": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True}
+            },
+        },
+    },
+}
+
+JOB_ID: dict[str, Example] = {
+    "an id": {
+        "summary": "the id that POST /api/jobs answered (this one exists on no server)",
+        "value": "0123456789abcdef0123456789abcdef",
+    },
+}

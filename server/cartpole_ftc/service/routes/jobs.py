@@ -8,29 +8,41 @@ from fastapi import (
     APIRouter,
     Body,
     HTTPException,
+    Path,
     Request,
     Response,
     WebSocket,
     WebSocketDisconnect,
 )
+from pydantic import Field
 
 from cartpole_ftc.jobs.info import JobInfo
 from cartpole_ftc.jobs.specs import JobSpec
+from cartpole_ftc.service import examples
 from cartpole_ftc.service.deps import Background
 from cartpole_ftc.service.openapi import BUSY, NOT_FOUND, TOO_LARGE
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
+
+JobId = Annotated[str, Path(description="the job's id", openapi_examples=examples.JOB_ID)]
 
 
 class JobAnswer(JobInfo):
     """A job's report and, once it is done, its result (a BatchResult, MapResult,
     MonteCarloResult or TuneResult, by kind)."""
 
-    result: dict[str, Any] | None
+    result: dict[str, Any] | None = Field(
+        description="once done: the result of its kind (BatchResult, MapResult, "
+        "MonteCarloResult, TuneResult); null before"
+    )
 
 
 @router.post("", status_code=202, response_model=JobInfo, responses={**BUSY, **TOO_LARGE})
-async def submit(body: Annotated[JobSpec, Body()], jobs: Background, request: Request) -> JobInfo:
+async def submit(
+    body: Annotated[JobSpec, Body(openapi_examples=examples.JOBS)],
+    jobs: Background,
+    request: Request,
+) -> JobInfo:
     """Validate a job and queue it; its ``urls`` say where to follow it."""
     client = request.client.host if request.client else ""
     return await jobs.submit(body, client)
@@ -43,13 +55,13 @@ async def listing(jobs: Background) -> list[JobInfo]:
 
 
 @router.get("/{job_id}", response_model=JobAnswer, responses=NOT_FOUND)
-async def report(job_id: str, jobs: Background) -> Response:
+async def report(job_id: JobId, jobs: Background) -> Response:
     """Status, progress and, when done, the result."""
     return Response(jobs.answer(job_id), media_type="application/json")
 
 
 @router.delete("/{job_id}", response_model=JobInfo, responses=NOT_FOUND)
-async def cancel(job_id: str, jobs: Background) -> JobInfo:
+async def cancel(job_id: JobId, jobs: Background) -> JobInfo:
     """Cancel the job (its CPU work stops within half a second)."""
     return jobs.cancel(job_id)
 
