@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
+from functools import partial
 from typing import Annotated, Any
 
 from pydantic import Field, StringConstraints, ValidationError, model_validator
 
+from cartpole_ftc import executors
 from cartpole_ftc.bounds import MAX_FIELD_PATH, at_most
 from cartpole_ftc.field_paths import unknown_path_message
 from cartpole_ftc.merge import deep_merge, set_path
@@ -27,10 +30,16 @@ from cartpole_ftc.schema import (
     Trajectory,
     field_error,
 )
-from cartpole_ftc.settings import get_settings
+from cartpole_ftc.settings import Settings, get_settings
 from cartpole_ftc.simulator import run
 
 MAX_BATCH_RUNS = get_settings().max_batch_runs
+
+# Control periods per chunk: about 50 ms of one core, short enough for other work to
+# interleave with a long batch and for a cancel to take hold, long enough that handing
+# chunks over (to a thread or a cluster) costs nothing.
+CHUNK_STEPS = 250_000
+CHUNK_SAMPLES = 10_000  # returned samples per chunk: ~2 MB of JSON, ~20 ms to encode
 # A request has about 40 settable numbers (beta and q count 4 each): a run's overrides, a
 # base or a grid naming more keys than this is not a real variation of one request.
 MAX_OVERRIDES = 64
@@ -41,6 +50,7 @@ Overrides = dict[str, Any]
 BoundedOverrides = Annotated[
     dict[FieldPath, Any], at_most(MAX_OVERRIDES, "too_many_overrides", "fields overridden")
 ]
+Planned = list[tuple[Overrides, SimulationRequest]]
 
 
 class BatchRequest(Strict):
@@ -67,9 +77,10 @@ class BatchRequest(Strict):
         description="field path → values, e.g. {'controller.beta[0]': [0.5, 0.65]}; "
         "the runs are the cartesian product",
     )
-    # strict: 0 or "yes" is a mistake, not a boolean
     include_trajectories: bool = Field(
-        False, strict=True, description="return each run's trajectory too"
+        False,
+        strict=True,  # true or false only: 0, 1 or "yes" is a mistake, not a boolean
+        description="return each run's trajectory too",
     )
 
     @model_validator(mode="after")
@@ -100,19 +111,21 @@ class BatchRequest(Strict):
             for values in itertools.product(*self.grid.values()):
                 yield dict(zip(paths, values, strict=True))
 
-    def expand(self) -> list[tuple[Overrides, SimulationRequest]]:
-        """Validate every run; errors are located as ``base…``, ``runs[i]…`` or ``grid…``.
+    def expand(self, start: int = 0, stop: int | None = None) -> Planned:
+        """Validate every run (or those of index ``start`` to ``stop``, so that a long batch
+        can be planned a slice at a time); errors are located as ``base…``, ``runs[i]…`` or
+        ``grid…``.
 
         A run that names a ``preset`` starts from the base with that preset instead of the
         base's (the base's other fields, then the run's, over it)."""
         starts = {_BASE_PRESET: _validated(self.base, ("base",)).model_dump()}
         planned, errors = [], []
-        for index, overrides in enumerate(self.overrides()):
+        for index, overrides in itertools.islice(enumerate(self.overrides()), start, stop):
             where = ("runs", index) if index < len(self.runs or ()) else ("grid", index)
             try:
-                start = self._start(starts, overrides)
+                origin = self._start(starts, overrides)
                 rest = {key: value for key, value in overrides.items() if key != "preset"}
-                planned.append((overrides, resolve(apply_overrides(start, rest))))
+                planned.append((overrides, resolve(apply_overrides(origin, rest))))
             except ValidationError as error:
                 errors += [_relocated(e, where) for e in error.errors()]
             if len(errors) >= 20:  # enough to act on; the rest would only repeat
@@ -125,9 +138,8 @@ class BatchRequest(Strict):
         """The resolved request a run's overrides are laid over: the base, or the base with
         the run's preset in place of its own (one per preset name, kept in ``starts``)."""
         name = overrides.get("preset", _BASE_PRESET)
-        if name is not _BASE_PRESET and not isinstance(
-            name, str | None
-        ):  # not a preset name: let validation say so
+        if name is not _BASE_PRESET and not isinstance(name, str | None):
+            # not a preset name: validation says so, located at the run
             return resolve({**self.base, "preset": name}).model_dump()
         if name not in starts:
             starts[name] = resolve({**self.base, "preset": name}).model_dump()
@@ -161,10 +173,10 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
     merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
     for path, value in overrides.items():
         if _is_path(path):
-            unknown = unknown_path_message(path, SimulationRequest)
-            if unknown is not None:
-                raise _path_error(path, value, unknown)
-            try:
+            try:  # a malformed path ("[", "a..b") is refused like an unknown one
+                unknown = unknown_path_message(path, SimulationRequest)
+                if unknown is not None:
+                    raise ValueError(unknown)
                 set_path(merged, path, value)
             except ValueError as error:
                 raise _path_error(path, value, str(error)) from None
@@ -186,22 +198,96 @@ def evaluate_planned(
     executor: Executor | None = None,
 ) -> list[RunSummary]:
     """Run already-validated runs; used when validation happened elsewhere."""
-
-    def one(item: tuple[Overrides, SimulationRequest]) -> RunSummary:
-        overrides, request = item
-        outcome = run(request)
-        return RunSummary.model_construct(
-            overrides=overrides,
-            status=outcome.status,
-            reason=outcome.reason,
-            metrics=metrics_of(outcome),
-            trajectory=trajectory_of(outcome.samples) if batch.include_trajectories else None,
-        )
-
+    one = partial(summarise, include_trajectory=batch.include_trajectories)
     if executor is not None:
         return list(executor.map(one, planned))
     with ThreadPoolExecutor(workers or get_settings().workers) as pool:
         return list(pool.map(one, planned))
+
+
+def summarise(item: tuple[Overrides, SimulationRequest], include_trajectory: bool) -> RunSummary:
+    """Run one planned run and summarise it."""
+    overrides, request = item
+    outcome = run(request)
+    return RunSummary.model_construct(
+        overrides=overrides,
+        status=outcome.status,
+        reason=outcome.reason,
+        metrics=metrics_of(outcome),
+        trajectory=trajectory_of(outcome.samples) if include_trajectory else None,
+    )
+
+
+def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
+    """Raise ValidationError if the runs, together, are more work than a batch may be."""
+    steps = sum(request.control_steps for _, request in planned)
+    if steps > limits.max_batch_steps:
+        _refuse(
+            "grid" if batch.grid else "runs",
+            "too_many_steps",
+            f"the runs add up to {steps} control steps; a batch may have at most "
+            f"{limits.max_batch_steps} (fewer runs, shorter durations or a longer control_period)",
+            steps,
+        )
+    if batch.include_trajectories:
+        samples = sum(samples_of(request) for _, request in planned)
+        if samples > limits.max_batch_samples:
+            _refuse(
+                "include_trajectories",
+                "too_many_samples",
+                f"the trajectories would hold {samples} samples; a batch may return at most "
+                f"{limits.max_batch_samples} (fewer runs or a longer output_period)",
+                samples,
+            )
+
+
+def chunks(
+    planned: Planned, steps: int = CHUNK_STEPS, samples: int | None = None
+) -> Iterator[Planned]:
+    """Consecutive runs grouped into chunks of at least ``steps`` control periods, or of
+    ``samples`` output samples when given (the last may hold fewer)."""
+    chunk: Planned = []
+    total, returned = 0, 0
+    for item in planned:
+        chunk.append(item)
+        total += item[1].control_steps
+        returned += samples_of(item[1])
+        if total >= steps or (samples is not None and returned >= samples):
+            yield chunk
+            chunk, total, returned = [], 0, 0
+    if chunk:
+        yield chunk
+
+
+def samples_of(request: SimulationRequest) -> int:
+    """Output samples of one run's trajectory."""
+    return math.ceil(request.control_steps / request.steps_per_output) + 1
+
+
+def evaluate_chunk(chunk: Planned, include_trajectories: bool = False) -> list[RunSummary]:
+    """Run one chunk on the calling thread (module-level and given only the chunk, so it is
+    cheap to send to a cluster)."""
+    return [summarise(item, include_trajectories) for item in chunk]
+
+
+def evaluate_on(
+    executor: executors.Executor,
+    planned: Planned,
+    batch: BatchRequest,
+    *,
+    on_runs: Callable[[int], None] | None = None,
+    cancel: threading.Event | None = None,
+) -> list[RunSummary]:
+    """Run planned runs in chunks on an executor of :mod:`cartpole_ftc.executors`;
+    ``on_runs(n)`` is told each time n more runs have finished. Raises CancelledError."""
+
+    def finished(_: int, part: object) -> None:
+        if on_runs is not None:
+            on_runs(len(part))  # type: ignore[arg-type]
+
+    evaluate = partial(evaluate_chunk, include_trajectories=batch.include_trajectories)
+    parts = executor.map(evaluate, list(chunks(planned)), on_done=finished, cancel=cancel)
+    return [summary for part in parts for summary in part]
 
 
 def _is_path(key: str) -> bool:
@@ -219,6 +305,12 @@ def _validated(data: dict[str, Any], where: tuple[str | int, ...]) -> Simulation
 
 def _relocated(error: Any, prefix: tuple[str | int, ...]) -> Any:
     return field_error(prefix + tuple(error["loc"]), error["type"], error["msg"], error["input"])
+
+
+def _refuse(field: str, kind: str, message: str, value: Any) -> None:
+    raise ValidationError.from_exception_data(
+        "BatchRequest", [field_error((field,), kind, message, value)]
+    )
 
 
 def _path_error(path: str, value: Any, message: str) -> ValidationError:

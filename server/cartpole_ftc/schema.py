@@ -73,15 +73,21 @@ def _preset_overrides(name: Any) -> dict[str, Any]:
 
 def booleans_as_numbers(data: Any, fields: dict[str, Any]) -> list[InitErrorDetails]:
     """Errors for true/false given to a field (or an item of a list field) that is not a
-    boolean."""
+    boolean, and for anything but true/false given to one that is."""
     if not isinstance(data, dict):
         return []
     errors = []
     for name, value in data.items():
         field = fields.get(name)
-        if field is None or field.annotation is bool:
+        if field is None:
             continue
-        items = enumerate(value) if isinstance(value, list) else [(None, value)]
+        if field.annotation is bool:  # pydantic reads 0, 1 and "yes" as booleans
+            if not isinstance(value, bool):
+                errors.append(field_error((name,), "bool_type", "true or false is expected", value))
+            continue
+        # A long list is refused by its own bound; scanning it here would cost its length.
+        short = isinstance(value, list) and len(value) <= MAX_ERRORS
+        items = enumerate(value) if short else [(None, value)]
         for index, item in items:
             if isinstance(item, bool):
                 loc = (name,) if index is None else (name, index)

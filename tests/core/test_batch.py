@@ -136,3 +136,11 @@ def test_include_trajectories_takes_only_true_or_false(value):
         BatchRequest(runs=[{}], include_trajectories=value)
     assert caught.value.errors()[0]["loc"] == ("include_trajectories",)
     assert BatchRequest(runs=[{}], include_trajectories=True).include_trajectories
+
+
+@pytest.mark.parametrize("path", ["[", "a..b", "controller.beta[x]"])
+def test_a_malformed_field_path_is_refused_naming_it(path):
+    with pytest.raises(ValidationError) as caught:
+        BatchRequest(runs=[{path: 1}]).expand()
+    (error,) = caught.value.errors()
+    assert error["loc"] == ("runs", 0, path) and path in error["msg"]

@@ -1,7 +1,9 @@
 """Requests for the "Try it out" of ``/docs``: real ones, each answered 200 as it stands.
 
 FastAPI's ``openapi_examples``: Swagger UI offers them in a menu and fills in the first, so
-Execute works out of the box. They are what a student would send first.
+Execute works out of the box. They are what a student would send first. The long runs
+return a sample every 0.1 s (401 rows, not 4,001): Swagger UI renders an answer of
+half a megabyte slowly.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ SIMULATE: dict[str, Example] = {
     "scenario-1": {
         "summary": "scenario-1: the chapter's plant from x0 = [1, 0, π/3, 0]",
         "description": "Converges: settles within 1e-3 at t ≈ 15.1 s.",
-        "value": {"preset": "scenario-1"},
+        "value": {"preset": "scenario-1", "output_period": 0.1},
     },
     "paper-gains-limited": {
         "summary": "the printed gains with an override: a 100 N actuator limit",
@@ -23,7 +25,7 @@ SIMULATE: dict[str, Example] = {
     },
     "scenario-2-faster-adaptation": {
         "summary": "scenario-2 (a sine disturbance for 20 s ≤ t < 35 s) with γ = 2",
-        "value": {"preset": "scenario-2", "controller": {"gamma": 2}},
+        "value": {"preset": "scenario-2", "controller": {"gamma": 2}, "output_period": 0.1},
     },
     "lqr-short": {
         "summary": "the LQR baseline for 10 s",
@@ -65,5 +67,56 @@ BATCH: dict[str, Example] = {
             "runs": [{}, {"controller": {"ell": 2}}],
             "include_trajectories": True,
         },
+    },
+}
+
+GAINS: dict[str, Example] = {
+    "paper-gains": {
+        "summary": "the printed gains β = (13, 12, 11, 20): why they fail",
+        "value": {"preset": "paper-gains"},
+    },
+    "scenario-1": {
+        "summary": "the default gains β = (0.65, 0.23, 1.26, 97)",
+        "value": {"preset": "scenario-1"},
+    },
+    "ideal-chain-only": {
+        "summary": "gains that pass the ideal chain's test but not the cart–pole's, at ℓ = 5",
+        "value": {"controller": {"beta": [1, 1, 3, 20], "ell": 5}},
+    },
+}
+
+JOBS: dict[str, Example] = {
+    "batch": {
+        "summary": "a batch in the background: the grid of POST /api/batch",
+        "value": {"kind": "batch", **_GRID},
+    },
+    "map": {
+        "summary": "a small region-of-attraction map: 5 × 5 initial states, 10 s each",
+        "value": {
+            "kind": "map",
+            "base": {"preset": "scenario-1", "duration": 10},
+            "axes": [
+                {"path": "initial_state.x", "from": -2, "to": 2, "steps": 5},
+                {"path": "initial_state.theta", "from": -1, "to": 1, "steps": 5},
+            ],
+        },
+    },
+    "montecarlo": {
+        "summary": "Monte Carlo: 20 runs with the cart's mass ±20 %",
+        "value": {
+            "kind": "montecarlo",
+            "base": {"preset": "scenario-1", "duration": 20},
+            "samples": 20,
+            "vary": {
+                "plant.cart_mass": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True}
+            },
+        },
+    },
+}
+
+JOB_ID: dict[str, Example] = {
+    "an id": {
+        "summary": "the id that POST /api/jobs answered (this one exists on no server)",
+        "value": "0123456789abcdef0123456789abcdef",
     },
 }

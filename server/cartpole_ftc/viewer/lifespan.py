@@ -23,6 +23,7 @@ import viser
 from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
+from cartpole_ftc.service.background import JobService
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.address import css_width
 from cartpole_ftc.viewer.capacity import Capacity
@@ -54,10 +55,17 @@ Workers = Callable[[str], Submit]  # a tab's client address → its way onto the
 class Sessions:
     """The open tabs of one viser server, by client id."""
 
-    def __init__(self, server: viser.ViserServer, frames: FrameScheduler, workers: Workers) -> None:
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        frames: FrameScheduler,
+        workers: Workers,
+        jobs: JobService | None = None,
+    ) -> None:
         self.server = server
         self.frames = frames
         self.workers = workers
+        self.jobs = jobs  # the app's background jobs, for the Map and Robustness panels
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
         self.building: dict[int, Future] = {}  # tabs whose page is queued or being built
@@ -81,6 +89,7 @@ class Sessions:
             self.workers(headers.get(FORWARDED_FOR, "unknown")),
             headers.get(FORWARDED_PAGE, ""),
             css_width(headers.get(FORWARDED_WIDTH)),
+            jobs=self.jobs,
         )
         with self.lock:
             self.building.pop(client.client_id, None)
@@ -164,7 +173,7 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     server = await asyncio.to_thread(start_viser)
     settings = app.state.settings
     frames = FrameScheduler(settings.frame_rate, settings.frame_budget)
-    sessions = Sessions(server, frames, page_workers(app))
+    sessions = Sessions(server, frames, page_workers(app), getattr(app.state, "background", None))
     app.state.viser = server
     app.state.frames = frames
     app.state.capacity = Capacity(settings.max_tabs)
