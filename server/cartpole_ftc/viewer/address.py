@@ -54,6 +54,11 @@ def requested(address: str) -> dict[str, Any] | None:
     return {"preset": preset} if preset in PRESETS else None
 
 
+def from_cookie(cookie: str | None) -> str:
+    """The page's address as ``web/page.js`` put it in its cookie (URI-encoded once more)."""
+    return unquote(cookie or "")
+
+
 def css_width(cookie: str | None) -> int:
     """The browser's window width in CSS pixels from its cookie; 0 when unknown."""
     try:

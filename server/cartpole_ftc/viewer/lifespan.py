@@ -24,7 +24,7 @@ from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
-from cartpole_ftc.viewer.address import css_width
+from cartpole_ftc.viewer.address import css_width, from_cookie
 from cartpole_ftc.viewer.capacity import Capacity
 from cartpole_ftc.viewer.events import LANES, close_lane
 from cartpole_ftc.viewer.frames import FrameScheduler
@@ -79,7 +79,7 @@ class Sessions:
             origin_of(headers),
             self.frames,
             self.workers(headers.get(FORWARDED_FOR, "unknown")),
-            headers.get(FORWARDED_PAGE, ""),
+            from_cookie(headers.get(FORWARDED_PAGE)),
             css_width(headers.get(FORWARDED_WIDTH)),
         )
         with self.lock:

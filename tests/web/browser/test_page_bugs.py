@@ -7,6 +7,7 @@ import json
 import re
 from urllib.parse import unquote
 
+import pytest
 from playwright.sync_api import expect
 
 from cartpole_ftc.viewer.scene import PHONE_CAMERA
@@ -38,7 +39,7 @@ def test_a_phone_at_device_pixel_ratio_3_gets_the_phone_camera(app, browser, ser
         page.wait_for_timeout(500)
         newest = max(app.state.viewer_sessions.open.values(), key=lambda s: s.client.client_id)
         assert newest.css_width == PHONE["width"]
-        assert tuple(newest.client.camera.position) == PHONE_CAMERA[0]
+        assert tuple(newest.client.camera.position) == pytest.approx(PHONE_CAMERA[0])
     finally:
         context.close()
 
@@ -81,7 +82,8 @@ def test_letters_in_a_number_input_are_marked_invalid_not_taken_as_zero(tab):
     page = tab.page
     field = number_input(page, "β1")
     field.click()
-    field.press_sequentially("abc")
+    field.press("Control+a")
+    field.press_sequentially("abc")  # the letters are dropped as typed: the field is empty
     field.press("Tab")
     expect(field).to_have_attribute("aria-invalid", "true")
     field.fill("0.65")
@@ -116,6 +118,7 @@ def test_the_address_holds_the_request_and_a_reload_or_link_restores_it(browser,
 def test_space_runs_and_pauses_r_resets_and_typing_is_left_alone(tab):
     page = tab.page
     play_fast(page)
+    page.mouse.click(600, 650)  # into the 3D view: the Speed menu keeps the focus otherwise
     body = page.locator("body")
     body.press(" ")
     expect(page.locator("p").filter(has_text=re.compile("Outcome: running"))).to_be_visible()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from urllib.parse import quote
 
-from cartpole_ftc.viewer.address import css_width, fragment, link, requested
+from cartpole_ftc.viewer.address import css_width, fragment, from_cookie, link, requested
 
 
 def test_a_request_round_trips_through_the_fragment_even_percent_encoded():
@@ -21,6 +21,15 @@ def test_the_fragment_is_compact_json():
 def test_a_query_names_a_preset_and_the_fragment_wins_over_it():
     assert requested("?preset=paper-gains") == {"preset": "paper-gains"}
     assert requested('?preset=paper-gains#{"preset":"scenario-2"}') == {"preset": "scenario-2"}
+
+
+def test_the_cookie_is_the_browser_s_address_encoded_once_more():
+    # location.hash keeps JSON's quotes percent-encoded; page.js encodes the whole again
+    address = "?preset=x" + quote('#{"preset":"paper-gains"}', safe="#{}:,")
+    cookie = quote(address, safe="")
+    assert from_cookie(cookie) == address
+    assert requested(from_cookie(cookie)) == {"preset": "paper-gains"}
+    assert from_cookie(None) == ""
 
 
 def test_addresses_that_name_nothing_readable_give_none():
