@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from playwright.sync_api import expect
 
 from cartpole_ftc.results import resolve
@@ -28,7 +29,7 @@ def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(ta
     expect(page.locator("p").filter(has_text="2 kicks in this run")).to_be_visible()
     expect(page.get_by_role("button", name="Clear kicks")).to_be_visible()
     d = chart(page, "Disturbance and kicks")
-    assert max(v for v in d["data"][1] if present(v)) == 20.0
+    assert max(v for v in d["data"][1] if present(v)) == pytest.approx(20.0)
     play_fast(page)
     line = outcome(page)
     request = json.loads(page.get_by_test_id("request").input_value())
@@ -54,7 +55,7 @@ def test_a_kick_while_paused_resimulates_at_that_instant_and_plays_on(tab):
 def test_arrows_typed_into_an_input_do_not_kick(tab):
     page = tab.page
     page.get_by_role("button", name="Run").click()
-    field = number_input(page, "x(0)")
+    field = number_input(page, "β1")
     field.click()
     field.press("ArrowRight")
     field.press("ArrowLeft")

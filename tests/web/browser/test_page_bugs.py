@@ -128,7 +128,7 @@ def test_space_runs_and_pauses_r_resets_and_typing_is_left_alone(tab):
     expect(page.get_by_role("button", name="Pause")).to_be_visible()
     body.press("r")
     expect(page.locator("p").filter(has_text="press Run")).to_be_visible()
-    field = number_input(page, "x(0)")
+    field = number_input(page, "β1")
     field.click()
     field.press(" ")
     page.wait_for_timeout(400)
