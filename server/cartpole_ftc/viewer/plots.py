@@ -69,6 +69,20 @@ def _external(recording: Recording) -> np.ndarray:
     return recording.disturbance
 
 
+def settled_change(recording: Recording) -> np.ndarray:
+    """Ĝ − Ĝ(t_s) in mN from the settling time t_s on (NaN before it, and throughout a run
+    that never settled): on its own axis, the 8e-5 N that a 1 N disturbance adds to Ĝ
+    after a transient of 0.2 N shows."""
+    change = np.full(len(recording.t), np.nan)
+    settled = recording.run.settling_time
+    if settled is None:
+        return change
+    g_hat = recording.column("g_hat")
+    start = min(int(np.searchsorted(recording.t, settled)), len(recording.t) - 1)
+    change[start:] = (g_hat[start:] - g_hat[start]) * 1e3
+    return change
+
+
 X_THETA = Chart(
     "Cart position x and pole angle θ",
     (
@@ -106,9 +120,12 @@ CHARTS = (
         (("N", "d (N)"),),
     ),
     Chart(
-        "Adaptive gain Ĝ (8.65), on its own range",
-        (Line("g_hat", "Ĝ (N)", "#2f9e44", "N"),),
-        (("N", "Ĝ (N)"),),
+        "Adaptive gain Ĝ (8.65) and its change once settled",
+        (
+            Line("g_hat", "Ĝ (N)", "#2f9e44", "N"),
+            Line("g_change", "ΔĜ (mN)", "#087f5b", "mN", derive=settled_change, width=1.0),
+        ),
+        (("N", "Ĝ (N)"), ("mN", "ΔĜ (mN)")),
     ),
 )
 PREVIEW = Chart(

@@ -25,8 +25,10 @@ def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
     assert d["labels"][1:] == ["d (N)"]
     assert d["scales"]["N"]["max"] < 5  # 1 N is not drawn on an axis scaled for 130 N
     g = chart(page, "Adaptive gain")
-    span = g["scales"]["N"]["max"] - g["scales"]["N"]["min"]
-    assert span < 1e-3  # Ĝ moves by 8e-5 N and fills its axis
+    assert g["labels"][1:] == ["Ĝ (N)", "ΔĜ (mN)"]
+    span = g["scales"]["mN"]["max"] - g["scales"]["mN"]["min"]
+    rise = max(v for v in g["data"][2] if present(v))
+    assert rise > 0.05 and rise > span / 2  # Ĝ moves by 8e-5 N and fills its own axis
     xt = chart(page, "Cart position x")
     for key in ("m", "rad"):
         assert xt["scales"][key]["min"] == -xt["scales"][key]["max"]

@@ -21,6 +21,7 @@ from cartpole_ftc.viewer.plots import (
     prefix_data,
     scales_and_axes,
     series_of,
+    settled_change,
     time_scale,
 )
 from cartpole_ftc.viewer.recording import Recording
@@ -144,3 +145,18 @@ def test_prefix_data_is_chart_data():
         fast = prefix_data(recording, prefixes, rows)
         slow = chart_data(recording, values, rows, width)
         assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(fast, slow, strict=True))
+
+
+def test_g_hat_s_change_once_settled_is_drawn_in_millinewtons_on_its_own_axis():
+    recording = Recording.of(resolve({"preset": "scenario-2"}))
+    change = settled_change(recording)
+    start = int(np.searchsorted(recording.t, recording.run.settling_time))
+    assert np.isnan(change[:start]).all() and change[start] == 0.0
+    g_hat = recording.column("g_hat")
+    assert change[-1] == pytest.approx((g_hat[-1] - g_hat[start]) * 1e3)
+    assert 0.05 < change[-1] < 0.1  # 0.21885 → 0.21893 N under the 1 N disturbance
+    chart = CHARTS[-1]
+    _, g_axis = axis_ticks(chart, chart_values(recording, chart))
+    assert g_axis.high - g_axis.low < 0.2
+    never = Recording.of(resolve({"preset": "scenario-1", "duration": 2.0}))
+    assert np.isnan(settled_change(never)).all()
