@@ -1,9 +1,14 @@
-"""Benchmark of the analyses: ``python -m cartpole_ftc.analysis.bench [--no-dask]``.
+"""Benchmark of the tuner: ``python -m cartpole_ftc.analysis.bench [--budget N] [--seed S]``.
 
-Prints the time of a 100 × 100 region-of-attraction map of scenario-1 (duration 20 s) on the
-local pool [goal ≤ 30 s on 2 cores], of a 1,000-sample Monte Carlo, how long a cancel takes
-to stop a running map [goal ≤ 0.5 s], and the same Monte Carlo on a Dask LocalCluster of
-two single-threaded worker processes, with its overhead against the local pool.
+From the default gains, with the default cases (the 8 corners of ±20 % on M, m, l, the
+chapter's initial state) and a budget of 3,000 runs, it reports the worst-case settling time
+of the start and of the tuned gains over the corners, their peak |u| and max |x| against the
+limits (300 N, 10 m), the runs spent, the wall time and the CPU time of all threads, and the
+goal (worst case ≤ 7.0 s in ≤ 60 s on 2 cores). Then it starts the same search again,
+cancels it after one second and measures how long the work takes to stop.
+
+Wall time depends on what else runs on the machine; the CPU time does much less, and CPU
+time / workers is what the wall time would be on otherwise idle cores.
 """
 
 from __future__ import annotations
@@ -13,121 +18,84 @@ import os
 import threading
 import time
 
-from cartpole_ftc.analysis.map import MapSpec, run_map
-from cartpole_ftc.analysis.montecarlo import MonteCarloSpec, run_montecarlo
-from cartpole_ftc.executors import CancelledError, Executor, LocalExecutor
-from cartpole_ftc.settings import Settings
+from cartpole_ftc.analysis.tune import TuneResult, TuneSpec, tune
+from cartpole_ftc.executors import CancelledError, LocalExecutor
+from cartpole_ftc.settings import get_settings
 
-WORKERS = 2
-MAP = {
-    "base": {"preset": "scenario-1", "duration": 20.0},
-    "axes": [
-        {"path": "initial_state.x", "from": -3.0, "to": 3.0, "steps": 100},
-        {"path": "initial_state.theta", "from": -1.4, "to": 1.4, "steps": 100},
-    ],
-}
-MONTECARLO = {
-    "base": {
-        "preset": "scenario-1",
-        "duration": 20.0,
-        "disturbance": {"kind": "sine", "t_start": 0.0},
-    },
-    "samples": 1000,
-    "seed": 1,
-    "vary": {
-        "plant.cart_mass": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True},
-        "plant.pole_mass": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True},
-        "plant.pole_length": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True},
-        "disturbance.amplitude": {"dist": "uniform", "low": 0.0, "high": 5.0},
-        "disturbance.frequency": {"dist": "uniform", "low": 0.5, "high": 5.0},
-    },
-}
+GOAL_SETTLING = 7.0  # s, worst case over the corners
+GOAL_SECONDS = 60.0  # s on 2 cores
 
 
-def timed_map(executor: Executor) -> tuple[float, str]:
-    """Seconds for the 100 × 100 map, and its counts."""
-    started = time.perf_counter()
-    result = run_map(MapSpec.model_validate(MAP), executor, Settings())
-    return time.perf_counter() - started, str(result.counts)
-
-
-def timed_montecarlo(executor: Executor) -> tuple[float, str]:
-    """Seconds for the 1,000-sample Monte Carlo, and its success rate."""
-    started = time.perf_counter()
-    result = run_montecarlo(MonteCarloSpec.model_validate(MONTECARLO), executor, Settings())
-    low, high = result.success_interval
-    return (
-        time.perf_counter() - started,
-        f"success {result.success_rate:.3f} [{low:.3f}, {high:.3f}]",
-    )
-
-
-def cancel_latency(executor: Executor, after: float = 1.0) -> float:
-    """Seconds from setting the cancel flag of a running map until the map has stopped."""
-    cancel = threading.Event()
-    asked: list[float] = []
-
-    def stop() -> None:
-        asked.append(time.perf_counter())
-        cancel.set()
-
-    threading.Timer(after, stop).start()
+def timed_tune(spec: TuneSpec, workers: int) -> tuple[TuneResult, float, float]:
+    """(result, wall s, CPU s of the whole process) of one search."""
+    executor = LocalExecutor(workers)
+    wall, cpu = time.perf_counter(), time.process_time()
     try:
-        run_map(MapSpec.model_validate(MAP), executor, Settings(), cancel=cancel)
-    except CancelledError:
-        return time.perf_counter() - asked[0]
-    raise RuntimeError("the map finished before it was cancelled")
+        result = tune(spec, executor)
+    finally:
+        executor.close()
+    return result, time.perf_counter() - wall, time.process_time() - cpu
+
+
+def cancel_latency(spec: TuneSpec, workers: int, after: float = 1.0) -> float:
+    """Seconds from setting the cancel flag until the search has stopped all its work."""
+    cancel = threading.Event()
+    executor = LocalExecutor(workers)
+    stopped: list[float] = []
+
+    def search() -> None:
+        try:
+            tune(spec, executor, cancel=cancel)
+        except CancelledError:
+            stopped.append(time.perf_counter())
+
+    thread = threading.Thread(target=search)
+    thread.start()
+    time.sleep(after)
+    asked = time.perf_counter()
+    cancel.set()
+    thread.join()
+    executor.close()
+    return (stopped[0] if stopped else time.perf_counter()) - asked
+
+
+def report(result: TuneResult, spec: TuneSpec, wall: float, cpu: float, workers: int) -> list[str]:
+    """The benchmark's lines for one search."""
+    worst_u = max(c.metrics.peak_force for c in result.cases)
+    worst_x = max(c.metrics.max_cart_excursion for c in result.cases)
+    objective = result.objective
+    reached = objective is not None and objective <= GOAL_SETTLING
+    return [
+        f"start (default gains): worst-case settling {result.start_objective} s",
+        f"tuned: beta = {[round(b, 4) for b in result.controller.beta]}",
+        f"tuned: worst-case settling {objective} s over {len(result.cases)} cases, "
+        f"peak |u| {worst_u:.1f} N (limit {spec.peak_force_limit:g} N), "
+        f"max |x| {worst_x:.2f} m (limit {spec.excursion_limit:g} m)",
+        f"runs: {result.evaluations} of {result.budget}, {result.generations} generations; "
+        f"stopped: {result.stopped}",
+        f"wall: {wall:.1f} s on {workers} workers; CPU (all threads): {cpu:.1f} s, "
+        f"so {cpu / workers:.1f} s on {workers} idle cores",
+        f"goal: worst case ≤ {GOAL_SETTLING} s: {'yes' if reached else 'NO'}; "
+        f"≤ {GOAL_SECONDS:.0f} s: wall {'yes' if wall <= GOAL_SECONDS else 'NO'}, "
+        f"CPU/{workers} {'yes' if cpu / workers <= GOAL_SECONDS else 'NO'}",
+    ]
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Run the benchmarks and print one line each."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--no-dask", action="store_true", help="skip the LocalCluster")
+    """Run the benchmark and print its report."""
+    parser = argparse.ArgumentParser(prog="python -m cartpole_ftc.analysis.bench")
+    parser.add_argument("--budget", type=int, default=3000, help="runs (default 3000)")
+    parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    parser.add_argument("--workers", type=int, default=get_settings().workers)
     args = parser.parse_args(argv)
-    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")
-    local = LocalExecutor(WORKERS)
-    run_map(
-        MapSpec.model_validate({**MAP, "axes": [{**a, "steps": 2} for a in MAP["axes"]]}),
-        local,
-        Settings(),
-    )
-    seconds, counts = timed_map(local)
-    print(
-        f"map 100 x 100 of scenario-1, 20 s, {WORKERS} workers: {seconds:.2f} s {counts}"
-        "   [goal <= 30 s]"
-    )
-    local_mc, summary = timed_montecarlo(local)
-    print(f"Monte Carlo 1,000 samples, 20 s, {WORKERS} workers: {local_mc:.2f} s ({summary})")
-    print(
-        f"cancel of a running map: stopped {cancel_latency(local):.3f} s after the flag"
-        "   [goal <= 0.5 s]"
-    )
-    local.close()
-    if not args.no_dask:
-        dask_overhead(local_mc)
-
-
-def dask_overhead(local_seconds: float) -> None:
-    """The Monte Carlo on a LocalCluster of worker processes, against the local pool."""
-    from distributed import LocalCluster
-
-    from cartpole_ftc.executors.dask import DaskExecutor
-
-    with LocalCluster(
-        n_workers=WORKERS, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as cluster:
-        remote = DaskExecutor(cluster.scheduler_address)
-        run_montecarlo(
-            MonteCarloSpec.model_validate({**MONTECARLO, "samples": 4}), remote, Settings()
-        )
-        seconds, summary = timed_montecarlo(remote)
-        remote.close()
-    overhead = seconds - local_seconds
-    print(
-        f"Monte Carlo 1,000 samples on a LocalCluster ({WORKERS} processes x 1 thread): "
-        f"{seconds:.2f} s ({summary}); overhead vs the local pool {overhead:+.2f} s "
-        f"({overhead / local_seconds:+.0%})"
-    )
+    spec = TuneSpec(budget=args.budget, seed=args.seed)
+    print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    timed_tune(TuneSpec(budget=24, seed=args.seed, popsize=2), 1)  # load the compiled loop
+    result, wall, cpu = timed_tune(spec, args.workers)
+    for line in report(result, spec, wall, cpu, args.workers):
+        print(line)
+    print(f"cancel: the work stopped {cancel_latency(spec, args.workers):.3f} s after cancel")
+    print(f"load average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
 
 
 if __name__ == "__main__":

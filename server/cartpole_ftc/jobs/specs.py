@@ -5,7 +5,7 @@ and checks their cost (raising ValidationError naming the field, so the service 
 before the job is accepted) and returns its :class:`Work`; ``work.execute(executor,
 on_runs, cancel)`` runs it through an executor of :mod:`cartpole_ftc.executors` and returns
 the result model. A new kind (a tuner, say) is a model with a ``kind`` literal and those two
-methods, added to :data:`KINDS`.
+methods, added to :data:`JobSpec`.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from pydantic import BaseModel, Field, TypeAdapter
 from cartpole_ftc import executors
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
+from cartpole_ftc.analysis.tune import TuneSpec
 from cartpole_ftc.batch import BatchRequest, BatchResult, Planned, check_cost, evaluate_on
 from cartpole_ftc.settings import Settings
 
@@ -73,8 +74,6 @@ class BatchWork:
         return BatchResult.model_construct(count=len(runs), runs=runs)
 
 
-KINDS = (BatchJob, MapSpec, MonteCarloSpec)
+JobSpec = Annotated[BatchJob | MapSpec | MonteCarloSpec | TuneSpec, Field(discriminator="kind")]
 
-JobSpec = Annotated[BatchJob | MapSpec | MonteCarloSpec, Field(discriminator="kind")]
-
-job_spec = TypeAdapter(JobSpec)
+job_spec = TypeAdapter(JobSpec)  # validates a spec of any kind from a dictionary

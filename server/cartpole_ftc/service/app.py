@@ -20,7 +20,7 @@ from cartpole_ftc.service import errors
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.service.headers import SecurityHeaders
 from cartpole_ftc.service.pool import FairPool
-from cartpole_ftc.service.routes import batch, health, jobs, presets, simulate, stream
+from cartpole_ftc.service.routes import analyze, batch, health, jobs, presets, simulate, stream
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings, get_settings
 
@@ -50,6 +50,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
         presets.router,
         simulate.router,
         batch.router,
+        analyze.router,
         jobs.router,
         stream.router,
     ]
