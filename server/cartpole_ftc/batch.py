@@ -20,6 +20,7 @@ from pydantic import Field, StringConstraints, ValidationError, model_validator
 
 from cartpole_ftc import executors
 from cartpole_ftc.bounds import MAX_FIELD_PATH, at_most
+from cartpole_ftc.field_paths import unknown_path_message
 from cartpole_ftc.merge import deep_merge, set_path
 from cartpole_ftc.results import metrics_of, resolve, trajectory_of
 from cartpole_ftc.schema import (
@@ -64,7 +65,7 @@ class BatchRequest(Strict):
     ] = Field(
         None,
         description="one partial request or {field path: value} per run (at most "
-        f"{MAX_BATCH_RUNS})",
+        f"{MAX_BATCH_RUNS}); a run's preset replaces the base's as its starting point",
     )
     grid: Annotated[
         # The values need no bound of their own: _bounded refuses a product of more than
@@ -76,7 +77,10 @@ class BatchRequest(Strict):
         description="field path → values, e.g. {'controller.beta[0]': [0.5, 0.65]}; "
         "the runs are the cartesian product",
     )
-    include_trajectories: bool = Field(False, description="return each run's trajectory too")
+    # strict: 0 or "yes" is a mistake, not a boolean
+    include_trajectories: bool = Field(
+        False, strict=True, description="return each run's trajectory too"
+    )
 
     @model_validator(mode="after")
     def _bounded(self) -> BatchRequest:
@@ -109,13 +113,18 @@ class BatchRequest(Strict):
     def expand(self, start: int = 0, stop: int | None = None) -> Planned:
         """Validate every run (or those of index ``start`` to ``stop``, so that a long batch
         can be planned a slice at a time); errors are located as ``base…``, ``runs[i]…`` or
-        ``grid…``."""
-        base = _validated(self.base, ("base",)).model_dump()
+        ``grid…``.
+
+        A run that names a ``preset`` starts from the base with that preset instead of the
+        base's (the base's other fields, then the run's, over it)."""
+        starts = {_BASE_PRESET: _validated(self.base, ("base",)).model_dump()}
         planned, errors = [], []
         for index, overrides in itertools.islice(enumerate(self.overrides()), start, stop):
             where = ("runs", index) if index < len(self.runs or ()) else ("grid", index)
             try:
-                planned.append((overrides, resolve(apply_overrides(base, overrides))))
+                origin = self._start(starts, overrides)
+                rest = {key: value for key, value in overrides.items() if key != "preset"}
+                planned.append((overrides, resolve(apply_overrides(origin, rest))))
             except ValidationError as error:
                 errors += [_relocated(e, where) for e in error.errors()]
             if len(errors) >= 20:  # enough to act on; the rest would only repeat
@@ -124,22 +133,39 @@ class BatchRequest(Strict):
             raise ValidationError.from_exception_data(type(self).__name__, errors)
         return planned
 
+    def _start(self, starts: dict[Any, dict[str, Any]], overrides: Overrides) -> dict[str, Any]:
+        """The resolved request a run's overrides are laid over: the base, or the base with
+        the run's preset in place of its own (one per preset name, kept in ``starts``)."""
+        name = overrides.get("preset", _BASE_PRESET)
+        if name is not _BASE_PRESET and not isinstance(
+            name, str | None
+        ):  # not a preset name: let validation say so
+            return resolve({**self.base, "preset": name}).model_dump()
+        if name not in starts:
+            starts[name] = resolve({**self.base, "preset": name}).model_dump()
+        return starts[name]
+
+
+_BASE_PRESET = object()  # the key of a run that keeps the base's preset
+
 
 class RunSummary(Strict):
     """One run of a batch: what it changed, how it ended, its metrics."""
 
-    overrides: Overrides
-    status: str
-    reason: str | None
-    metrics: Metrics
-    trajectory: Trajectory | None = None
+    overrides: Overrides = Field(description="the run's overrides of the base, as given")
+    status: str = Field(description="converged, completed or diverged, as for one run")
+    reason: str | None = Field(description="why the run diverged, in words; null otherwise")
+    metrics: Metrics = Field(description="summary numbers of the run")
+    trajectory: Trajectory | None = Field(
+        None, description="the samples, with include_trajectories; null otherwise"
+    )
 
 
 class BatchResult(Strict):
     """The runs of a batch, in the order they were given."""
 
-    count: int
-    runs: list[RunSummary]
+    count: int = Field(description="number of runs")
+    runs: list[RunSummary] = Field(description="one summary per run, in the order given")
 
 
 def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any]:
@@ -147,10 +173,14 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
     merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
     for path, value in overrides.items():
         if _is_path(path):
-            try:
-                set_path(merged, path, value)
+            try:  # a malformed path ("[") is refused like an unknown one
+                unknown = unknown_path_message(path, SimulationRequest)
+                if unknown is None:
+                    set_path(merged, path, value)
             except ValueError as error:
                 raise _path_error(path, value, str(error)) from None
+            if unknown is not None:
+                raise _path_error(path, value, unknown)
     return merged
 
 

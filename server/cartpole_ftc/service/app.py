@@ -16,7 +16,7 @@ from fastapi import APIRouter, FastAPI
 from fastapi_offline import FastAPIOffline
 
 import cartpole_ftc
-from cartpole_ftc.service import errors
+from cartpole_ftc.service import errors, openapi
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.service.headers import SecurityHeaders
 from cartpole_ftc.service.pool import FairPool
@@ -73,6 +73,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
     app.state.settings = settings
     app.add_middleware(SecurityHeaders)  # outermost: error answers carry the headers too
     errors.install(app)
+    openapi.install(app)
     for router in routers:
         app.include_router(router)
     return app
