@@ -173,13 +173,14 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
     merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
     for path, value in overrides.items():
         if _is_path(path):
-            try:  # a malformed path ("[", "a..b") is refused like an unknown one
+            try:  # a malformed path ("[") is refused like an unknown one
                 unknown = unknown_path_message(path, SimulationRequest)
-                if unknown is not None:
-                    raise ValueError(unknown)
-                set_path(merged, path, value)
+                if unknown is None:
+                    set_path(merged, path, value)
             except ValueError as error:
                 raise _path_error(path, value, str(error)) from None
+            if unknown is not None:
+                raise _path_error(path, value, unknown)
     return merged
 
 
