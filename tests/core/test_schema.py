@@ -103,9 +103,13 @@ BAD_REQUESTS = [
     (
         {"kicks": [{"time": 1.0, "force": False, "duration": 0.1}]},
         ("kicks", 0, "force"),
-        "float_type",
+        "bool_type",
     ),
-    ({"kicks": [{"time": "1", "force": 1.0, "duration": 0.1}]}, ("kicks", 0, "time"), "float_type"),
+    (
+        {"kicks": [{"time": "soon", "force": 1.0, "duration": 0.1}]},
+        ("kicks", 0, "time"),
+        "float_parsing",
+    ),
     (
         {"kicks": [{"time": 1.0, "force": 1.0, "duration": 0.1, "x": 1}]},
         ("kicks", 0, "x"),
@@ -130,6 +134,14 @@ def test_the_limits_are_in_the_json_schema():
     schema = SimulationRequest.model_json_schema()
     duration = schema["properties"]["duration"]
     assert duration["maximum"] == 600.0 and "s" in duration["description"]
+
+
+def test_kicks_default_to_none_and_round_trip():
+    assert SimulationRequest().kicks == []
+    kicks = [{"time": 39.9, "force": -20.0, "duration": 5.0}]  # may end after the run does
+    request = resolve({"kicks": kicks})
+    assert request.model_dump(mode="json")["kicks"] == kicks
+    assert resolve(request.model_dump(mode="json")) == request
 
 
 @pytest.mark.parametrize(
@@ -158,11 +170,3 @@ def test_other_errors_beside_an_unknown_field_keep_their_rule_and_context():
     assert errors[("duration",)]["type"] == "greater_than"
     assert errors[("duration",)]["ctx"] == {"gt": 0.0}
     assert errors[("duration",)]["msg"] == "Input should be greater than 0"
-
-
-def test_kicks_default_to_none_and_round_trip():
-    assert SimulationRequest().kicks == []
-    kicks = [{"time": 39.9, "force": -20.0, "duration": 5.0}]  # may end after the run does
-    request = resolve({"kicks": kicks})
-    assert request.model_dump(mode="json")["kicks"] == kicks
-    assert resolve(request.model_dump(mode="json")) == request
