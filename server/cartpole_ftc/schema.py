@@ -260,21 +260,17 @@ class Kick(Strict):
     the controller's force like the disturbance (held at its mean over each control period,
     so its impulse is exactly force·duration)."""
 
-    # strict: a JSON true or false is not a number of seconds or newtons
     time: float = Field(
-        strict=True,
         ge=0,
         le=MAX_DURATION,
         description="start of the pulse, s; before the run's duration",
     )
     force: float = Field(
-        strict=True,
         ge=-MAX_KICK_FORCE,
         le=MAX_KICK_FORCE,
         description="force on the cart while the pulse acts, N; positive pushes towards +x",
     )
     duration: float = Field(
-        strict=True,
         gt=0,
         le=MAX_KICK_DURATION,
         description="length of the pulse, s (impulse = force·duration)",
