@@ -173,7 +173,10 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
     merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
     for path, value in overrides.items():
         if _is_path(path):
-            unknown = unknown_path_message(path, SimulationRequest)
+            try:
+                unknown = unknown_path_message(path, SimulationRequest)
+            except ValueError as error:  # not a path at all, e.g. "["
+                raise _path_error(path, value, str(error)) from None
             if unknown is not None:
                 raise _path_error(path, value, unknown)
             try:

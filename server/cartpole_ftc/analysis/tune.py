@@ -85,8 +85,10 @@ class TuneSpec(Strict):
         3000, ge=1, le=MAX_TUNE_RUNS, description="runs (one case each) the search may spend"
     )
     seed: int = Field(0, ge=0, le=2**32 - 1, description="the same seed and budget, same gains")
-    tune_ell: bool = Field(False, description="search ℓ too (an integer in [1, 10])")
-    tune_gamma: bool = Field(False, description="search γ too (log scale, [1e-3, 1e3])")
+    tune_ell: bool = Field(False, strict=True, description="search ℓ too (an integer in [1, 10])")
+    tune_gamma: bool = Field(
+        False, strict=True, description="search γ too (log scale, [1e-3, 1e3])"
+    )
     mismatch: float = Field(
         0.2, ge=0, le=0.9, description="cases: the plant's M, m, l at ±this fraction (corners)"
     )
