@@ -75,6 +75,11 @@ NOT_RUNNABLE = {
         "installs the test extra and runs this very suite; .ci/run runs it as written"
     ),
     "docker build -t cartpole-ftc .": "needs Docker, and the base image from the internet",
+    "CARTPOLE_FTC_TRUSTED_PROXIES=127.0.0.1 \\": (
+        "`serve` itself, behind a reverse proxy with a public name; the two settings are "
+        "tested by the service's tests of clients and origins"
+    ),
+    "location / {": "an nginx configuration, not a command: it needs nginx and a TLS name",
     'python -m pip install -e ".[test]"': (
         "the development commands: an install, this very suite, ruff and three benchmarks "
         "of a minute each (benchmarks are run by hand, not in tests)"

@@ -173,14 +173,16 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
     merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
     for path, value in overrides.items():
         if _is_path(path):
-            try:  # a malformed path ("[") is refused like an unknown one
+            try:
                 unknown = unknown_path_message(path, SimulationRequest)
-                if unknown is None:
-                    set_path(merged, path, value)
-            except ValueError as error:
+            except ValueError as error:  # not a path at all, e.g. "["
                 raise _path_error(path, value, str(error)) from None
             if unknown is not None:
                 raise _path_error(path, value, unknown)
+            try:
+                set_path(merged, path, value)
+            except ValueError as error:
+                raise _path_error(path, value, str(error)) from None
     return merged
 
 
