@@ -368,9 +368,12 @@ class Controls:
         self.handles: dict[str, Any] = {}
         self.toggles: dict[str, Any] = {}
         self.choices: dict[str, Any] = {}
+        self.folders: dict[str, Any] = {}  # by section title, for panels placed inside
         values = form_values(initial)
         for section in SECTIONS:
-            with gui.add_folder(section.title, expand_by_default=section.expanded):
+            folder = gui.add_folder(section.title, expand_by_default=section.expanded)
+            self.folders[section.title] = folder
+            with folder:
                 for item in section.items:
                     self._add(item, values)
         self.invalid: set[str] = set()

@@ -36,6 +36,7 @@ from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
+from cartpole_ftc.viewer.verdict import VerdictLine
 
 LOG = logging.getLogger(__name__)
 FRAME_RATE = 60.0  # Hz
@@ -108,6 +109,7 @@ class Session:
         self.preview_text = gui.add_markdown("Preview: …")
         self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
         self.controls = Controls(gui, self.resolved, self.edited)
+        self.verdict = VerdictLine(gui, self.controls)
         with gui.add_folder("Export and REST API", expand_by_default=False):
             self.exports = Exports(gui, self.client, origin)
         panel = gui.add_panel()
@@ -319,6 +321,7 @@ class Session:
         with self.lock:
             if self.stopped.is_set():
                 return
+            self.verdict.show(resolved)
             self.preview = recording
             self.preview_chart.load(recording)
             self.preview_chart.show(recording, recording.end)
