@@ -40,6 +40,7 @@ class Sessions:
 
     def __init__(self, server: viser.ViserServer) -> None:
         self.server = server
+        self.background = None  # the service's background jobs, when it has them
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
         self.gone: set[int] = set()  # tabs that left while their page was being built
@@ -48,7 +49,7 @@ class Sessions:
 
     def connect(self, client: viser.ClientHandle) -> None:
         """Build a new tab's private page and start its threads."""
-        session = Session(client, self.origin_of(client.client_id))
+        session = Session(client, self.origin_of(client.client_id), self.background)
         with self.lock:
             if client.client_id in self.gone:
                 self.gone.discard(client.client_id)
@@ -121,6 +122,7 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     server = await asyncio.to_thread(start_viser)
     sessions = Sessions(server)
+    sessions.background = getattr(app.state, "background", None)
     app.state.viser = server
     app.state.viewer_sessions = sessions
     await asyncio.to_thread(warm_up)

@@ -36,6 +36,7 @@ from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
+from cartpole_ftc.viewer.tune_panel import TunePanel, tuned_request
 from cartpole_ftc.viewer.verdict import VerdictLine
 
 LOG = logging.getLogger(__name__)
@@ -67,8 +68,9 @@ class Stats:
 class Session:
     """The state and the threads of one tab."""
 
-    def __init__(self, client: ClientHandle, origin: str) -> None:
+    def __init__(self, client: ClientHandle, origin: str, background: Any = None) -> None:
         self.client = client
+        self.background = background  # the service's jobs, for the Tune panel
         self.lock = threading.RLock()
         self.clock = Clock()
         self.stats = Stats()
@@ -110,6 +112,15 @@ class Session:
         self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
         self.controls = Controls(gui, self.resolved, self.edited)
         self.verdict = VerdictLine(gui, self.controls)
+        if self.background is not None:
+            self.tuner = TunePanel(
+                gui,
+                self.background,
+                lambda: self.resolved,
+                self.use_gains,
+                self.stopped,
+                f"page-{self.client.client_id}",
+            )
         with gui.add_folder("Export and REST API", expand_by_default=False):
             self.exports = Exports(gui, self.client, origin)
         panel = gui.add_panel()
@@ -185,6 +196,12 @@ class Session:
             self.player.set_enabled(True)
             self.exports.update(request, resolved)
         self.preview_wanted.set()
+
+    def use_gains(self, fields: dict[str, Any]) -> None:
+        """Tuned controller fields go into the inputs, as if typed."""
+        with self.lock:
+            self.controls.apply(tuned_request(self.resolved or resolve(self.request), fields))
+        self.edited()
 
     def run(self) -> None:
         """Run: simulate the current settings (or reuse their preview) and play from 0."""

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from playwright.sync_api import expect
 
 from .conftest import SCREENSHOTS
-from .support import choose, set_number
+from .support import choose, number_input, open_folder, outcome, set_number
 
+SLOW = 120_000  # ms: a loaded machine draws viser's page slowly
 STABLE = "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
 
 
@@ -45,3 +47,39 @@ def test_the_verdict_line_is_hidden_for_the_lqr_baseline(tab):
     expect(line).to_be_visible()
     choose(page, "Preset", "lqr-baseline")
     expect(line).to_be_hidden()
+
+
+def test_tune_shows_progress_then_its_gains_load_into_the_inputs_and_converge(tab):
+    page = tab.page
+    page.set_default_timeout(SLOW)
+    open_folder(page, "Tune the gains")
+    set_number(page, "Budget", "72")  # the start and one generation of 8 candidates
+    set_number(page, "Seed", "1")
+    page.get_by_role("button", name="Tune").click()
+    found = page.locator("p").filter(has_text="Worst case over 8 cases")
+    expect(found).to_be_visible(timeout=SLOW)
+    bar = page.get_by_role("progressbar")
+    expect(bar).to_have_attribute("aria-valuenow", "100", timeout=SLOW)
+    expect(page.get_by_role("button", name="Cancel")).to_be_disabled(timeout=SLOW)
+    beta1 = found.inner_text().split("β = (")[1].split(",")[0]
+    page.get_by_role("button", name="Use these gains").click()
+    tuned = re.compile("^" + re.escape(beta1[:4]))
+    expect(number_input(page, "β1")).to_have_value(tuned, timeout=SLOW)
+    page.get_by_role("button", name="Run").click()
+    assert outcome(page, timeout=SLOW).startswith("Outcome: converged")
+    assert tab.errors == []
+
+
+def test_a_running_tune_can_be_cancelled_from_the_page(tab):
+    page = tab.page
+    page.set_default_timeout(SLOW)
+    open_folder(page, "Tune the gains")
+    set_number(page, "Budget", "20000")
+    page.get_by_role("button", name="Tune").click()
+    progress = page.locator("p").filter(has_text="of 20000 runs")
+    expect(progress).to_be_visible(timeout=SLOW)  # runs done of the budget, time, to go
+    cancel = page.get_by_role("button", name="Cancel")
+    expect(cancel).to_be_enabled(timeout=SLOW)
+    cancel.click()
+    expect(page.locator("p").filter(has_text="Search cancelled")).to_be_visible(timeout=SLOW)
+    expect(page.get_by_role("button", name="Tune")).to_be_enabled(timeout=SLOW)
