@@ -14,11 +14,12 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
 from functools import partial
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, StringConstraints, ValidationError, model_validator
 
 from cartpole_ftc import executors
+from cartpole_ftc.bounds import MAX_FIELD_PATH, at_most
 from cartpole_ftc.merge import deep_merge, set_path
 from cartpole_ftc.results import metrics_of, resolve, trajectory_of
 from cartpole_ftc.schema import (
@@ -37,21 +38,40 @@ MAX_BATCH_RUNS = get_settings().max_batch_runs
 # interleave with a long batch and for a cancel to take hold, long enough that handing
 # chunks over (to a thread or a cluster) costs nothing.
 CHUNK_STEPS = 250_000
+CHUNK_SAMPLES = 10_000  # returned samples per chunk: ~2 MB of JSON, ~20 ms to encode
+# A request has about 40 settable numbers (beta and q count 4 each): a run's overrides, a
+# base or a grid naming more keys than this is not a real variation of one request.
+MAX_OVERRIDES = 64
+MAX_GRID_AXES = 16
 
+FieldPath = Annotated[str, StringConstraints(max_length=MAX_FIELD_PATH)]
 Overrides = dict[str, Any]
+BoundedOverrides = Annotated[
+    dict[FieldPath, Any], at_most(MAX_OVERRIDES, "too_many_overrides", "fields overridden")
+]
 Planned = list[tuple[Overrides, SimulationRequest]]
 
 
 class BatchRequest(Strict):
     """A base request and the runs that vary it: ``runs`` or ``grid``, or both (runs first)."""
 
-    base: dict[str, Any] = Field(
+    base: BoundedOverrides = Field(
         default_factory=dict, description="a simulation request (a preset name alone will do)"
     )
-    runs: list[Overrides] | None = Field(
-        None, description="one partial request or {field path: value} per run"
+    runs: Annotated[
+        list[BoundedOverrides] | None,
+        at_most(MAX_BATCH_RUNS, "too_many_runs", "runs requested"),
+    ] = Field(
+        None,
+        description="one partial request or {field path: value} per run (at most "
+        f"{MAX_BATCH_RUNS})",
     )
-    grid: dict[str, list[Any]] | None = Field(
+    grid: Annotated[
+        # The values need no bound of their own: _bounded refuses a product of more than
+        # MAX_BATCH_RUNS, and values of type Any cost nothing to validate.
+        dict[FieldPath, list[Any]] | None,
+        at_most(MAX_GRID_AXES, "too_many_axes", "grid axes"),
+    ] = Field(
         None,
         description="field path → values, e.g. {'controller.beta[0]': [0.5, 0.65]}; "
         "the runs are the cartesian product",
@@ -179,7 +199,7 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
             steps,
         )
     if batch.include_trajectories:
-        samples = sum(math.ceil(r.control_steps / r.steps_per_output) + 1 for _, r in planned)
+        samples = sum(samples_of(request) for _, request in planned)
         if samples > limits.max_batch_samples:
             _refuse(
                 "include_trajectories",
@@ -190,19 +210,27 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
             )
 
 
-def chunks(planned: Planned, steps: int = CHUNK_STEPS) -> Iterator[Planned]:
-    """Consecutive runs grouped into chunks of at least ``steps`` control periods (the last
-    may hold fewer)."""
+def chunks(
+    planned: Planned, steps: int = CHUNK_STEPS, samples: int | None = None
+) -> Iterator[Planned]:
+    """Consecutive runs grouped into chunks of at least ``steps`` control periods, or of
+    ``samples`` output samples when given (the last may hold fewer)."""
     chunk: Planned = []
-    total = 0
+    total, returned = 0, 0
     for item in planned:
         chunk.append(item)
         total += item[1].control_steps
-        if total >= steps:
+        returned += samples_of(item[1])
+        if total >= steps or (samples is not None and returned >= samples):
             yield chunk
-            chunk, total = [], 0
+            chunk, total, returned = [], 0, 0
     if chunk:
         yield chunk
+
+
+def samples_of(request: SimulationRequest) -> int:
+    """Output samples of one run's trajectory."""
+    return math.ceil(request.control_steps / request.steps_per_output) + 1
 
 
 def evaluate_chunk(chunk: Planned, include_trajectories: bool = False) -> list[RunSummary]:

@@ -28,6 +28,7 @@ from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
 from cartpole_ftc.analysis.tune import TuneSpec, tune_summary
 from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.bounds import capped, more_errors_message
 from cartpole_ftc.executors.choice import open_executor
 from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.merge import parse_value
@@ -267,9 +268,12 @@ def _read_json(path: Path) -> dict[str, Any]:
 
 def _one_line(error: ValidationError) -> str:
     parts = []
-    for item in error.errors():
+    shown, more = capped(error.errors())
+    for item in shown:
         where = ".".join(str(part) for part in item["loc"]) or "request"
         parts.append(f"{where}: {item['msg']}")
+    if more:
+        parts.append(more_errors_message(more))
     return "; ".join(parts)
 
 

@@ -26,6 +26,7 @@ from pydantic import (
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from cartpole_ftc import presets
+from cartpole_ftc.bounds import MAX_ERRORS, exactly, too_many_fields
 from cartpole_ftc.controllers.lqr import lqr_gain
 from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.settings import get_settings
@@ -39,6 +40,11 @@ MAX_CONTROL_PERIOD = 0.05  # s
 NORMAL_FORM_LIMIT = math.pi / 2  # rad: sec θ is infinite at ±π/2 (8.73)
 CHAIN_ORDER = 4  # n for the cart–pole (8.72)
 DEFAULT_BETA = (0.65, 0.23, 1.26, 97.0)
+MAX_KICKS = 100  # kicks in one request
+MAX_KICK_DURATION = 10.0  # s: a pulse, not a second disturbance window
+MAX_KICK_FORCE = 1e4  # N, as for the disturbance's amplitude
+# The error levels of metrics.error_decades, m and rad: 1e-1 … 1e-8.
+ERROR_DECADE_LEVELS = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
 
 
 def field_error(
@@ -64,10 +70,50 @@ def _preset_overrides(name: Any) -> dict[str, Any]:
     raise ValidationError.from_exception_data("SimulationRequest", [error])
 
 
+def booleans_as_numbers(data: Any, fields: dict[str, Any]) -> list[InitErrorDetails]:
+    """Errors for true/false given to a field (or an item of a list field) that is not a
+    boolean."""
+    if not isinstance(data, dict):
+        return []
+    errors = []
+    for name, value in data.items():
+        field = fields.get(name)
+        if field is None or field.annotation is bool:
+            continue
+        items = enumerate(value) if isinstance(value, list) else [(None, value)]
+        for index, item in items:
+            if isinstance(item, bool):
+                loc = (name,) if index is None else (name, index)
+                errors.append(
+                    field_error(loc, "bool_type", "a number is expected, not a boolean", item)
+                )
+    return errors[:MAX_ERRORS]
+
+
+def _gain_count_message(count: int) -> str:
+    return (
+        f"the cart–pole's chain has n = {CHAIN_ORDER} states, so beta needs {CHAIN_ORDER} "
+        f"gains, got {count}"
+    )
+
+
 class Strict(BaseModel):
     """Base: unknown fields and NaN/Infinity are refused."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _sized_and_no_booleans(cls, data: Any) -> Any:
+        # Counted before the fields are: each unknown key would otherwise be one error.
+        error = too_many_fields(data, len(cls.model_fields))
+        if error is not None:
+            raise error
+        # pydantic reads true as 1 in a number field; a boolean there is a mistake.
+        errors = booleans_as_numbers(data, cls.model_fields)
+        if errors:
+            raise ValidationError.from_exception_data(cls.__name__, errors)
+        return data
 
 
 # Positive, and no smaller than a gram or a millimetre: below that the model means nothing.
@@ -103,11 +149,15 @@ class Controller(Strict):
     kind: Literal["api", "lqr", "none"] = Field(
         "api", description="api: the chapter's law; lqr: linear baseline; none: u = 0"
     )
-    beta: list[Annotated[float, Field(gt=0, le=1e6)]] = Field(
+    beta: Annotated[
+        list[Annotated[float, Field(gt=0, le=1e6)]],
+        # Exactly n, whatever the kind (the simulator derives the api law's exponents from
+        # beta for every run), counted before the items so a long list is one error.
+        exactly(CHAIN_ORDER, "wrong_gain_count", _gain_count_message),
+    ] = Field(
         default_factory=lambda: list(DEFAULT_BETA),
-        # Never empty, whatever the kind: the simulator derives the api law's exponents from
-        # beta for every run, and an empty list has no β_n.
-        min_length=1,
+        min_length=CHAIN_ORDER,
+        max_length=CHAIN_ORDER,
         description="api: β1..βn, one per state of the chain (n = 4 for the cart–pole), > 0",
     )
     ell: int = Field(1, ge=1, le=50, description="api: precision parameter ℓ ≥ 1 of the q_m")
@@ -156,7 +206,9 @@ class Disturbance(Strict):
     t_end: float | None = Field(
         None, ge=0, le=MAX_DURATION, description="window end, s; null for the end of the run"
     )
-    seed: int = Field(0, ge=0, le=2**32 - 1, description="seed of the noise generator")
+    seed: int = Field(
+        0, ge=0, le=2**32 - 1, strict=True, description="seed of the noise generator"
+    )  # strict: true and false are not seeds
 
     @model_validator(mode="wrap")
     @classmethod
@@ -168,6 +220,23 @@ class Disturbance(Strict):
             )
             raise ValidationError.from_exception_data(cls.__name__, [error])
         return window
+
+
+class Kick(Strict):
+    """A short force pulse on the cart: ``force`` for time ≤ t < time + duration, added to
+    the controller's force like the disturbance."""
+
+    time: float = Field(
+        ge=0, le=MAX_DURATION, description="start of the pulse, s; before the run's duration"
+    )
+    force: float = Field(
+        ge=-MAX_KICK_FORCE,
+        le=MAX_KICK_FORCE,
+        description="force on the cart while the pulse acts, N; positive pushes towards +x",
+    )
+    duration: float = Field(
+        gt=0, le=MAX_KICK_DURATION, description="length of the pulse, s (impulse = force·duration)"
+    )
 
 
 class SimulationRequest(Strict):
@@ -184,6 +253,12 @@ class SimulationRequest(Strict):
     controller: Controller = Field(default_factory=Controller)
     initial_state: InitialState = Field(default_factory=InitialState)
     disturbance: Disturbance = Field(default_factory=Disturbance)
+    kicks: list[Kick] = Field(
+        default_factory=list,
+        max_length=MAX_KICKS,
+        description=f"force pulses on the cart, at most {MAX_KICKS}; each adds its force "
+        "(N) for time ≤ t < time + duration (s); overlapping pulses add up",
+    )
     duration: float = Field(40.0, gt=0, le=MAX_DURATION, description="simulated time, s")
     control_period: float = Field(
         0.001,
@@ -250,11 +325,24 @@ class SimulationRequest(Strict):
                     self.output_period,
                 )
             )
+        errors += self._kick_errors()
         if self.controller.kind == "api":
             errors += self._api_errors()
         if self.controller.kind == "lqr":
             errors += self._lqr_errors()
         return errors
+
+    def _kick_errors(self) -> list[InitErrorDetails]:
+        return [
+            field_error(
+                ("kicks", index, "time"),
+                "kick_after_end",
+                f"a kick must start before the end of the run (duration = {self.duration:g} s)",
+                kick.time,
+            )
+            for index, kick in enumerate(self.kicks)
+            if kick.time >= self.duration
+        ]
 
     def _lqr_errors(self) -> list[InitErrorDetails]:
         nominal, ctrl = self.nominal, self.controller
@@ -286,16 +374,6 @@ class SimulationRequest(Strict):
     def _api_errors(self) -> list[InitErrorDetails]:
         errors = []
         gains = self.controller
-        if len(gains.beta) != CHAIN_ORDER:
-            errors.append(
-                field_error(
-                    ("controller", "beta"),
-                    "wrong_gain_count",
-                    f"the cart–pole's chain has n = {CHAIN_ORDER} states, so beta needs "
-                    f"{CHAIN_ORDER} gains, got {len(gains.beta)}",
-                    gains.beta,
-                )
-            )
         theta0 = self.initial_state.theta
         if abs(theta0) >= gains.theta_max:
             errors.append(
@@ -343,7 +421,19 @@ TRAJECTORY_COLUMNS = (
     "z4",
     "u",
     "g_hat",
+    "u_min",
+    "u_max",
 )
+
+
+class ErrorDecade(Strict):
+    """When the error max(|x − x_ref|, |θ|) last exceeded one level."""
+
+    level: float = Field(description="error level, m and rad (1e-1 … 1e-8)")
+    time: float | None = Field(
+        description="last instant of the control loop at which the error was above the level, "
+        "s; 0 if it never was; null if it was still above at the end or the run diverged"
+    )
 
 
 class Metrics(Strict):
@@ -360,12 +450,19 @@ class Metrics(Strict):
     iae_theta: float = Field(description="∫|θ| dt, rad·s")
     max_cart_excursion: float = Field(description="max |x|, m")
     final_g_hat: float = Field(description="Ĝ at the end of the run, N")
+    error_decades: list[ErrorDecade] = Field(
+        description="for each level 1e-1 … 1e-8, the last time the error max(|x − x_ref|, |θ|) "
+        "was above it, checked every control period; the differences between consecutive "
+        "levels are the times per decade (shrinking: finite time; constant: exponential)"
+    )
 
 
 class Trajectory(Strict):
     """Samples every output_period, column-wise. Row k holds the state at t_k and the force
     applied over [t_k, t_k + Ts). z1..z4 (8.73) use the nominal l; they are null where
-    |θ| ≥ π/2, outside the transform's domain."""
+    |θ| ≥ π/2, outside the transform's domain. u_min and u_max bound the force over every
+    control period of the row's output bin [t_k, t_k + output_period), so a force that
+    alternates each period shows as a band instead of being aliased."""
 
     t: list[float]
     x: list[float]
@@ -378,6 +475,8 @@ class Trajectory(Strict):
     z4: list[float | None]
     u: list[float]
     g_hat: list[float]
+    u_min: list[float] = Field(description="least u over the row's output bin, N")
+    u_max: list[float] = Field(description="greatest u over the row's output bin, N")
 
 
 class SimulationResult(Strict):

@@ -17,7 +17,7 @@ from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS
 from cartpole_ftc.service.routes import simulate as simulate_route
 
-from .support import api_client, make_app, strict_json
+from .support import ADDRESS, api_client, make_app, strict_json
 
 pytestmark = pytest.mark.anyio
 
@@ -107,17 +107,26 @@ async def test_an_unknown_format_is_refused(client: httpx.AsyncClient) -> None:
     assert response.json()["detail"][0]["loc"] == ["query", "format"]
 
 
-async def test_a_full_pool_answers_503_with_retry_after() -> None:
-    app = make_app(workers=1, max_pending_jobs=0, retry_after=3)
+async def test_a_client_at_its_limit_is_answered_503_naming_it_others_are_served() -> None:
+    app = make_app(workers=1, max_client_jobs=1, retry_after=3)
     async with api_client(app) as client:
         release = threading.Event()
-        blocker = asyncio.create_task(app.state.jobs.run(release.wait, 10))
-        await asyncio.sleep(0.05)  # the blocker holds the only slot
+        blocker = asyncio.create_task(app.state.pool.run(ADDRESS, release.wait, 10))
+        await asyncio.sleep(0.05)  # the blocker is this client's one job
         try:
             response = await client.post("/api/simulate", json={"duration": 1.0})
             assert response.status_code == 503
             assert response.headers["retry-after"] == "3"
-            assert response.json()["detail"][0]["type"] == "busy"
+            (error,) = response.json()["detail"]
+            assert error["type"] == "busy"
+            assert ADDRESS in error["msg"]
+            assert "CARTPOLE_FTC_MAX_CLIENT_JOBS" in error["msg"]
+            other = httpx.ASGITransport(app=app, client=("10.0.0.7", 4000))
+            async with httpx.AsyncClient(transport=other, base_url="http://test") as neighbour:
+                waiting = asyncio.create_task(neighbour.post("/api/simulate", json={}))
+                await asyncio.sleep(0.1)
+                release.set()  # the one worker frees: the neighbour's run is next
+                assert (await waiting).status_code == 200
         finally:
             release.set()
             await blocker
@@ -134,3 +143,33 @@ async def test_an_unexpected_failure_is_a_clean_json_500(monkeypatch: pytest.Mon
     assert response.status_code == 500
     assert response.json()["detail"][0]["type"] == "internal_error"
     assert "secret internals" not in response.text  # they stay in the log
+
+
+async def test_a_kicked_run_downloaded_as_json_replays_exactly(client: httpx.AsyncClient) -> None:
+    body = {
+        "preset": "scenario-1",
+        "duration": 4.0,
+        "kicks": [{"time": 2.5, "force": -20, "duration": 0.1}],
+    }
+    first = (await client.post("/api/simulate", json=body)).json()
+    assert first["request"]["kicks"] == [{"time": 2.5, "force": -20.0, "duration": 0.1}]
+    again = (await client.post("/api/simulate", json=first["request"])).json()
+    assert again["trajectory"] == first["trajectory"]
+    calm = (await client.post("/api/simulate", json={**body, "kicks": []})).json()
+    assert calm["trajectory"]["x"][-1] != first["trajectory"]["x"][-1]
+
+
+async def test_the_result_holds_the_error_decades(client: httpx.AsyncClient) -> None:
+    metrics = (await client.post("/api/simulate", json={"preset": "lqr-baseline"})).json()[
+        "metrics"
+    ]
+    decades = metrics["error_decades"]
+    assert [d["level"] for d in decades] == [10.0**-k for k in range(1, 9)]
+    assert decades[2]["time"] == pytest.approx(metrics["settling_time"] - 0.001)
+
+
+async def test_a_kick_after_the_end_is_refused_naming_it(client: httpx.AsyncClient) -> None:
+    body = {"duration": 2.0, "kicks": [{"time": 2.0, "force": 20, "duration": 0.1}]}
+    response = await client.post("/api/simulate", json=body)
+    assert response.status_code == 422
+    assert response.json()["detail"][0]["loc"] == ["body", "kicks", 0, "time"]

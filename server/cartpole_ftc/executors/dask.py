@@ -10,6 +10,7 @@ cancellation are the same code. A cancelled chunk is cancelled on the cluster to
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from concurrent.futures import Future, InvalidStateError
 from contextlib import suppress
@@ -53,10 +54,20 @@ class _RemoteChunk(Future):
     def __init__(self, remote: RemoteFuture) -> None:
         super().__init__()
         self._remote = remote
+        self._cancelling = threading.Lock()
 
     def cancel(self) -> bool:
         self._remote.cancel()
-        return super().cancel()
+        return self._cancel_here()
+
+    def _cancel_here(self) -> bool:
+        with self._cancelling:  # from the map's thread and from distributed's, at once
+            if self.cancelled():
+                return True
+            if not super().cancel():
+                return False
+            self.set_running_or_notify_cancel()  # so that wait() counts it as done
+            return True
 
     def settle(self, remote: RemoteFuture) -> None:
         """Called by ``distributed`` when the chunk has ended on the cluster."""
@@ -64,6 +75,6 @@ class _RemoteChunk(Future):
             if remote.status == "finished":
                 self.set_result(remote.result())
             elif remote.status == "cancelled":
-                super().cancel()
+                self._cancel_here()
             else:
                 self.set_exception(remote.exception())

@@ -5,7 +5,7 @@ and checks their cost (raising ValidationError naming the field, so the service 
 before the job is accepted) and returns its :class:`Work`; ``work.execute(executor,
 on_runs, cancel)`` runs it through an executor of :mod:`cartpole_ftc.executors` and returns
 the result model. A new kind (a tuner, say) is a model with a ``kind`` literal and those two
-methods, added to :data:`KINDS`.
+methods, added to :data:`JobSpec`.
 """
 
 from __future__ import annotations
@@ -74,8 +74,6 @@ class BatchWork:
         return BatchResult.model_construct(count=len(runs), runs=runs)
 
 
-KINDS = (BatchJob, MapSpec, MonteCarloSpec, TuneSpec)
-
 JobSpec = Annotated[BatchJob | MapSpec | MonteCarloSpec | TuneSpec, Field(discriminator="kind")]
 
-job_spec = TypeAdapter(JobSpec)
+job_spec = TypeAdapter(JobSpec)  # validates a spec of any kind from a dictionary

@@ -11,6 +11,7 @@ from __future__ import annotations
 import asyncio
 import logging
 from collections.abc import AsyncIterator, Callable
+from functools import partial
 
 from fastapi import HTTPException
 from fastapi.exceptions import RequestValidationError
@@ -23,7 +24,7 @@ from cartpole_ftc.jobs.runner import JobRunner
 from cartpole_ftc.jobs.specs import JobSpec, Work
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
 from cartpole_ftc.service.errors import body_errors
-from cartpole_ftc.service.jobs import JobPool
+from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.settings import Settings
 
 log = logging.getLogger(__name__)
@@ -36,12 +37,12 @@ LISTED = 100  # jobs in GET /api/jobs
 class JobService:
     """The jobs of one app: submit, look up, cancel, follow."""
 
-    def __init__(self, settings: Settings, pool: JobPool) -> None:
+    def __init__(self, settings: Settings, pool: FairPool) -> None:
         self.limits = settings
         self.pool = pool
         self.store = JobStore(settings.data_path / STORE_FILE)
         self._expire()
-        self.executor_for, self._close_executor = _executors(settings)
+        self.executor_for, self._close_executor = _executors(settings, pool)
         self.runner = JobRunner(
             self.store,
             self.executor_for,
@@ -53,7 +54,7 @@ class JobService:
 
     async def submit(self, spec: JobSpec, client: str) -> JobInfo:
         """Prepare ``spec`` on a worker and queue it (422 if invalid, 503 if full)."""
-        work = await self.pool.run(_prepare, spec, self.limits)
+        work = await self.pool.run(client, _prepare, spec, self.limits)
         text = spec.model_dump_json(by_alias=True)
         return job_info(self.runner.submit(spec.kind, text, work, client))
 
@@ -114,10 +115,17 @@ def _prepare(spec: JobSpec, limits: Settings) -> Work:
 
 
 def _executors(
-    settings: Settings,
+    settings: Settings, pool: FairPool
 ) -> tuple[Callable[[str], executors.Executor], Callable[[], None]]:
-    """The executor of each client's jobs, and how to close them."""
+    """The executor of each client's jobs, and how to close them: the cluster when one is
+    configured, else the app's fair pool, each chunk queued as the client's own work (so a
+    map or a Monte Carlo shares the workers in turn with everyone's simulations)."""
+    if not settings.dask_scheduler:
+        return (lambda client: _on_pool(pool, client, settings.workers)), lambda: None
     executor = open_executor(settings.dask_scheduler, settings.workers)
-    if settings.dask_scheduler:
-        log.info("jobs run on the Dask cluster at %s", settings.dask_scheduler)
+    log.info("jobs run on the Dask cluster at %s", settings.dask_scheduler)
     return (lambda client: executor), executor.close
+
+
+def _on_pool(pool: FairPool, client: str, workers: int) -> executors.Executor:
+    return executors.LocalExecutor(workers, submit=partial(pool.submit, client))

@@ -12,16 +12,23 @@ import contextlib
 import io
 import threading
 import warnings
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Mapping
 from contextlib import asynccontextmanager
 
 import viser
 from fastapi import FastAPI
 
 from cartpole_ftc.results import resolve
+from cartpole_ftc.service.background import JobService
 from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.address import css_width
 from cartpole_ftc.viewer.events import close_lane
-from cartpole_ftc.viewer.relay import FORWARDED_HOST, FORWARDED_PROTO
+from cartpole_ftc.viewer.relay import (
+    FORWARDED_HOST,
+    FORWARDED_PAGE,
+    FORWARDED_PROTO,
+    FORWARDED_WIDTH,
+)
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA
 from cartpole_ftc.viewer.session import Session
 
@@ -38,9 +45,9 @@ TITLEBAR: viser.theme.TitlebarConfig = {
 class Sessions:
     """The open tabs of one viser server, by client id."""
 
-    def __init__(self, server: viser.ViserServer) -> None:
+    def __init__(self, server: viser.ViserServer, jobs: JobService | None = None) -> None:
         self.server = server
-        self.background = None  # the service's background jobs, when it has them
+        self.jobs = jobs  # the app's background jobs, for the Map and Robustness panels
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
         self.gone: set[int] = set()  # tabs that left while their page was being built
@@ -49,7 +56,14 @@ class Sessions:
 
     def connect(self, client: viser.ClientHandle) -> None:
         """Build a new tab's private page and start its threads."""
-        session = Session(client, self.origin_of(client.client_id), self.background)
+        headers = self.headers_of(client.client_id)
+        session = Session(
+            client,
+            self.origin_of(client.client_id),
+            headers.get(FORWARDED_PAGE, ""),
+            css_width(headers.get(FORWARDED_WIDTH)),
+            jobs=self.jobs,
+        )
         with self.lock:
             if client.client_id in self.gone:
                 self.gone.discard(client.client_id)
@@ -76,19 +90,19 @@ class Sessions:
 
     def origin_of(self, client_id: int) -> str:
         """The origin the tab's browser used (``http://host:port``), from the headers the
-        relay forwards, for the ``curl`` commands it shows.
-
-        viser does not expose a client's handshake, so this reads its connection table;
-        viser is pinned to one version.
-        """
-        connections = getattr(self.server._websock_server, "_live_connections", {})
-        connection = connections.get(client_id)
-        request = getattr(connection, "request", None)
-        if request is None:
-            return FALLBACK_ORIGIN
-        host = request.headers.get(FORWARDED_HOST)
-        proto = request.headers.get(FORWARDED_PROTO, "http")
+        relay forwards, for the ``curl`` commands it shows."""
+        headers = self.headers_of(client_id)
+        host = headers.get(FORWARDED_HOST)
+        proto = headers.get(FORWARDED_PROTO, "http")
         return f"{proto}://{host}" if host else FALLBACK_ORIGIN
+
+    def headers_of(self, client_id: int) -> Mapping[str, str]:
+        """The headers of a tab's websocket handshake as the relay sent them; empty if
+        unknown. viser does not expose them, so this reads its connection table; viser is
+        pinned to one version."""
+        connections = getattr(self.server._websock_server, "_live_connections", {})
+        request = getattr(connections.get(client_id), "request", None)
+        return request.headers if request is not None else {}
 
 
 def start_viser() -> viser.ViserServer:
@@ -121,8 +135,7 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     # A frame drawn while a tab is closing cannot be delivered; viser warns of each one.
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     server = await asyncio.to_thread(start_viser)
-    sessions = Sessions(server)
-    sessions.background = getattr(app.state, "background", None)
+    sessions = Sessions(server, getattr(app.state, "background", None))
     app.state.viser = server
     app.state.viewer_sessions = sessions
     await asyncio.to_thread(warm_up)
