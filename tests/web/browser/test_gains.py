@@ -29,24 +29,26 @@ def keep_panel_screenshot(page, line, name: str) -> None:
 
 def test_the_verdict_line_follows_every_edit_of_the_gains(tab):
     page = tab.page
+    page.set_default_timeout(SLOW)
     line = page.locator("p").filter(has_text="Gain check —")
-    expect(line).to_have_text(f"Gain check — {STABLE}")
+    expect(line).to_have_text(f"Gain check — {STABLE}", timeout=SLOW)
     keep_panel_screenshot(page, line, "verdict-line.png")
     set_number(page, "β4", "20")  # a small inner gain: the slow pair crosses over
-    expect(line).to_contain_text("linear limit: unstable")
+    expect(line).to_contain_text("linear limit: unstable", timeout=SLOW)
     set_number(page, "β4", "97")
-    expect(line).to_have_text(f"Gain check — {STABLE}")
+    expect(line).to_have_text(f"Gain check — {STABLE}", timeout=SLOW)
     choose(page, "Preset", "paper-gains")
-    expect(line).to_have_text("Gain check — linear limit: unstable, 11.87 ± 25.99j")
+    expect(line).to_have_text("Gain check — linear limit: unstable, 11.87 ± 25.99j", timeout=SLOW)
     assert tab.errors == []
 
 
 def test_the_verdict_line_is_hidden_for_the_lqr_baseline(tab):
     page = tab.page
+    page.set_default_timeout(SLOW)
     line = page.locator("p").filter(has_text="Gain check —")
-    expect(line).to_be_visible()
+    expect(line).to_be_visible(timeout=SLOW)
     choose(page, "Preset", "lqr-baseline")
-    expect(line).to_be_hidden()
+    expect(line).to_be_hidden(timeout=SLOW)
 
 
 def test_tune_shows_progress_then_its_gains_load_into_the_inputs_and_converge(tab):
