@@ -38,7 +38,7 @@ from typing import Any, Literal
 
 import cma
 import numpy as np
-from pydantic import Field, ValidationError
+from pydantic import Field, StrictBool, ValidationError
 
 import cartpole_ftc
 from cartpole_ftc.analysis.gains import require_api
@@ -85,8 +85,8 @@ class TuneSpec(Strict):
         3000, ge=1, le=MAX_TUNE_RUNS, description="runs (one case each) the search may spend"
     )
     seed: int = Field(0, ge=0, le=2**32 - 1, description="the same seed and budget, same gains")
-    tune_ell: bool = Field(False, description="search ℓ too (an integer in [1, 10])")
-    tune_gamma: bool = Field(False, description="search γ too (log scale, [1e-3, 1e3])")
+    tune_ell: StrictBool = Field(False, description="search ℓ too (an integer in [1, 10])")
+    tune_gamma: StrictBool = Field(False, description="search γ too (log scale, [1e-3, 1e3])")
     mismatch: float = Field(
         0.2, ge=0, le=0.9, description="cases: the plant's M, m, l at ±this fraction (corners)"
     )

@@ -152,3 +152,9 @@ def test_a_tune_is_a_job_kind_that_runs_through_an_executor():
         executor.close()
     assert sum(runs) == result.evaluations == 40
     assert result.objective_kind == "settling_time"
+
+
+def test_the_search_options_are_true_booleans_not_numbers():
+    with pytest.raises(ValidationError) as raised:
+        TuneSpec(tune_gamma=0)
+    assert raised.value.errors()[0]["loc"] == ("tune_gamma",)
