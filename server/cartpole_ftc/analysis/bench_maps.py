@@ -92,12 +92,10 @@ def main(argv: list[str] | None = None) -> None:
         Settings(),
     )
     seconds, counts = timed_map(local)
-    print(
-        f"map 100 x 100 of scenario-1, 20 s, {WORKERS} workers: {seconds:.2f} s {counts}"
-        "   [goal <= 30 s]"
-    )
-    local_mc, summary = timed_montecarlo(local)
-    print(f"Monte Carlo 1,000 samples, 20 s, {WORKERS} workers: {local_mc:.2f} s ({summary})")
+    print(f"map 100 x 100 of scenario-1, 20 s, {WORKERS} workers: {seconds} {counts}")
+    print("   [goal <= 30 s]")
+    timing, local_mc, summary = timed_montecarlo(local)
+    print(f"Monte Carlo 1,000 samples, 20 s, {WORKERS} workers: {timing} ({summary})")
     print(
         f"cancel of a running map: stopped {cancel_latency(local):.3f} s after the flag"
         "   [goal <= 0.5 s]"
@@ -105,6 +103,7 @@ def main(argv: list[str] | None = None) -> None:
     local.close()
     if not args.no_dask:
         dask_overhead(local_mc)
+    print(f"load average after: {os.getloadavg()[0]:.1f}")
 
 
 def dask_overhead(local_seconds: float) -> None:
@@ -120,7 +119,7 @@ def dask_overhead(local_seconds: float) -> None:
         run_montecarlo(
             MonteCarloSpec.model_validate({**MONTECARLO, "samples": 4}), remote, Settings()
         )
-        seconds, summary = timed_montecarlo(remote)
+        _, seconds, summary = timed_montecarlo(remote)
         remote.close()
     overhead = seconds - local_seconds
     print(

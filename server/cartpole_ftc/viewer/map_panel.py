@@ -116,7 +116,7 @@ class MapPanel:
         self.second = gui.add_dropdown("Up", tuple(FIELDS), initial_value="θ0 [rad]")
         self.second_from = gui.add_number("Up from", -1.4, step=0.1)
         self.second_to = gui.add_number("Up to", 1.4, step=0.1)
-        self.steps = gui.add_slider("Cells per axis", min=3, max=100, step=1, initial_value=21)
+        self.steps = gui.add_number("Cells per axis", 21, min=2, max=100, step=1)
         self.colour_by = gui.add_dropdown("Colour by", tuple(COLOUR_BY))
         self.job = JobControl(gui, jobs, client, "Run map", self.spec, self.show)
         self.legend = gui.add_markdown("")
@@ -160,6 +160,7 @@ class MapPanel:
             cast_shadow=False,
             receive_shadow=False,
             material="toon3",
+            lod="off",  # level-of-detail needs a WebAssembly simplifier; squares need none
         )
         cells.on_click(lambda event: self.pick(event.instance_index))
         self.nodes = [cells, *self._axis_labels(result)]
