@@ -96,14 +96,6 @@ def test_a_bad_kick_is_one_line_naming_it(capsys):
     assert err.count("\n") == 0 and "kicks.0.time" in err
 
 
-def test_simulate_prints_when_the_error_last_left_each_decade(capsys):
-    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=8"]) == 0
-    line = capsys.readouterr().out.splitlines()[-1]
-    decades = simulate({"preset": "lqr-baseline", "duration": 8}).metrics.error_decades
-    assert line.startswith("error_decades: last above 1e-01: ")
-    assert f"1e-03: {decades[2].time:.3f} s" in line and "1e-04: not settled" in line
-
-
 def test_check_prints_the_verdict_first_then_each_part(capsys):
     assert main(["check", "--preset", "paper-gains"]) == 0
     out = capsys.readouterr().out
@@ -157,3 +149,11 @@ def test_tune_refuses_a_budget_too_small_on_one_line(capsys):
     assert main(["tune", "--budget", "10", *SHORT_TUNE]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and err.startswith("cartpole-ftc: error: budget:")
+
+
+def test_simulate_prints_when_the_error_last_left_each_decade(capsys):
+    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=8"]) == 0
+    line = capsys.readouterr().out.splitlines()[-1]
+    decades = simulate({"preset": "lqr-baseline", "duration": 8}).metrics.error_decades
+    assert line.startswith("error_decades: last above 1e-01: ")
+    assert f"1e-03: {decades[2].time:.3f} s" in line and "1e-04: not settled" in line

@@ -65,7 +65,7 @@ class Sessions:
         self.server = server
         self.frames = frames
         self.workers = workers
-        self.jobs = jobs  # the app's background jobs, for the Map and Robustness panels
+        self.jobs = jobs  # the app's background jobs, for the Map, Robustness and Tune panels
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
         self.building: dict[int, Future] = {}  # tabs whose page is queued or being built
@@ -173,7 +173,8 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     server = await asyncio.to_thread(start_viser)
     settings = app.state.settings
     frames = FrameScheduler(settings.frame_rate, settings.frame_budget)
-    sessions = Sessions(server, frames, page_workers(app), getattr(app.state, "background", None))
+    jobs = getattr(app.state, "background", None)
+    sessions = Sessions(server, frames, page_workers(app), jobs)
     app.state.viser = server
     app.state.frames = frames
     app.state.capacity = Capacity(settings.max_tabs)
