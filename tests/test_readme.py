@@ -17,7 +17,6 @@ import os
 import re
 import subprocess
 import sys
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +24,7 @@ from pathlib import Path
 import pytest
 
 import cartpole_ftc
+from cartpole_ftc import simulate
 from cartpole_ftc.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -157,7 +157,10 @@ def run_curl(block: Block, ctx: Context) -> None:
     health, paper, batch = answers
     assert health == {"status": "ok", "version": cartpole_ftc.__version__}
     assert paper["status"] == "diverged" and 0.02 <= paper["t_end"] <= 0.04
-    assert paper["metrics"]["peak_force"] > 1000  # "the first force is thousands of newtons"
+    first_force = re.search(r"the first force is about ([\d,]+) N", README.read_text())
+    assert first_force and round(paper["trajectory"]["u"][0], -2) == float(
+        first_force.group(1).replace(",", "")
+    )
     assert batch["count"] == len(batch["runs"]) == 6
     assert (ctx.folder / "run.csv").read_text().startswith("# cartpole-ftc")
 
@@ -247,10 +250,19 @@ def test_every_runnable_block_runs_as_written_and_its_claims_hold(tmp_path, cli_
         failures = []
         for block in runnable:
             try:
-                started = time.perf_counter()
                 RUNNERS[block.key](block, ctx)
-                print(f"line {block.line}: {time.perf_counter() - started:.1f} s")
             except AssertionError as error:
                 failures.append(f"README line {block.line} ({block.key}): {error}")
     assert failures == []
     assert len(runnable) == len(RUNNERS)
+
+
+def test_the_settling_times_the_readme_compares_are_the_simulations():
+    """'it reaches 1e-3 first (7.1 s against 15.1 s)', of the LQR and scenario-1."""
+    stated = re.findall(
+        r"reaches 1e-3 first\s+\(([\d.]+) s against ([\d.]+) s\)", README.read_text()
+    )
+    assert stated, "README.md no longer compares the settling times of LQR and scenario-1"
+    lqr = round(simulate({"preset": "lqr-baseline"}).metrics.settling_time, 1)
+    finite = round(simulate({"preset": "scenario-1"}).metrics.settling_time, 1)
+    assert {(float(a), float(b)) for a, b in stated} == {(lqr, finite)}

@@ -77,9 +77,10 @@ class BatchRequest(Strict):
         description="field path → values, e.g. {'controller.beta[0]': [0.5, 0.65]}; "
         "the runs are the cartesian product",
     )
-    # strict: 0 or "yes" is a mistake, not a boolean
     include_trajectories: bool = Field(
-        False, strict=True, description="return each run's trajectory too"
+        False,
+        strict=True,  # true or false only: 0, 1 or "yes" is a mistake, not a boolean
+        description="return each run's trajectory too",
     )
 
     @model_validator(mode="after")
@@ -122,9 +123,9 @@ class BatchRequest(Strict):
         for index, overrides in itertools.islice(enumerate(self.overrides()), start, stop):
             where = ("runs", index) if index < len(self.runs or ()) else ("grid", index)
             try:
-                start = self._start(starts, overrides)
+                origin = self._start(starts, overrides)
                 rest = {key: value for key, value in overrides.items() if key != "preset"}
-                planned.append((overrides, resolve(apply_overrides(start, rest))))
+                planned.append((overrides, resolve(apply_overrides(origin, rest))))
             except ValidationError as error:
                 errors += [_relocated(e, where) for e in error.errors()]
             if len(errors) >= 20:  # enough to act on; the rest would only repeat
@@ -137,9 +138,8 @@ class BatchRequest(Strict):
         """The resolved request a run's overrides are laid over: the base, or the base with
         the run's preset in place of its own (one per preset name, kept in ``starts``)."""
         name = overrides.get("preset", _BASE_PRESET)
-        if name is not _BASE_PRESET and not isinstance(
-            name, str | None
-        ):  # not a preset name: let validation say so
+        if name is not _BASE_PRESET and not isinstance(name, str | None):
+            # not a preset name: validation says so, located at the run
             return resolve({**self.base, "preset": name}).model_dump()
         if name not in starts:
             starts[name] = resolve({**self.base, "preset": name}).model_dump()
