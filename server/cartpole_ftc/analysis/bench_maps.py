@@ -44,26 +44,44 @@ MONTECARLO = {
 }
 
 
-def timed_map(executor: Executor) -> tuple[float, str]:
-    """Seconds for the 100 × 100 map, and its counts."""
-    started = time.perf_counter()
+class Clock:
+    """Wall time and this process's CPU time (all its threads) since it was made."""
+
+    def __init__(self) -> None:
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+
+    def seconds(self) -> float:
+        """Wall seconds so far."""
+        return time.perf_counter() - self.wall
+
+    def read(self) -> str:
+        """'wall W s, CPU C s (C/2 s on 2 idle cores)'."""
+        cpu = time.process_time() - self.cpu
+        return (
+            f"wall {self.seconds():.2f} s, CPU {cpu:.2f} s "
+            f"(so {cpu / WORKERS:.2f} s on {WORKERS} idle cores)"
+        )
+
+
+def timed_map(executor: Executor) -> tuple[str, str]:
+    """Wall and CPU time of the 100 × 100 map (validation included), and its counts."""
+    clock = Clock()
     result = run_map(MapSpec.model_validate(MAP), executor, Settings())
-    return time.perf_counter() - started, str(result.counts)
+    return clock.read(), str(result.counts)
 
 
-def timed_montecarlo(executor: Executor) -> tuple[float, str]:
-    """Seconds for the 1,000-sample Monte Carlo, and its success rate."""
-    started = time.perf_counter()
+def timed_montecarlo(executor: Executor) -> tuple[str, float, str]:
+    """Wall and CPU time, wall seconds alone, and the success rate of the Monte Carlo."""
+    clock = Clock()
     result = run_montecarlo(MonteCarloSpec.model_validate(MONTECARLO), executor, Settings())
     low, high = result.success_interval
-    return (
-        time.perf_counter() - started,
-        f"success {result.success_rate:.3f} [{low:.3f}, {high:.3f}]",
-    )
+    rate = f"success {result.success_rate:.3f} [{low:.3f}, {high:.3f}]"
+    return clock.read(), clock.seconds(), rate
 
 
 def cancel_latency(executor: Executor, after: float = 1.0) -> float:
     """Seconds from setting the cancel flag of a running map until the map has stopped."""
+    work = MapSpec.model_validate(MAP).prepare(Settings())  # validated before the timer runs
     cancel = threading.Event()
     asked: list[float] = []
 
@@ -73,7 +91,7 @@ def cancel_latency(executor: Executor, after: float = 1.0) -> float:
 
     threading.Timer(after, stop).start()
     try:
-        run_map(MapSpec.model_validate(MAP), executor, Settings(), cancel=cancel)
+        work.execute(executor, cancel=cancel)
     except CancelledError:
         return time.perf_counter() - asked[0]
     raise RuntimeError("the map finished before it was cancelled")
@@ -92,8 +110,8 @@ def main(argv: list[str] | None = None) -> None:
         Settings(),
     )
     seconds, counts = timed_map(local)
-    print(f"map 100 x 100 of scenario-1, 20 s, {WORKERS} workers: {seconds} {counts}")
-    print("   [goal <= 30 s]")
+    print(f"map 100 x 100 of scenario-1, 20 s, {WORKERS} workers: {seconds}")
+    print(f"   {counts}   [goal <= 30 s]")
     timing, local_mc, summary = timed_montecarlo(local)
     print(f"Monte Carlo 1,000 samples, 20 s, {WORKERS} workers: {timing} ({summary})")
     print(

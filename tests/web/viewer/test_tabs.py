@@ -65,6 +65,7 @@ def test_a_tab_s_previews_and_runs_are_simulated_on_the_shared_workers(served, m
 
     async def scenario() -> None:
         (tab,) = await opened(url)
+        await asyncio.sleep(1.0)  # the preview of the tab's first settings may still be running
         done = simulations(monkeypatch)
         await tab.edit(BETA1, 0.6)
         await asyncio.sleep(1.0)
