@@ -79,7 +79,7 @@ NOT_RUNNABLE = {
         "the development commands: an install, this very suite, ruff and three benchmarks "
         "of a minute each (benchmarks are run by hand, not in tests)"
     ),
-    "dask scheduler                                   # on one machine; listens on tcp://HOST:8786": (
+    "dask scheduler                           # on one machine: tcp://HOST:8786": (
         "needs a Dask cluster on the network; tests/core/executors/test_dask.py starts a "
         "LocalCluster of worker processes instead"
     ),
