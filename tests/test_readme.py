@@ -83,6 +83,10 @@ NOT_RUNNABLE = {
         "needs a Dask cluster on the network; tests/core/executors/test_dask.py starts a "
         "LocalCluster of worker processes instead"
     ),
+    "cartpole-ftc tune --preset scenario-1 --budget 3000 --seed 0 --out tuned.json": (
+        "3,000 runs, tens of seconds: python -m cartpole_ftc.analysis.bench measures it, and "
+        "tests/core/test_cli.py runs tune on a small budget"
+    ),
     "first run in a fresh process (import + cached compile + run): 0.60 s   [goal <= 3 s]": (
         "what the benchmarks printed: output, not a command"
     ),
@@ -208,8 +212,16 @@ def check_layout(block: Block, ctx: Context) -> None:
     assert missing == [], "named in the README's layout but missing"
 
 
+def run_check(block: Block, ctx: Context) -> None:
+    """The gain check's block, as written; the verdicts the text beside it quotes."""
+    assert ctx.sh(block.text).stdout.splitlines()[0] == "linear limit: unstable, 11.87 ± 25.99j"
+    default = ctx.sh("cartpole-ftc check --preset scenario-1").stdout.splitlines()[0]
+    assert default == "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
+
+
 RUNNERS: dict[str, Callable[[Block, Context], None]] = {
     "cartpole-ftc presets": run_cli,
+    "cartpole-ftc check --preset paper-gains": run_check,
     "from cartpole_ftc import simulate": run_simulate_in_python,
     "curl -s http://127.0.0.1:8000/api/health": run_curl,
     "import pandas as pd": run_pandas,
