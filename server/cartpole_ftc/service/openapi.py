@@ -57,15 +57,15 @@ TOO_LARGE: dict[int | str, dict[str, Any]] = {
         "content": {"application/json": {"schema": {"type": "object"}}},
     }
 }
-NOT_JSON: dict[int | str, dict[str, Any]] = {
-    415: {
-        "description": "the body was not sent with Content-Type: application/json",
-        "content": {"application/json": {"schema": _DETAIL}},
-    }
-}
 NOT_FOUND: dict[int | str, dict[str, Any]] = {
     404: {
         "description": "no such job (it never existed or has expired)",
         "content": {"application/json": {"schema": {"type": "object"}}},
+    }
+}
+NOT_JSON: dict[int | str, dict[str, Any]] = {
+    415: {
+        "description": "the body was not sent with Content-Type: application/json",
+        "content": {"application/json": {"schema": _DETAIL}},
     }
 }

@@ -50,6 +50,8 @@ from cartpole_ftc.viewer.recording import Pose, Recording
 from cartpole_ftc.viewer.reference import ReferencePanel, describe_run, lqr_request
 from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
+from cartpole_ftc.viewer.tune_panel import TunePanel, tuned_request
+from cartpole_ftc.viewer.verdict import VerdictLine
 
 LOG = logging.getLogger(__name__)
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
@@ -102,7 +104,7 @@ class Session:
         self.submit = submit
         self.address_given = address  # the page's address when the tab opened
         self.css_width = css_width  # px; 0 when the browser did not say
-        self.jobs = jobs  # the app's background jobs, for the Map and Robustness tabs
+        self.jobs = jobs  # the app's background jobs, for the Map, Robustness and Tune panels
         self.panels: list[MapPanel | RobustnessPanel] = []
         self.lock = threading.RLock()
         self.clock = Clock()
@@ -148,6 +150,16 @@ class Session:
         self.preview_text = gui.add_markdown("Preview: …")
         self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
         self.controls = Controls(gui, self.resolved, self.edited)
+        self.verdict = VerdictLine(gui, self.controls)
+        if self.jobs is not None:
+            self.tuner = TunePanel(
+                gui,
+                self.jobs,
+                lambda: self.resolved,
+                self.use_gains,
+                self.stopped,
+                f"page-{self.client.client_id}",
+            )
         with gui.add_folder("Export, link and REST API", expand_by_default=False):
             self.address = Address(gui, origin)
             self.exports = Exports(gui, self.client, origin)
@@ -203,12 +215,12 @@ class Session:
         """The tab has gone: nothing is drawn, simulated or written for it afterwards."""
         self.stopped.set()
         self.frames.discard(self)
+        for panel in self.panels:
+            panel.close()
         with self.lock:
             pending = [f for f in (self.previewing, self.running) if f is not None]
         for future in pending:
             future.cancel()  # not started yet: dropped from the workers' queue
-        for panel in self.panels:
-            panel.close()
 
     # What the user does ------------------------------------------------------------------
 
@@ -279,6 +291,12 @@ class Session:
             self.player.set_enabled(True)
             self.exports.update(request, resolved)
         self._want_preview()
+
+    def use_gains(self, fields: dict[str, Any]) -> None:
+        """Tuned controller fields go into the inputs, as if typed."""
+        with self.lock:
+            self.controls.apply(tuned_request(self.resolved or resolve(self.request), fields))
+        self.edited()
 
     def run(self) -> None:
         """Run: play the current settings from 0, simulated on a worker unless their
@@ -592,6 +610,7 @@ class Session:
         with self.lock:
             if self.stopped.is_set():
                 return
+            self.verdict.show(recording.request)
             self.preview = recording
             self.preview_chart.load(recording)
             self.preview_chart.show(recording, recording.end)
