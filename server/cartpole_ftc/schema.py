@@ -72,13 +72,19 @@ def _preset_overrides(name: Any) -> dict[str, Any]:
 
 def booleans_as_numbers(data: Any, fields: dict[str, Any]) -> list[InitErrorDetails]:
     """Errors for true/false given to a field (or an item of a list field) that is not a
-    boolean."""
+    boolean, and for anything but true/false given to a boolean field (pydantic would read
+    0 and 1, or "yes", as booleans)."""
     if not isinstance(data, dict):
         return []
     errors = []
     for name, value in data.items():
         field = fields.get(name)
-        if field is None or field.annotation is bool:
+        if field is None:
+            continue
+        if field.annotation is bool:
+            if not isinstance(value, bool):
+                message = "true or false is expected"
+                errors.append(field_error((name,), "bool_type", message, value))
             continue
         # A long list is refused by its own bound; scanning it here would cost its length.
         short = isinstance(value, list) and len(value) <= MAX_ERRORS

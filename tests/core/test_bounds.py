@@ -125,6 +125,12 @@ def test_booleans_are_not_numbers(data: dict, loc: tuple) -> None:
     assert [(e["loc"], e["type"]) for e in errors] == [(loc, "bool_type")]
 
 
+@pytest.mark.parametrize("value", [0, 1, "yes", None])
+def test_numbers_are_not_booleans(value: object) -> None:
+    errors, _ = refusal(BatchRequest, {"runs": [{}], "include_trajectories": value})
+    assert [(e["loc"], e["type"]) for e in errors] == [(("include_trajectories",), "bool_type")]
+
+
 def test_capped_keeps_the_first_errors_and_counts_the_rest() -> None:
     assert capped(list(range(25))) == (list(range(MAX_ERRORS)), 5)
     assert capped([1, 2]) == ([1, 2], 0)

@@ -59,6 +59,7 @@ CAMERA = {
 POSE_MESSAGES = {"SetPositionMessage", "SetOrientationMessage"}
 HEALTH_PERIOD = 0.05  # s between two health probes
 SETTLE = 2.0  # s from a tab's Run button arriving to its first press
+IDLE_RATE = 5.0  # pose updates/s below which a tab is not playing
 JSON = {"content-type": "application/json"}
 ATTACKER = "127.0.9.9"
 ACCOMPLICE = "127.0.9.10"
@@ -115,22 +116,26 @@ async def play_tab(ws_url: str, origin: str, source: str, tab: Tab, stop: asynci
             reader = asyncio.ensure_future(ws.recv())
             waiter = asyncio.ensure_future(stop.wait())
             while not stop.is_set():
-                done, _ = await asyncio.wait({reader, waiter}, return_when="FIRST_COMPLETED")
-                if reader not in done:
+                done, _ = await asyncio.wait(
+                    {reader, waiter}, timeout=0.5, return_when="FIRST_COMPLETED"
+                )
+                if waiter in done:
                     break
-                messages = _window(reader.result(), decompressor)
-                reader = asyncio.ensure_future(ws.recv())
                 now = time.perf_counter()
-                if run is None:
-                    run = next((m["uuid"] for m in messages if _is_run_button(m)), None)
-                    shown = now
-                if any(m.get("type") in POSE_MESSAGES for m in messages):
-                    tab.poses.append(now)
+                if reader in done:
+                    messages = _window(reader.result(), decompressor)
+                    reader = asyncio.ensure_future(ws.recv())
+                    if run is None:
+                        run = next((m["uuid"] for m in messages if _is_run_button(m)), None)
+                        shown = now
+                    if any(m.get("type") in POSE_MESSAGES for m in messages):
+                        tab.poses.append(now)
                 # Run is pressed once the page has settled (a press while it is still being
-                # built is lost), and again whenever the cart has stood still for 2 s (the
-                # run has ended, or a press was lost).
-                still = not tab.poses or now - tab.poses[-1] > 2
-                if run is not None and now - shown > SETTLE and now - pressed > 2 and still:
+                # built is lost), and again whenever poses have slowed below IDLE_RATE for
+                # 2 s (the run has ended, or a press was lost).
+                recent = sum(1 for t in tab.poses[-100:] if now - t < 2) / 2
+                idle = recent < IDLE_RATE
+                if run is not None and now - shown > SETTLE and now - pressed > 4 and idle:
                     await ws.send(msgspec.msgpack.encode(press(run)))
                     pressed = now
             reader.cancel()
