@@ -28,6 +28,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 from cartpole_ftc import presets
 from cartpole_ftc.bounds import MAX_ERRORS, exactly, too_many_fields
 from cartpole_ftc.controllers.lqr import lqr_gain
+from cartpole_ftc.field_paths import unknown_field_message
 from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.settings import get_settings
 
@@ -106,7 +107,8 @@ def _gain_count_message(count: int) -> str:
 
 
 class Strict(BaseModel):
-    """Base: unknown fields and NaN/Infinity are refused."""
+    """Base: unknown fields and NaN/Infinity are refused; an unknown field's error names the
+    closest valid one."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
 
@@ -122,6 +124,35 @@ class Strict(BaseModel):
         if errors:
             raise ValidationError.from_exception_data(cls.__name__, errors)
         return data
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _name_unknown_fields(cls, data: Any, handler: ModelWrapValidatorHandler) -> Any:
+        try:
+            return handler(data)
+        except ValidationError as error:
+            items = error.errors(include_url=False)
+            if not any(_unknown_here(item) for item in items):
+                raise
+            rewritten = [
+                _suggesting(cls, item) if _unknown_here(item) else _kept(item) for item in items
+            ]
+            raise ValidationError.from_exception_data(error.title, rewritten) from None
+
+
+def _unknown_here(item: Any) -> bool:
+    """An unknown field of the model being validated itself (nested ones are named there)."""
+    return item["type"] == "extra_forbidden" and len(item["loc"]) == 1
+
+
+def _suggesting(model: type[BaseModel], item: Any) -> InitErrorDetails:
+    message = unknown_field_message(str(item["loc"][0]), model.model_fields)
+    return field_error(item["loc"], "extra_forbidden", message, item["input"])
+
+
+def _kept(item: Any) -> InitErrorDetails:
+    kind = PydanticCustomError(item["type"], item["msg"], item.get("ctx"))
+    return InitErrorDetails(type=kind, loc=item["loc"], input=item["input"])
 
 
 # Positive, and no smaller than a gram or a millimetre: below that the model means nothing.
@@ -232,10 +263,13 @@ class Disturbance(Strict):
 
 class Kick(Strict):
     """A short force pulse on the cart: ``force`` for time ≤ t < time + duration, added to
-    the controller's force like the disturbance."""
+    the controller's force like the disturbance (held at its mean over each control period,
+    so its impulse is exactly force·duration)."""
 
     time: float = Field(
-        ge=0, le=MAX_DURATION, description="start of the pulse, s; before the run's duration"
+        ge=0,
+        le=MAX_DURATION,
+        description="start of the pulse, s; before the run's duration",
     )
     force: float = Field(
         ge=-MAX_KICK_FORCE,
@@ -243,7 +277,9 @@ class Kick(Strict):
         description="force on the cart while the pulse acts, N; positive pushes towards +x",
     )
     duration: float = Field(
-        gt=0, le=MAX_KICK_DURATION, description="length of the pulse, s (impulse = force·duration)"
+        gt=0,
+        le=MAX_KICK_DURATION,
+        description="length of the pulse, s (impulse = force·duration)",
     )
 
 
@@ -254,13 +290,19 @@ class SimulationRequest(Strict):
     """
 
     preset: str | None = Field(None, description="name of a preset to start from")
-    plant: Plant = Field(default_factory=Plant)
+    plant: Plant = Field(default_factory=Plant, description="the true cart–pole (8.71), SI units")
     model: NominalModel | None = Field(
         None, description="the controller's nominal model; null means it equals the plant"
     )
-    controller: Controller = Field(default_factory=Controller)
-    initial_state: InitialState = Field(default_factory=InitialState)
-    disturbance: Disturbance = Field(default_factory=Disturbance)
+    controller: Controller = Field(
+        default_factory=Controller, description="the control law, its gains and u_max"
+    )
+    initial_state: InitialState = Field(
+        default_factory=InitialState, description="the state at t = 0 (m, m/s, rad, rad/s)"
+    )
+    disturbance: Disturbance = Field(
+        default_factory=Disturbance, description="an external force on the cart, N, in a window"
+    )
     kicks: list[Kick] = Field(
         default_factory=list,
         max_length=MAX_KICKS,
@@ -472,17 +514,17 @@ class Trajectory(Strict):
     control period of the row's output bin [t_k, t_k + output_period), so a force that
     alternates each period shows as a band instead of being aliased."""
 
-    t: list[float]
-    x: list[float]
-    x_dot: list[float]
-    theta: list[float]
-    theta_dot: list[float]
-    z1: list[float | None]
-    z2: list[float | None]
-    z3: list[float | None]
-    z4: list[float | None]
-    u: list[float]
-    g_hat: list[float]
+    t: list[float] = Field(description="sample times t_k, every output_period from 0, s")
+    x: list[float] = Field(description="cart position x, m")
+    x_dot: list[float] = Field(description="cart velocity ẋ, m/s")
+    theta: list[float] = Field(description="pole angle θ from upright, rad")
+    theta_dot: list[float] = Field(description="pole angular velocity θ̇, rad/s")
+    z1: list[float | None] = Field(description="z1 = x + l·ln(sec θ + tan θ) (8.73), m")
+    z2: list[float | None] = Field(description="z2 = ẋ + l·θ̇·sec θ (8.73), m/s")
+    z3: list[float | None] = Field(description="z3 = θ (8.73), rad")
+    z4: list[float | None] = Field(description="z4 = θ̇ (8.73), rad/s")
+    u: list[float] = Field(description="the controller's force on the cart over [t_k, t_k + Ts), N")
+    g_hat: list[float] = Field(description="adaptive gain Ĝ (8.65) at t_k, N")
     u_min: list[float] = Field(description="least u over the row's output bin, N")
     u_max: list[float] = Field(description="greatest u over the row's output bin, N")
 
@@ -495,7 +537,7 @@ class SimulationResult(Strict):
     )
     reason: str | None = Field(description="why the run diverged, in words")
     t_end: float = Field(description="time of the last sample, s")
-    metrics: Metrics
-    trajectory: Trajectory
+    metrics: Metrics = Field(description="summary numbers of the run")
+    trajectory: Trajectory = Field(description="the samples, column-wise")
     request: SimulationRequest = Field(description="the fully resolved request")
     version: str = Field(description="version of cartpole-ftc that computed this")

@@ -96,14 +96,6 @@ def test_a_bad_kick_is_one_line_naming_it(capsys):
     assert err.count("\n") == 0 and "kicks.0.time" in err
 
 
-def test_simulate_prints_when_the_error_last_left_each_decade(capsys):
-    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=8"]) == 0
-    line = capsys.readouterr().out.splitlines()[-1]
-    decades = simulate({"preset": "lqr-baseline", "duration": 8}).metrics.error_decades
-    assert line.startswith("error_decades: last above 1e-01: ")
-    assert f"1e-03: {decades[2].time:.3f} s" in line and "1e-04: not settled" in line
-
-
 def test_check_prints_the_verdict_first_then_each_part(capsys):
     assert main(["check", "--preset", "paper-gains"]) == 0
     out = capsys.readouterr().out
@@ -157,3 +149,51 @@ def test_tune_refuses_a_budget_too_small_on_one_line(capsys):
     assert main(["tune", "--budget", "10", *SHORT_TUNE]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and err.startswith("cartpole-ftc: error: budget:")
+
+
+def test_simulate_prints_when_the_error_last_left_each_decade(capsys):
+    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=8"]) == 0
+    line = capsys.readouterr().out.splitlines()[-1]
+    decades = simulate({"preset": "lqr-baseline", "duration": 8}).metrics.error_decades
+    assert line.startswith("error_decades: last above 1e-01: ")
+    assert f"1e-03: {decades[2].time:.3f} s" in line and "1e-04: not settled" in line
+
+
+def test_a_set_value_that_is_not_valid_json_says_so_and_where(capsys):
+    assert main(["simulate", "--set", "controller.beta=[1,2,3"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (
+        "cartpole-ftc: error: --set controller.beta: '[1,2,3' is not valid JSON: "
+        "Expecting ',' delimiter at character 7"
+    )
+
+
+def test_a_bare_word_is_still_a_string(capsys):
+    code = main(["simulate", "--set", "controller.kind=lqr", "--set", "duration=0.1"])
+    assert code == 0
+
+
+def test_an_unknown_field_suggests_the_closest(capsys):
+    assert main(["simulate", "--set", "controller.betta=[1,2,3,4]"]) == 2
+    assert "did you mean controller.beta?" in capsys.readouterr().err
+    assert main(["simulate", "--set", "controller.betta[0]=1"]) == 2
+    assert "did you mean controller.beta[0]?" in capsys.readouterr().err
+
+
+def test_a_bad_out_is_refused_before_the_run(tmp_path, capsys, monkeypatch):
+    ran = []
+    monkeypatch.setattr("cartpole_ftc.cli.simulate", lambda request: ran.append(request))
+    assert main(["simulate", "--out", str(tmp_path / "run.xlsx")]) == 2
+    assert main(["simulate", "--out", str(tmp_path / "missing" / "run.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "must end in .json or .csv" in err and "does not exist" in err
+    assert ran == []
+
+
+def test_check_exits_1_unless_the_run_converged(capsys):
+    assert main(["simulate", "--preset", "paper-gains", "--check"]) == 1
+    assert "check failed: the run diverged" in capsys.readouterr().err
+    assert main(["simulate", "--preset", "scenario-1", "--set", "duration=2", "--check"]) == 1
+    assert "the run completed, not converged" in capsys.readouterr().err
+    assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=12", "--check"]) == 0
+    assert capsys.readouterr().out.startswith("status: converged")

@@ -25,7 +25,7 @@ from fastapi import FastAPI
 from cartpole_ftc.results import resolve
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.simulator import run
-from cartpole_ftc.viewer.address import css_width
+from cartpole_ftc.viewer.address import css_width, from_cookie
 from cartpole_ftc.viewer.capacity import Capacity
 from cartpole_ftc.viewer.events import LANES, close_lane
 from cartpole_ftc.viewer.frames import FrameScheduler
@@ -65,7 +65,7 @@ class Sessions:
         self.server = server
         self.frames = frames
         self.workers = workers
-        self.jobs = jobs  # the app's background jobs, for the Map and Robustness panels
+        self.jobs = jobs  # the app's background jobs, for the Map, Robustness and Tune panels
         self.lock = threading.Lock()
         self.open: dict[int, Session] = {}
         self.building: dict[int, Future] = {}  # tabs whose page is queued or being built
@@ -87,7 +87,7 @@ class Sessions:
             origin_of(headers),
             self.frames,
             self.workers(headers.get(FORWARDED_FOR, "unknown")),
-            headers.get(FORWARDED_PAGE, ""),
+            from_cookie(headers.get(FORWARDED_PAGE)),
             css_width(headers.get(FORWARDED_WIDTH)),
             jobs=self.jobs,
         )
@@ -173,7 +173,8 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     server = await asyncio.to_thread(start_viser)
     settings = app.state.settings
     frames = FrameScheduler(settings.frame_rate, settings.frame_budget)
-    sessions = Sessions(server, frames, page_workers(app), getattr(app.state, "background", None))
+    jobs = getattr(app.state, "background", None)
+    sessions = Sessions(server, frames, page_workers(app), jobs)
     app.state.viser = server
     app.state.frames = frames
     app.state.capacity = Capacity(settings.max_tabs)
