@@ -208,7 +208,26 @@ def check_layout(block: Block, ctx: Context) -> None:
     assert missing == [], "named in the README's layout but missing"
 
 
+def run_analyses(block: Block, ctx: Context) -> None:
+    """The map and Monte Carlo commands: what they print and the files they write."""
+    out = ctx.sh(block.text).stdout
+    assert "map of 441 cells (initial_state.x × initial_state.theta, 21 a row)" in out
+    assert re.search(r"success rate: [\d.]+ \(95 % Wilson interval [\d.]+–[\d.]+\)", out)
+    assert len((ctx.folder / "map.csv").read_text().splitlines()) == 442
+    assert json.loads((ctx.folder / "mc.json").read_text())["samples"] == 200
+
+
+def run_job_curl(block: Block, ctx: Context) -> None:
+    """POST /api/jobs answers with the job's id and where to follow it."""
+    (job,) = _json_values(ctx.sh(block.text).stdout)
+    assert job["kind"] == "montecarlo" and job["status"] in ("queued", "running")
+    assert job["urls"]["self"] == f"/api/jobs/{job['id']}"
+
+
 RUNNERS: dict[str, Callable[[Block, Context], None]] = {
+    "cartpole-ftc map --preset scenario-1 --set duration=20 \\": run_analyses,
+    "curl -s -X POST http://127.0.0.1:8000/api/jobs -H 'Content-Type: application/json' "
+    """-d '{"kind": "montecarlo",""": run_job_curl,
     "cartpole-ftc presets": run_cli,
     "from cartpole_ftc import simulate": run_simulate_in_python,
     "curl -s http://127.0.0.1:8000/api/health": run_curl,
