@@ -83,6 +83,8 @@ NOT_RUNNABLE = {
         "needs a Dask cluster on the network; tests/core/executors/test_dask.py starts a "
         "LocalCluster of worker processes instead"
     ),
+    "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 501.54 s, CPU 87.50 s "
+    "(so 43.75 s on 2 idle cores)": "what the maps benchmark printed: output, not a command",
     "first run in a fresh process (import + cached compile + run): 0.60 s   [goal <= 3 s]": (
         "what the benchmarks printed: output, not a command"
     ),
