@@ -92,6 +92,8 @@ NOT_RUNNABLE = {
         "3,000 runs, tens of seconds: python -m cartpole_ftc.analysis.bench measures it, and "
         "tests/core/test_cli.py runs tune on a small budget"
     ),
+    "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 501.54 s, CPU 87.50 s "
+    "(so 43.75 s on 2 idle cores)": "what the maps benchmark printed: output, not a command",
     "first run in a fresh process (import + cached compile + run): 0.60 s   [goal <= 3 s]": (
         "what the benchmarks printed: output, not a command"
     ),
@@ -224,7 +226,26 @@ def run_check(block: Block, ctx: Context) -> None:
     assert default == "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
 
 
+def run_analyses(block: Block, ctx: Context) -> None:
+    """The map and Monte Carlo commands: what they print and the files they write."""
+    out = ctx.sh(block.text).stdout
+    assert "map of 441 cells (initial_state.x × initial_state.theta, 21 a row)" in out
+    assert re.search(r"success rate: [\d.]+ \(95 % Wilson interval [\d.]+–[\d.]+\)", out)
+    assert len((ctx.folder / "map.csv").read_text().splitlines()) == 442
+    assert json.loads((ctx.folder / "mc.json").read_text())["samples"] == 200
+
+
+def run_job_curl(block: Block, ctx: Context) -> None:
+    """POST /api/jobs answers with the job's id and where to follow it."""
+    (job,) = _json_values(ctx.sh(block.text).stdout)
+    assert job["kind"] == "montecarlo" and job["status"] in ("queued", "running")
+    assert job["urls"]["self"] == f"/api/jobs/{job['id']}"
+
+
 RUNNERS: dict[str, Callable[[Block, Context], None]] = {
+    "cartpole-ftc map --preset scenario-1 --set duration=20 \\": run_analyses,
+    "curl -s -X POST http://127.0.0.1:8000/api/jobs -H 'Content-Type: application/json' "
+    """-d '{"kind": "montecarlo",""": run_job_curl,
     "cartpole-ftc presets": run_cli,
     "cartpole-ftc check --preset paper-gains": run_check,
     "from cartpole_ftc import simulate": run_simulate_in_python,
