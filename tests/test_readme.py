@@ -80,6 +80,9 @@ NOT_RUNNABLE = {
         "tested by the service's tests of clients and origins"
     ),
     "location / {": "an nginx configuration, not a command: it needs nginx and a TLS name",
+    "python -m cartpole_ftc.viewer.bench --tabs 1,25,50 --idle 300": (
+        "a benchmark of minutes that loads the whole machine; run by hand, not in tests"
+    ),
     'python -m pip install -e ".[test]"': (
         "the development commands: an install, this very suite, ruff and three benchmarks "
         "of a minute each (benchmarks are run by hand, not in tests)"

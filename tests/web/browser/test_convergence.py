@@ -33,7 +33,7 @@ def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(t
     for span, seconds in decade_times(expected)[1:4]:
         expect(table).to_contain_text(f"{span}")
         expect(table).to_contain_text(f"{seconds:.2f} s")
-    expect(page.get_by_text("shrinking").first).to_be_visible()
+    expect(page.get_by_text("times per decade mean finite-time")).to_be_visible()
     assert tab.errors == []
 
 

@@ -40,7 +40,7 @@ def test_changing_a_gain_re_simulates_the_whole_run_and_redraws_the_preview(tab)
 
 def test_an_invalid_value_is_marked_named_and_never_sent(tab):
     page = tab.page
-    open_folder(page, "Export and REST API")
+    open_folder(page, "Export, link and REST API")
     request = page.get_by_test_id("request")
     sent_before = request.input_value()
     set_number(page, "β2", "0")
@@ -70,7 +70,7 @@ def test_the_downloaded_csv_is_what_post_api_simulate_returns(tab, server_url, t
     # As a user would, edit once the preset's values are shown (they come from the server).
     expect(page.get_by_text("Scenario 2: the same, with a sinusoidal disturbance")).to_be_visible()
     set_number(page, "β4", "90")
-    open_folder(page, "Export and REST API")
+    open_folder(page, "Export, link and REST API")
     shown = page.get_by_test_id("request")
     expect(shown).to_have_value(re.compile(r"90\.0"))
     request = json.loads(shown.input_value())
