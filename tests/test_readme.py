@@ -95,8 +95,8 @@ NOT_RUNNABLE = {
         "3,000 runs, tens of seconds: python -m cartpole_ftc.analysis.bench measures it, and "
         "tests/core/test_cli.py runs tune on a small budget"
     ),
-    "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 501.54 s, CPU 87.50 s "
-    "(so 43.75 s on 2 idle cores)": "what the maps benchmark printed: output, not a command",
+    "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 42.97 s, CPU 79.18 s "
+    "(so 39.59 s on 2 idle cores)": "what the maps benchmark printed: output, not a command",
     "first run in a fresh process (import + cached compile + run): 0.60 s   [goal <= 3 s]": (
         "what the benchmarks printed: output, not a command"
     ),
