@@ -13,6 +13,7 @@ import math
 import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
+from dataclasses import dataclass
 from functools import partial
 from typing import Annotated, Any
 
@@ -291,6 +292,28 @@ def evaluate_on(
     evaluate = partial(evaluate_chunk, include_trajectories=batch.include_trajectories)
     parts = executor.map(evaluate, list(chunks(planned)), on_done=finished, cancel=cancel)
     return [summary for part in parts for summary in part]
+
+
+@dataclass
+class PlannedWork:
+    """Validated runs of a batch, ready for an executor: what every multi-run job shares."""
+
+    planned: Planned
+    batch: BatchRequest
+
+    @property
+    def total(self) -> int:
+        """Runs to do."""
+        return len(self.planned)
+
+    def run_all(
+        self,
+        executor: executors.Executor,
+        on_runs: Callable[[int], None] | None = None,
+        cancel: threading.Event | None = None,
+    ) -> list[RunSummary]:
+        """Every planned run on ``executor``; raises CancelledError when cancelled."""
+        return evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
 
 
 def _is_path(key: str) -> bool:

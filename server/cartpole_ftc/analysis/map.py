@@ -25,10 +25,9 @@ from cartpole_ftc import executors
 from cartpole_ftc.batch import (
     MAX_BATCH_RUNS,
     BatchRequest,
-    Planned,
+    PlannedWork,
     apply_overrides,
     check_cost,
-    evaluate_on,
 )
 from cartpole_ftc.merge import get_path
 from cartpole_ftc.results import resolve
@@ -112,7 +111,7 @@ class MapSpec(Strict):
             check_cost(batch, planned, limits)
         except ValidationError as error:  # located under grid: say cells instead
             raise _relocated(error, ("cells",), drop=1) from None
-        return MapWork(self, base, planned, batch)
+        return MapWork(planned=planned, batch=batch, spec=self, base=base)
 
 
 class MapCell(Strict):
@@ -155,18 +154,11 @@ class MapResult(Strict):
 
 
 @dataclass
-class MapWork:
+class MapWork(PlannedWork):
     """A validated map, ready to run."""
 
     spec: MapSpec
     base: dict[str, Any]
-    planned: Planned
-    batch: BatchRequest
-
-    @property
-    def total(self) -> int:
-        """Runs to do."""
-        return len(self.planned)
 
     def execute(
         self,
@@ -175,7 +167,7 @@ class MapWork:
         cancel: threading.Event | None = None,
     ) -> MapResult:
         """Run every cell on ``executor``; raises CancelledError when cancelled."""
-        runs = evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
+        runs = self.run_all(executor, on_runs, cancel)
         paths = [axis.path for axis in self.spec.axes]
         cells = [
             MapCell.model_construct(

@@ -33,9 +33,9 @@ from cartpole_ftc.batch import (
     BatchRequest,
     Overrides,
     Planned,
+    PlannedWork,
     RunSummary,
     check_cost,
-    evaluate_on,
 )
 from cartpole_ftc.merge import get_path, parse_path
 from cartpole_ftc.results import resolve
@@ -122,7 +122,7 @@ class MonteCarloSpec(Strict):
             check_cost(batch, planned, limits)
         except ValidationError as error:
             raise self._relocated(error) from None
-        return MonteCarloWork(self, planned, batch)
+        return MonteCarloWork(planned=planned, batch=batch, spec=self)
 
     def _checked_base(self) -> dict[str, Any]:
         try:
@@ -200,17 +200,10 @@ class MonteCarloResult(Strict):
 
 
 @dataclass
-class MonteCarloWork:
+class MonteCarloWork(PlannedWork):
     """A drawn and validated Monte Carlo, ready to run."""
 
     spec: MonteCarloSpec
-    planned: Planned
-    batch: BatchRequest
-
-    @property
-    def total(self) -> int:
-        """Runs to do."""
-        return len(self.planned)
 
     def execute(
         self,
@@ -219,7 +212,7 @@ class MonteCarloWork:
         cancel: threading.Event | None = None,
     ) -> MonteCarloResult:
         """Run every sample on ``executor``; raises CancelledError when cancelled."""
-        runs = evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
+        runs = self.run_all(executor, on_runs, cancel)
         return summarise(self.spec, self.planned, runs)
 
 

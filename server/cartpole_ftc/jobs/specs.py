@@ -21,7 +21,7 @@ from cartpole_ftc import executors
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
 from cartpole_ftc.analysis.tune import TuneSpec
-from cartpole_ftc.batch import BatchRequest, BatchResult, Planned, check_cost, evaluate_on
+from cartpole_ftc.batch import BatchRequest, BatchResult, PlannedWork, check_cost
 from cartpole_ftc.settings import Settings
 
 
@@ -48,20 +48,12 @@ class BatchJob(BatchRequest):
         """Every run validated and the batch's cost checked."""
         planned = self.expand()
         check_cost(self, planned, limits)
-        return BatchWork(self, planned)
+        return BatchWork(planned=planned, batch=self)
 
 
 @dataclass
-class BatchWork:
+class BatchWork(PlannedWork):
     """A validated batch, ready to run."""
-
-    batch: BatchJob
-    planned: Planned
-
-    @property
-    def total(self) -> int:
-        """Runs to do."""
-        return len(self.planned)
 
     def execute(
         self,
@@ -70,7 +62,7 @@ class BatchWork:
         cancel: threading.Event | None = None,
     ) -> BatchResult:
         """Run the batch on ``executor``; raises CancelledError when cancelled."""
-        runs = evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
+        runs = self.run_all(executor, on_runs, cancel)
         return BatchResult.model_construct(count=len(runs), runs=runs)
 
 
