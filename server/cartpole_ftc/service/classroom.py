@@ -37,25 +37,13 @@ from typing import Any
 
 import httpx
 import msgspec
-import viser
 import zstandard
 from websockets.asyncio.client import connect
 from websockets.exceptions import ConnectionClosed, InvalidHandshake, InvalidStatus
-from websockets.typing import Origin, Subprotocol
+from websockets.typing import Origin
 
-SUBPROTOCOL = Subprotocol(f"viser-v{viser.__version__}")
-CAMERA = {
-    "type": "ViewerCameraMessage",
-    "wxyz": (1.0, 0.0, 0.0, 0.0),
-    "position": (0.0, -2.9, 0.95),
-    "fov": 1.0,
-    "near": 0.01,
-    "far": 1000.0,
-    "image_height": 720,
-    "image_width": 1280,
-    "look_at": (0.0, 0.0, 0.4),
-    "up_direction": (0.0, 0.0, 1.0),
-}
+from cartpole_ftc.viewer.tabclient import CAMERA, SUBPROTOCOL, decode_window, press
+
 POSE_MESSAGES = {"SetPositionMessage", "SetOrientationMessage"}
 HEALTH_PERIOD = 0.05  # s between two health probes
 SETTLE = 2.0  # s from a tab's Run button arriving to its first press
@@ -136,7 +124,7 @@ async def play_tab(ws_url: str, origin: str, source: str, tab: Tab, stop: asynci
                 recent = sum(1 for t in tab.poses[-100:] if now - t < 2) / 2
                 idle = recent < IDLE_RATE
                 if run is not None and now - shown > SETTLE and now - pressed > 4 and idle:
-                    await ws.send(msgspec.msgpack.encode(press(run)))
+                    await ws.send(press(run))
                     pressed = now
             reader.cancel()
             waiter.cancel()
@@ -145,17 +133,10 @@ async def play_tab(ws_url: str, origin: str, source: str, tab: Tab, stop: asynci
 
 
 def _window(raw: Any, decompressor: zstandard.ZstdDecompressor) -> list[dict]:
+    """The messages of one server message; none for a text or truncated one."""
     if not isinstance(raw, bytes) or len(raw) < 16:
         return []
-    size = int.from_bytes(raw[0:8], "little")
-    compressed = int.from_bytes(raw[8:16], "little")
-    inner = decompressor.decompress(raw[16 : 16 + compressed], max_output_size=size)
-    return msgspec.msgpack.decode(inner).get("messages", [])
-
-
-def press(uuid: str) -> dict:
-    """The message a click on the button ``uuid`` sends."""
-    return {"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": True}}
+    return decode_window(raw, decompressor)
 
 
 def _is_run_button(message: dict) -> bool:
