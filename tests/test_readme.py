@@ -30,7 +30,7 @@ from cartpole_ftc.cli import main
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 BIN = Path(sys.executable).parent
-PRESET_NAMES = ("scenario-1", "scenario-2", "paper-gains", "lqr-baseline")
+PRESET_NAMES = ("scenario-1", "scenario-2", "hand-tuned", "paper-gains", "lqr-baseline")
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,7 @@ NOT_RUNNABLE = {
         "needs a Dask cluster on the network; tests/core/executors/test_dask.py starts a "
         "LocalCluster of worker processes instead"
     ),
-    "cartpole-ftc tune --preset scenario-1 --budget 3000 --seed 0 --out tuned.json": (
+    "cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0 --out tuned.json": (
         "3,000 runs, tens of seconds: python -m cartpole_ftc.analysis.bench measures it, and "
         "tests/core/test_cli.py runs tune on a small budget"
     ),
@@ -164,8 +164,8 @@ def _cli(*argv: str) -> tuple[int, str]:
 def run_simulate_in_python(block: Block, ctx: Context) -> None:
     status, settling, peak = ctx.python(block.text).split()
     assert status == "converged"
-    # "max(|x|, |θ|) stays below 1e-3 throughout 20–40 s": it settled before, near 15.1 s
-    assert 14 < float(settling) < 20
+    # the presets' table: scenario-2 stays below 1e-3 from t ≈ 3.6 s, and γ barely matters
+    assert round(float(settling), 1) == 3.6
     assert float(peak) > 0
 
 
@@ -192,7 +192,7 @@ def run_pandas(block: Block, ctx: Context) -> None:
 def run_httpx(block: Block, ctx: Context) -> None:
     first, *rows = ctx.python(block.text).splitlines()
     status, settling, samples = first.split()
-    assert status == "converged" and 14 < float(settling) < 20
+    assert status == "converged" and round(float(settling), 1) == 3.6
     assert int(samples) == 4001  # 40 s every 10 ms, both ends
     assert len(rows) == 12  # 4 values of β4 by 3 of γ
     assert rows[0].startswith("{'controller.beta[3]': 60, 'controller.gamma': 0.5}")
@@ -203,7 +203,8 @@ def run_websockets(block: Block, ctx: Context) -> None:
     *frames, done = ctx.python(block.text).splitlines()
     assert frames and all(re.fullmatch(r"t = +[\d.]+ s  x = [+-][\d.]+ m", f) for f in frames)
     assert frames[-1].startswith("t =  5.00 s")
-    assert done == "completed None"  # 5 s is too short to settle
+    status, settling = done.split()
+    assert status == "converged" and round(float(settling), 1) == 3.6  # as in the presets' table
 
 
 def check_layout(block: Block, ctx: Context) -> None:
@@ -225,8 +226,10 @@ def check_layout(block: Block, ctx: Context) -> None:
 def run_check(block: Block, ctx: Context) -> None:
     """The gain check's block, as written; the verdicts the text beside it quotes."""
     assert ctx.sh(block.text).stdout.splitlines()[0] == "linear limit: unstable, 11.87 ± 25.99j"
-    default = ctx.sh("cartpole-ftc check --preset scenario-1").stdout.splitlines()[0]
+    default = ctx.sh("cartpole-ftc check --preset hand-tuned").stdout.splitlines()[0]
     assert default == "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
+    tuned = ctx.sh("cartpole-ftc check --preset scenario-1").stdout.splitlines()[0]
+    assert tuned == "linear limit: stable, slowest mode −1.08 ± 2.69j (τ = 0.92 s)"
 
 
 def run_analyses(block: Block, ctx: Context) -> None:
@@ -303,11 +306,16 @@ def test_every_runnable_block_runs_as_written_and_its_claims_hold(tmp_path, cli_
 
 
 def test_the_settling_times_the_readme_compares_are_the_simulations():
-    """'it reaches 1e-3 first (7.1 s against 15.1 s)', of the LQR and scenario-1."""
+    """'it reaches 1e-3 first (7.1 s against 15.1 s)', of the LQR and hand-tuned; and the
+    tuned scenario-1 before both."""
+    text = README.read_text()
     stated = re.findall(
-        r"reaches 1e-3 first\s+\(([\d.]+) s against ([\d.]+) s\)", README.read_text()
+        r"reaches 1e-3 (?:first|before `hand-tuned`)\s+\(([\d.]+) s against ([\d.]+) s\)", text
     )
-    assert stated, "README.md no longer compares the settling times of LQR and scenario-1"
+    assert stated, "README.md no longer compares the settling times of LQR and hand-tuned"
     lqr = round(simulate({"preset": "lqr-baseline"}).metrics.settling_time, 1)
-    finite = round(simulate({"preset": "scenario-1"}).metrics.settling_time, 1)
-    assert {(float(a), float(b)) for a, b in stated} == {(lqr, finite)}
+    gentle = round(simulate({"preset": "hand-tuned"}).metrics.settling_time, 1)
+    assert {(float(a), float(b)) for a, b in stated} == {(lqr, gentle)}
+    tuned = round(simulate({"preset": "scenario-1"}).metrics.settling_time, 1)
+    assert f"after `scenario-1` ({tuned} s)" in text
+    assert f"`scenario-1` gets there at {tuned} s" in text

@@ -5,7 +5,7 @@
     cartpole-ftc presets
     cartpole-ftc map --preset scenario-1 --set duration=20 --out map.csv
     cartpole-ftc montecarlo --preset scenario-1 --vary plant.cart_mass=uniform:-0.2:0.2:relative
-    cartpole-ftc tune --preset scenario-1 --budget 3000 --seed 0 --out tuned.json
+    cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0 --out tuned.json
     cartpole-ftc serve --host 127.0.0.1 --port 8000
 
 A bad ``--set`` or request is reported on one line and the exit code is 2; with

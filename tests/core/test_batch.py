@@ -8,6 +8,7 @@ from pydantic import ValidationError
 from cartpole_ftc import simulate
 from cartpole_ftc.batch import BatchRequest, apply_overrides, evaluate
 from cartpole_ftc.merge import get_path, set_path
+from cartpole_ftc.presets import TUNED_BETA
 
 
 def test_grid_spans_the_cartesian_product_last_path_fastest():
@@ -88,12 +89,12 @@ def test_a_runs_preset_is_its_starting_point_with_its_other_fields_over_it():
         runs=[{}, {"preset": "paper-gains"}, {"preset": "lqr-baseline", "controller.r": 0.1}],
     )
     same, paper, lqr = (request for _, request in batch.expand())
-    assert same.controller.beta == [0.65, 0.23, 1.26, 97.0]
+    assert same.controller.beta == TUNED_BETA
     assert paper.preset == "paper-gains" and paper.controller.beta == [13.0, 12.0, 11.0, 20.0]
     assert paper.duration == 5.0  # the base's own fields still lie over the run's preset
     assert (lqr.controller.kind, lqr.controller.r) == ("lqr", 0.1)
     result = evaluate(batch)
-    assert [run.status for run in result.runs] == ["completed", "diverged", "completed"]
+    assert [run.status for run in result.runs] == ["converged", "diverged", "completed"]
     assert result.runs[1].metrics == simulate({"preset": "paper-gains", "duration": 5.0}).metrics
 
 

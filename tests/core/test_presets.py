@@ -6,12 +6,18 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
-from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.analysis.robust import Limits, case_overrides, score
+from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.presets import HAND_TUNED_BETA, PRESETS, TUNED_BETA
 from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import DEFAULT_BETA
+from cartpole_ftc.simulator import run
+
+NAMES = {"scenario-1", "scenario-2", "hand-tuned", "paper-gains", "lqr-baseline"}
 
 
-def test_the_four_presets_exist():
-    assert set(PRESETS) == {"scenario-1", "scenario-2", "paper-gains", "lqr-baseline"}
+def test_the_five_presets_exist():
+    assert set(PRESETS) == NAMES
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -29,11 +35,40 @@ def test_paper_gains_are_the_printed_ones_and_the_description_says_why_they_fail
     assert "whatever ℓ" not in PRESETS["paper-gains"].description
 
 
-def test_scenarios_differ_only_by_the_disturbance():
+def test_scenarios_differ_only_by_the_disturbance_and_hand_tuned_only_by_the_gains():
     one, two = resolve({"preset": "scenario-1"}), resolve({"preset": "scenario-2"})
     assert one.model_dump(exclude={"preset", "disturbance"}) == two.model_dump(
         exclude={"preset", "disturbance"}
     )
+    hand = resolve({"preset": "hand-tuned"})
+    assert one.controller.beta == TUNED_BETA and hand.controller.beta == HAND_TUNED_BETA
+    assert list(DEFAULT_BETA) == HAND_TUNED_BETA  # a request without gains gets these
+    same = {"preset", "controller"}
+    assert one.model_dump(exclude=same) == hand.model_dump(exclude=same)
+    assert one.controller.model_dump(exclude={"beta"}) == hand.controller.model_dump(
+        exclude={"beta"}
+    )
+
+
+def worst_cases(preset: str, beta: list[float]) -> list[tuple[float | None, float]]:
+    """(settling time or None, violation) on each of the tuner's default cases (the 8 ±20 %
+    corners of M, m and l, the model nominal, the preset's disturbance)."""
+    base = resolve({"preset": preset, "controller": {"beta": beta}})
+    scored = []
+    for overrides in case_overrides(base, 0.2):
+        request = resolve(apply_overrides(base.model_dump(), overrides))
+        scored.append(score(run(request), request, "settling_time", Limits()))
+    return scored
+
+
+@pytest.mark.parametrize("preset", ["scenario-1", "scenario-2"])
+def test_the_tuned_gains_beat_the_hand_tuned_ones_on_every_default_case(preset):
+    tuned, hand = worst_cases(preset, TUNED_BETA), worst_cases(preset, HAND_TUNED_BETA)
+    assert all(violation == 0 for _, violation in tuned + hand)  # feasible, both
+    assert all(t < h for (t, _), (h, _) in zip(tuned, hand, strict=True))
+    assert max(t for t, _ in tuned) < 4.0 < 14.0 < min(h for h, _ in hand)
+    worst = f"{max(t for t, _ in tuned):.2f} s in the worst ±20 % corner"
+    assert worst in described("scenario-1")
 
 
 def test_lqr_baseline_converges_from_the_chapters_initial_state():
@@ -56,9 +91,33 @@ def column(result, name: str) -> np.ndarray:
     return np.array(getattr(result.trajectory, name), dtype=float)
 
 
-def test_scenario_1_quotes_its_settling_time_peak_force_and_excursion():
-    m = simulate({"preset": "scenario-1"}).metrics
-    text = described("scenario-1")
+def test_scenario_1_quotes_its_gains_settling_time_first_force_and_excursion():
+    result = simulate({"preset": "scenario-1", "output_period": 0.001})
+    m, text = result.metrics, described("scenario-1")
+    assert "β = (" + ", ".join(f"{b:g}" for b in TUNED_BETA) + ")" in text
+    assert "`cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0`" in text
+    u, t, x = column(result, "u"), column(result, "t"), column(result, "x")
+    assert abs(u[0]) == pytest.approx(m.peak_force)
+    assert f"its largest, {m.peak_force:.0f} N" in text
+    out = f"x ≈ {m.max_cart_excursion:.1f} m within {np.ceil(t[np.argmax(np.abs(x))] * 10) / 10} s"
+    assert out in text
+    assert f"to {column(result, 'theta').min():.2f} rad" in text.replace("−", "-")
+    assert f"from t ≈ {m.settling_time:.1f} s" in text
+    lqr = simulate({"preset": "lqr-baseline"}).metrics.settling_time
+    assert f"before the LQR baseline ({lqr:.1f} s)" in text
+    hand = simulate({"preset": "hand-tuned"}).metrics
+    assert f"settle in {hand.settling_time:.1f} s with half the peak" in text
+    assert f"({round(hand.peak_force, -1):.0f} N)" in text
+    times = [d.time for d in m.error_decades]
+    assert times[5:] == [None] * 3 and "stops the fall, below 1e-5" in text
+    seconds = np.diff(times[:5])
+    assert f"from {seconds[0]:.2f} s (1e-1 to 1e-2) to {seconds[3]:.2f} s (1e-4 to 1e-5)" in text
+    assert f"({seconds[1]:.2f} s, then {seconds[2]:.2f} s, in between)" in text
+
+
+def test_hand_tuned_quotes_its_settling_time_peak_force_and_excursion():
+    m = simulate({"preset": "hand-tuned"}).metrics
+    text = described("hand-tuned")
     assert f"t ≈ {m.settling_time:.1f} s" in text
     assert f"near {round(m.peak_force, -1):.0f} N" in text
     assert f"x ≈ {m.max_cart_excursion:.0f} m" in text
@@ -67,19 +126,24 @@ def test_scenario_1_quotes_its_settling_time_peak_force_and_excursion():
     seconds = np.diff([d.time for d in m.error_decades[:5]])
     assert seconds[3] > seconds[2] < seconds[1]  # shrinking, then slowed by the sign term
     assert f"from 1e-2 to 1e-4 ({seconds[1]:.1f} s, then {seconds[2]:.1f} s" in text
-    no_sign = simulate({"preset": "scenario-1", "controller": {"gamma": 0.0}}).metrics
+    no_sign = simulate({"preset": "hand-tuned", "controller": {"gamma": 0.0}}).metrics
     last = no_sign.error_decades[-1].time - no_sign.error_decades[-2].time
     assert f"keep shrinking, to {last:.1f} s below 1e-7" in text
+    worst = max(t for t, _ in worst_cases("scenario-1", HAND_TUNED_BETA))
+    assert f"({worst:.1f} s in the worst ±20 % corner)" in text
 
 
-def test_scenario_2_quotes_how_little_g_hat_moves_and_how_close_the_state_stays():
-    result = simulate({"preset": "scenario-2", "output_period": 0.001})
+@pytest.mark.parametrize("beta", [TUNED_BETA, HAND_TUNED_BETA], ids=["tuned", "hand-tuned"])
+def test_scenario_2_quotes_how_little_g_hat_moves_and_how_close_the_state_stays(beta):
+    disturbed = {"preset": "scenario-2", "controller": {"beta": beta}, "output_period": 0.001}
+    result = simulate(disturbed)
     t, g_hat = column(result, "t"), column(result, "g_hat")
     error = np.maximum(np.abs(column(result, "x")), np.abs(column(result, "theta")))
     text = described("scenario-2")
-    start, end = g_hat[t <= 20.0][-1], g_hat[t <= 35.0][-1]
-    assert f"from {start:.5f} to {end:.5f} N (about {short(end - start, 0)} N)" in text
     assert f"within {short(error[t >= 20.0].max(), 1)}" in text
+    if beta == TUNED_BETA:
+        start, end = g_hat[t <= 20.0][-1], g_hat[t <= 35.0][-1]
+        assert f"from {start:.5f} to {end:.5f} N (about {short(end - start, 1)} N)" in text
 
 
 def test_paper_gains_quote_the_first_force_the_failure_time_and_the_unstable_roots():
@@ -101,13 +165,16 @@ def test_paper_gains_quote_the_first_force_the_failure_time_and_the_unstable_roo
 
 def test_lqr_baseline_quotes_its_decade_time_and_who_reaches_1e_3_first():
     lqr = simulate({"preset": "lqr-baseline"})
-    finite = simulate({"preset": "scenario-1"})
+    hand = simulate({"preset": "hand-tuned"}).metrics
+    tuned = simulate({"preset": "scenario-1"}).metrics
     times = [d.time for d in lqr.metrics.error_decades]
     text = described("lqr-baseline")
     assert f"≈ {np.mean(np.diff(times)):.1f} s to fall each decade" in text
-    lqr_time, finite_time = lqr.metrics.settling_time, finite.metrics.settling_time
-    assert f"t ≈ {lqr_time:.1f} s against scenario 1's {finite_time:.1f} s" in text
+    lqr_time = lqr.metrics.settling_time
+    assert f"(t ≈ {lqr_time:.1f} s against {hand.settling_time:.1f} s)" in text
+    assert f"reach it first ({tuned.settling_time:.1f} s)" in text
+    assert tuned.peak_force > 1.8 * lqr.metrics.peak_force and "twice the LQR's peak" in text
     tilted = {"initial_state": {"theta": 1.2}}
-    assert "θ0 = 1.2 rad this LQR diverges while scenario 1's law still converges" in text
+    assert "θ0 = 1.2 rad this LQR diverges while the hand-tuned law still converges" in text
     assert simulate({"preset": "lqr-baseline", **tilted}).status == "diverged"
-    assert simulate({"preset": "scenario-1", **tilted}).status == "converged"
+    assert simulate({"preset": "hand-tuned", **tilted}).status == "converged"

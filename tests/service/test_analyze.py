@@ -19,7 +19,7 @@ pytestmark = pytest.mark.anyio
 async def test_the_default_gains_answer_stable_with_eigenvalues_as_pairs(
     client: httpx.AsyncClient,
 ) -> None:
-    response = await client.post("/api/analyze/gains", json={"preset": "scenario-1"})
+    response = await client.post("/api/analyze/gains", json={"preset": "hand-tuned"})
     assert response.status_code == 200
     answer = strict_json(response.text)
     eigenvalues = answer["linear_limit"]["eigenvalues"]
@@ -29,7 +29,7 @@ async def test_the_default_gains_answer_stable_with_eigenvalues_as_pairs(
     assert answer["linear_limit"]["stable"] is True
     assert answer["true_plant_linear_limit"] is None
     assert answer["probe"]["converged"] is True
-    assert answer == check(resolve({"preset": "scenario-1"})).model_dump(mode="json")
+    assert answer == check(resolve({"preset": "hand-tuned"})).model_dump(mode="json")
 
 
 async def test_the_printed_gains_answer_unstable(client: httpx.AsyncClient) -> None:
@@ -40,7 +40,7 @@ async def test_the_printed_gains_answer_unstable(client: httpx.AsyncClient) -> N
 
 async def test_a_mismatched_model_adds_the_true_plants_limit(client: httpx.AsyncClient) -> None:
     body = {
-        "preset": "scenario-1",
+        "preset": "hand-tuned",
         "model": {"cart_mass": 2.4, "pole_mass": 0.8, "pole_length": 0.5},
     }
     answer = (await client.post("/api/analyze/gains", json=body)).json()

@@ -11,7 +11,7 @@ from .test_background import submit, wait_for
 TUNE = {
     "kind": "tune",
     "base": {
-        "preset": "scenario-1",
+        "preset": "hand-tuned",
         "duration": 15.0,
         "control_period": 0.002,
         "output_period": 0.02,

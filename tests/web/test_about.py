@@ -14,9 +14,17 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
+from cartpole_ftc.presets import TUNED_BETA
 
-DEFAULT_BETA = [0.65, 0.23, 1.26, 97.0]
+DEFAULT_BETA = [0.65, 0.23, 1.26, 97.0]  # the hand-tuned gains, the request's default
 CHAPTER = {"controller": {"beta": DEFAULT_BETA}, "duration": 40.0}
+SCENARIO_2_WINDOW = {
+    "kind": "sine",
+    "amplitude": 1.0,
+    "frequency": 2.0,
+    "t_start": 20.0,
+    "t_end": 35.0,
+}
 
 
 @pytest.fixture(scope="module")
@@ -67,8 +75,9 @@ def test_time_per_decade_shrinks_for_finite_time_and_is_constant_for_lqr(text):
 def test_the_floors_and_who_reaches_1e_3_first(text):
     finite, lqr = simulate(CHAPTER), simulate({"controller": {"kind": "lqr"}})
     assert (
-        f"at {lqr.metrics.settling_time:.1f} s against {finite.metrics.settling_time:.1f} s" in text
-    )
+        f"at {lqr.metrics.settling_time:.1f} s, before the hand-tuned gains "
+        f"({finite.metrics.settling_time:.1f} s)"
+    ) in text
     sign_term = simulate({**CHAPTER, "output_period": 0.001})
     tail = column(sign_term, "t") >= 30.0
     assert sign_term.metrics.error_decades[5].time is None  # never stays below 1e-6
@@ -113,14 +122,32 @@ def test_the_settling_order_of_the_z(text):
     assert f"{quoted} and z{order[-1]} {last[order[-1]]:.2f} s" in text
 
 
-def test_g_hat_barely_moves_under_the_disturbance(text):
-    window = {"kind": "sine", "amplitude": 1.0, "frequency": 2.0, "t_start": 20.0, "t_end": 35.0}
-    result = simulate({**CHAPTER, "disturbance": window, "output_period": 0.001})
+@pytest.mark.parametrize("beta", [TUNED_BETA, DEFAULT_BETA], ids=["scenario-2", "hand-tuned"])
+def test_g_hat_barely_moves_under_the_disturbance(text, beta):
+    disturbed = {"controller": {"beta": beta}, "disturbance": SCENARIO_2_WINDOW}
+    result = simulate({**CHAPTER, **disturbed, "output_period": 0.001})
     t, g_hat = column(result, "t"), column(result, "g_hat")
     assert f"from {g_hat[t <= 20][-1]:.5f} to {g_hat[t <= 35][-1]:.5f} N" in text
     peak = error(result)[t >= 20.0].max()
     mantissa, exponent = f"{peak:.1e}".split("e")
-    assert f"within {mantissa} × 10−{int(exponent[1:])} throughout 20–40 s" in text
+    assert f"within {mantissa} × 10−{int(exponent[1:])}" in text
+
+
+def test_the_tuned_gains_settle_first(text):
+    tuned = simulate({"preset": "scenario-1"})
+    assert tuned.request.controller.beta == TUNED_BETA
+    assert "β = (" + ", ".join(f"{b:g}" for b in TUNED_BETA) + ")" in text
+    metrics = tuned.metrics
+    assert f"it settles at {metrics.settling_time:.1f} s" in text
+    assert f"the cart out {metrics.max_cart_excursion:.1f} m" in text
+    assert f"a first force of {abs(tuned.trajectory.u[0]):.0f} N" in text
+    assert f"get there first, at {metrics.settling_time:.1f} s, with a peak force of" in text
+    lqr = simulate({"preset": "lqr-baseline"}).metrics.peak_force
+    assert f"{metrics.peak_force:.0f} N against the LQR's {lqr:.0f} N" in text
+    slow = linear_limit_roots(TUNED_BETA)[2]
+    assert (
+        f"−{-slow.real:.2f} ± {abs(slow.imag):.2f}j (time constant {-1 / slow.real:.2f} s" in text
+    )
 
 
 def linear_limit_roots(beta, M=2.0, m=1.0, l=0.5, g=9.81) -> np.ndarray:

@@ -15,7 +15,7 @@ from fastapi.openapi.models import Example
 SIMULATE: dict[str, Example] = {
     "scenario-1": {
         "summary": "scenario-1: the chapter's plant from x0 = [1, 0, π/3, 0]",
-        "description": "Converges: settles within 1e-3 at t ≈ 15.1 s.",
+        "description": "Converges with the tuned gains: within 1e-3 from t ≈ 3.6 s.",
         "value": {"preset": "scenario-1", "output_period": 0.1},
     },
     "paper-gains-limited": {
@@ -76,8 +76,12 @@ GAINS: dict[str, Example] = {
         "value": {"preset": "paper-gains"},
     },
     "scenario-1": {
-        "summary": "the default gains β = (0.65, 0.23, 1.26, 97)",
+        "summary": "scenario-1's tuned gains β = (1.0807, 0.2829, 4.0733, 73.751)",
         "value": {"preset": "scenario-1"},
+    },
+    "hand-tuned": {
+        "summary": "the hand-tuned gains β = (0.65, 0.23, 1.26, 97), the request's default",
+        "value": {"preset": "hand-tuned"},
     },
     "ideal-chain-only": {
         "summary": "gains that pass the ideal chain's test but not the cart–pole's, at ℓ = 5",

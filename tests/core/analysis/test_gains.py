@@ -79,7 +79,7 @@ def test_the_ideal_chain_test_names_the_printed_gains_failing_condition():
 
 
 def test_gains_that_pass_the_ideal_chain_can_fail_the_cart_poles_linear_limit():
-    result = check(resolve({"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20]}}))
+    result = check(resolve({"preset": "hand-tuned", "controller": {"beta": [1, 1, 3, 20]}}))
     assert result.ideal_chain.stable
     assert not result.linear_limit.stable
     assert result.linear_limit.slowest_mode.eigenvalue == pytest.approx((0.448, 5.37), abs=0.005)
@@ -87,7 +87,7 @@ def test_gains_that_pass_the_ideal_chain_can_fail_the_cart_poles_linear_limit():
 
 
 def test_a_linear_limit_unstable_gain_set_still_holds_the_set_point_at_ell_1_not_at_5():
-    request = {"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20], "ell": 1}}
+    request = {"preset": "hand-tuned", "controller": {"beta": [1, 1, 3, 20], "ell": 1}}
     assert probe(resolve(request)).converged
     request["controller"]["ell"] = 5
     at_five = probe(resolve(request))
@@ -96,7 +96,7 @@ def test_a_linear_limit_unstable_gain_set_still_holds_the_set_point_at_ell_1_not
 
 
 def test_the_default_check_reads_stable_with_a_time_constant_of_8_3_s():
-    result = check(resolve({"preset": "scenario-1"}))
+    result = check(resolve({"preset": "hand-tuned"}))
     assert result.verdict == "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
     slowest = result.linear_limit.slowest_mode
     assert slowest.time_constant == pytest.approx(1 / 0.12048, rel=1e-4)
@@ -113,10 +113,10 @@ def test_the_printed_gains_verdict_and_probe_say_unstable():
 
 
 def test_a_model_unlike_the_plant_gets_a_second_linear_limit_for_the_true_plant():
-    following = resolve({"preset": "scenario-1", "plant": {"pole_length": 0.6}})
+    following = resolve({"preset": "hand-tuned", "plant": {"pole_length": 0.6}})
     assert check(following).true_plant_linear_limit is None  # model null: it is the plant
     model = {"cart_mass": 2.0, "pole_mass": 1.0, "pole_length": 0.5}
-    mismatched = resolve({"preset": "scenario-1", "plant": {"pole_length": 0.6}, "model": model})
+    mismatched = resolve({"preset": "hand-tuned", "plant": {"pole_length": 0.6}, "model": model})
     result = check(mismatched)
     true = result.true_plant_linear_limit
     assert true is not None and true.stable
@@ -129,7 +129,7 @@ def test_a_model_unlike_the_plant_gets_a_second_linear_limit_for_the_true_plant(
 
 
 def test_the_probe_runs_the_same_through_an_executor():
-    request = resolve({"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20]}})
+    request = resolve({"preset": "hand-tuned", "controller": {"beta": [1, 1, 3, 20]}})
     executor = LocalExecutor(2)
     try:
         assert probe(request, executor) == probe(request)

@@ -30,7 +30,7 @@ def test_the_corners_are_the_eight_sign_patterns_of_the_mismatch_on_m_m_and_l():
 
 
 def test_every_case_pins_the_model_to_the_nominal_values_and_crosses_initial_states():
-    request = resolve({"preset": "scenario-1"})  # model null: the plant is the nominal model
+    request = resolve({"preset": "hand-tuned"})  # model null: the plant is the nominal model
     states = [{"x": 1.0, "x_dot": 0, "theta": 0.5, "theta_dot": 0}, {"x": -1.0}]
     cases = case_overrides(request, 0.2, states)
     assert len(cases) == 16
@@ -40,7 +40,7 @@ def test_every_case_pins_the_model_to_the_nominal_values_and_crosses_initial_sta
 
 
 def test_a_settled_run_within_the_limits_is_worth_its_settling_time():
-    request = resolve({"preset": "scenario-1"})
+    request = resolve({"preset": "hand-tuned"})
     outcome = run(request)
     assert score(outcome, request, "settling_time", Limits()) == (outcome.settling_time, 0.0)
     value, _ = score(outcome, request, "control_energy", Limits())
@@ -48,7 +48,7 @@ def test_a_settled_run_within_the_limits_is_worth_its_settling_time():
 
 
 def test_a_run_over_a_limit_is_infeasible_by_its_excess():
-    request = resolve({"preset": "scenario-1"})  # peak |u| ≈ 130 N, max |x| ≈ 8 m
+    request = resolve({"preset": "hand-tuned"})  # peak |u| ≈ 130 N, max |x| ≈ 8 m
     outcome = run(request)
     value, violation = score(outcome, request, "settling_time", Limits(peak_force=100.0))
     assert value is None
@@ -58,9 +58,9 @@ def test_a_run_over_a_limit_is_infeasible_by_its_excess():
 
 
 def test_diverging_is_worse_than_not_settling_and_diverging_sooner_is_worse_still():
-    unsettled = resolve({"preset": "scenario-1", **SHORT, "duration": 5.0})
+    unsettled = resolve({"preset": "hand-tuned", **SHORT, "duration": 5.0})
     early = resolve({"preset": "paper-gains"})
-    late = resolve({"preset": "scenario-1", "controller": {"beta": [1, 1, 3, 20], "ell": 5}})
+    late = resolve({"preset": "hand-tuned", "controller": {"beta": [1, 1, 3, 20], "ell": 5}})
     limits = Limits(peak_force=1e6, excursion=1e6)
     _, v_unsettled = score(run(unsettled), unsettled, "settling_time", limits)
     _, v_early = score(run(early), early, "settling_time", limits)
@@ -79,7 +79,7 @@ def test_itae_integrates_time_times_the_larger_error():
 
 def test_evaluating_a_chunk_scores_each_run_in_order():
     requests = [
-        resolve({"preset": "scenario-1", **SHORT, "initial_state": {"x": x, "theta": 0.2}})
+        resolve({"preset": "hand-tuned", **SHORT, "initial_state": {"x": x, "theta": 0.2}})
         for x in (0.1, 0.5)
     ]
     scored = evaluate([({}, r) for r in requests], "settling_time", Limits())

@@ -16,7 +16,7 @@ from cartpole_ftc.settings import get_settings
 
 # Short, coarse runs from a modest initial state: a search costs a second or two.
 BASE = {
-    "preset": "scenario-1",
+    "preset": "hand-tuned",
     "duration": 15.0,
     "control_period": 0.002,
     "output_period": 0.02,

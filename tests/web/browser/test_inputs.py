@@ -11,6 +11,7 @@ from pathlib import Path
 import httpx
 from playwright.sync_api import expect
 
+from cartpole_ftc.presets import TUNED_BETA
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
@@ -26,15 +27,21 @@ PREVIEW_X = """() => Object.values(window.__viserTestpoints?.uplots ?? {})
 def test_changing_a_gain_re_simulates_the_whole_run_and_redraws_the_preview(tab):
     page = tab.page
     preview = page.locator("p").filter(has_text="Preview:")
-    expect(preview).to_contain_text("converges, settling at 15.09 s")
+    start = run(resolve({"preset": "scenario-1"}))
+    expect(preview).to_contain_text(f"converges, settling at {start.settling_time:.2f} s")
     before = page.evaluate(PREVIEW_X)
-    set_number(page, "β1", "1.0")
-    expected = run(resolve({"preset": "scenario-1", "controller": {"beta": [1.0, 0.23, 1.26, 97]}}))
+    set_number(page, "β1", "2.0")
+    expected = run(
+        resolve({"preset": "scenario-1", "controller": {"beta": [2.0, *TUNED_BETA[1:]]}})
+    )
+    assert expected.status == "converged" and expected.settling_time != start.settling_time
     expect(preview).to_contain_text(f"settling at {expected.settling_time:.2f} s")
     after = page.evaluate(PREVIEW_X)
     assert after != before and after[0] == 1.0  # a new curve from the same start
     set_number(page, "β1", "13")
-    expect(preview).to_contain_text("diverges at t = 0.613 s")
+    failed = run(resolve({"preset": "scenario-1", "controller": {"beta": [13.0, *TUNED_BETA[1:]]}}))
+    assert failed.status == "diverged"
+    expect(preview).to_contain_text(f"diverges at t = {failed.stop_time:.4g} s")
     assert tab.errors == []
 
 
@@ -74,7 +81,7 @@ def test_the_downloaded_csv_is_what_post_api_simulate_returns(tab, server_url, t
     shown = page.get_by_test_id("request")
     expect(shown).to_have_value(re.compile(r"90\.0"))
     request = json.loads(shown.input_value())
-    assert request == {"preset": "scenario-2", "controller": {"beta": [0.65, 0.23, 1.26, 90.0]}}
+    assert request == {"preset": "scenario-2", "controller": {"beta": [*TUNED_BETA[:3], 90.0]}}
     assert f"{server_url}/api/simulate" in page.get_by_test_id("curl").input_value()
     with page.expect_download() as download:
         page.get_by_role("button", name="Download CSV").click()

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from playwright.sync_api import expect
 
+from cartpole_ftc import simulate
+
 from .support import chart, choose, node, outcome, play_fast, wait_ready
 
 REFERENCE_X = "reference x (m)"
@@ -36,8 +38,9 @@ def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared(tab):
     assert overlaid(page)
     table = page.locator("table").filter(has_text="peak")
     expect(table).to_contain_text("this run")
-    expect(table).to_contain_text("15.09 s")  # the kept scenario-1
-    expect(table).to_contain_text("7.12 s")  # this LQR run
+    kept, lqr = (simulate({"preset": name}).metrics for name in ("scenario-1", "lqr-baseline"))
+    expect(table).to_contain_text(f"{kept.settling_time:.2f} s")  # the kept scenario-1
+    expect(table).to_contain_text(f"{lqr.settling_time:.2f} s")  # this LQR run
     ghost = node(page, "/track/ghost")
     assert ghost["position"] is not None
     page.get_by_role("button", name="Clear reference").click()

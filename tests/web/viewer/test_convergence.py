@@ -19,7 +19,7 @@ from cartpole_ftc.viewer.ticks import LOG_FLOOR, LOG_TOP
 
 @pytest.fixture(scope="module")
 def finite_time() -> Recording:
-    return Recording.of(resolve({"preset": "scenario-1", "controller": {"gamma": 0.0}}))
+    return Recording.of(resolve({"preset": "hand-tuned", "controller": {"gamma": 0.0}}))
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +35,7 @@ def test_the_error_is_the_settling_error_and_never_below_the_floor(finite_time):
 
 
 def test_the_normal_form_error_is_measured_from_z_ref(finite_time):
-    request = resolve({"preset": "scenario-1", "controller": {"x_ref": 0.5}, "duration": 1.0})
+    request = resolve({"preset": "hand-tuned", "controller": {"x_ref": 0.5}, "duration": 1.0})
     shifted = Recording.of(request)
     z = np.column_stack([shifted.column(f"z{i}") for i in range(1, 5)])
     z[:, 0] -= 0.5

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import DEFAULT_BETA
 from cartpole_ftc.viewer.plots import (
     CHARTS,
     MAX_POINTS,
@@ -75,8 +76,8 @@ def test_chart_data_is_time_then_one_array_per_line_up_to_the_rows_asked():
 
 
 def test_a_reference_adds_a_twin_per_line_on_the_runs_times_and_ends_where_it_ends():
-    recording = Recording.of(resolve({"preset": "scenario-1"}))
-    reference = Recording.of(resolve({"preset": "scenario-1", "duration": 10.0}))
+    recording = Recording.of(resolve({"preset": "hand-tuned"}))
+    reference = Recording.of(resolve({"preset": "hand-tuned", "duration": 10.0}))
     values = chart_values(recording, X_THETA, reference)
     assert values.shape == (len(recording.t), 4)
     early = recording.t <= 10.0
@@ -88,14 +89,14 @@ def test_a_reference_adds_a_twin_per_line_on_the_runs_times_and_ends_where_it_en
 
 
 def test_x_and_theta_share_their_zero_line():
-    recording = Recording.of(resolve({"preset": "scenario-1"}))
+    recording = Recording.of(resolve({"preset": "hand-tuned"}))
     (x_axis, theta_axis) = axis_ticks(X_THETA, chart_values(recording, X_THETA))
     for axis in (x_axis, theta_axis):
         assert axis.low == -axis.high and 0.0 in axis.splits
 
 
 def test_u_is_an_envelope_whose_band_holds_every_control_period():
-    recording = Recording.of(resolve({"preset": "scenario-1", "duration": 2.0}))
+    recording = Recording.of(resolve({"preset": "hand-tuned", "duration": 2.0}))
     values = chart_values(recording, U_ENVELOPE)
     assert (values[:, 0] >= values[:, 1]).all()
     # the period-2 chattering of the first second is a band ~14 N wide, not a line
@@ -148,7 +149,8 @@ def test_prefix_data_is_chart_data():
 
 
 def test_g_hat_s_change_once_settled_is_drawn_in_millinewtons_on_its_own_axis():
-    recording = Recording.of(resolve({"preset": "scenario-2"}))
+    hand_tuned = {"beta": list(DEFAULT_BETA)}
+    recording = Recording.of(resolve({"preset": "scenario-2", "controller": hand_tuned}))
     change = settled_change(recording)
     start = int(np.searchsorted(recording.t, recording.run.settling_time))
     assert np.isnan(change[:start]).all() and change[start] == 0.0
@@ -158,5 +160,5 @@ def test_g_hat_s_change_once_settled_is_drawn_in_millinewtons_on_its_own_axis():
     chart = CHARTS[-1]
     _, g_axis = axis_ticks(chart, chart_values(recording, chart))
     assert g_axis.high - g_axis.low < 0.2
-    never = Recording.of(resolve({"preset": "scenario-1", "duration": 2.0}))
+    never = Recording.of(resolve({"preset": "hand-tuned", "duration": 2.0}))
     assert np.isnan(settled_change(never)).all()

@@ -7,7 +7,7 @@ from cartpole_ftc.viewer.verdict import verdict_line
 
 
 def test_the_default_gains_read_stable_with_the_slowest_mode_and_its_time_constant():
-    line = verdict_line(resolve({"preset": "scenario-1"}))
+    line = verdict_line(resolve({"preset": "hand-tuned"}))
     assert line == (
         "<small>Gain check — linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)</small>"
     )
@@ -20,5 +20,5 @@ def test_the_printed_gains_read_unstable_with_the_unstable_pair():
 
 def test_a_model_unlike_the_plant_adds_the_true_plants_verdict():
     model = {"cart_mass": 2.0, "pole_mass": 1.0, "pole_length": 0.5}
-    request = resolve({"preset": "scenario-1", "plant": {"pole_length": 0.7}, "model": model})
+    request = resolve({"preset": "hand-tuned", "plant": {"pole_length": 0.7}, "model": model})
     assert "; true plant: stable, slowest mode" in verdict_line(request)
