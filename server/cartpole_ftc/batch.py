@@ -83,6 +83,22 @@ class BatchRequest(Strict):
         strict=True,  # true or false only: 0, 1 or "yes" is a mistake, not a boolean
         description="return each run's trajectory too",
     )
+    stop_when_settled: bool = Field(
+        False,
+        strict=True,
+        description="end each run once it has settled for good: its error below 1e-5 (a "
+        "hundredth of the tolerance) for 1 s after every disturbance window and kick. Status, "
+        "settling time and peak |u| are then the full run's, at a fraction of the cost; "
+        "∫u² dt, the IAEs and the trajectory stop there. Maps use it.",
+    )
+
+    @property
+    def run_options(self) -> dict[str, bool]:
+        """How :func:`evaluate_chunk` runs and summarises each run of this batch."""
+        return {
+            "include_trajectories": self.include_trajectories,
+            "stop_when_settled": self.stop_when_settled,
+        }
 
     @model_validator(mode="after")
     def _bounded(self) -> BatchRequest:
@@ -202,23 +218,27 @@ def evaluate_planned(
     executor: Executor | None = None,
 ) -> list[RunSummary]:
     """Run already-validated runs; used when validation happened elsewhere."""
-    one = partial(summarise, include_trajectory=batch.include_trajectories)
+    one = partial(summarise, **batch.run_options)
     if executor is not None:
         return list(executor.map(one, planned))
     with ThreadPoolExecutor(workers or get_settings().workers) as pool:
         return list(pool.map(one, planned))
 
 
-def summarise(item: tuple[Overrides, SimulationRequest], include_trajectory: bool) -> RunSummary:
+def summarise(
+    item: tuple[Overrides, SimulationRequest],
+    include_trajectories: bool = False,
+    stop_when_settled: bool = False,
+) -> RunSummary:
     """Run one planned run and summarise it."""
     overrides, request = item
-    outcome = run(request)
+    outcome = run(request, stop_when_settled=stop_when_settled)
     return RunSummary.model_construct(
         overrides=overrides,
         status=outcome.status,
         reason=outcome.reason,
         metrics=metrics_of(outcome),
-        trajectory=trajectory_of(outcome.samples) if include_trajectory else None,
+        trajectory=trajectory_of(outcome.samples) if include_trajectories else None,
     )
 
 
@@ -268,10 +288,12 @@ def samples_of(request: SimulationRequest) -> int:
     return math.ceil(request.control_steps / request.steps_per_output) + 1
 
 
-def evaluate_chunk(chunk: Planned, include_trajectories: bool = False) -> list[RunSummary]:
-    """Run one chunk on the calling thread (module-level and given only the chunk, so it is
-    cheap to send to a cluster)."""
-    return [summarise(item, include_trajectories) for item in chunk]
+def evaluate_chunk(
+    chunk: Planned, include_trajectories: bool = False, stop_when_settled: bool = False
+) -> list[RunSummary]:
+    """Run one chunk on the calling thread (module-level and given only the chunk and the
+    batch's run options, so it is cheap to send to a cluster)."""
+    return [summarise(item, include_trajectories, stop_when_settled) for item in chunk]
 
 
 def evaluate_on(
@@ -289,7 +311,7 @@ def evaluate_on(
         if on_runs is not None:
             on_runs(len(part))  # type: ignore[arg-type]
 
-    evaluate = partial(evaluate_chunk, include_trajectories=batch.include_trajectories)
+    evaluate = partial(evaluate_chunk, **batch.run_options)
     parts = executor.map(evaluate, list(chunks(planned)), on_done=finished, cancel=cancel)
     return [summary for part in parts for summary in part]
 

@@ -102,7 +102,11 @@ def _serve(args: argparse.Namespace) -> int:
 
 
 def _map(args: argparse.Namespace) -> int:
-    spec = _spec(MapSpec, args, {"axes": [_axis(text) for text in args.axis] or None})
+    given = {
+        "axes": [_axis(text) for text in args.axis] or None,
+        "stop_when_settled": False if args.full_runs else None,
+    }
+    spec = _spec(MapSpec, args, given)
     result = _run(spec, args, "map")
     n = spec.axes[1].steps
     print(f"map of {spec.cells} cells ({spec.axes[0].path} × {spec.axes[1].path}, {n} a row)")
@@ -371,6 +375,11 @@ def _parser() -> argparse.ArgumentParser:
         default=[],
         metavar=("PATH", "FROM", "TO", "STEPS"),
         help="an axis (give two; default initial_state.x -3 3 41, initial_state.theta -1.4 1.4 41)",
+    )
+    roa.add_argument(
+        "--full-runs",
+        action="store_true",
+        help="run every cell to its end (by default a run ends once it has settled for good)",
     )
     roa.add_argument("--out", metavar="FILE", help="write the cells to FILE.csv or FILE.json")
     roa.set_defaults(command=_map)

@@ -13,6 +13,13 @@ The error e_k = max(|x_k − x_ref|, |θ_k|) is checked at every control instant
 settling time and for the time per decade (:data:`ERROR_DECADE_LEVELS`): for each level, the
 last t_k at which e_k was above it.
 
+With ``stop_when_settled`` a run may end before its duration, as *converged*: once every
+disturbance window and kick is over and e_k has stayed below the tolerance × QUIET_FACTOR
+(a hundredth) for QUIET_HOLD (1 s). Maps use it: the runs that matter to them, status,
+settling time and peak force, are then the full runs' (their tests compare the two), and a
+settled cell costs a fraction of a full run. Metrics that integrate over the run (∫u² dt,
+IAE) stop there too.
+
 :func:`run` is the one entry point: a validated request in, a :class:`Run` out.
 """
 
@@ -32,6 +39,8 @@ from cartpole_ftc.plant import accelerations, pole_input_gain
 from cartpole_ftc.schema import ERROR_DECADE_LEVELS, TRAJECTORY_COLUMNS, SimulationRequest
 
 SETTLING_TOLERANCE = 1e-3  # m and rad
+QUIET_FACTOR = 1e-2  # of the tolerance: an error this small is far inside it
+QUIET_HOLD = 1.0  # s the error must stay that small before a run may stop early
 
 CONTROLLERS = {"none": 0, "api": 1, "lqr": 2}
 RUNNING, BLEW_UP, LEFT_DOMAIN = 0, 1, 2
@@ -90,8 +99,13 @@ class Run:
         return None
 
 
-def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Run:
-    """Simulate a validated request."""
+def run(
+    request: SimulationRequest,
+    tolerance: float = SETTLING_TOLERANCE,
+    stop_when_settled: bool = False,
+) -> Run:
+    """Simulate a validated request; with ``stop_when_settled``, end it once it has settled
+    for good (see the module docstring)."""
     plant, nominal, ctrl = request.plant, request.nominal, request.controller
     q, S = exponents(len(ctrl.beta), ctrl.ell)
     beta = np.asarray(ctrl.beta, dtype=np.float64)
@@ -130,6 +144,8 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
         steps,
         request.steps_per_output,
         float(tolerance),
+        quiet_from(request) if stop_when_settled else -1,
+        round(QUIET_HOLD / request.control_period),
         samples,
         _LEVELS,
         last_above,
@@ -149,16 +165,30 @@ def run(request: SimulationRequest, tolerance: float = SETTLING_TOLERANCE) -> Ru
         iae_theta=metrics[3],
         max_cart_excursion=metrics[4],
         final_g_hat=metrics[5],
-        error_decades=_decades(last_above, stop, steps, ts),
+        error_decades=_decades(last_above, stop, round(stop_time / ts), steps, ts, tolerance),
     )
 
 
+def quiet_from(request: SimulationRequest) -> int:
+    """The first control step after every disturbance window and kick; −1 if a disturbance
+    never ends."""
+    ends = [kick.time + kick.duration for kick in request.kicks]
+    if request.disturbance.kind != "none":
+        if request.disturbance.t_end is None:
+            return -1
+        ends.append(request.disturbance.t_end)
+    return math.ceil(max(ends, default=0.0) / request.control_period)
+
+
 def _decades(
-    last_above: np.ndarray, stop: int, steps: int, ts: float
+    last_above: np.ndarray, stop: int, last: int, steps: int, ts: float, tolerance: float
 ) -> tuple[tuple[float, float | None], ...]:
-    """(level, last time above it) per level; None when the error never stayed below it."""
+    """(level, last time above it) per level; None when the error did not stay below it (it
+    was still above at the ``last`` step) and, for a run ended early, below the quiet level,
+    which it was not watched long enough to tell."""
+    quiet = tolerance * QUIET_FACTOR if last < steps else 0.0
     return tuple(
-        (level, None if stop != RUNNING or k == steps else max(k, 0) * ts)
+        (level, None if stop != RUNNING or k == last or level < quiet else max(k, 0) * ts)
         for level, k in zip(ERROR_DECADE_LEVELS, last_above.tolist(), strict=True)
     )
 
@@ -224,20 +254,26 @@ def _closed_loop(
     steps,
     every,
     tolerance,
+    quiet_step,
+    hold,
     out,
     levels,
     last_above,
 ):
     """The loop over control periods. Fills ``out`` and ``last_above`` (per level, the last
     step whose error was above it, −1 if none) and returns (stop, rows, stop time, θ at stop,
-    first settled step or −1, [peak |u|, ∫u² dt, IAE x, IAE θ, max |x|, Ĝ])."""
+    first settled step or −1, [peak |u|, ∫u² dt, IAE x, IAE θ, max |x|, Ĝ]). From step
+    ``quiet_step`` on (never if −1), ``hold`` steps in a row with the error below
+    tolerance × QUIET_FACTOR end the run at the last of them."""
     s = (state0[0], state0[1], state0[2], state0[3])
     kind_d, params, noise, kicks = inputs
     disturbance = (kind_d, params, noise)
     z = np.empty(4)
     g_hat = g_hat0
     peak = energy = iae_x = iae_theta = excursion = 0.0
-    settled, rows, stop, u, t = 0, 0, 0, 0.0, 0.0
+    settled, rows, stop, u, t, quiet = 0, 0, 0, 0.0, 0.0, 0
+    quiet_level = tolerance * QUIET_FACTOR
+    close_bin = False
     for k in range(steps + 1):
         t = k * ts
         if kind == 1 and abs(s[2]) >= theta_max:
@@ -268,6 +304,11 @@ def _closed_loop(
             if error > levels[j]:
                 last_above[j] = k
         excursion = max(excursion, abs(s[0]))
+        if 0 <= quiet_step <= k:
+            quiet = quiet + 1 if error < quiet_level else 0
+            if quiet >= hold:
+                close_bin = k % every != 0
+                break
         if k == steps:
             break
         peak = max(peak, abs(u))
@@ -289,6 +330,9 @@ def _closed_loop(
         settled = -1
     elif settled > steps:
         settled = -1
+    elif close_bin:  # an early end closes its output bin with a row, as at k == steps
+        _record(out, rows, t, s, z, u, g_hat)
+        rows += 1
     metrics = np.array([peak, energy, iae_x, iae_theta, excursion, g_hat])
     return stop, rows, t, s[2], settled, metrics
 

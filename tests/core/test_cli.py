@@ -197,3 +197,58 @@ def test_check_exits_1_unless_the_run_converged(capsys):
     assert "the run completed, not converged" in capsys.readouterr().err
     assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=12", "--check"]) == 0
     assert capsys.readouterr().out.startswith("status: converged")
+
+
+MAP_AXES = ["--axis", "initial_state.x", "-2", "2", "3", "--axis", "initial_state.theta"]
+
+
+def test_map_prints_its_counts_and_writes_one_csv_row_per_cell(tmp_path, capsys):
+    path = tmp_path / "map.csv"
+    argv = ["map", "--preset", "scenario-1", "--set", "duration=10", *MAP_AXES, "-1", "1", "4"]
+    assert main([*argv, "--out", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "map of 12 cells (initial_state.x × initial_state.theta, 4 a row)" in out
+    rows = path.read_text().splitlines()
+    assert rows[0] == "initial_state.x,initial_state.theta,status,settling_time,peak_force"
+    assert len(rows) == 13
+    json_path = tmp_path / "map.json"
+    assert main([*argv, "--full-runs", "--out", str(json_path)]) == 0
+    full = json.loads(json_path.read_text())
+    assert full["stop_when_settled"] is False and len(full["cells"]) == 12
+    quick = [line.split(",")[2:] for line in rows[1:]]
+    assert quick == [[c["status"], *_csv_numbers(c)] for c in full["cells"]]
+
+
+def _csv_numbers(cell: dict) -> list[str]:
+    settling = cell["settling_time"]
+    return ["" if settling is None else repr(settling), repr(cell["peak_force"])]
+
+
+def test_map_refuses_a_bad_axis_on_one_line(capsys):
+    argv = ["map", "--axis", "initial_state.x", "-2", "2", "1", "--axis", "initial_state.theta"]
+    assert main([*argv, "-1", "1", "3"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "steps" in err
+
+
+def test_montecarlo_prints_the_success_rate_and_writes_the_worst_case(tmp_path, capsys):
+    path = tmp_path / "mc.json"
+    argv = ["montecarlo", "--preset", "scenario-1", "--set", "duration=10", "--samples", "30"]
+    vary = ["--vary", "plant.pole_length=uniform:-0.2:0.2:relative"]
+    assert main([*argv, "--seed", "3", *vary, "--out", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "success rate: " in out and "95 % Wilson interval" in out
+    result = json.loads(path.read_text())
+    assert result["samples"] == 30 and 0.0 <= result["success_rate"] <= 1.0
+    worst = simulate(result["worst_case"]["request"])
+    assert worst.status == result["worst_case"]["status"]
+    again = tmp_path / "again.json"
+    assert main([*argv, "--seed", "3", *vary, "--out", str(again)]) == 0
+    assert json.loads(again.read_text()) == result  # the same seed, the same draws
+
+
+def test_montecarlo_refuses_a_bad_distribution_on_one_line(capsys):
+    argv = ["montecarlo", "--samples", "10", "--vary", "plant.cart_mass=triangle:0:1"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "plant.cart_mass" in err

@@ -403,3 +403,58 @@ def test_the_envelope_shows_the_chattering_that_sampled_u_aliases():
     band = (c["u_max"] - c["u_min"])[window]
     assert band.min() > 10.0 and band.max() > 14.0
     assert np.abs(np.diff(c["u"][window], 2)).max() < 1.0
+
+
+# --- ending a run once it has settled for good ----------------------------------------------
+
+
+def outcome(request: dict, stop_when_settled: bool):
+    from cartpole_ftc.results import resolve
+    from cartpole_ftc.simulator import run
+
+    return run(resolve(request), stop_when_settled=stop_when_settled)
+
+
+STARTS = [(x, theta) for x in (-2.0, 0.0, 1.5) for theta in (-1.2, -0.3, 0.6, 1.3)]
+
+
+@pytest.mark.parametrize("preset", ["scenario-1", "hand-tuned"])
+def test_a_run_ended_once_settled_has_the_full_runs_status_settling_time_and_peak(preset):
+    ended = 0
+    for x, theta in STARTS:
+        request = {"preset": preset, "duration": 20.0, "initial_state": {"x": x, "theta": theta}}
+        full, early = outcome(request, False), outcome(request, True)
+        assert (early.status, early.settling_time) == (full.status, full.settling_time)
+        assert early.peak_force == full.peak_force
+        assert early.max_cart_excursion == full.max_cart_excursion
+        if early.status != "converged":
+            assert early.stop_time == full.stop_time  # a diverged run ends where it did
+        elif early.stop_time < 20.0:
+            ended += 1
+            assert early.samples[-1, 0] == early.stop_time  # the last instant is a row
+            assert early.stop_time >= early.settling_time + 1.0  # held quiet for 1 s
+            assert early.control_energy < full.control_energy
+            whole = early.samples.shape[0] - 2  # the last bin before the end may be cut short
+            assert np.array_equal(early.samples[:whole], full.samples[:whole])
+    assert ended >= 6
+
+
+def test_a_run_is_not_ended_before_its_disturbance_and_kicks_are_over():
+    # scenario-2 settles at 3.6 s, long before its disturbance acts (20 s ≤ t < 35 s)
+    disturbed = outcome({"preset": "scenario-2"}, True)
+    assert 36.0 <= disturbed.stop_time < 40.0
+    kicked = {"preset": "scenario-1", "kicks": [{"time": 10.0, "force": 20.0, "duration": 0.1}]}
+    early = outcome(kicked, True)
+    assert early.stop_time > 11.1
+    assert early.settling_time == outcome(kicked, False).settling_time > 10.0
+    forever = {"preset": "scenario-2", "disturbance": {"t_end": None}}
+    assert outcome(forever, True).stop_time == 40.0  # a disturbance that never ends
+
+
+@pytest.mark.parametrize("gamma", [0.0, 1.0])
+def test_an_early_end_keeps_the_decades_down_to_its_quiet_level_only(gamma):
+    request = {"preset": "scenario-1", "controller": {"gamma": gamma}}
+    full, early = outcome(request, False), outcome(request, True)
+    assert early.stop_time < 40.0
+    assert early.error_decades[:5] == full.error_decades[:5]  # down to 1e-5
+    assert all(t is None for _, t in early.error_decades[5:])  # not watched long enough

@@ -73,6 +73,13 @@ class MapSpec(Strict):
         max_length=2,
         description="the two fields swept; the first varies slowest",
     )
+    stop_when_settled: bool = Field(
+        True,
+        strict=True,
+        description="end each cell's run once it has settled for good (see the batch's "
+        "field of that name): the cells are the full runs', a settled cell costs a fraction "
+        "of one; false runs every cell to its end",
+    )
     color_by: Literal["settling_time", "peak_force", "status"] = Field(
         "settling_time",
         description="what a converged cell's colour shows; diverged and completed-without-"
@@ -100,7 +107,7 @@ class MapSpec(Strict):
     def batch(self) -> BatchRequest:
         """The map as a batch over the two axes' grid."""
         grid = {axis.path: axis.values() for axis in self.axes}
-        return BatchRequest(base=self.base, grid=grid)
+        return BatchRequest(base=self.base, grid=grid, stop_when_settled=self.stop_when_settled)
 
     def prepare(self, limits: Settings) -> MapWork:
         """Every cell validated and the map's cost checked (ValidationError naming the field)."""
@@ -131,6 +138,7 @@ class MapResult(Strict):
     base: dict[str, Any] = Field(description="the fully resolved base request")
     axes: list[MapAxis]
     color_by: str
+    stop_when_settled: bool = Field(description="whether a cell's run ended once settled")
     counts: dict[str, int] = Field(description="cells per status")
     cells: list[MapCell]
 
@@ -184,6 +192,7 @@ class MapWork(PlannedWork):
             base=self.base,
             axes=self.spec.axes,
             color_by=self.spec.color_by,
+            stop_when_settled=self.spec.stop_when_settled,
             counts={s: counts.get(s, 0) for s in ("converged", "completed", "diverged")},
             cells=cells,
         )

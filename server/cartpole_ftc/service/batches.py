@@ -52,7 +52,7 @@ async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Se
         for start in range(0, batch.count, PLAN_RUNS):
             planned += await job.call(plan, batch, start, start + PLAN_RUNS)
         await job.call(check, batch, planned, limits)
-        evaluate = partial(encode_chunk, include_trajectories=batch.include_trajectories)
+        evaluate = partial(encode_chunk, **batch.run_options)
         # With trajectories a chunk is bounded by its samples too: encoding them to JSON
         # costs more than running them, and holds the interpreter while it does.
         limit = CHUNK_SAMPLES if batch.include_trajectories else None
@@ -104,8 +104,8 @@ def check(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
         raise RequestValidationError(body_errors(error)) from None
 
 
-def encode_chunk(chunk: Planned, include_trajectories: bool) -> str:
+def encode_chunk(chunk: Planned, include_trajectories: bool, stop_when_settled: bool) -> str:
     """Run one chunk and encode its summaries as the JSON items of BatchResult's ``runs``
     (NaN cannot occur: the core's numbers are finite)."""
-    summaries = evaluate_chunk(chunk, include_trajectories)
+    summaries = evaluate_chunk(chunk, include_trajectories, stop_when_settled)
     return ",".join(summary.model_dump_json() for summary in summaries)

@@ -159,3 +159,16 @@ def test_a_map_that_costs_too_much_is_refused_before_running():
         small_spec().prepare(Settings(max_batch_steps=10_000))
     assert caught.value.errors()[0]["loc"] == ("cells",)
     assert "control steps" in caught.value.errors()[0]["msg"]
+
+
+def test_cells_of_runs_ended_once_settled_are_those_of_full_runs(executor):
+    axes = [
+        {"path": "initial_state.x", "from": -3.0, "to": 3.0, "steps": 5},
+        {"path": "initial_state.theta", "from": -1.4, "to": 1.4, "steps": 5},
+    ]
+    base = {"preset": "scenario-1", "duration": 20.0}
+    quick = run_map(small_spec(base=base, axes=axes), executor, Settings())
+    full = run_map(small_spec(base=base, axes=axes, stop_when_settled=False), executor, Settings())
+    assert quick.stop_when_settled and not full.stop_when_settled
+    assert quick.cells == full.cells
+    assert quick.counts["converged"] > 0 and quick.counts["diverged"] > 0
