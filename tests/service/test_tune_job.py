@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from fastapi.testclient import TestClient
 
-from .support import make_app
-from .test_background import submit, wait_for
+from .support import make_app, strict_json
+from .test_background import SMALL_MAP, submit, wait_for
 
 TUNE = {
     "kind": "tune",
@@ -39,6 +39,37 @@ def test_a_tune_job_ends_with_the_tuned_controller_and_its_cases(api):
     assert result["objective"] < result["start_objective"]
     assert len(result["controller"]["beta"]) == 4 and len(result["cases"]) == 8
     assert done["progress"]["done"] == result["evaluations"]
+
+
+def test_the_events_and_the_status_carry_the_best_so_far_which_ends_as_the_result(api):
+    job = submit(api, TUNE)
+    with api.websocket_connect(job["urls"]["events"]) as ws:
+        events = [ws.receive_json()]
+        while events[-1]["status"] in ("queued", "running"):
+            events.append(ws.receive_json())
+    assert events[-1]["status"] == "done", events[-1]
+    bests = [event["progress"]["best"] for event in events if event["progress"]["best"]]
+    objectives = [best["objective"] for best in bests]
+    assert objectives and objectives == sorted(objectives, reverse=True)
+    done = strict_json(api.get(f"/api/jobs/{job['id']}").text)
+    result, controller = done["result"], done["result"]["controller"]
+    tuned = {
+        "objective": result["objective"],
+        "objective_kind": "settling_time",
+        "beta": controller["beta"],
+        "ell": controller["ell"],
+        "gamma": controller["gamma"],
+    }
+    assert done["progress"]["best"] == bests[-1] == tuned
+    assert result["objective"] < result["start_objective"]
+
+
+def test_other_kinds_have_no_best_so_far_and_the_docs_give_its_unit(api):
+    done = wait_for(api, submit(api, SMALL_MAP)["id"], ("done",))
+    assert done["progress"]["best"] is None
+    schemas = api.get("/openapi.json").json()["components"]["schemas"]
+    assert "(s for settling time)" in schemas["JobProgress"]["properties"]["best"]["description"]
+    assert "s for settling_time" in schemas["TuneBest"]["properties"]["objective"]["description"]
 
 
 def test_a_bad_tune_is_422_naming_the_field_before_it_is_queued(api):

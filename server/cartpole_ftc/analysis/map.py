@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from cartpole_ftc import executors
 from cartpole_ftc.batch import (
@@ -165,8 +165,11 @@ class MapWork(PlannedWork):
         executor: executors.Executor,
         on_runs: Callable[[int], None] | None = None,
         cancel: threading.Event | None = None,
+        *,
+        on_best: Callable[[BaseModel], None] | None = None,
     ) -> MapResult:
-        """Run every cell on ``executor``; raises CancelledError when cancelled."""
+        """Run every cell on ``executor`` (no best so far: nothing is searched); raises
+        CancelledError when cancelled."""
         runs = self.run_all(executor, on_runs, cancel)
         paths = [axis.path for axis in self.spec.axes]
         cells = [

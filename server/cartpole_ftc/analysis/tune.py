@@ -66,6 +66,7 @@ STALL_IMPROVEMENT = 1e-3  # relative: less than this is no progress
 BETA_BOUNDS = (1e-3, 1e5)
 GAMMA_BOUNDS = (1e-3, 1e3)
 ELL_BOUNDS = (1, 10)
+OBJECTIVE_UNITS = {"settling_time": "s", "itae": "m·s²", "control_energy": "N²·s"}
 
 
 class TuneSpec(Strict):
@@ -123,6 +124,21 @@ class TuneProgress:
     generation: int
     best_objective: float | None
     best_controller: dict[str, Any] | None
+
+
+class TuneBest(Strict):
+    """The best feasible controller a running search has found so far, and its worst case."""
+
+    objective: float = Field(
+        description="its worst case over the cases, in the objective's unit: s for "
+        "settling_time, m·s² for itae, N²·s for control_energy"
+    )
+    objective_kind: Objective = Field(
+        description="what is minimised: settling_time, itae or control_energy"
+    )
+    beta: list[float] = Field(min_length=4, max_length=4, description="its gains β1…β4")
+    ell: int = Field(description="its ℓ (the base request's unless ℓ is searched)")
+    gamma: float = Field(description="its adaptation gain γ (the base request's unless searched)")
 
 
 class TuneResult(Strict):
@@ -234,6 +250,7 @@ class Search:
         on_progress: ProgressCallback | None = None,
         cancel: threading.Event | None = None,
         on_runs: Callable[[int], None] | None = None,
+        on_best: Callable[[TuneBest], None] | None = None,
     ) -> None:
         self.spec = spec
         self.request = spec.request()
@@ -244,6 +261,7 @@ class Search:
         self.executor = executor
         self.on_progress = on_progress
         self.on_runs = on_runs
+        self.on_best = on_best
         self.cancel = cancel
         self.progress = Progress(total=spec.budget)
         self.lock = threading.Lock()
@@ -305,8 +323,9 @@ class Search:
         )
 
     def offer(self, candidates: list[Candidate]) -> bool:
-        """Keep the best feasible candidate; True if the best improved by 0.1 % or more."""
-        improved = False
+        """Keep the best feasible candidate (telling ``on_best`` when it changes); True if
+        the best improved by 0.1 % or more."""
+        improved, previous = False, self.best
         for candidate in candidates:
             if not candidate.feasible:
                 continue
@@ -316,7 +335,22 @@ class Search:
                 gain = (self.best.objective - candidate.objective) / abs(self.best.objective)
                 improved = improved or gain >= STALL_IMPROVEMENT
                 self.best = candidate
+        if self.best is not previous and self.on_best is not None:
+            self.on_best(self.best_so_far())
         return improved
+
+    def best_so_far(self) -> TuneBest | None:
+        """The best feasible candidate's worst case and controller fields, or None."""
+        if self.best is None:
+            return None
+        controller = {**self.request.controller.model_dump(), **self.best.controller}
+        return TuneBest(
+            objective=self.best.objective,
+            objective_kind=self.spec.objective,
+            beta=controller["beta"],
+            ell=controller["ell"],
+            gamma=controller["gamma"],
+        )
 
 
 class TuneWork:
@@ -345,10 +379,12 @@ class TuneWork:
         on_runs: Callable[[int], None] | None = None,
         cancel: threading.Event | None = None,
         on_progress: ProgressCallback | None = None,
+        *,
+        on_best: Callable[[TuneBest], None] | None = None,
     ) -> TuneResult:
-        """Search on ``executor``; ``on_runs(n)`` as n more runs finish. CancelledError if
-        ``cancel`` is set."""
-        return _search(Search(self.spec, executor, on_progress, cancel, on_runs))
+        """Search on ``executor``; ``on_runs(n)`` as n more runs finish, ``on_best(best)``
+        each time the best so far changes. CancelledError if ``cancel`` is set."""
+        return _search(Search(self.spec, executor, on_progress, cancel, on_runs, on_best))
 
 
 def tune(
@@ -450,7 +486,7 @@ def _located(error: ValidationError, prefix: tuple[str | int, ...]) -> Validatio
 
 def tune_summary(result: TuneResult) -> str:
     """The result in a few lines of plain text."""
-    unit = {"settling_time": "s", "itae": "m·s²", "control_energy": "N²·s"}[result.objective_kind]
+    unit = OBJECTIVE_UNITS[result.objective_kind]
     start = "infeasible" if result.start_objective is None else f"{result.start_objective:.4g}"
     found = "none feasible" if result.objective is None else f"{result.objective:.4g} {unit}"
     beta = ", ".join(f"{b:.6g}" for b in result.controller.beta)

@@ -1,5 +1,6 @@
 """How a job is reported: its status, progress (runs done of total, elapsed and ETA in
-seconds) and where to find it; the same shape for REST answers and websocket events."""
+seconds, and a search's best so far) and where to find it; the same shape for REST answers
+and websocket events."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
+from cartpole_ftc.analysis.tune import TuneBest
 from cartpole_ftc.executors import Progress
 from cartpole_ftc.jobs.store import JobRecord
 
@@ -15,13 +17,19 @@ Status = Literal["queued", "running", "done", "failed", "cancelled", "interrupte
 
 
 class JobProgress(BaseModel):
-    """Runs done of the total, and time."""
+    """Runs done of the total, time, and what a search has found so far."""
 
     done: int = Field(description="runs finished")
     total: int = Field(description="runs in the job")
     fraction: float = Field(description="done / total, 0 to 1")
     elapsed: float = Field(description="seconds the job has run")
     eta: float | None = Field(description="seconds still to go at the rate so far; null if unknown")
+    best: TuneBest | None = Field(
+        None,
+        description="a tune job's best feasible controller so far (β, ℓ, γ) and its worst-case "
+        "objective (s for settling time), kept once the job ends; null for other kinds and "
+        "before any candidate met every limit",
+    )
 
 
 class JobInfo(BaseModel):
@@ -30,7 +38,9 @@ class JobInfo(BaseModel):
     id: str = Field(description="the job's id, as in /api/jobs/{id}")
     kind: str = Field(description="batch, map, montecarlo or tune")
     status: Status = Field(description="queued, running, done, failed, cancelled or interrupted")
-    progress: JobProgress = Field(description="runs done of the total, elapsed time and ETA")
+    progress: JobProgress = Field(
+        description="runs done of the total, elapsed time, ETA and a search's best so far"
+    )
     created: float = Field(description="when it was submitted, Unix time (s)")
     error: str | None = Field(description="why it failed or was interrupted")
     urls: dict[str, str] = Field(description="'self': this job; 'events': its progress websocket")
@@ -51,6 +61,7 @@ def job_info(record: JobRecord) -> JobInfo:
             fraction=progress.fraction,
             elapsed=elapsed,
             eta=progress.eta if running else (0.0 if record.status == "done" else None),
+            best=TuneBest.model_validate_json(record.best) if record.best else None,
         ),
         created=record.created,
         error=record.error,

@@ -5,9 +5,10 @@
 ``running`` driver threads. A driver runs the work through an executor of
 :mod:`cartpole_ftc.executors` (the chunks themselves run on that executor's workers or
 cluster) and stores the result. Meanwhile a heartbeat thread writes each running job's
-progress to the store every :data:`BEAT` seconds and picks up cancels asked for by any
-process. A cancel sets the job's flag, and the executor stops within one chunk (~50 ms per
-worker). Closing the runner stops the running jobs and stores them as ``interrupted``.
+progress (runs done and, for a search, its best answer so far) to the store every
+:data:`BEAT` seconds and picks up cancels asked for by any process. A cancel sets the job's
+flag, and the executor stops within one chunk (~50 ms per worker). Closing the runner stops
+the running jobs and stores them as ``interrupted``.
 """
 
 from __future__ import annotations
@@ -49,11 +50,15 @@ class _Active:
     work: Work
     cancel: threading.Event = field(default_factory=threading.Event)
     done: int = 0
+    best: str | None = None  # JSON text of the work's best answer so far
     lock: threading.Lock = field(default_factory=threading.Lock)
 
     def advance(self, runs: int) -> None:
         with self.lock:
             self.done += runs
+
+    def keep_best(self, best: BaseModel) -> None:
+        self.best = best.model_dump_json()
 
 
 class JobRunner:
@@ -116,18 +121,24 @@ class JobRunner:
             if job.cancel.is_set() or not self.store.start(job_id):
                 raise CancelledError
             executor = self._executor_for(job.record.client)
-            result: BaseModel = job.work.execute(executor, job.advance, job.cancel)
+            result: BaseModel = job.work.execute(
+                executor, job.advance, job.cancel, on_best=job.keep_best
+            )
             text = result.model_dump_json(by_alias=True)
         except CancelledError:
             status = "interrupted" if self._closing.is_set() else "cancelled"
-            self.store.finish(job_id, status, done=job.done)
+            self.store.finish(job_id, status, done=job.done, best=job.best)
         except Exception as error:  # a bug or a lost cluster: the job fails, the service stays
             log.exception("job %s failed", job_id)
             self.store.finish(
-                job_id, "failed", done=job.done, error=f"{type(error).__name__}: {error}"
+                job_id,
+                "failed",
+                done=job.done,
+                best=job.best,
+                error=f"{type(error).__name__}: {error}",
             )
         else:
-            self.store.finish(job_id, "done", done=job.done, result=text)
+            self.store.finish(job_id, "done", done=job.done, best=job.best, result=text)
         finally:
             with self._lock:
                 self._active.pop(job_id, None)
@@ -140,7 +151,7 @@ class JobRunner:
                 jobs = list(self._active.values())
             for job in jobs:
                 try:
-                    if self.store.beat(job.record.id, job.done):
+                    if self.store.beat(job.record.id, job.done, job.best):
                         job.cancel.set()
                 except Exception:  # a busy or closed file: try again next beat
                     log.warning("could not record the progress of job %s", job.record.id)

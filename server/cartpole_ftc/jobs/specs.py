@@ -4,7 +4,9 @@ Every kind has the same two steps. ``spec.prepare(limits)`` validates all of the
 and checks their cost (raising ValidationError naming the field, so the service answers 422
 before the job is accepted) and returns its :class:`Work`; ``work.execute(executor,
 on_runs, cancel)`` runs it through an executor of :mod:`cartpole_ftc.executors` and returns
-the result model. A new kind (a tuner, say) is a model with a ``kind`` literal and those two
+the result model. A kind that searches (the tuner) also calls ``on_best(model)`` with a
+small model of its best answer so far each time it changes, which the job's progress shows;
+the other kinds never call it. A new kind is a model with a ``kind`` literal and those two
 methods, added to :data:`JobSpec`.
 """
 
@@ -36,6 +38,8 @@ class Work(Protocol):
         executor: executors.Executor,
         on_runs: Callable[[int], None] | None = None,
         cancel: threading.Event | None = None,
+        *,
+        on_best: Callable[[BaseModel], None] | None = None,
     ) -> BaseModel: ...
 
 
@@ -60,8 +64,11 @@ class BatchWork(PlannedWork):
         executor: executors.Executor,
         on_runs: Callable[[int], None] | None = None,
         cancel: threading.Event | None = None,
+        *,
+        on_best: Callable[[BaseModel], None] | None = None,
     ) -> BatchResult:
-        """Run the batch on ``executor``; raises CancelledError when cancelled."""
+        """Run the batch on ``executor`` (a batch has no best so far); raises CancelledError
+        when cancelled."""
         runs = self.run_all(executor, on_runs, cancel)
         return BatchResult.model_construct(count=len(runs), runs=runs)
 

@@ -1,12 +1,18 @@
 """Where jobs are kept: one SQLite file (WAL mode), so results outlive the process.
 
-A row per job: its kind, spec, status, progress (runs done of total), times (Unix seconds),
-and, once done, its result as JSON text. The process running a job writes its progress and a
-heartbeat a few times a second; a job left ``queued`` or ``running`` whose heartbeat has
-stopped for :data:`STALE_AFTER` seconds belonged to a process that is gone, and is reported
-``interrupted`` from then on, never silently lost. Several processes may share the file
-(WAL lets readers and one writer work at once). Finished jobs expire by age and by the total
-size of the kept results, oldest first.
+A row per job: its kind, spec, status, progress (runs done of total and, for a job that
+searches, its best answer so far as a small JSON text of at most :data:`MAX_BEST` characters),
+times (Unix seconds), and, once done, its result as JSON text. The process running a job
+writes its progress and a heartbeat a few times a second; a job left ``queued`` or
+``running`` whose heartbeat has stopped for :data:`STALE_AFTER` seconds belonged to a process
+that is gone, and is reported ``interrupted`` from then on, never silently lost. Several
+processes may share the file (WAL lets readers and one writer work at once). Finished jobs
+expire by age and by the total size of the kept results, oldest first.
+
+The file's version is SQLite's ``user_version`` (:data:`VERSION`). Opening a file of an
+older version adds the columns it lacks (:data:`ADDED`, empty in the old rows) inside one
+write transaction, so it opens with its jobs intact whichever process gets there first; the
+columns are named in every query, so an older program still reads a newer file.
 """
 
 from __future__ import annotations
@@ -23,6 +29,9 @@ from pathlib import Path
 ACTIVE = ("queued", "running")
 FINISHED = ("done", "failed", "cancelled", "interrupted")
 STALE_AFTER = 10.0  # s without a heartbeat before an active job counts as interrupted
+MAX_BEST = 2000  # characters of a job's best so far (a few numbers: far more than needed)
+VERSION = 2  # 1: the first file; 2: adds ``best``
+ADDED = {"best": "TEXT"}  # columns added since version 1, with their types
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -40,12 +49,13 @@ CREATE TABLE IF NOT EXISTS jobs (
     cancel INTEGER NOT NULL DEFAULT 0,
     error TEXT,
     result TEXT,
-    size INTEGER NOT NULL DEFAULT 0
+    size INTEGER NOT NULL DEFAULT 0,
+    best TEXT
 );
 CREATE INDEX IF NOT EXISTS jobs_created ON jobs (created);
 """
 
-_COLUMNS = "id, kind, client, status, spec, total, done, created, started, finished, error"
+_COLUMNS = "id, kind, client, status, spec, total, done, created, started, finished, error, best"
 
 
 @dataclass(frozen=True)
@@ -63,6 +73,7 @@ class JobRecord:
     started: float | None
     finished: float | None
     error: str | None
+    best: str | None = None  # JSON text: the best answer so far of a job that searches
 
     @property
     def elapsed(self) -> float:
@@ -84,6 +95,7 @@ class JobStore:
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA busy_timeout=5000")
         self._db.executescript(_SCHEMA)
+        self._migrate()
 
     def add(self, kind: str, spec: str, total: int, client: str = "") -> JobRecord:
         """A new queued job; returns its record."""
@@ -110,11 +122,14 @@ class JobStore:
             ).rowcount
         return changed == 1
 
-    def beat(self, job_id: str, done: int) -> bool:
-        """Record progress and that the job is alive; True if a cancel was asked for."""
+    def beat(self, job_id: str, done: int, best: str | None = None) -> bool:
+        """Record progress (and the best so far, when given) and that the job is alive; True
+        if a cancel was asked for."""
+        _check_best(best)
         with self._write() as db:
             db.execute(
-                "UPDATE jobs SET done = ?, heartbeat = ? WHERE id = ?", (done, time.time(), job_id)
+                "UPDATE jobs SET done = ?, best = COALESCE(?, best), heartbeat = ? WHERE id = ?",
+                (done, best, time.time(), job_id),
             )
             row = db.execute("SELECT cancel FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return bool(row and row[0])
@@ -138,15 +153,18 @@ class JobStore:
         done: int | None = None,
         result: str | None = None,
         error: str | None = None,
+        best: str | None = None,
     ) -> None:
-        """The job has ended with ``status`` (one of FINISHED)."""
+        """The job has ended with ``status`` (one of FINISHED); its last progress is kept."""
         assert status in FINISHED
+        _check_best(best)
         now = time.time()
         with self._write() as db:
             db.execute(
                 "UPDATE jobs SET status = ?, finished = ?, heartbeat = ?, result = ?, error = ?,"
-                " size = ?, done = COALESCE(?, done) WHERE id = ? AND status IN (?, ?)",
-                (status, now, now, result, error, len(result or ""), done, job_id, *ACTIVE),
+                " size = ?, done = COALESCE(?, done), best = COALESCE(?, best)"
+                " WHERE id = ? AND status IN (?, ?)",
+                (status, now, now, result, error, len(result or ""), done, best, job_id, *ACTIVE),
             )
 
     def get(self, job_id: str) -> JobRecord | None:
@@ -199,6 +217,17 @@ class JobStore:
         with self._lock:
             self._db.close()
 
+    def _migrate(self) -> None:
+        """Bring a file of an older version up to :data:`VERSION`."""
+        with self._write() as db:
+            if db.execute("PRAGMA user_version").fetchone()[0] >= VERSION:
+                return
+            present = {row[1] for row in db.execute("PRAGMA table_info(jobs)")}
+            for name, kind in ADDED.items():
+                if name not in present:
+                    db.execute(f"ALTER TABLE jobs ADD COLUMN {name} {kind}")
+            db.execute(f"PRAGMA user_version = {VERSION}")
+
     def _mark_stale(self) -> None:
         now = time.time()
         if now - self._stale_checked < 1.0:  # a write per read would be wasteful
@@ -223,3 +252,8 @@ class JobStore:
                 self._db.execute("ROLLBACK")
                 raise
             self._db.execute("COMMIT")
+
+
+def _check_best(best: str | None) -> None:
+    if best is not None and len(best) > MAX_BEST:
+        raise ValueError(f"a best so far of {len(best)} characters; at most {MAX_BEST} are kept")

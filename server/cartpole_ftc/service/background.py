@@ -88,7 +88,7 @@ class JobService:
         last = None
         while True:
             info = job_info(self.record(job_id))
-            current = (info.status, info.progress.done)
+            current = (info.status, info.progress.done, info.progress.best)
             if current != last:
                 yield info
                 last = current

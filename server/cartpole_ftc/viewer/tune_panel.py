@@ -3,8 +3,9 @@
 **Tune** submits the tab's current request as a background job of kind ``tune``
 (:mod:`cartpole_ftc.analysis.tune`) to the service's job runner, so it shares the runner's
 bounded queue and is listed at ``/api/jobs`` like any other job. A thread of the tab then
-reads the job's progress from the store five times a second for the progress bar (runs done
-of the budget, elapsed time, ETA) until it ends. **Cancel** stops it within a chunk.
+reads the job's progress from the store five times a second for the progress bar and its line
+(runs done of the budget, elapsed time, ETA, and the best worst case and β found so far) until
+it ends. **Cancel** stops it within a chunk.
 **Use these gains** loads the tuned β (and ℓ, γ) into the inputs, which re-runs the preview.
 """
 
@@ -17,7 +18,8 @@ from typing import Any
 from pydantic import ValidationError
 from viser import GuiApi
 
-from cartpole_ftc.analysis.tune import TuneResult, TuneSpec
+from cartpole_ftc.analysis.tune import OBJECTIVE_UNITS, TuneBest, TuneResult, TuneSpec
+from cartpole_ftc.jobs.info import JobProgress, job_info
 from cartpole_ftc.jobs.runner import JobsFullError
 from cartpole_ftc.jobs.store import ACTIVE
 from cartpole_ftc.results import resolve
@@ -112,10 +114,10 @@ class TunePanel:
             record = store.get(job_id)
             if record is None:
                 return
-            fraction = record.done / record.total if record.total else 1.0
-            self.bar.value = round(100.0 * fraction, 1)
+            progress = job_info(record).progress
+            self.bar.value = round(100.0 * progress.fraction, 1)
             if record.status in ACTIVE:
-                self.text.content = progress_line(record.done, record.total, record.elapsed)
+                self.text.content = progress_line(progress)
                 continue
             if record.status == "done":
                 self.result = TuneResult.model_validate_json(store.result(job_id))
@@ -129,10 +131,21 @@ class TunePanel:
             return
 
 
-def progress_line(done: int, total: int, elapsed: float) -> str:
-    """Runs done of the budget, time so far and to go (s)."""
-    eta = f", about {elapsed * (total - done) / done:.0f} s to go" if done else ""
-    return f"<small>{done} of {total} runs, {elapsed:.0f} s{eta}.</small>"
+def progress_line(progress: JobProgress) -> str:
+    """Runs done of the budget, time so far and to go (s), and the best so far."""
+    words = f"{progress.done:,} of {progress.total:,} runs, {progress.elapsed:.0f} s"
+    if progress.eta is not None:
+        words += f", about {progress.eta:.0f} s to go"
+    if progress.best is not None:
+        words += "; " + best_words(progress.best)
+    return f"<small>{words}.</small>"
+
+
+def best_words(best: TuneBest) -> str:
+    """The best worst case so far and its gains, to three figures."""
+    beta = ", ".join(f"{b:.3g}" for b in best.beta)
+    unit = OBJECTIVE_UNITS[best.objective_kind]
+    return f"best so far {best.objective:.3g} {unit} with β = ({beta})"
 
 
 def result_line(result: TuneResult) -> str:

@@ -5,8 +5,25 @@ from __future__ import annotations
 import sqlite3
 import time
 
+import pytest
+
 from cartpole_ftc.jobs import store as store_module
-from cartpole_ftc.jobs.store import JobStore
+from cartpole_ftc.jobs.store import MAX_BEST, JobStore
+
+# The file as the first version of the store made it: no ``best`` column, user_version 0.
+VERSION_1 = """
+CREATE TABLE jobs (
+    id TEXT PRIMARY KEY, kind TEXT NOT NULL, client TEXT NOT NULL, status TEXT NOT NULL,
+    spec TEXT NOT NULL, total INTEGER NOT NULL, done INTEGER NOT NULL DEFAULT 0,
+    created REAL NOT NULL, started REAL, finished REAL, heartbeat REAL NOT NULL,
+    cancel INTEGER NOT NULL DEFAULT 0, error TEXT, result TEXT, size INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX jobs_created ON jobs (created);
+INSERT INTO jobs (id, kind, client, status, spec, total, done, created, started, finished,
+                  heartbeat, result, size)
+VALUES ('old', 'map', '', 'done', '{}', 4, 4, 1.0, 2.0, 3.0, 3.0, '{"cells": []}', 13);
+"""
+BEST = '{"objective": 4.12, "objective_kind": "settling_time", "beta": [1, 0.3, 4, 74]}'
 
 
 def test_a_job_goes_from_queued_to_running_to_done_with_its_result(tmp_path):
@@ -69,3 +86,45 @@ def test_finished_jobs_expire_by_age_then_by_total_size(tmp_path):
     assert store.get(ids[0]) is None and store.get(ids[1]) is not None
     assert store.expire(max_age=0, max_bytes=10**9) == 2
     assert [record.id for record in store.list()] == [active]
+
+
+def test_the_best_so_far_is_kept_with_the_progress_and_after_the_end(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    job_id = store.add("tune", "{}", total=100).id
+    store.start(job_id)
+    assert store.get(job_id).best is None
+    store.beat(job_id, 8, BEST)
+    assert (store.get(job_id).done, store.get(job_id).best) == (8, BEST)
+    store.beat(job_id, 16)  # no news: the best so far stays
+    assert (store.get(job_id).done, store.get(job_id).best) == (16, BEST)
+    better = BEST.replace("4.12", "3.9")
+    store.finish(job_id, "cancelled", done=20, best=better)
+    store.close()
+    assert JobStore(tmp_path / "jobs.sqlite3").get(job_id).best == better
+
+
+def test_a_best_so_far_longer_than_the_limit_is_refused(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    job_id = store.add("tune", "{}", total=1).id
+    with pytest.raises(ValueError, match=f"at most {MAX_BEST}"):
+        store.beat(job_id, 0, "x" * (MAX_BEST + 1))
+
+
+def test_a_file_of_the_first_version_opens_with_its_jobs_and_takes_a_best(tmp_path):
+    path = tmp_path / "jobs.sqlite3"
+    old = sqlite3.connect(path)
+    old.executescript(VERSION_1)
+    old.close()
+    store = JobStore(path)
+    record = store.get("old")
+    assert (record.kind, record.status, record.done, record.best) == ("map", "done", 4, None)
+    assert store.result("old") == '{"cells": []}'
+    job_id = store.add("tune", "{}", total=10).id
+    store.start(job_id)
+    store.beat(job_id, 5, BEST)
+    assert store.get(job_id).best == BEST
+    store.close()
+    again = JobStore(path)  # a second opening finds it current and changes nothing
+    assert [r.id for r in again.list()] == [job_id, "old"]
+    version = sqlite3.connect(path).execute("PRAGMA user_version").fetchone()[0]
+    assert version == store_module.VERSION

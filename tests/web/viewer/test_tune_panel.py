@@ -2,16 +2,36 @@
 
 from __future__ import annotations
 
-from cartpole_ftc.analysis.tune import TuneSpec, tune
+from cartpole_ftc.analysis.tune import TuneBest, TuneSpec, tune
+from cartpole_ftc.jobs.info import JobProgress
 from cartpole_ftc.results import resolve
 from cartpole_ftc.viewer.tune_panel import progress_line, result_line, tuned_request
 
+RUNNING = JobProgress(done=1240, total=3000, fraction=1240 / 3000, elapsed=12.2, eta=17.3)
+
 
 def test_progress_reads_runs_of_the_budget_time_so_far_and_to_go():
-    assert progress_line(250, 1000, 5.0) == (
-        "<small>250 of 1000 runs, 5 s, about 15 s to go.</small>"
+    assert progress_line(RUNNING) == "<small>1,240 of 3,000 runs, 12 s, about 17 s to go.</small>"
+    starting = JobProgress(done=0, total=1000, fraction=0.0, elapsed=0.2, eta=None)
+    assert progress_line(starting) == "<small>0 of 1,000 runs, 0 s.</small>"
+
+
+def test_progress_gives_the_best_worst_case_and_gains_so_far_to_three_figures():
+    best = TuneBest(
+        objective=4.1234,
+        objective_kind="settling_time",
+        beta=[1.0812, 0.28304, 4.0666, 73.81],
+        ell=1,
+        gamma=1.0,
     )
-    assert progress_line(0, 1000, 0.2) == "<small>0 of 1000 runs, 0 s.</small>"
+    assert progress_line(RUNNING.model_copy(update={"best": best})) == (
+        "<small>1,240 of 3,000 runs, 12 s, about 17 s to go; "
+        "best so far 4.12 s with β = (1.08, 0.283, 4.07, 73.8).</small>"
+    )
+    energy = best.model_copy(update={"objective": 51234.0, "objective_kind": "control_energy"})
+    assert progress_line(RUNNING.model_copy(update={"best": energy})).endswith(
+        "; best so far 5.12e+04 N²·s with β = (1.08, 0.283, 4.07, 73.8).</small>"
+    )
 
 
 def test_the_result_line_gives_the_worst_case_the_start_and_the_gains():
