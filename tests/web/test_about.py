@@ -14,6 +14,10 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
+from cartpole_ftc.schema import MAX_KICK_DURATION, MAX_KICK_FORCE
+from cartpole_ftc.viewer import kicks, reference
+from cartpole_ftc.viewer.ghost import GHOST_OPACITY
+from cartpole_ftc.viewer.plots import REFERENCE_LABEL
 
 DEFAULT_BETA = [0.65, 0.23, 1.26, 97.0]
 CHAPTER = {"controller": {"beta": DEFAULT_BETA}, "duration": 40.0}
@@ -22,8 +26,21 @@ CHAPTER = {"controller": {"beta": DEFAULT_BETA}, "duration": 40.0}
 @pytest.fixture(scope="module")
 def text() -> str:
     """about.html as a reader sees it: tags removed, whitespace collapsed."""
-    html = files("cartpole_ftc.web").joinpath("about.html").read_text(encoding="utf-8")
+    return plain(files("cartpole_ftc.web").joinpath("about.html").read_text(encoding="utf-8"))
+
+
+def plain(html: str) -> str:
+    """HTML as a reader sees it: tags removed, whitespace collapsed."""
     return " ".join(re.sub(r"<[^>]+>", "", html).split())
+
+
+@pytest.fixture(scope="module")
+def reading() -> list[tuple[str, str]]:
+    """Section 9, how to read the page: its (term, description) pairs in order, as text."""
+    html = files("cartpole_ftc.web").joinpath("about.html").read_text(encoding="utf-8")
+    section = html.split('<section id="reading">')[1].split("</section>")[0]
+    pairs = re.findall(r"<dt>(.*?)</dt>\s*<dd>(.*?)</dd>", section, flags=re.DOTALL)
+    return [(plain(term), plain(description)) for term, description in pairs]
 
 
 def column(result, name: str) -> np.ndarray:
@@ -159,3 +176,38 @@ def test_a_linear_limit_is_a_guide_for_large_ell_only(text):
 def test_the_errata_include_the_lyapunov_sign_and_the_missing_factor(text):
     assert "(8.70)" in text and "V̇ ≤ −μVα" in text
     assert "(8.17) and (8.21)" in text
+
+
+def test_the_reference_run_and_the_kicks_follow_the_preview_in_the_reading_guide(reading):
+    terms = [term for term, _ in reading]
+    after = terms.index("Preview") + 1
+    assert terms[after : after + 2] == ["Reference run", "Kicks"]
+    assert len(set(terms)) == len(terms)
+
+
+def test_the_reference_run_is_described_with_the_pages_own_labels(reading):
+    text = dict(reading)["Reference run"]
+    for label in (reference.FOLDER, reference.KEEP, reference.COMPARE_LQR, reference.CLEAR):
+        assert label in text
+    assert f"under the {reference.LQR_PRESET} controller" in text
+    assert f"named “{REFERENCE_LABEL} …” in the legend" in text
+    assert f"translucent grey ghost cart–pole labelled “{REFERENCE_LABEL}”" in text
+    assert 0 < GHOST_OPACITY < 1
+    *first, last = reference.METRICS
+    assert ", ".join(first) + " and " + last in text
+    assert "survives preset changes, edits and Run, and goes on Clear reference, reload" in text
+
+
+def test_the_kicks_are_described_with_the_pages_own_labels_keys_and_defaults(reading):
+    text = dict(reading)["Kicks"]
+    for label in (kicks.LEFT, kicks.RIGHT, kicks.GROUP, kicks.FORCE, kicks.LENGTH, kicks.CLEAR):
+        assert label in text
+    assert (
+        f"{kicks.DEFAULT_FORCE:g} N for {kicks.DEFAULT_DURATION:g} s at first, "
+        f"up to {MAX_KICK_FORCE:g} N and {MAX_KICK_DURATION:g} s"
+    ) in text
+    script = files("cartpole_ftc.web").joinpath("page.js").read_text(encoding="utf-8")
+    for key, label in (("ArrowLeft", kicks.LEFT), ("ArrowRight", kicks.RIGHT)):
+        assert f'{key}: () => button("{label}")' in script  # the keys press those buttons
+    assert "the ← and → keys" in text
+    assert "its kicks field" in text and "an exported run replays exactly" in text

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from viser import SceneApi
 
+from cartpole_ftc.viewer.plots import REFERENCE_LABEL
 from cartpole_ftc.viewer.recording import Pose
 from cartpole_ftc.viewer.scene import BODY, BODY_CENTRE, PIVOT, pole_wxyz
 
@@ -32,7 +33,7 @@ class Ghost:
         self.rod = scene.add_cylinder("/track/ghost/pole/rod", radius=0.012, height=0.5, **look)
         self.bob = scene.add_icosphere("/track/ghost/pole/bob", radius=0.04, **look)
         self.label = scene.add_label(
-            "/track/ghost/label", "reference", position=(0.0, 0.0, BODY_CENTRE + 0.16)
+            "/track/ghost/label", REFERENCE_LABEL, position=(0.0, 0.0, BODY_CENTRE + 0.16)
         )
         self.length = 0.0
         self.set_pole_length(0.5)

@@ -21,6 +21,8 @@ from cartpole_ftc.viewer.events import from_user
 DEFAULT_FORCE = 20.0  # N
 DEFAULT_DURATION = 0.1  # s
 LEFT, RIGHT = "Kick ←", "Kick →"
+GROUP = "Kick the cart (← →)"  # the buttons' group; the keys are page.js's
+FORCE, LENGTH, CLEAR = "kick force (N)", "kick length (s)", "Clear kicks"
 
 
 def kick(t: float, direction: int, force: float, duration: float) -> dict[str, float]:
@@ -51,9 +53,9 @@ class KickPanel:
     def __init__(
         self, gui: GuiApi, kicked: Callable[[int], None], cleared: Callable[[], None]
     ) -> None:
-        self.buttons = gui.add_button_group("Kick the cart (← →)", (LEFT, RIGHT))
+        self.buttons = gui.add_button_group(GROUP, (LEFT, RIGHT))
         self.force = gui.add_number(
-            "kick force (N)",
+            FORCE,
             DEFAULT_FORCE,
             min=0.0,
             max=MAX_KICK_FORCE,
@@ -61,7 +63,7 @@ class KickPanel:
             hint=f"size of the pulse, 0 to {MAX_KICK_FORCE:g} N",
         )
         self.duration = gui.add_number(
-            "kick length (s)",
+            LENGTH,
             DEFAULT_DURATION,
             min=0.001,
             max=MAX_KICK_DURATION,
@@ -69,7 +71,7 @@ class KickPanel:
             hint=f"how long the pulse pushes, up to {MAX_KICK_DURATION:g} s",
         )
         self.listing = gui.add_markdown("")
-        self.clear = gui.add_button("Clear kicks", visible=False)
+        self.clear = gui.add_button(CLEAR, visible=False)
         self.buttons.on_click(
             from_user(lambda event: kicked(-1 if event.target.value == LEFT else 1))
         )

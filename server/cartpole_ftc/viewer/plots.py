@@ -27,6 +27,7 @@ CHART_HEIGHT = 150  # px
 PADDING = (12, 6, 0, 0)  # px top, right, bottom, left: room for the top tick's label
 REFERENCE_COLOUR = "#868e96"
 REFERENCE_DASH = (6.0, 4.0)
+REFERENCE_LABEL = "reference"  # the overlay's legend entries begin with it; the ghost's label
 LINEAR, SYMMETRIC, LOG = "linear", "symmetric", "log"
 
 
@@ -260,7 +261,7 @@ def series_of(chart: Chart, referenced: bool) -> tuple[uplot.Series, ...]:
     if referenced:
         series += [
             {
-                "label": f"reference {line.label}",
+                "label": f"{REFERENCE_LABEL} {line.label}",
                 "stroke": REFERENCE_COLOUR,
                 "width": 1.2,
                 "dash": REFERENCE_DASH,

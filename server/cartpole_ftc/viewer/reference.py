@@ -22,6 +22,9 @@ from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.events import from_user
 
 LQR_PRESET = "lqr-baseline"
+FOLDER = "Compare with a reference"
+KEEP, COMPARE_LQR, CLEAR = "Keep as reference", "Compare with LQR", "Clear reference"
+METRICS = ("settling time", "peak |u|", "∫u² dt", "max |x|", "time per decade")  # the table's
 
 
 def lqr_request(request: SimulationRequest) -> dict[str, Any]:
@@ -52,17 +55,18 @@ def decades_text(run: Run, count: int = 6) -> str:
 
 
 def metric_rows(run: Run) -> list[tuple[str, str]]:
-    """(metric, value) for the comparison table."""
+    """(metric, value) for the comparison table, in markdown (its bars escaped)."""
     settling = "never" if run.settling_time is None else f"{run.settling_time:.2f} s"
     if run.status == "diverged":
         settling = f"diverged at {run.stop_time:.3g} s"
-    return [
-        ("settling time", settling),
-        ("peak \\|u\\|", f"{run.peak_force:.4g} N"),
-        ("∫u² dt", f"{run.control_energy:.4g} N²·s"),
-        ("max \\|x\\|", f"{run.max_cart_excursion:.3g} m"),
-        ("time per decade", decades_text(run)),
-    ]
+    values = (
+        settling,
+        f"{run.peak_force:.4g} N",
+        f"{run.control_energy:.4g} N²·s",
+        f"{run.max_cart_excursion:.3g} m",
+        decades_text(run),
+    )
+    return [(name.replace("|", "\\|"), value) for name, value in zip(METRICS, values, strict=True)]
 
 
 def comparison_table(run: Run | None, reference: Run) -> str:
@@ -88,12 +92,12 @@ class ReferencePanel:
         clear: Callable[[], None],
         lqr: Callable[[], None],
     ) -> None:
-        with gui.add_folder("Compare with a reference"):
-            self.keep = gui.add_button("Keep as reference", hint="Pin this run to compare")
+        with gui.add_folder(FOLDER):
+            self.keep = gui.add_button(KEEP, hint="Pin this run to compare")
             self.lqr = gui.add_button(
-                "Compare with LQR", hint="Run these settings under LQR as the reference"
+                COMPARE_LQR, hint="Run these settings under LQR as the reference"
             )
-            self.clear = gui.add_button("Clear reference", disabled=True)
+            self.clear = gui.add_button(CLEAR, disabled=True)
             self.caption = gui.add_markdown("<small>No reference: keep a run or run LQR.</small>")
             self.table = gui.add_markdown("")
         self.keep.on_click(from_user(lambda _: keep()))
