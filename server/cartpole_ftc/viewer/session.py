@@ -56,6 +56,7 @@ from cartpole_ftc.viewer.verdict import VerdictLine
 LOG = logging.getLogger(__name__)
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
 CHARTS_EVERY = 5  # frames per chart update at least
+PAPERWORK_AFTER = 2  # frames a kicked run plays before the texts around it change
 DEFAULT_PRESET = "scenario-1"
 CONTROLS_WIDTH = 340  # px
 CHARTS_WIDTH = 400  # px
@@ -115,6 +116,10 @@ class Session:
         self.recording: Recording | None = None
         self.preview: Recording | None = None
         self.dirty = False
+        # What a kick changes besides the scene (texts, export, link, preview), done once the
+        # kicked run's first frames are out: the browser shows the new motion first.
+        self.paperwork: Callable[[], None] | None = None
+        self.paperwork_frames = 0
         self.kicks: list[dict[str, float]] = []
         self.reference: Recording | None = None
         self.speed = 1.0  # the chosen playback speed
@@ -370,13 +375,17 @@ class Session:
             self.clock.end = kicked.end
             self.clock.speed = playback_speed(self.speed, kicked.end)
             self.clock.playing = t < kicked.end
-            self.player.show_paused(False)
-            self.metrics.content = ""
-            self.kick_panel.show(self.kicks)
-            self.title.content = self._preset_title(True)
-            self.address.show(request)
-            self.exports.update(request, resolved)
+            self.paperwork, self.paperwork_frames = self._kick_paperwork, PAPERWORK_AFTER
             self._redraw()
+
+    def _kick_paperwork(self) -> None:
+        """The rest of a kick, once its run plays: controls, texts, export, link, preview."""
+        self.player.show_paused(not self.clock.playing)
+        self.metrics.content = ""
+        self.kick_panel.show(self.kicks)
+        self.title.content = self._preset_title(True)
+        self.address.show(self.request)
+        self.exports.update(self.request, self.resolved)
         self._want_preview()
 
     def _simulate(self, resolved: SimulationRequest) -> Recording | None:
@@ -474,7 +483,7 @@ class Session:
             return True  # busy with an event of its own: drawn at its next turn
         try:
             self._frame(wall_seconds)
-            return self.clock.playing or self.dirty
+            return self.clock.playing or self.dirty or self.paperwork is not None
         finally:
             self.lock.release()
 
@@ -509,6 +518,7 @@ class Session:
         with self.lock:
             recording = self.recording
             ended = self.clock.advance(wall_seconds)
+            self._paperwork_due()
             if recording is None or not (self.clock.playing or ended or self.dirty):
                 return
             dirty, self.dirty = self.dirty, False
@@ -525,10 +535,23 @@ class Session:
                     # their frames slow down, their charts slow down with them.
                     self.chart_due = now + max(CHART_PERIOD, CHARTS_EVERY * self.frames.period())
                     self._charts(recording, t, now)
+            # Sent now rather than at the end of viser's 1/60 s message window: a click's
+            # first pose reaches the browser up to a window sooner; a frame is one message
+            # either way.
+            self.client.flush()
             if not self.stats.frames and self.stats.run_clicked:
                 self.stats.first_frame = now - self.stats.run_clicked
             self._kick_seen(pose, now)
             self.stats.frames.append(now)
+
+    def _paperwork_due(self) -> None:
+        """Count the frames since a kick; do its paperwork once PAPERWORK_AFTER have gone."""
+        if self.paperwork is None:
+            return
+        self.paperwork_frames -= 1
+        if self.paperwork_frames < 0:
+            paperwork, self.paperwork = self.paperwork, None
+            paperwork()
 
     def _compare(self, run: Run | None) -> None:
         """The reference table: the reference alone, or beside ``run`` once it has played."""
