@@ -23,6 +23,9 @@ from typing import Protocol
 
 LOG = logging.getLogger(__name__)
 COST_SMOOTHING = 0.05  # weight of the newest frame in the mean drawing time
+# s: tabs due this soon are drawn in the same turn, a few ms early (a sixtieth of a second is
+# 17 ms): with many tabs the loop wakes once per handful of frames, not once per frame.
+EARLY = 0.004
 
 
 class Drawable(Protocol):
@@ -111,7 +114,7 @@ class FrameScheduler:
         the wall time since each one's previous frame. None once stopped."""
         while not self._stopped:
             now = time.perf_counter()
-            due = sorted((item for item in self._due.items() if item[1] <= now), key=_time)
+            due = sorted((item for item in self._due.items() if item[1] <= now + EARLY), key=_time)
             if due:
                 for tab, _ in due:
                     self._woken.discard(tab)

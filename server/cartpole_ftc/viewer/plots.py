@@ -191,18 +191,26 @@ class Prefixes:
         self.values = values
         self.width = width
         complete = values.shape[0] // width if width > 1 else 0
-        self.complete = extremes(values[: complete * width], width).ravel() if complete else None
+        # The complete buckets' extremes, sorted and each once: the first k buckets' are a
+        # prefix of them (bucket b holds rows b·width … (b + 1)·width − 1).
+        self.complete = np.unique(extremes(values[: complete * width], width)) if complete else None
 
     def keep(self, rows: int) -> np.ndarray:
         """The same indices as ``decimate(values[:rows], width)``."""
         if self.width <= 1 or rows <= 2 or self.complete is None:
             return decimate(self.values[:rows], self.width)
-        done = rows // self.width
-        parts = [self.complete[: done * 2 * self.values.shape[1]], [0, rows - 1]]
-        if rows > done * self.width:
-            filling = self.values[done * self.width : rows]
-            parts.append(extremes(filling, len(filling)).ravel() + done * self.width)
-        return np.unique(np.concatenate(parts))
+        start = (rows // self.width) * self.width  # the bucket still filling starts here
+        head = self.complete[: np.searchsorted(self.complete, start)]
+        ends = [0, rows - 1]
+        if rows > start:
+            filling = self.values[start:rows]
+            ends += (extremes(filling, len(filling)).ravel() + start).tolist()
+        tail = np.unique(ends)[1:]  # rows − 1 and the filling bucket's: ≥ start − 1
+        if head.size == 0 or head[0] != 0:
+            head = np.concatenate([[0], head])
+        if tail.size and tail[0] == head[-1]:
+            tail = tail[1:]
+        return np.concatenate([head, tail])
 
 
 def resampled(reference: Recording, times: np.ndarray, values: np.ndarray) -> np.ndarray:

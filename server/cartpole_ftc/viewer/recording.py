@@ -8,7 +8,9 @@ simulation added. Between samples the pose is interpolated linearly.
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -58,21 +60,40 @@ class Recording:
         """One column of the samples by its name in ``TRAJECTORY_COLUMNS``."""
         return self.run.samples[:, COLUMN[name]]
 
+    @cached_property
+    def _table(self) -> tuple[list[float], ...]:
+        """t, x, θ, u and d as lists: a pose is read up to 60 times a second in every tab,
+        and a bisection of a list costs a microsecond where numpy's calls on strided
+        columns cost tens."""
+        names = ("t", "x", "theta", "u")
+        return (*(self.column(name).tolist() for name in names), self.disturbance.tolist())
+
     def rows_until(self, t: float) -> int:
         """How many samples have t_k ≤ t (at least one)."""
-        return max(1, int(np.searchsorted(self.t, t, side="right")))
+        return max(1, bisect_right(self._table[0], t))
 
     def pose(self, t: float) -> Pose:
-        """The pose at time ``t`` s, interpolated between samples; forces are held."""
-        times = self.t
+        """The pose at time ``t`` s, interpolated between samples (as ``np.interp``, held
+        at the ends); forces are held."""
+        times, x, theta, u, d = self._table
         held = self.rows_until(t) - 1
         return Pose(
             t=t,
-            x=float(np.interp(t, times, self.column("x"))),
-            theta=float(np.interp(t, times, self.column("theta"))),
-            u=float(self.column("u")[held]),
-            d=float(self.disturbance[held]),
+            x=_between(times, x, held, t),
+            theta=_between(times, theta, held, t),
+            u=u[held],
+            d=d[held],
         )
+
+
+def _between(times: list[float], values: list[float], j: int, t: float) -> float:
+    """``values`` at ``t`` linearly between samples j and j + 1, in np.interp's arithmetic."""
+    if j + 1 >= len(times) or t <= times[0]:
+        return values[j]
+    if t == times[j]:
+        return values[j]
+    slope = (values[j + 1] - values[j]) / (times[j + 1] - times[j])
+    return slope * (t - times[j]) + values[j]
 
 
 def disturbance_column(request: SimulationRequest, times: np.ndarray) -> np.ndarray:

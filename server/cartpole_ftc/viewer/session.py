@@ -56,6 +56,7 @@ from cartpole_ftc.viewer.verdict import VerdictLine
 LOG = logging.getLogger(__name__)
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
 CHARTS_EVERY = 5  # frames per chart update at least
+SLOWEST_CHARTS = 1.0  # s: charts update at least this often, however full the class
 PAPERWORK_AFTER = 2  # frames a kicked run plays before the texts around it change
 DEFAULT_PRESET = "scenario-1"
 CONTROLS_WIDTH = 340  # px
@@ -85,6 +86,16 @@ class Stats:
         if len(times) < 2 or times[-1] <= times[0]:
             return 0.0
         return (len(times) - 1) / (times[-1] - times[0])
+
+
+def chart_interval(frame_period: float, rate: float) -> float:
+    """Seconds until a playing tab's next chart update. At the full frame rate ``rate``
+    (Hz), every CHARTS_EVERY frames (12 Hz at 60 Hz). When many tabs play and the shared
+    budget stretches every tab's ``frame_period`` (s) by a load factor, charts stretch by
+    its square: a chart update costs a few poses, and the motion is what must stay smooth,
+    so the charts give way first (about once a second with 50 tabs on 2 cores)."""
+    load = max(1.0, frame_period * rate)
+    return min(SLOWEST_CHARTS, max(CHART_PERIOD, CHARTS_EVERY * frame_period * load))
 
 
 class Session:
@@ -531,9 +542,7 @@ class Session:
                 self.ghost.show(reference.pose(min(t, reference.end)) if reference else None)
                 self._failure_cue(recording, pose)
                 if ended or now >= self.chart_due or (dirty and not self.clock.playing):
-                    # Charts every CHARTS_EVERY frames at most: when many tabs play and
-                    # their frames slow down, their charts slow down with them.
-                    self.chart_due = now + max(CHART_PERIOD, CHARTS_EVERY * self.frames.period())
+                    self.chart_due = now + chart_interval(self.frames.period(), self.frames.rate)
                     self._charts(recording, t, now)
             # Sent now rather than at the end of viser's 1/60 s message window: a click's
             # first pose reaches the browser up to a window sooner; a frame is one message
