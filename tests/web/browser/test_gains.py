@@ -11,7 +11,7 @@ from .conftest import SCREENSHOTS
 from .support import choose, number_input, open_folder, outcome, set_number
 
 SLOW = 120_000  # ms: a loaded machine draws viser's page slowly
-STABLE = "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
+STABLE = "linear limit: stable, slowest mode −1.08 ± 2.69j (τ = 0.92 s)"  # scenario-1's gains
 
 
 def keep_panel_screenshot(page, line, name: str) -> None:
@@ -33,9 +33,9 @@ def test_the_verdict_line_follows_every_edit_of_the_gains(tab):
     line = page.locator("p").filter(has_text="Gain check —")
     expect(line).to_have_text(f"Gain check — {STABLE}", timeout=SLOW)
     keep_panel_screenshot(page, line, "verdict-line.png")
-    set_number(page, "β4", "20")  # a small inner gain: the slow pair crosses over
-    expect(line).to_contain_text("linear limit: unstable", timeout=SLOW)
-    set_number(page, "β4", "97")
+    set_number(page, "β4", "5")  # a small inner gain: the slow pair crosses over
+    expect(line).to_contain_text("linear limit: unstable, 1.54 ± 2.66j", timeout=SLOW)
+    set_number(page, "β4", "73.751")
     expect(line).to_have_text(f"Gain check — {STABLE}", timeout=SLOW)
     choose(page, "Preset", "paper-gains")
     expect(line).to_have_text("Gain check — linear limit: unstable, 11.87 ± 25.99j", timeout=SLOW)

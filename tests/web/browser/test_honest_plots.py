@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
+import pytest
 from playwright.sync_api import expect
+
+from cartpole_ftc import simulate
 
 from .support import chart, choose, node, outcome, play_fast, present
 
@@ -28,7 +32,11 @@ def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
     assert g["labels"][1:] == ["Ĝ (N)", "ΔĜ (mN)"]
     span = g["scales"]["mN"]["max"] - g["scales"]["mN"]["min"]
     rise = max(v for v in g["data"][2] if present(v))
-    assert rise > 0.05 and rise > span / 2  # Ĝ moves by 8e-5 N and fills its own axis
+    played = simulate({"preset": "scenario-2"})
+    g_hat, t = np.array(played.trajectory.g_hat), np.array(played.trajectory.t)
+    settled = g_hat[np.searchsorted(t, played.metrics.settling_time)]
+    assert rise == pytest.approx((g_hat[-1] - settled) * 1e3, rel=1e-4)  # in mN
+    assert rise < 0.1 and rise > span / 2  # Ĝ moves by 5e-5 N and fills its own axis
     xt = chart(page, "Cart position x")
     for key in ("m", "rad"):
         assert xt["scales"][key]["min"] == -xt["scales"][key]["max"]

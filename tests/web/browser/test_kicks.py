@@ -11,20 +11,30 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
 from .conftest import keep_screenshot
-from .support import cart_x, chart, number_input, open_folder, outcome, play_fast, present
+from .support import cart_x, chart, node, number_input, open_folder, outcome, play_fast, present
+
+FRAME = 0.05  # s: the scene's time label may lag the playback clock by a frame or so
+
+
+def shown_time(page) -> float:
+    """The playback time (s) the scene's label shows, from "t = 1.23 s"."""
+    return float(node(page, "/time")["props"]["text"].split("=")[1].split()[0])
 
 
 def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(tab):
     page = tab.page
     page.get_by_role("button", name="Run").click()
     page.wait_for_timeout(1500)
+    before = shown_time(page)
     page.locator("body").press("ArrowRight")
     listing = page.locator("p").filter(has_text="1 kick in this run")
     expect(listing).to_contain_text("+20 N at")
+    after = shown_time(page)
     open_folder(page, "Export, link and REST API")
     request = json.loads(page.get_by_test_id("request").input_value())
     (kicked,) = request["kicks"]
-    assert kicked["force"] == 20 and kicked["duration"] == 0.1 and 1.0 < kicked["time"] < 3.0
+    assert kicked["force"] == 20 and kicked["duration"] == 0.1 and kicked["time"] > 1.0
+    assert before - FRAME <= kicked["time"] <= after + FRAME  # the playback time of the key
     page.get_by_role("button", name="Kick ←").click()
     expect(page.locator("p").filter(has_text="2 kicks in this run")).to_be_visible()
     expect(page.get_by_role("button", name="Clear kicks")).to_be_visible()

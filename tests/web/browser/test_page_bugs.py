@@ -10,6 +10,7 @@ from urllib.parse import unquote
 import pytest
 from playwright.sync_api import expect
 
+from cartpole_ftc.presets import TUNED_BETA
 from cartpole_ftc.viewer.scene import PHONE_CAMERA
 
 from .conftest import PHONE, open_page
@@ -99,7 +100,7 @@ def test_the_address_holds_the_request_and_a_reload_or_link_restores_it(browser,
         set_number(page, "β1", "0.7")
         page.wait_for_function("() => location.hash.length > 1")
         request = json.loads(unquote(page.evaluate("location.hash"))[1:])
-        assert request == {"preset": "scenario-1", "controller": {"beta": [0.7, 0.23, 1.26, 97]}}
+        assert request == {"preset": "scenario-1", "controller": {"beta": [0.7, *TUNED_BETA[1:]]}}
         open_folder(page, "Export, link and REST API")
         link = page.get_by_test_id("link").input_value()
         assert link.startswith(server_url + "/#") and json.loads(link.split("#", 1)[1]) == request

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from cartpole_ftc.results import resolve
+from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.bench import first_motion_ms
 
@@ -65,8 +65,10 @@ def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(app, brows
         b.page.bring_to_front()
         second_line = outcome(b.page)
         assert time.monotonic() - started < 30
-        assert first_line.startswith("Outcome: converged — settled at t = 15.089 s")
-        assert second_line.startswith("Outcome: converged — settled at t = 7.119 s")
+        one, lqr = (simulate({"preset": name}).metrics for name in ("scenario-1", "lqr-baseline"))
+        settled = "Outcome: converged — settled at t = {:.3f} s"
+        assert first_line.startswith(settled.format(one.settling_time))
+        assert second_line.startswith(settled.format(lqr.settling_time))
         assert "Scenario 1" in a.page.inner_text("body")
         assert "LQR baseline" not in a.page.inner_text("body")
         assert "LQR baseline" in b.page.inner_text("body")
