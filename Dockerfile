@@ -7,7 +7,8 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
     PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
-    NUMBA_CACHE_DIR=/var/cache/cartpole-ftc/numba
+    NUMBA_CACHE_DIR=/var/cache/cartpole-ftc/numba \
+    CARTPOLE_FTC_PAGE_PROCESSES=0
 
 RUN useradd --create-home --uid 10001 app \
  && mkdir -p "$NUMBA_CACHE_DIR" \
@@ -24,6 +25,7 @@ USER app
 RUN python -c "from cartpole_ftc import simulate; simulate({'preset': 'scenario-2'}); simulate({'preset': 'lqr-baseline'})"
 
 EXPOSE 8000
-HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \
+# The page processes (one per core) load the app before the server answers.
+HEALTHCHECK --interval=10s --timeout=3s --start-period=30s --retries=3 \
   CMD ["python", "-c", "import urllib.request, sys; sys.exit(urllib.request.urlopen('http://127.0.0.1:8000/api/health', timeout=2).status != 200)"]
 CMD ["cartpole-ftc", "serve", "--host", "0.0.0.0", "--port", "8000"]

@@ -97,6 +97,9 @@ NOT_RUNNABLE = {
     ),
     "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 42.97 s, CPU 79.18 s "
     "(so 39.59 s on 2 idle cores)": "what the maps benchmark printed: output, not a command",
+    "one process (CARTPOLE_FTC_PAGE_PROCESSES=1)": (
+        "what the many-tab benchmark printed: output, not a command"
+    ),
     "first run in a fresh process (import + cached compile + run): 0.60 s   [goal <= 3 s]": (
         "what the benchmarks printed: output, not a command"
     ),

@@ -105,6 +105,14 @@ class Settings(BaseSettings):
     frame_rate: float = Field(
         60.0, gt=0, le=240, description="the page's poses per second per playing tab, at most"
     )
+    page_processes: int = Field(
+        1,
+        ge=0,
+        le=16,
+        description="processes that draw the page's tabs: 1 draws them in the server's own "
+        "process; more start that many page processes behind the one port and spread the "
+        "tabs across them; 0 starts one per core (what the container does)",
+    )
     frame_budget: float = Field(
         0.5,
         gt=0,
@@ -140,6 +148,10 @@ class Settings(BaseSettings):
             return self.data_dir
         base = os.environ.get("XDG_DATA_HOME") or str(Path.home() / ".local" / "share")
         return Path(base) / "cartpole-ftc"
+
+    def page_process_count(self) -> int:
+        """How many processes draw the page's tabs (``page_processes``, 0: one per core)."""
+        return self.page_processes or os.cpu_count() or 1
 
     def proxies(self) -> list[str]:
         """The trusted reverse proxies' addresses."""

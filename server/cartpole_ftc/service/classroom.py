@@ -32,7 +32,6 @@ import sys
 import time
 from collections.abc import Awaitable, Callable, Iterator
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import httpx
@@ -43,6 +42,7 @@ from websockets.exceptions import ConnectionClosed, InvalidHandshake, InvalidSta
 from websockets.typing import Origin
 
 from cartpole_ftc.viewer.tabclient import CAMERA, SUBPROTOCOL, decode_window, press
+from cartpole_ftc.viewer.tabsbench import cpu_seconds, rss_bytes
 
 POSE_MESSAGES = {"SetPositionMessage", "SetOrientationMessage"}
 HEALTH_PERIOD = 0.05  # s between two health probes
@@ -295,25 +295,20 @@ async def foreign(host: str, path: str) -> tuple[str, int]:
 
 
 class Usage:
-    """The server's peak RSS and CPU time, sampled from /proc."""
+    """The server's peak RSS and CPU time (its page processes' included), from /proc."""
 
     def __init__(self, pid: int) -> None:
         self.pid = pid
         self.peak_rss = 0
-        self.start_cpu = self.cpu_seconds()
+        self.start_cpu = cpu_seconds(pid)
         self.start = time.perf_counter()
 
-    def cpu_seconds(self) -> float:
-        fields = Path(f"/proc/{self.pid}/stat").read_text().rsplit(")", 1)[1].split()
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
     def sample(self) -> None:
-        for line in Path(f"/proc/{self.pid}/status").read_text().splitlines():
-            if line.startswith("VmRSS:"):
-                self.peak_rss = max(self.peak_rss, int(line.split()[1]) * 1024)
+        self.peak_rss = max(self.peak_rss, rss_bytes(self.pid))
 
     def cpu_percent(self) -> float:
-        return 100 * (self.cpu_seconds() - self.start_cpu) / (time.perf_counter() - self.start)
+        spent = cpu_seconds(self.pid) - self.start_cpu
+        return 100 * spent / (time.perf_counter() - self.start)
 
 
 async def watch(usage: Usage, stop: asyncio.Event) -> None:

@@ -29,6 +29,7 @@ from cartpole_ftc.viewer.address import css_width, from_cookie
 from cartpole_ftc.viewer.capacity import Capacity
 from cartpole_ftc.viewer.events import LANES, close_lane
 from cartpole_ftc.viewer.frames import FrameScheduler
+from cartpole_ftc.viewer.hosts import PageHosts
 from cartpole_ftc.viewer.relay import (
     FORWARDED_FOR,
     FORWARDED_HOST,
@@ -167,7 +168,27 @@ def warm_up() -> None:
 
 @asynccontextmanager
 async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Start viser on loopback for the app's lifetime; ``app.state.viser`` holds it."""
+    """The page for the app's lifetime: drawn here, or by page processes when the setting
+    ``page_processes`` asks for more than one (``app.state.page_hosts``)."""
+    settings = app.state.settings
+    app.state.capacity = Capacity(settings.max_tabs)
+    app.state.page_hosts = None
+    count = settings.page_process_count()
+    if count == 1:
+        async with drawn_here(app):
+            yield
+        return
+    hosts = await asyncio.to_thread(PageHosts.start, count)
+    app.state.page_hosts = hosts
+    try:
+        yield
+    finally:
+        await asyncio.to_thread(hosts.stop)
+
+
+@asynccontextmanager
+async def drawn_here(app: FastAPI) -> AsyncIterator[None]:
+    """Start viser on loopback in this process; ``app.state.viser`` holds it."""
     # A frame drawn while a tab is closing cannot be delivered; viser warns of each one.
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     server = await asyncio.to_thread(start_viser)
@@ -177,7 +198,6 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
     sessions = Sessions(server, frames, page_workers(app), jobs)
     app.state.viser = server
     app.state.frames = frames
-    app.state.capacity = Capacity(settings.max_tabs)
     app.state.viewer_sessions = sessions
     await asyncio.to_thread(warm_up)
     try:

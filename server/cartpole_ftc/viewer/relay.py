@@ -10,7 +10,8 @@ the address its user typed, and its client key (its address) so that the tab's w
 queued as that client's; so do the page's address and width (cookies set by
 ``web/page.js``), so that a tab opens the settings its link names. A page of another
 origin is refused before the relay opens (:mod:`cartpole_ftc.service.origins`), and so
-is a tab past the page's capacity (:mod:`cartpole_ftc.viewer.capacity`).
+is a tab past the page's capacity (:mod:`cartpole_ftc.viewer.capacity`). With several page
+processes (:mod:`cartpole_ftc.viewer.hosts`) a tab goes to the one with the fewest tabs.
 """
 
 from __future__ import annotations
@@ -52,9 +53,14 @@ async def viewer_socket(websocket: WebSocket) -> None:
         await websocket.accept(subprotocol=chosen_subprotocol(_offered(websocket)))
         await websocket.close(code=TRY_AGAIN_LATER, reason=capacity.refusal())
         return
+    hosts = websocket.app.state.page_hosts
+    host = None if hosts is None else hosts.enter()
     try:
-        await relay(websocket, websocket.app.state.viser.get_port())
+        port = websocket.app.state.viser.get_port() if host is None else host.port
+        await relay(websocket, port)
     finally:
+        if host is not None:
+            hosts.leave(host)
         capacity.leave()
 
 

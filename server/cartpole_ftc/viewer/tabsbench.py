@@ -138,11 +138,21 @@ def cpu_seconds(pid: int) -> float:
 
 def thread_count(pid: int) -> int:
     """Threads of ``pid`` and its descendants."""
+    return _status_sum(pid, "Threads:")
+
+
+def rss_bytes(pid: int) -> int:
+    """Resident memory of ``pid`` and its descendants, bytes."""
+    return _status_sum(pid, "VmRSS:") * 1024  # /proc gives kB
+
+
+def _status_sum(pid: int, key: str) -> int:
+    """The sum of one /proc/<pid>/status field over ``pid`` and its descendants."""
     total = 0
     for each in process_tree(pid):
         with contextlib.suppress(OSError):
             for line in Path(f"/proc/{each}/status").read_text().splitlines():
-                if line.startswith("Threads:"):
+                if line.startswith(key):
                     total += int(line.split()[1])
     return total
 

@@ -1,0 +1,44 @@
+"""Facts about page processes: the tabs spread across several processes behind one port."""
+
+from __future__ import annotations
+
+import asyncio
+import time
+
+from cartpole_ftc.viewer.hosts import PageHost, PageHosts
+from cartpole_ftc.viewer.tabclient import Tab
+from cartpole_ftc.viewer.tabsbench import cpu_seconds, free_port, process_tree, server_process
+
+
+def test_a_new_tab_goes_to_the_process_with_the_fewest_tabs():
+    hosts = PageHosts([PageHost(process=None, port=port) for port in (1, 2, 3)])
+    chosen = [hosts.enter().port for _ in range(5)]
+    assert chosen == [1, 2, 3, 1, 2]
+    hosts.leave(hosts.hosts[2])  # port 3 is down to none
+    assert hosts.enter().port == 3
+    assert [host.tabs for host in hosts.hosts] == [2, 2, 1]
+
+
+async def play(port: int, count: int, seconds: float) -> list[Tab]:
+    tabs = [Tab(f"ws://127.0.0.1:{port}/") for _ in range(count)]
+    await asyncio.gather(*(tab.open() for tab in tabs))
+    await asyncio.gather(*(tab.press() for tab in tabs))
+    await asyncio.sleep(seconds)
+    await asyncio.gather(*(tab.close() for tab in tabs))
+    return tabs
+
+
+def test_two_page_processes_draw_the_tabs_of_one_port_and_end_with_the_server():
+    port = free_port()
+    with server_process(port, {"CARTPOLE_FTC_PAGE_PROCESSES": "2"}) as server:
+        tree = process_tree(server.pid)
+        pages = [pid for pid in tree if pid != server.pid]
+        assert len(pages) == 2
+        before = [cpu_seconds(pid) for pid in pages]
+        started = time.perf_counter()
+        tabs = asyncio.run(play(port, 4, 2.0))
+        assert all(tab.rate(started, time.perf_counter()) > 5 for tab in tabs)  # all four play
+        spent = [cpu_seconds(pid) - was for pid, was in zip(pages, before, strict=True)]
+        assert all(seconds > 0.2 for seconds in spent), spent  # both processes drew tabs
+    time.sleep(1.0)
+    assert not [pid for pid in pages if pid in process_tree(1)]  # none outlives the server
