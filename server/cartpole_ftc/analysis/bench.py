@@ -1,7 +1,7 @@
 """Benchmark of the tuner: ``python -m cartpole_ftc.analysis.bench [--budget N] [--seed S]``.
 
-From the default gains, with the default cases (the 8 corners of ±20 % on M, m, l, the
-chapter's initial state) and a budget of 3,000 runs, it reports the worst-case settling time
+From the hand-tuned gains (preset ``hand-tuned``, the request's default), with the default
+cases (the 8 corners of ±20 % on M, m, l, the chapter's initial state) and a budget of 3,000 runs, it reports the worst-case settling time
 of the start and of the tuned gains over the corners, their peak |u| and max |x| against the
 limits (300 N, 10 m), the runs spent, the wall time and the CPU time of all threads, and the
 goal (worst case ≤ 7.0 s in ≤ 60 s on 2 cores). Then it starts the same search again,
@@ -22,6 +22,7 @@ from cartpole_ftc.analysis.tune import TuneResult, TuneSpec, tune
 from cartpole_ftc.executors import CancelledError, LocalExecutor
 from cartpole_ftc.settings import get_settings
 
+START = {"preset": "hand-tuned"}  # the gains scenario-1 had before they were tuned
 GOAL_SETTLING = 7.0  # s, worst case over the corners
 GOAL_SECONDS = 60.0  # s on 2 cores
 
@@ -66,7 +67,7 @@ def report(result: TuneResult, spec: TuneSpec, wall: float, cpu: float, workers:
     objective = result.objective
     reached = objective is not None and objective <= GOAL_SETTLING
     return [
-        f"start (default gains): worst-case settling {result.start_objective} s",
+        f"start (hand-tuned gains): worst-case settling {result.start_objective} s",
         f"tuned: beta = {[round(b, 4) for b in result.controller.beta]}",
         f"tuned: worst-case settling {objective} s over {len(result.cases)} cases, "
         f"peak |u| {worst_u:.1f} N (limit {spec.peak_force_limit:g} N), "
@@ -88,7 +89,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--workers", type=int, default=get_settings().workers)
     args = parser.parse_args(argv)
-    spec = TuneSpec(budget=args.budget, seed=args.seed)
+    spec = TuneSpec(base=START, budget=args.budget, seed=args.seed)
     print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     timed_tune(TuneSpec(budget=24, seed=args.seed, popsize=2), 1)  # load the compiled loop
     result, wall, cpu = timed_tune(spec, args.workers)
