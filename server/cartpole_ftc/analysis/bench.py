@@ -1,10 +1,11 @@
 """Benchmark of the tuner: ``python -m cartpole_ftc.analysis.bench [--budget N] [--seed S]``.
 
 From the hand-tuned gains (preset ``hand-tuned``, the request's default), with the default
-cases (the 8 corners of ±20 % on M, m, l, the chapter's initial state) and a budget of 3,000 runs, it reports the worst-case settling time
-of the start and of the tuned gains over the corners, their peak |u| and max |x| against the
-limits (300 N, 10 m), the runs spent, the wall time and the CPU time of all threads, and the
-goal (worst case ≤ 7.0 s in ≤ 60 s on 2 cores). Then it starts the same search again,
+cases (the 8 corners of ±20 % on M, m, l, the chapter's initial state) and a budget of
+3,000 runs, it reports the worst-case settling time of the start and of the tuned gains over
+the corners, their peak |u| and max |x| against the limits (300 N, 10 m), the runs spent,
+the wall time and the CPU time of all threads, and the goal (worst case ≤ 7.0 s in ≤ 60 s on
+2 cores). Then it starts the same search again,
 cancels it after one second and measures how long the work takes to stop.
 
 Wall time depends on what else runs on the machine; the CPU time does much less, and CPU
