@@ -95,8 +95,8 @@ NOT_RUNNABLE = {
         "3,000 runs, tens of seconds: python -m cartpole_ftc.analysis.bench measures it, and "
         "tests/core/test_cli.py runs tune on a small budget"
     ),
-    "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 42.97 s, CPU 79.18 s "
-    "(so 39.59 s on 2 idle cores)": "what the maps benchmark printed: output, not a command",
+    "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 15.65 s, CPU 27.37 s "
+    "(so 13.69 s on 2 idle cores)": "what the benchmarks printed: output, not a command",
     "one process (CARTPOLE_FTC_PAGE_PROCESSES=1)": (
         "what the many-tab benchmark printed: output, not a command"
     ),

@@ -15,7 +15,6 @@ that process); the REST API sees its progress and result in the shared store.
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import os
 import subprocess
@@ -24,7 +23,7 @@ import threading
 from dataclasses import dataclass, field
 
 PORT_PREFIX = "viser port "
-CHILD = "cartpole_ftc.viewer.hosts"
+CHILD = "cartpole_ftc.viewer.page_process"  # what a page process runs
 STARTUP_TIMEOUT = 120.0  # s for a page process to load the app and report its port
 
 
@@ -108,20 +107,3 @@ def _stop(process: subprocess.Popen) -> None:
     except subprocess.TimeoutExpired:
         process.kill()
         process.wait()
-
-
-async def _serve_page() -> None:
-    """A page process: the app's lifespan (pool, jobs, viser, tabs) until stdin closes."""
-    from cartpole_ftc.service.app import create_app
-
-    app = create_app()
-    async with app.router.lifespan_context(app):
-        print(f"{PORT_PREFIX}{app.state.viser.get_port()}", flush=True)
-        # Nobody reads the pipe from now on: anything printed later must not fill it.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        await asyncio.to_thread(sys.stdin.read)
-
-
-if __name__ == "__main__":
-    sys.setswitchinterval(0.001)  # as the server's: the tabs' frames share one lock
-    asyncio.run(_serve_page())
