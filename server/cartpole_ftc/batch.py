@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from functools import partial
 from typing import Annotated, Any
 
-from pydantic import Field, StringConstraints, ValidationError, model_validator
+from pydantic import BaseModel, Field, StringConstraints, ValidationError, model_validator
 
 from cartpole_ftc import executors
 from cartpole_ftc.bounds import MAX_FIELD_PATH, at_most
@@ -328,14 +328,22 @@ class PlannedWork:
         """Runs to do."""
         return len(self.planned)
 
-    def run_all(
+    def execute(
         self,
         executor: executors.Executor,
         on_runs: Callable[[int], None] | None = None,
         cancel: threading.Event | None = None,
-    ) -> list[RunSummary]:
-        """Every planned run on ``executor``; raises CancelledError when cancelled."""
-        return evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
+        *,
+        on_best: Callable[[BaseModel], None] | None = None,
+    ) -> BaseModel:
+        """Every planned run on ``executor``, then the job's :meth:`result` of them; raises
+        CancelledError when cancelled. Nothing is searched, so ``on_best`` is never called."""
+        runs = evaluate_on(executor, self.planned, self.batch, on_runs=on_runs, cancel=cancel)
+        return self.result(runs)
+
+    def result(self, runs: list[RunSummary]) -> BaseModel:
+        """The job's result from its runs' summaries, in planned order."""
+        raise NotImplementedError
 
 
 def _is_path(key: str) -> bool:

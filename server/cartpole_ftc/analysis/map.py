@@ -19,13 +19,14 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import ConfigDict, Field, ValidationError, model_validator
 
 from cartpole_ftc import executors
 from cartpole_ftc.batch import (
     MAX_BATCH_RUNS,
     BatchRequest,
     PlannedWork,
+    RunSummary,
     apply_overrides,
     check_cost,
 )
@@ -168,17 +169,8 @@ class MapWork(PlannedWork):
     spec: MapSpec
     base: dict[str, Any]
 
-    def execute(
-        self,
-        executor: executors.Executor,
-        on_runs: Callable[[int], None] | None = None,
-        cancel: threading.Event | None = None,
-        *,
-        on_best: Callable[[BaseModel], None] | None = None,
-    ) -> MapResult:
-        """Run every cell on ``executor`` (no best so far: nothing is searched); raises
-        CancelledError when cancelled."""
-        runs = self.run_all(executor, on_runs, cancel)
+    def result(self, runs: list[RunSummary]) -> MapResult:
+        """The cells, one per run."""
         paths = [axis.path for axis in self.spec.axes]
         cells = [
             MapCell.model_construct(

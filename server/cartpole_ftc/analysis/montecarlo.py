@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
 from cartpole_ftc import executors
 from cartpole_ftc.batch import (
@@ -205,17 +205,8 @@ class MonteCarloWork(PlannedWork):
 
     spec: MonteCarloSpec
 
-    def execute(
-        self,
-        executor: executors.Executor,
-        on_runs: Callable[[int], None] | None = None,
-        cancel: threading.Event | None = None,
-        *,
-        on_best: Callable[[BaseModel], None] | None = None,
-    ) -> MonteCarloResult:
-        """Run every sample on ``executor`` (no best so far: nothing is searched); raises
-        CancelledError when cancelled."""
-        runs = self.run_all(executor, on_runs, cancel)
+    def result(self, runs: list[RunSummary]) -> MonteCarloResult:
+        """The statistics of the samples' runs."""
         return summarise(self.spec, self.planned, runs)
 
 

@@ -23,7 +23,7 @@ from cartpole_ftc import executors
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
 from cartpole_ftc.analysis.tune import TuneSpec
-from cartpole_ftc.batch import BatchRequest, BatchResult, PlannedWork, check_cost
+from cartpole_ftc.batch import BatchRequest, BatchResult, PlannedWork, RunSummary, check_cost
 from cartpole_ftc.settings import Settings
 
 
@@ -59,17 +59,8 @@ class BatchJob(BatchRequest):
 class BatchWork(PlannedWork):
     """A validated batch, ready to run."""
 
-    def execute(
-        self,
-        executor: executors.Executor,
-        on_runs: Callable[[int], None] | None = None,
-        cancel: threading.Event | None = None,
-        *,
-        on_best: Callable[[BaseModel], None] | None = None,
-    ) -> BatchResult:
-        """Run the batch on ``executor`` (a batch has no best so far); raises CancelledError
-        when cancelled."""
-        runs = self.run_all(executor, on_runs, cancel)
+    def result(self, runs: list[RunSummary]) -> BatchResult:
+        """The batch's answer, as ``POST /api/batch`` gives it."""
         return BatchResult.model_construct(count=len(runs), runs=runs)
 
 
