@@ -8,21 +8,27 @@ loop, which releases the GIL, so a pool of threads uses every core.
 
 from __future__ import annotations
 
-import itertools
 import math
 import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import partial
-from typing import Annotated, Any
+from typing import Annotated, Any, NamedTuple
 
-from pydantic import BaseModel, Field, StringConstraints, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    Field,
+    PrivateAttr,
+    StringConstraints,
+    ValidationError,
+    model_validator,
+)
 
 from cartpole_ftc import executors
 from cartpole_ftc.bounds import MAX_FIELD_PATH, at_most
 from cartpole_ftc.field_paths import unknown_path_message
-from cartpole_ftc.merge import deep_merge, set_path
+from cartpole_ftc.merge import deep_merge, with_path
 from cartpole_ftc.results import metrics_of, resolve, trajectory_of
 from cartpole_ftc.schema import (
     Metrics,
@@ -92,6 +98,10 @@ class BatchRequest(Strict):
         "∫u² dt, the IAEs and the trajectory stop there. Maps use it.",
     )
 
+    # The runs' resolved starts: the base, and the base with each preset a run names. Filled
+    # by whichever thread gets there first; the values are equal anyway.
+    _starts: dict[Any, dict[str, Any]] = PrivateAttr(default_factory=dict)
+
     @property
     def run_options(self) -> dict[str, bool]:
         """How :func:`evaluate_chunk` runs and summarises each run of this batch."""
@@ -120,27 +130,33 @@ class BatchRequest(Strict):
         spanned = math.prod(len(values) for values in self.grid.values()) if self.grid else 0
         return len(self.runs or ()) + spanned
 
-    def overrides(self) -> Iterator[Overrides]:
-        """Each run's overrides, in order."""
-        yield from self.runs or ()
-        if self.grid:
-            paths = list(self.grid)
-            for values in itertools.product(*self.grid.values()):
-                yield dict(zip(paths, values, strict=True))
+    def overrides(self, start: int = 0, stop: int | None = None) -> Iterator[Overrides]:
+        """Each run's overrides, in order (or those of index ``start`` to ``stop``)."""
+        listed = self.runs or []
+        for index in range(start, self.count if stop is None else min(stop, self.count)):
+            yield listed[index] if index < len(listed) else self._grid_point(index - len(listed))
+
+    def _grid_point(self, index: int) -> Overrides:
+        """The grid's ``index``-th point of the cartesian product, the last path fastest."""
+        point = {}
+        for path, values in reversed((self.grid or {}).items()):
+            index, position = divmod(index, len(values))
+            point[path] = values[position]
+        return dict(reversed(point.items()))
 
     def expand(self, start: int = 0, stop: int | None = None) -> Planned:
         """Validate every run (or those of index ``start`` to ``stop``, so that a long batch
-        can be planned a slice at a time); errors are located as ``base…``, ``runs[i]…`` or
-        ``grid…``.
+        can be planned, or run, a slice at a time); errors are located as ``base…``,
+        ``runs[i]…`` or ``grid…``.
 
         A run that names a ``preset`` starts from the base with that preset instead of the
         base's (the base's other fields, then the run's, over it)."""
-        starts = {_BASE_PRESET: _validated(self.base, ("base",)).model_dump()}
+        base = self._resolved_base()
         planned, errors = [], []
-        for index, overrides in itertools.islice(enumerate(self.overrides()), start, stop):
+        for index, overrides in enumerate(self.overrides(start, stop), start):
             where = ("runs", index) if index < len(self.runs or ()) else ("grid", index)
             try:
-                origin = self._start(starts, overrides)
+                origin = self._preset_start(overrides["preset"]) if "preset" in overrides else base
                 rest = {key: value for key, value in overrides.items() if key != "preset"}
                 planned.append((overrides, resolve(apply_overrides(origin, rest))))
             except ValidationError as error:
@@ -151,16 +167,21 @@ class BatchRequest(Strict):
             raise ValidationError.from_exception_data(type(self).__name__, errors)
         return planned
 
-    def _start(self, starts: dict[Any, dict[str, Any]], overrides: Overrides) -> dict[str, Any]:
-        """The resolved request a run's overrides are laid over: the base, or the base with
-        the run's preset in place of its own (one per preset name, kept in ``starts``)."""
-        name = overrides.get("preset", _BASE_PRESET)
-        if name is not _BASE_PRESET and not isinstance(name, str | None):
+    def _resolved_base(self) -> dict[str, Any]:
+        """The base, resolved (errors located under ``base``), kept: a batch run a slice at
+        a time resolves it once, not once a slice."""
+        if _BASE_PRESET not in self._starts:
+            self._starts[_BASE_PRESET] = _validated(self.base, ("base",)).model_dump()
+        return self._starts[_BASE_PRESET]
+
+    def _preset_start(self, name: Any) -> dict[str, Any]:
+        """The base with a run's preset in place of its own, resolved (and kept)."""
+        if not isinstance(name, str | None):
             # not a preset name: validation says so, located at the run
             return resolve({**self.base, "preset": name}).model_dump()
-        if name not in starts:
-            starts[name] = resolve({**self.base, "preset": name}).model_dump()
-        return starts[name]
+        if name not in self._starts:
+            self._starts[name] = resolve({**self.base, "preset": name}).model_dump()
+        return self._starts[name]
 
 
 _BASE_PRESET = object()  # the key of a run that keeps the base's preset
@@ -186,8 +207,11 @@ class BatchResult(Strict):
 
 
 def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any]:
-    """``base`` with the overrides laid over it (paths set, nested parts merged)."""
-    merged = deep_merge(base, {k: v for k, v in overrides.items() if not _is_path(k)})
+    """``base`` with the overrides laid over it (paths set, nested parts merged), for
+    validation: ``base`` is left alone, but the result shares with it what the overrides do
+    not change (a batch's runs would otherwise copy the whole base each)."""
+    nested = {k: v for k, v in overrides.items() if not _is_path(k)}
+    merged = deep_merge(base, nested) if nested else base
     for path, value in overrides.items():
         if _is_path(path):
             try:
@@ -197,7 +221,7 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
             if unknown is not None:
                 raise _path_error(path, value, unknown)
             try:
-                set_path(merged, path, value)
+                merged = with_path(merged, path, value)
             except ValueError as error:
                 raise _path_error(path, value, str(error)) from None
     return merged
@@ -242,9 +266,27 @@ def summarise(
     )
 
 
-def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
+class RunCost(NamedTuple):
+    """What one run costs: its control periods, and its trajectory's output samples."""
+
+    steps: int
+    samples: int
+
+
+def cost_of(request: SimulationRequest) -> RunCost:
+    """One validated run's cost."""
+    samples = math.ceil(request.control_steps / request.steps_per_output) + 1
+    return RunCost(request.control_steps, samples)
+
+
+def costs_of(planned: Planned) -> list[RunCost]:
+    """The cost of each planned run."""
+    return [cost_of(request) for _, request in planned]
+
+
+def check_cost(batch: BatchRequest, costs: Sequence[RunCost], limits: Settings) -> None:
     """Raise ValidationError if the runs, together, are more work than a batch may be."""
-    steps = sum(request.control_steps for _, request in planned)
+    steps = sum(cost.steps for cost in costs)
     if steps > limits.max_batch_steps:
         _refuse(
             "grid" if batch.grid else "runs",
@@ -254,7 +296,7 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
             steps,
         )
     if batch.include_trajectories:
-        samples = sum(samples_of(request) for _, request in planned)
+        samples = sum(cost.samples for cost in costs)
         if samples > limits.max_batch_samples:
             _refuse(
                 "include_trajectories",
@@ -265,27 +307,28 @@ def check_cost(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
             )
 
 
+def spans(
+    costs: Sequence[RunCost], steps: int = CHUNK_STEPS, samples: int | None = None
+) -> Iterator[range]:
+    """The indices of consecutive runs grouped into chunks of at least ``steps`` control
+    periods, or of ``samples`` output samples when given (the last may hold fewer)."""
+    start, total, returned = 0, 0, 0
+    for index, cost in enumerate(costs):
+        total += cost.steps
+        returned += cost.samples
+        if total >= steps or (samples is not None and returned >= samples):
+            yield range(start, index + 1)
+            start, total, returned = index + 1, 0, 0
+    if start < len(costs):
+        yield range(start, len(costs))
+
+
 def chunks(
     planned: Planned, steps: int = CHUNK_STEPS, samples: int | None = None
 ) -> Iterator[Planned]:
-    """Consecutive runs grouped into chunks of at least ``steps`` control periods, or of
-    ``samples`` output samples when given (the last may hold fewer)."""
-    chunk: Planned = []
-    total, returned = 0, 0
-    for item in planned:
-        chunk.append(item)
-        total += item[1].control_steps
-        returned += samples_of(item[1])
-        if total >= steps or (samples is not None and returned >= samples):
-            yield chunk
-            chunk, total, returned = [], 0, 0
-    if chunk:
-        yield chunk
-
-
-def samples_of(request: SimulationRequest) -> int:
-    """Output samples of one run's trajectory."""
-    return math.ceil(request.control_steps / request.steps_per_output) + 1
+    """Consecutive planned runs grouped as :func:`spans` groups them."""
+    for span in spans(costs_of(planned), steps, samples):
+        yield planned[span.start : span.stop]
 
 
 def evaluate_chunk(

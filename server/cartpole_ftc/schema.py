@@ -84,17 +84,19 @@ def booleans_as_numbers(data: Any, fields: dict[str, Any]) -> list[InitErrorDeta
         if field.annotation is bool:  # pydantic reads 0, 1 and "yes" as booleans
             if not isinstance(value, bool):
                 errors.append(field_error((name,), "bool_type", "true or false is expected", value))
-            continue
+        elif isinstance(value, bool):
+            errors.append(field_error((name,), "bool_type", _NOT_A_BOOLEAN, value))
         # A long list is refused by its own bound; scanning it here would cost its length.
-        short = isinstance(value, list) and len(value) <= MAX_ERRORS
-        items = enumerate(value) if short else [(None, value)]
-        for index, item in items:
-            if isinstance(item, bool):
-                loc = (name,) if index is None else (name, index)
-                errors.append(
-                    field_error(loc, "bool_type", "a number is expected, not a boolean", item)
-                )
+        elif isinstance(value, list) and len(value) <= MAX_ERRORS:
+            errors += [
+                field_error((name, index), "bool_type", _NOT_A_BOOLEAN, item)
+                for index, item in enumerate(value)
+                if isinstance(item, bool)
+            ]
     return errors[:MAX_ERRORS]
+
+
+_NOT_A_BOOLEAN = "a number is expected, not a boolean"
 
 
 def _gain_count_message(count: int) -> str:
@@ -114,11 +116,14 @@ class Strict(BaseModel):
     @classmethod
     def _sized_and_no_booleans(cls, data: Any) -> Any:
         # Counted before the fields are: each unknown key would otherwise be one error.
-        error = too_many_fields(data, len(cls.model_fields))
+        # __pydantic_fields__ is model_fields without its deprecation wrapper: this runs for
+        # every object of every request, 10,000 times in a batch.
+        fields = cls.__pydantic_fields__
+        error = too_many_fields(data, len(fields))
         if error is not None:
             raise error
         # pydantic reads true as 1 in a number field; a boolean there is a mistake.
-        errors = booleans_as_numbers(data, cls.model_fields)
+        errors = booleans_as_numbers(data, fields)
         if errors:
             raise ValidationError.from_exception_data(cls.__name__, errors)
         return data

@@ -6,9 +6,10 @@ import pytest
 from pydantic import ValidationError
 
 from cartpole_ftc import simulate
-from cartpole_ftc.batch import BatchRequest, apply_overrides, evaluate
+from cartpole_ftc.batch import BatchRequest, RunCost, apply_overrides, cost_of, evaluate, spans
 from cartpole_ftc.merge import get_path, set_path
 from cartpole_ftc.presets import TUNED_BETA
+from cartpole_ftc.results import resolve
 
 
 def test_grid_spans_the_cartesian_product_last_path_fastest():
@@ -145,3 +146,55 @@ def test_a_malformed_field_path_is_refused_naming_it(path):
         BatchRequest(runs=[{path: 1}]).expand()
     (error,) = caught.value.errors()
     assert error["loc"] == ("runs", 0, path) and path in error["msg"]
+
+
+SLICED = BatchRequest(
+    base={"preset": "scenario-1", "duration": 1.0},
+    runs=[{"controller.gamma": 2.0}, {"preset": "lqr-baseline"}],
+    grid={
+        "controller.beta[0]": [0.9, 1.0],
+        "initial_state.theta": [0.1, 0.2, 0.3],
+        "plant.pole_mass": [0.1, 0.2],
+    },
+)
+
+
+@pytest.mark.parametrize(("start", "stop"), [(0, 14), (0, 1), (1, 3), (2, 9), (7, 14), (13, 99)])
+def test_a_slice_of_a_batch_is_that_slice_of_the_whole(start: int, stop: int) -> None:
+    overrides = list(SLICED.overrides())
+    assert len(overrides) == SLICED.count == 14
+    assert list(SLICED.overrides(start, stop)) == overrides[start:stop]
+    assert SLICED.expand(start, stop) == SLICED.expand()[start:stop]
+
+
+def test_a_bad_base_is_located_in_a_slice_too() -> None:
+    batch = BatchRequest(base={"duration": -1.0}, grid={"controller.gamma": [1.0, 2.0, 3.0]})
+    with pytest.raises(ValidationError) as caught:
+        batch.expand(1, 2)
+    assert caught.value.errors()[0]["loc"] == ("base", "duration")
+
+
+def test_a_bad_run_in_a_slice_keeps_its_index_in_the_whole() -> None:
+    batch = BatchRequest(grid={"initial_state.theta": [0.1, 0.2, "up"]})
+    with pytest.raises(ValidationError) as caught:
+        batch.expand(2, 3)
+    assert caught.value.errors()[0]["loc"][:2] == ("grid", 2)
+
+
+def test_spans_cover_the_runs_in_order_in_chunks_of_enough_steps_or_samples() -> None:
+    costs = [RunCost(steps=1_000 * (1 + i % 3), samples=10 * (1 + i % 4)) for i in range(40)]
+    for steps, samples in [(4_000, None), (2_500, 35), (10**9, None), (1, None)]:
+        grouped = list(spans(costs, steps=steps, samples=samples))
+        assert [i for span in grouped for i in span] == list(range(40))
+        for span in grouped[:-1]:
+            chunk = [costs[i] for i in span]
+            enough = sum(c.steps for c in chunk) >= steps or (
+                samples is not None and sum(c.samples for c in chunk) >= samples
+            )
+            assert enough
+            assert sum(c.steps for c in chunk[:-1]) < steps  # and no more than enough
+
+
+def test_a_runs_cost_is_its_control_periods_and_samples() -> None:
+    request = resolve({"duration": 2.0, "control_period": 0.001, "output_period": 0.01})
+    assert cost_of(request) == RunCost(steps=2_000, samples=201)

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import asyncio
+import gc
 import threading
 
 import httpx
 import pytest
 
-from cartpole_ftc.batch import BatchRequest, chunks, evaluate
+from cartpole_ftc.batch import BatchRequest, chunks, evaluate, evaluate_chunk
 from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.service import batches
 
 from .support import ADDRESS, api_client, make_app, strict_json
 
@@ -145,3 +148,28 @@ def test_chunks_group_consecutive_runs_by_control_steps() -> None:
     assert [item for chunk in grouped for item in chunk] == planned
     assert all(sum(r.control_steps for _, r in chunk) >= 4_000 for chunk in grouped[:-1])
     assert all(sum(r.control_steps for _, r in chunk[:-1]) < 4_000 for chunk in grouped)
+
+
+async def test_a_batch_holds_its_runs_costs_not_their_validated_requests(monkeypatch) -> None:
+    # 10,000 validated requests weigh about 47 MB (4.7 kB each), and a client may have ten
+    # batches at once: a batch keeps only its runs' costs, and validates each chunk again on
+    # its worker, so what it holds at once is the chunks running (500 runs each here).
+    def held() -> int:
+        gc.collect()  # count what is held, not garbage waiting for the collector
+        return sum(isinstance(o, SimulationRequest) for o in gc.get_objects())
+
+    alive: list[int] = []
+
+    def counted(chunk, *args, **kwargs):
+        alive.append(held())
+        return evaluate_chunk(chunk, *args, **kwargs)
+
+    monkeypatch.setattr(batches, "evaluate_chunk", counted)
+    body = {"base": {"duration": 0.5}, "grid": {"initial_state.x": [0.01] * 10_000}}
+    before = held()  # what earlier tests left
+    async with api_client(make_app()) as client:
+        response = await client.post("/api/batch", json=body)
+    assert response.status_code == 200
+    assert response.json()["count"] == 10_000
+    assert len(alive) == 20  # chunks of 250,000 control periods
+    assert max(alive) - before <= 2 * 500  # the two workers' chunks

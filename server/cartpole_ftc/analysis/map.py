@@ -29,6 +29,7 @@ from cartpole_ftc.batch import (
     RunSummary,
     apply_overrides,
     check_cost,
+    costs_of,
 )
 from cartpole_ftc.merge import get_path
 from cartpole_ftc.results import resolve
@@ -116,7 +117,7 @@ class MapSpec(Strict):
         batch = self.batch()
         try:
             planned = batch.expand()
-            check_cost(batch, planned, limits)
+            check_cost(batch, costs_of(planned), limits)
         except ValidationError as error:  # located under grid: say cells instead
             raise _relocated(error, ("cells",), drop=1) from None
         return MapWork(planned=planned, batch=batch, spec=self, base=base)

@@ -36,6 +36,7 @@ from cartpole_ftc.batch import (
     PlannedWork,
     RunSummary,
     check_cost,
+    costs_of,
 )
 from cartpole_ftc.merge import get_path, parse_path
 from cartpole_ftc.results import resolve
@@ -119,7 +120,7 @@ class MonteCarloSpec(Strict):
         batch = BatchRequest(base=base, runs=self.draws(base))
         try:
             planned = batch.expand()
-            check_cost(batch, planned, limits)
+            check_cost(batch, costs_of(planned), limits)
         except ValidationError as error:
             raise self._relocated(error) from None
         return MonteCarloWork(planned=planned, batch=batch, spec=self)

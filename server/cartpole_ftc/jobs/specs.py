@@ -23,7 +23,14 @@ from cartpole_ftc import executors
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
 from cartpole_ftc.analysis.tune import TuneSpec
-from cartpole_ftc.batch import BatchRequest, BatchResult, PlannedWork, RunSummary, check_cost
+from cartpole_ftc.batch import (
+    BatchRequest,
+    BatchResult,
+    PlannedWork,
+    RunSummary,
+    check_cost,
+    costs_of,
+)
 from cartpole_ftc.settings import Settings
 
 
@@ -51,7 +58,7 @@ class BatchJob(BatchRequest):
     def prepare(self, limits: Settings) -> BatchWork:
         """Every run validated and the batch's cost checked."""
         planned = self.expand()
-        check_cost(self, planned, limits)
+        check_cost(self, costs_of(planned), limits)
         return BatchWork(planned=planned, batch=self)
 
 

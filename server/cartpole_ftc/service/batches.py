@@ -1,15 +1,17 @@
 """A batch on the worker pool: plan it, run it in chunks, encode the answer, all off the loop.
 
-A batch is one job of its client in the fair pool. Its runs are validated on a worker
-(``BatchRequest.expand``, about 50 µs a run, :data:`PLAN_RUNS` a call), checked against
-what a batch may cost (``max_batch_steps`` control periods in all, ``max_batch_samples``
-returned samples when trajectories are asked for), then run in chunks of about
-:data:`~cartpole_ftc.batch.CHUNK_STEPS` control periods (or
+A batch is one job of its client in the fair pool. Its runs are first validated on a worker
+(``BatchRequest.expand``, about 80 µs a run, :data:`PLAN_RUNS` a call), keeping of each
+only its cost, which is checked against what a batch may cost (``max_batch_steps`` control
+periods in all, ``max_batch_samples`` returned samples when trajectories are asked for).
+Then it runs in chunks of about :data:`~cartpole_ftc.batch.CHUNK_STEPS` control periods (or
 :data:`~cartpole_ftc.batch.CHUNK_SAMPLES` samples of trajectories), at most one chunk per
 worker at a time, so other clients' work waits for a chunk, not for the batch. Each chunk
-is encoded to JSON on its worker. A batch of summaries is answered whole; a batch with
-trajectories (up to ~100 MB of JSON) is streamed chunk by chunk once its first chunk is
-done, so the server holds a few chunks of it, not all of it.
+validates its runs again, runs them and encodes them to JSON on its worker: a batch holds
+its runs' costs (a few bytes each) and a few chunks, never all its validated requests
+(about 5 kB each, 50 MB for 10,000 runs, and a client may have ten batches at once). A
+batch of summaries is answered whole; a batch with trajectories (up to ~100 MB of JSON) is
+streamed chunk by chunk once its first chunk is done.
 """
 
 from __future__ import annotations
@@ -27,10 +29,11 @@ from pydantic import ValidationError
 from cartpole_ftc.batch import (
     CHUNK_SAMPLES,
     BatchRequest,
-    Planned,
+    RunCost,
     check_cost,
-    chunks,
+    costs_of,
     evaluate_chunk,
+    spans,
 )
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.pool import FairPool
@@ -48,17 +51,17 @@ async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Se
     first chunk is done."""
     async with AsyncExitStack() as stack:
         job = await stack.enter_async_context(pool.job(client))
-        planned: Planned = []
+        costs: list[RunCost] = []
         for start in range(0, batch.count, PLAN_RUNS):
-            planned += await job.call(plan, batch, start, start + PLAN_RUNS)
-        await job.call(check, batch, planned, limits)
-        evaluate = partial(encode_chunk, **batch.run_options)
+            costs += await job.call(plan, batch, start, start + PLAN_RUNS)
+        await job.call(check, batch, costs, limits)
+        evaluate = partial(encode_span, batch)
         # With trajectories a chunk is bounded by its samples too: encoding them to JSON
         # costs more than running them, and holds the interpreter while it does.
         limit = CHUNK_SAMPLES if batch.include_trajectories else None
-        parts = job.imap(evaluate, chunks(planned, samples=limit), window=pool.workers)
+        parts = job.imap(evaluate, spans(costs, samples=limit), window=pool.workers)
         stack.push_async_callback(parts.aclose)
-        head = f'{{"count":{len(planned)},"runs":['
+        head = f'{{"count":{len(costs)},"runs":['
         first = await anext(parts)
         if not batch.include_trajectories:
             rest = [part async for part in parts]
@@ -88,24 +91,27 @@ class _StreamedBatch(StreamingResponse):
             await self._job.aclose()
 
 
-def plan(batch: BatchRequest, start: int, stop: int) -> Planned:
-    """The runs of index ``start`` to ``stop`` validated; errors are located under ``body``."""
+def plan(batch: BatchRequest, start: int, stop: int) -> list[RunCost]:
+    """The costs of the runs of index ``start`` to ``stop``, validated; errors are located
+    under ``body``."""
     try:
-        return batch.expand(start, stop)
+        return costs_of(batch.expand(start, stop))
     except ValidationError as error:
         raise RequestValidationError(body_errors(error)) from None
 
 
-def check(batch: BatchRequest, planned: Planned, limits: Settings) -> None:
+def check(batch: BatchRequest, costs: list[RunCost], limits: Settings) -> None:
     """The batch's cost checked against the limits; errors are located under ``body``."""
     try:
-        check_cost(batch, planned, limits)
+        check_cost(batch, costs, limits)
     except ValidationError as error:
         raise RequestValidationError(body_errors(error)) from None
 
 
-def encode_chunk(chunk: Planned, include_trajectories: bool, stop_when_settled: bool) -> str:
-    """Run one chunk and encode its summaries as the JSON items of BatchResult's ``runs``
-    (NaN cannot occur: the core's numbers are finite)."""
-    summaries = evaluate_chunk(chunk, include_trajectories, stop_when_settled)
+def encode_span(batch: BatchRequest, span: range) -> str:
+    """Run the batch's runs of index ``span`` (validated again: :func:`plan` kept only their
+    costs) and encode their summaries as the JSON items of BatchResult's ``runs`` (NaN
+    cannot occur: the core's numbers are finite)."""
+    chunk = batch.expand(span.start, span.stop)
+    summaries = evaluate_chunk(chunk, **batch.run_options)
     return ",".join(summary.model_dump_json() for summary in summaries)
