@@ -33,6 +33,14 @@ class Settings(BaseSettings):
         100_000, gt=0, description="most runs one tuning search may spend (its budget)"
     )
     workers: int = Field(2, gt=0, description="threads that run simulations")
+    worker_nice: int = Field(
+        10,
+        ge=0,
+        le=19,
+        description="how much lower the workers' priority is than the server's (Linux "
+        "niceness): when the cores are short, answers, health checks and the page's frames go "
+        "first and the simulations take what is left; 0 gives them the same priority",
+    )
     max_client_jobs: int = Field(
         10,
         gt=0,

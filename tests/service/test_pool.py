@@ -4,6 +4,8 @@ jobs that hold their place until their calls end, and 503-worthy errors at shutd
 from __future__ import annotations
 
 import asyncio
+import os
+import sys
 import threading
 import time
 from concurrent.futures import Future, wait
@@ -58,6 +60,27 @@ def test_calls_run_on_the_pools_worker_threads() -> None:
     finally:
         pool.shutdown()
     assert name.startswith("cartpole-ftc-worker")
+
+
+def own_niceness() -> int:
+    """The calling thread's niceness (Linux gives each thread its own)."""
+    return os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="per-thread niceness is Linux's")
+def test_workers_run_nicer_than_the_server_by_the_setting() -> None:
+    # The event loop and the page's frames then get the cores first when they are short.
+    server = own_niceness()
+    pool, same = FairPool(workers=2, nice=5), FairPool(workers=1)
+    try:
+        workers = {pool.submit("a", own_niceness).result(5) for _ in range(4)}
+        unchanged = same.submit("a", own_niceness).result(5)
+    finally:
+        pool.shutdown()
+        same.shutdown()
+    assert workers == {min(server + 5, 19)}
+    assert unchanged == server
+    assert own_niceness() == server  # the caller's own priority is left alone
 
 
 def test_clients_are_served_in_turn_not_first_come_first_served() -> None:

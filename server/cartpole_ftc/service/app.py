@@ -88,6 +88,7 @@ def _lifespan(settings: Settings, viewer_lifespan: Lifespan | None) -> Lifespan:
                 client_queue=settings.max_client_queue,
                 client_jobs=settings.max_client_jobs,
                 retry_after=settings.retry_after,
+                nice=settings.worker_nice,
             )
             stack.callback(pool.shutdown)
             app.state.pool = pool

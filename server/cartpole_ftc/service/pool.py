@@ -16,6 +16,11 @@ Two limits, both per client, so a full queue refuses only the client that filled
   job's calls are not counted against ``client_queue``: a job queues at most ``window``
   calls at a time.
 
+The workers run at a lower priority (``nice``, Linux only): when the cores are short, the
+event loop (health, the relay, the answers' bytes) and the page's frames go first, and the
+workers take what is left. A worker holding the GIL still gets its share: niceness weighs
+the cores, it does not stop a thread.
+
 Both are :class:`PoolFullError`, answered 503 with ``Retry-After``. At shutdown the calls
 still waiting fail with :class:`PoolClosedError` (also 503); running calls finish.
 
@@ -27,6 +32,8 @@ started is dropped from its queue when its future is cancelled.
 from __future__ import annotations
 
 import asyncio
+import os
+import sys
 import threading
 from collections import deque
 from collections.abc import AsyncIterator, Callable, Iterable
@@ -98,8 +105,10 @@ class FairPool:
         client_queue: int = 32,
         client_jobs: int = 10,
         retry_after: int = 1,
+        nice: int = 0,
     ) -> None:
         self.workers = workers
+        self.nice = nice
         self.client_queue = client_queue
         self.client_jobs = client_jobs
         self.retry_after = retry_after
@@ -215,6 +224,7 @@ class FairPool:
                     return call
 
     def _work(self) -> None:
+        lower_priority(self.nice)
         while (call := self._next()) is not None:
             try:
                 result = call.fn(*call.args)
@@ -223,6 +233,16 @@ class FairPool:
             else:
                 call.future.set_result(result)
             del call  # drop the result's reference before waiting for the next call
+
+
+def lower_priority(nice: int) -> None:
+    """Make the calling thread ``nice`` steps nicer (lower priority); Linux only, where a
+    thread has a niceness of its own (elsewhere the call would touch the whole process)."""
+    if nice <= 0 or not sys.platform.startswith("linux"):
+        return
+    thread = threading.get_native_id()
+    with suppress(OSError):  # never refused for a lower priority, but do not fail a worker
+        os.setpriority(os.PRIO_PROCESS, thread, os.getpriority(os.PRIO_PROCESS, thread) + nice)
 
 
 class Job:
