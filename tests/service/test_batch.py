@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import asyncio
 import gc
+import json
 import threading
+import time
 
 import httpx
 import pytest
@@ -14,7 +16,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service import batches
 
-from .support import ADDRESS, api_client, make_app, strict_json
+from .support import ADDRESS, api_client, live_server, make_app, strict_json, wait_until
 
 pytestmark = pytest.mark.anyio
 
@@ -173,3 +175,25 @@ async def test_a_batch_holds_its_runs_costs_not_their_validated_requests(monkeyp
     assert response.json()["count"] == 10_000
     assert len(alive) == 20  # chunks of 250,000 control periods
     assert max(alive) - before <= 2 * 500  # the two workers' chunks
+
+
+async def test_a_client_that_leaves_cancels_its_batch() -> None:
+    # A minute of both cores, asked for and abandoned half a second later.
+    body = json.dumps({"base": {"duration": 40.0}, "grid": {"initial_state.x": [0.5] * 10_000}})
+    app = make_app()
+    with live_server(app) as address:
+        host, port = address.rsplit(":", 1)
+        reader, writer = await asyncio.open_connection(host, int(port))
+        writer.write(
+            f"POST /api/batch HTTP/1.1\r\nHost: {address}\r\nContent-Type: application/json\r\n"
+            f"Content-Length: {len(body)}\r\n\r\n{body}".encode()
+        )
+        await writer.drain()
+        await asyncio.to_thread(wait_until, lambda: app.state.pool.in_flight == 1, 5)
+        await asyncio.sleep(0.5)
+        writer.close()
+        gone = time.perf_counter()
+        await asyncio.to_thread(wait_until, lambda: app.state.pool.in_flight == 0, 5)
+        elapsed = time.perf_counter() - gone
+        assert await reader.read() == b""  # nothing was answered
+    assert elapsed < 1.0
