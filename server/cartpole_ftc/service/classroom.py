@@ -14,8 +14,11 @@ loopback network (127.0.x.y), so that the server sees them as distinct clients:
   a second address) ten legal batches at once whose trajectories weigh ~100 MB each;
 - a health probe every 50 ms.
 
-It prints the tabs' pose rates (min / median), health latency (p50 / p99 / max), each REST
-user's latencies and 503s, each attack's outcome, and the server's peak RSS and CPU.
+The tabs, the users (REST and abusive) and the probe are three processes, so that none
+delays another's measurement; they share the server's cores as equals. It prints the tabs'
+pose rates (min / median), health latency (p50 / p99 / max), each REST user's latencies
+and 503s, each attack's outcome, the server's peak RSS (and each process's) and CPU, the
+machine's steal time, and the load generator's own CPU.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import argparse
 import asyncio
 import contextlib
 import json
+import multiprocessing
 import os
 import socket
 import statistics
@@ -31,8 +35,10 @@ import subprocess
 import sys
 import time
 from collections.abc import Awaitable, Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import Any, Generic, TypeVar
 
 import httpx
 import msgspec
@@ -42,12 +48,22 @@ from websockets.exceptions import ConnectionClosed, InvalidHandshake, InvalidSta
 from websockets.typing import Origin
 
 from cartpole_ftc.viewer.tabclient import CAMERA, SUBPROTOCOL, decode_window, press
-from cartpole_ftc.viewer.tabsbench import cpu_seconds, rss_bytes
+from cartpole_ftc.viewer.tabsbench import (
+    cpu_seconds,
+    peak_rss_bytes,
+    process_tree,
+    pss_bytes,
+    rss_bytes,
+)
+
+T = TypeVar("T")
 
 POSE_MESSAGES = {"SetPositionMessage", "SetOrientationMessage"}
 HEALTH_PERIOD = 0.05  # s between two health probes
 SETTLE = 2.0  # s from a tab's Run button arriving to its first press
 IDLE_RATE = 5.0  # pose updates/s below which a tab is not playing
+WARMUP = 8.0  # s from the start to the window: member processes up, the tabs' pages built
+ANSWER_WAIT = 30.0  # s after the window for answers under way
 JSON = {"content-type": "application/json"}
 ATTACKER = "127.0.9.9"
 ACCOMPLICE = "127.0.9.10"
@@ -72,7 +88,8 @@ class Recorder:
     health: list[float] = field(default_factory=list)
     rest: dict[str, list[tuple[int, float]]] = field(default_factory=dict)
     attacks: list[tuple[str, str, float, int]] = field(default_factory=list)
-    pending: dict[int, tuple[str, float]] = field(default_factory=dict)  # unanswered attacks
+    pending: dict[int, tuple[str, float]] = field(default_factory=dict)  # attacks under way
+    unanswered: list[tuple[str, float]] = field(default_factory=list)  # (name, s waited)
 
 
 @dataclass
@@ -109,7 +126,7 @@ async def play_tab(ws_url: str, origin: str, source: str, tab: Tab, stop: asynci
                 )
                 if waiter in done:
                     break
-                now = time.perf_counter()
+                now = time.monotonic()
                 if reader in done:
                     messages = _window(reader.result(), decompressor)
                     reader = asyncio.ensure_future(ws.recv())
@@ -153,10 +170,10 @@ async def probe_health(url: str, record: Recorder, stop: asyncio.Event) -> None:
     transport = httpx.AsyncHTTPTransport(local_address="127.0.8.1")
     async with httpx.AsyncClient(transport=transport, timeout=10) as client:
         while not stop.is_set():
-            start = time.perf_counter()
+            start = time.monotonic()
             with contextlib.suppress(httpx.HTTPError):
                 await client.get(url + "/api/health")
-            record.health.append(time.perf_counter() - start)
+            record.health.append(time.monotonic() - start)
             await asyncio.sleep(HEALTH_PERIOD)
 
 
@@ -166,19 +183,19 @@ async def rest_user(url: str, source: str, record: Recorder, stop: asyncio.Event
     transport = httpx.AsyncHTTPTransport(local_address=source)
     async with httpx.AsyncClient(transport=transport, timeout=60) as client:
         while not stop.is_set():
-            start = time.perf_counter()
+            start = time.monotonic()
             try:
                 answer = await client.post(url + "/api/simulate", json={"preset": "scenario-1"})
                 status = answer.status_code
             except httpx.HTTPError:
                 status = 0
-            outcomes.append((status, time.perf_counter() - start))
+            outcomes.append((status, time.monotonic() - start))
             await asyncio.sleep(1.0)
 
 
 async def attack(record: Recorder, name: str, action: Callable[[], Awaitable[tuple[str, int]]]):
     """Run one attack; record its outcome, seconds and answer size."""
-    start = time.perf_counter()
+    start = time.monotonic()
     key = id(action)
     record.pending[key] = (name, start)
     try:
@@ -187,7 +204,7 @@ async def attack(record: Recorder, name: str, action: Callable[[], Awaitable[tup
         outcome, size = f"{type(error).__name__}", 0
     finally:
         record.pending.pop(key, None)
-    record.attacks.append((name, outcome, time.perf_counter() - start, size))
+    record.attacks.append((name, outcome, time.monotonic() - start, size))
 
 
 async def abuse(url: str, record: Recorder, stop: asyncio.Event) -> None:
@@ -295,65 +312,162 @@ async def foreign(host: str, path: str) -> tuple[str, int]:
 
 
 class Usage:
-    """The server's peak RSS and CPU time (its page processes' included), from /proc."""
+    """The server's peak RSS and CPU (its page processes' included), sampled from /proc, and
+    the machine's steal time (CPU taken by the host of a virtual machine)."""
 
     def __init__(self, pid: int) -> None:
         self.pid = pid
         self.peak_rss = 0
+        self.peak_pss = 0
+        self.peaks: dict[int, int] = {}  # each process's own peak (VmHWM), bytes
         self.start_cpu = cpu_seconds(pid)
-        self.start = time.perf_counter()
+        self.start_ticks = _cpu_ticks()
+        self.start = time.monotonic()
+        self.cpu_percent = 0.0
+        self.steal_percent = 0.0
 
     def sample(self) -> None:
         self.peak_rss = max(self.peak_rss, rss_bytes(self.pid))
-
-    def cpu_percent(self) -> float:
+        self.peak_pss = max(self.peak_pss, pss_bytes(self.pid))
+        for each in process_tree(self.pid):
+            self.peaks[each] = max(self.peaks.get(each, 0), peak_rss_bytes(each))
         spent = cpu_seconds(self.pid) - self.start_cpu
-        return 100 * spent / (time.perf_counter() - self.start)
+        self.cpu_percent = 100 * spent / max(time.monotonic() - self.start, 1e-9)
+        ticks = [now - then for now, then in zip(_cpu_ticks(), self.start_ticks, strict=True)]
+        self.steal_percent = 100 * ticks[7] / max(sum(ticks), 1)
+
+    def breakdown(self) -> str:
+        """Each process's peak, MB: the server's first."""
+        return ", ".join(f"{peak / 1e6:.0f}" for peak in self.peaks.values())
 
 
-async def watch(usage: Usage, stop: asyncio.Event) -> None:
-    while not stop.is_set():
-        usage.sample()
-        await asyncio.sleep(0.2)
+def _cpu_ticks() -> list[int]:
+    """The machine's CPU time by kind (user, nice, system, idle, iowait, irq, softirq,
+    steal), clock ticks since boot."""
+    return [int(field) for field in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:9]]
 
 
-async def classroom(url: str, pid: int, tabs: int, users: int, seconds: float) -> None:
-    """Play the class for ``seconds`` and print what it saw."""
-    record, stop, usage = Recorder(), asyncio.Event(), Usage(pid)
+@dataclass(frozen=True)
+class Window:
+    """The measured time, in ``time.monotonic()`` seconds: one clock for every process."""
+
+    start: float
+    end: float
+
+    def stop_event(self) -> asyncio.Event:
+        """An event set at the window's end (call it on the running loop)."""
+        stop = asyncio.Event()
+        asyncio.get_running_loop().call_later(self.end - time.monotonic(), stop.set)
+        return stop
+
+
+@dataclass
+class Played(Generic[T]):
+    """What one member process saw, and the CPU it took over the window, % of a core."""
+
+    result: T
+    cpu_percent: float
+
+
+def member(play: Callable[..., Awaitable[T]], window: Window, *args: Any) -> Played[T]:
+    """``play(window, *args)`` in this member process, and its CPU."""
+
+    async def measured() -> tuple[T, float]:
+        task = asyncio.create_task(play(window, *args))
+        await asyncio.sleep(window.start - time.monotonic())
+        cpu = time.process_time()
+        await asyncio.sleep(window.end - time.monotonic())
+        spent = time.process_time() - cpu
+        return await task, spent
+
+    result, cpu = asyncio.run(measured())
+    return Played(result, 100 * cpu / (window.end - window.start))
+
+
+async def play_tabs(window: Window, url: str, count: int) -> list[Tab]:
+    """``count`` tabs playing from their own addresses; they open before the window does,
+    so that their pages are built when it starts."""
+    stop, tabs = window.stop_event(), [Tab() for _ in range(count)]
     host = url.removeprefix("http://")
-    tab_list = [Tab() for _ in range(tabs)]
-    tasks = [asyncio.create_task(watch(usage, stop))]
-    tasks += [
-        asyncio.create_task(play_tab(f"ws://{host}/", url, address(1, i), tab, stop))
-        for i, tab in enumerate(tab_list)
-    ]
-    await asyncio.sleep(5)  # the tabs' pages are built before the rest of the class arrives
-    start = time.perf_counter()
-    tasks.append(asyncio.create_task(probe_health(url, record, stop)))
-    tasks += [
-        asyncio.create_task(rest_user(url, address(2, i), record, stop)) for i in range(users)
-    ]
+    await asyncio.gather(
+        *(play_tab(f"ws://{host}/", url, address(1, i), tab, stop) for i, tab in enumerate(tabs))
+    )
+    return tabs
+
+
+async def play_users(window: Window, url: str, users: int) -> Recorder:
+    """The REST users and the abusive client over the window, and up to ANSWER_WAIT s more
+    for the answers under way; those still unanswered are reported so."""
+    record, stop = Recorder(), window.stop_event()
+    await asyncio.sleep(window.start - time.monotonic())
+    tasks = [asyncio.create_task(rest_user(url, address(2, i), record, stop)) for i in range(users)]
     tasks.append(asyncio.create_task(abuse(url, record, stop)))
-    await asyncio.sleep(seconds)
-    end = time.perf_counter()
-    stop.set()
-    await asyncio.wait(tasks, timeout=30)
-    report(record, tab_list, usage, start, end)
+    await asyncio.wait(tasks, timeout=window.end - time.monotonic() + ANSWER_WAIT)
+    now = time.monotonic()
+    record.unanswered = [(name, now - since) for name, since in record.pending.values()]
+    record.pending.clear()
+    return record
 
 
-def report(record: Recorder, tabs: list[Tab], usage: Usage, start: float, end: float) -> None:
-    rates = sorted(tab.rate(start, end) for tab in tabs)
-    failed = [tab.failure for tab in tabs if tab.failure]
-    print(f"measured over {end - start:.0f} s")
+async def play_probe(window: Window, url: str) -> list[float]:
+    """Health latencies over the window, s."""
+    record, stop = Recorder(), window.stop_event()
+    await asyncio.sleep(window.start - time.monotonic())
+    await probe_health(url, record, stop)
+    return record.health
+
+
+def classroom(url: str, pid: int, tabs: int, users: int, seconds: float) -> None:
+    """Play the class for ``seconds`` and print what it saw. The tabs, the users and the
+    health probe are three processes, so that one's work does not delay another's
+    measurement."""
+    now = time.monotonic()
+    window = Window(now + WARMUP, now + WARMUP + seconds)
+    with ProcessPoolExecutor(3, mp_context=multiprocessing.get_context("spawn")) as members:
+        played_tabs = members.submit(member, play_tabs, window, url, tabs)
+        played_users = members.submit(member, play_users, window, url, users)
+        played_probe = members.submit(member, play_probe, window, url)
+        time.sleep(window.start - time.monotonic())
+        usage = Usage(pid)
+        while time.monotonic() < window.end:
+            usage.sample()
+            time.sleep(0.2)
+        usage.sample()
+        report(window, played_tabs.result(), played_users.result(), played_probe.result())
+    print(
+        f"server: peak memory {usage.peak_pss / 1e6:.0f} MB (PSS: shared libraries counted "
+        f"once); peak RSS {usage.peak_rss / 1e6:.0f} MB (summed over processes; each one's: "
+        f"{usage.breakdown()} MB); CPU {usage.cpu_percent:.0f} %; the machine's steal time "
+        f"{usage.steal_percent:.0f} %"
+    )
+    print(
+        f"load generator: CPU {played_tabs.result().cpu_percent:.0f} % of a core "
+        f"for the tabs, {played_users.result().cpu_percent:.0f} % for the users, "
+        f"{played_probe.result().cpu_percent:.0f} % for the probe; "
+        f"machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
+    )
+
+
+def report(
+    window: Window,
+    tabs: Played[list[Tab]],
+    users: Played[Recorder],
+    probe: Played[list[float]],
+) -> None:
+    """Print the tabs' rates, health, the REST users' outcomes and the attacks'."""
+    record = users.result
+    rates = sorted(tab.rate(window.start, window.end) for tab in tabs.result)
+    failed = [tab.failure for tab in tabs.result if tab.failure]
+    print(f"measured over {window.end - window.start:.0f} s")
     if rates:
         print(
-            f"tabs: {len(tabs)}, pose updates/s per tab: min {rates[0]:.1f}, "
+            f"tabs: {len(rates)}, pose updates/s per tab: min {rates[0]:.1f}, "
             f"median {statistics.median(rates):.1f}, max {rates[-1]:.1f}"
             + (f"; {len(failed)} failed ({failed[0]})" if failed else "")
         )
-    health = sorted(record.health) or [0.0]
+    health = sorted(probe.result) or [0.0]
     print(
-        f"health: {len(record.health)} probes, p50 {_ms(_pct(health, 50))}, "
+        f"health: {len(probe.result)} probes, p50 {_ms(_pct(health, 50))}, "
         f"p99 {_ms(_pct(health, 99))}, max {_ms(health[-1])}"
     )
     for source, outcomes in sorted(record.rest.items()):
@@ -364,14 +478,8 @@ def report(record: Recorder, tabs: list[Tab], usage: Usage, start: float, end: f
         print(f"REST {source}: {len(ok)} ok ({latency}), {busy} x 503, {other} other")
     for name, outcome, seconds, size in record.attacks:
         print(f"attack {name}: {outcome} in {seconds:.2f} s, {size / 1e3:.1f} kB")
-    now = time.perf_counter()
-    for name, since in record.pending.values():
-        print(f"attack {name}: no answer after {now - since:.0f} s")
-    print(f"server: peak RSS {usage.peak_rss / 1e6:.0f} MB, CPU {usage.cpu_percent():.0f} %")
-    print(
-        f"this load generator: CPU {Usage(os.getpid()).start_cpu / (end - start + 5) * 100:.0f}"
-        f" % of a core; machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
-    )
+    for name, age in record.unanswered:
+        print(f"attack {name}: no answer after {age:.0f} s")
 
 
 def _pct(values: list[float], q: float) -> float:
@@ -416,13 +524,14 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--url", help="a running server (default: start one)")
     parser.add_argument("--pid", type=int, help="with --url: the server's process id")
     args = parser.parse_args(argv)
+    play = (args.tabs, args.users, args.seconds)
     if args.url:
         if args.pid is None:
             parser.error("--url needs --pid (to read the server's memory and CPU)")
-        asyncio.run(classroom(args.url.rstrip("/"), args.pid, args.tabs, args.users, args.seconds))
+        classroom(args.url.rstrip("/"), args.pid, *play)
         return
     with server() as (url, pid):
-        asyncio.run(classroom(url, pid, args.tabs, args.users, args.seconds))
+        classroom(url, pid, *play)
 
 
 if __name__ == "__main__":

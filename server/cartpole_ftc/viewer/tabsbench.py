@@ -146,10 +146,28 @@ def rss_bytes(pid: int) -> int:
     return _status_sum(pid, "VmRSS:") * 1024  # /proc gives kB
 
 
-def _status_sum(pid: int, key: str) -> int:
-    """The sum of one /proc/<pid>/status field over ``pid`` and its descendants."""
+def pss_bytes(pid: int) -> int:
+    """Proportional memory of ``pid`` and its descendants, bytes: each shared page (a
+    library the processes share) counted once over them all, not once per process."""
     total = 0
     for each in process_tree(pid):
+        with contextlib.suppress(OSError):
+            for line in Path(f"/proc/{each}/smaps_rollup").read_text().splitlines():
+                if line.startswith("Pss:"):
+                    total += int(line.split()[1]) * 1024
+    return total
+
+
+def peak_rss_bytes(pid: int) -> int:
+    """The peak resident memory of ``pid`` alone (VmHWM), bytes."""
+    return _status_sum(pid, "VmHWM:", tree=False) * 1024
+
+
+def _status_sum(pid: int, key: str, tree: bool = True) -> int:
+    """The sum of one /proc/<pid>/status field over ``pid`` and its descendants (or over
+    ``pid`` alone, without ``tree``)."""
+    total = 0
+    for each in process_tree(pid) if tree else [pid]:
         with contextlib.suppress(OSError):
             for line in Path(f"/proc/{each}/status").read_text().splitlines():
                 if line.startswith(key):
