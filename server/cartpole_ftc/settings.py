@@ -37,9 +37,10 @@ class Settings(BaseSettings):
         10,
         ge=0,
         le=19,
-        description="how much lower the workers' priority is than the server's (Linux "
-        "niceness): when the cores are short, answers, health checks and the page's frames go "
-        "first and the simulations take what is left; 0 gives them the same priority",
+        description="bulk work (batches' and jobs' chunks) runs on as many threads again as "
+        "'workers', this much nicer than the server (Linux niceness): when the cores are short, "
+        "answers, health checks, the page's frames and the runs someone is waiting for go first; "
+        "0 runs everything on the 'workers' threads at the server's priority",
     )
     max_client_jobs: int = Field(
         10,

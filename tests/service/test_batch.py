@@ -174,7 +174,9 @@ async def test_a_batch_holds_its_runs_costs_not_their_validated_requests(monkeyp
     assert response.status_code == 200
     assert response.json()["count"] == 10_000
     assert len(alive) == 20  # chunks of 250,000 control periods
-    assert max(alive) - before <= 2 * 500  # the two workers' chunks
+    # The two workers' chunks, and at times one that has just ended on the other worker
+    # between gc.collect() and the count, not yet collected. Held whole: 10,000.
+    assert max(alive) - before <= 3 * 500
 
 
 async def test_a_client_that_leaves_cancels_its_batch() -> None:

@@ -68,19 +68,33 @@ def own_niceness() -> int:
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="per-thread niceness is Linux's")
-def test_workers_run_nicer_than_the_server_by_the_setting() -> None:
-    # The event loop and the page's frames then get the cores first when they are short.
+def test_bulk_calls_run_nicer_than_the_server_by_the_setting_and_others_do_not() -> None:
+    # The event loop, the page's frames and the calls someone waits for then get the cores
+    # first when they are short; bulk work takes what is left.
     server = own_niceness()
     pool, same = FairPool(workers=2, nice=5), FairPool(workers=1)
     try:
-        workers = {pool.submit("a", own_niceness).result(5) for _ in range(4)}
-        unchanged = same.submit("a", own_niceness).result(5)
+        bulk = {pool.submit("a", own_niceness, bulk=True).result(5) for _ in range(4)}
+        watched = {pool.submit("a", own_niceness).result(5) for _ in range(4)}
+        unchanged = {same.submit("a", own_niceness, bulk=flag).result(5) for flag in (True, False)}
     finally:
         pool.shutdown()
         same.shutdown()
-    assert workers == {min(server + 5, 19)}
-    assert unchanged == server
+    assert bulk == {min(server + 5, 19)}
+    assert watched == unchanged == {server}
     assert own_niceness() == server  # the caller's own priority is left alone
+
+
+def test_a_watched_call_does_not_wait_for_bulk_calls() -> None:
+    pool, gate = FairPool(workers=1, nice=5), Gate()
+    try:
+        held = [pool.submit("bulk", gate.hold, bulk=True) for _ in range(3)]
+        alone = pool.submit("someone", lambda: "done").result(5)  # the bulk thread is held
+        assert alone == "done"
+        assert not any(future.done() for future in held)
+    finally:
+        gate.opened.set()
+        pool.shutdown()
 
 
 def test_clients_are_served_in_turn_not_first_come_first_served() -> None:

@@ -54,7 +54,7 @@ class JobService:
 
     async def submit(self, spec: JobSpec, client: str) -> JobInfo:
         """Prepare ``spec`` on a worker and queue it (422 if invalid, 503 if full)."""
-        work = await self.pool.run(client, _prepare, spec, self.limits)
+        work = await self.pool.run(client, _prepare, spec, self.limits, bulk=True)
         text = spec.model_dump_json(by_alias=True)
         return job_info(self.runner.submit(spec.kind, text, work, client))
 
@@ -118,8 +118,9 @@ def _executors(
     settings: Settings, pool: FairPool
 ) -> tuple[Callable[[str], executors.Executor], Callable[[], None]]:
     """The executor of each client's jobs, and how to close them: the cluster when one is
-    configured, else the app's fair pool, each chunk queued as the client's own work (so a
-    map or a Monte Carlo shares the workers in turn with everyone's simulations)."""
+    configured, else the app's fair pool, each chunk queued as the client's own bulk work (so
+    a map or a Monte Carlo shares the bulk workers in turn with everyone's batches, and yields
+    the cores to the calls someone is waiting for)."""
     if not settings.dask_scheduler:
         return (lambda client: _on_pool(pool, client, settings.workers)), lambda: None
     executor = open_executor(settings.dask_scheduler, settings.workers)
@@ -128,4 +129,4 @@ def _executors(
 
 
 def _on_pool(pool: FairPool, client: str, workers: int) -> executors.Executor:
-    return executors.LocalExecutor(workers, submit=partial(pool.submit, client))
+    return executors.LocalExecutor(workers, submit=partial(pool.submit, client, bulk=True))

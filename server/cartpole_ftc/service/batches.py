@@ -1,9 +1,10 @@
 """A batch on the worker pool: plan it, run it in chunks, encode the answer, all off the loop.
 
-A batch is one job of its client in the fair pool. Its runs are first validated on a worker
-(``BatchRequest.expand``, about 80 µs a run, :data:`PLAN_RUNS` a call), keeping of each
-only its cost, which is checked against what a batch may cost (``max_batch_steps`` control
-periods in all, ``max_batch_samples`` returned samples when trajectories are asked for).
+A batch is one bulk job of its client in the fair pool (see :mod:`.pool`). Its runs are
+first validated on a worker (``BatchRequest.expand``, about 80 µs a run, :data:`PLAN_RUNS`
+a call), keeping of each only its cost, which is checked against what a batch may cost
+(``max_batch_steps`` control periods in all, ``max_batch_samples`` returned samples when
+trajectories are asked for).
 Then it runs in chunks of about :data:`~cartpole_ftc.batch.CHUNK_STEPS` control periods (or
 :data:`~cartpole_ftc.batch.CHUNK_SAMPLES` samples of trajectories), at most one chunk per
 worker at a time, so other clients' work waits for a chunk, not for the batch. Each chunk
@@ -50,7 +51,7 @@ async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Se
     invalid, PoolFullError (503) if the client is busy or the server shuts down before the
     first chunk is done."""
     async with AsyncExitStack() as stack:
-        job = await stack.enter_async_context(pool.job(client))
+        job = await stack.enter_async_context(pool.job(client, bulk=True))
         costs: list[RunCost] = []
         for start in range(0, batch.count, PLAN_RUNS):
             costs += await job.call(plan, batch, start, start + PLAN_RUNS)

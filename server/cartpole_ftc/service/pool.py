@@ -16,10 +16,13 @@ Two limits, both per client, so a full queue refuses only the client that filled
   job's calls are not counted against ``client_queue``: a job queues at most ``window``
   calls at a time.
 
-The workers run at a lower priority (``nice``, Linux only): when the cores are short, the
-event loop (health, the relay, the answers' bytes) and the page's frames go first, and the
-workers take what is left. A worker holding the GIL still gets its share: niceness weighs
-the cores, it does not stop a thread.
+*Bulk* work (a batch's chunks, a job's: work nobody watches run by run) has lanes of its
+own when ``nice`` is set: ``workers`` more threads, ``nice`` steps nicer (Linux), serving
+bulk calls only, by the same rules. When the cores are short, the event loop (health, the
+relay, the answers' bytes), the page's frames and the calls someone is waiting for (a
+simulate, a stream's run, a tab's run) go first, and bulk work takes what is left; when
+they are idle, bulk work has them all. A bulk thread holding the GIL still gets its share:
+niceness weighs the cores, it does not stop a thread.
 
 Both are :class:`PoolFullError`, answered 503 with ``Retry-After``. At shutdown the calls
 still waiting fail with :class:`PoolClosedError` (also 503); running calls finish.
@@ -96,8 +99,50 @@ class _Call:
     args: tuple[Any, ...]
 
 
+class _Lane:
+    """Waiting calls queued per client, taken round-robin (guarded by the pool's lock)."""
+
+    def __init__(self) -> None:
+        self.queues: dict[str, deque[_Call]] = {}  # only of clients with waiting calls
+        self.turns: deque[str] = deque()  # clients with waiting calls, in serving order
+
+    def put(self, client: str, call: _Call) -> None:
+        queue = self.queues.get(client)
+        if queue is None:
+            queue = self.queues[client] = deque()
+            self.turns.append(client)
+        queue.append(call)
+
+    def take(self) -> _Call:
+        """The first call of the client whose turn it is (the lane is not empty)."""
+        client = self.turns.popleft()
+        queue = self.queues[client]
+        call = queue.popleft()
+        if queue:
+            self.turns.append(client)  # its next call waits for the others' turns
+        else:
+            del self.queues[client]
+        return call
+
+    def drop(self, client: str, call: _Call) -> None:
+        queue = self.queues.get(client)
+        if queue is None or call not in queue:
+            return  # already taken by a worker, which skips it
+        queue.remove(call)
+        if not queue:
+            del self.queues[client]
+            self.turns.remove(client)
+
+    def clear(self) -> list[_Call]:
+        waiting = [call for queue in self.queues.values() for call in queue]
+        self.queues.clear()
+        self.turns.clear()
+        return waiting
+
+
 class FairPool:
-    """``workers`` threads serving per-client queues round-robin."""
+    """``workers`` threads serving per-client queues round-robin (and, with ``nice``,
+    ``workers`` nicer threads serving the bulk calls)."""
 
     def __init__(
         self,
@@ -114,20 +159,35 @@ class FairPool:
         self.retry_after = retry_after
         self.jobs: dict[str, int] = {}  # admitted jobs per client (touched on the loop only)
         self._ready = threading.Condition()
-        self._queues: dict[str, deque[_Call]] = {}  # waiting calls, only of clients with some
-        self._turns: deque[str] = deque()  # clients with waiting calls, in serving order
         self._closed = False
+        watched = _Lane()
+        self._lanes = {False: watched, True: _Lane() if nice > 0 else watched}
         self._threads = [
-            threading.Thread(target=self._work, name=f"cartpole-ftc-worker-{i}", daemon=True)
+            threading.Thread(
+                target=self._work, args=(watched, 0), name=f"cartpole-ftc-worker-{i}", daemon=True
+            )
             for i in range(workers)
         ]
+        if nice > 0:
+            self._threads += [
+                threading.Thread(
+                    target=self._work,
+                    args=(self._lanes[True], nice),
+                    name=f"cartpole-ftc-worker-bulk-{i}",
+                    daemon=True,
+                )
+                for i in range(workers)
+            ]
         for thread in self._threads:
             thread.start()
 
-    def submit(self, client: str, fn: Callable[..., T], *args: Any) -> Future[T]:
-        """Queue ``fn(*args)`` as ``client``'s; thread-safe. Raises ClientQueueFullError if
-        the client has ``client_queue`` calls waiting, PoolClosedError after shutdown."""
-        return self._enqueue(client, fn, args, limited=True)
+    def submit(
+        self, client: str, fn: Callable[..., T], *args: Any, bulk: bool = False
+    ) -> Future[T]:
+        """Queue ``fn(*args)`` as ``client``'s (in the bulk lanes if ``bulk``); thread-safe.
+        Raises ClientQueueFullError if the client has ``client_queue`` calls waiting in
+        that lane, PoolClosedError after shutdown."""
+        return self._enqueue(client, fn, args, limited=True, bulk=bulk)
 
     @property
     def in_flight(self) -> int:
@@ -137,26 +197,37 @@ class FairPool:
     def waiting(self, client: str) -> int:
         """Calls of ``client`` not started yet."""
         with self._ready:
-            return len(self._queues.get(client, ()))
+            lanes = {id(lane): lane for lane in self._lanes.values()}.values()
+            return sum(len(lane.queues.get(client, ())) for lane in lanes)
 
     @asynccontextmanager
-    async def job(self, client: str, limited: bool = True) -> AsyncIterator[Job]:
-        """Admit one job of ``client``: ClientBusyError if it has ``client_jobs`` already
-        (unless not ``limited``: a caller that bounds its own jobs, such as a stream)."""
+    async def job(
+        self, client: str, limited: bool = True, bulk: bool = False
+    ) -> AsyncIterator[Job]:
+        """Admit one job of ``client``, its calls bulk if ``bulk``: ClientBusyError if it
+        has ``client_jobs`` already (unless not ``limited``: a caller that bounds its own
+        jobs, such as a stream)."""
         if self._closed:
             raise PoolClosedError(self.retry_after)
         if limited and self.jobs.get(client, 0) >= self.client_jobs:
             raise ClientBusyError(client, self.client_jobs, self.retry_after)
         self.jobs[client] = self.jobs.get(client, 0) + 1
-        job = Job(self, client, asyncio.get_running_loop())
+        job = Job(self, client, asyncio.get_running_loop(), bulk)
         try:
             yield job
         finally:
             job.end()
 
-    async def run(self, client: str, fn: Callable[..., T], *args: Any, limited: bool = True) -> T:
+    async def run(
+        self,
+        client: str,
+        fn: Callable[..., T],
+        *args: Any,
+        limited: bool = True,
+        bulk: bool = False,
+    ) -> T:
         """``fn(*args)`` on a worker, as a job of ``client``'s own."""
-        async with self.job(client, limited) as job:
+        async with self.job(client, limited, bulk) as job:
             return await job.call(fn, *args)
 
     def shutdown(self) -> None:
@@ -164,9 +235,7 @@ class FairPool:
         (at most one chunk each)."""
         with self._ready:
             self._closed = True
-            waiting = [call for queue in self._queues.values() for call in queue]
-            self._queues.clear()
-            self._turns.clear()
+            waiting = self._lanes[False].clear() + self._lanes[True].clear()
             self._ready.notify_all()
         for call in waiting:
             with suppress(Exception):  # a future cancelled meanwhile is already settled
@@ -176,56 +245,44 @@ class FairPool:
                 thread.join()
 
     def _enqueue(
-        self, client: str, fn: Callable[..., T], args: tuple[Any, ...], limited: bool
+        self, client: str, fn: Callable[..., T], args: tuple[Any, ...], limited: bool, bulk: bool
     ) -> Future[T]:
         future: Future[T] = Future()
         call = _Call(future, fn, args)
+        lane = self._lanes[bulk]
         with self._ready:
             if self._closed:
                 raise PoolClosedError(self.retry_after)
-            queue = self._queues.get(client)
-            if limited and queue is not None and len(queue) >= self.client_queue:
+            if limited and len(lane.queues.get(client, ())) >= self.client_queue:
                 raise ClientQueueFullError(client, self.client_queue, self.retry_after)
-            if queue is None:
-                queue = self._queues[client] = deque()
-                self._turns.append(client)
-            queue.append(call)
-            self._ready.notify()
-        future.add_done_callback(lambda f: self._dropped(client, call) if f.cancelled() else None)
+            lane.put(client, call)
+            # All: one condition serves both lanes, and notify() could wake the other's.
+            self._ready.notify_all()
+        future.add_done_callback(
+            lambda f: self._dropped(lane, client, call) if f.cancelled() else None
+        )
         return future
 
-    def _dropped(self, client: str, call: _Call) -> None:
+    def _dropped(self, lane: _Lane, client: str, call: _Call) -> None:
         """A waiting call was cancelled: give its place back at once."""
         with self._ready:
-            queue = self._queues.get(client)
-            if queue is None or call not in queue:
-                return  # already taken by a worker, which skips it
-            queue.remove(call)
-            if not queue:
-                del self._queues[client]
-                self._turns.remove(client)
+            lane.drop(client, call)
 
-    def _next(self) -> _Call | None:
-        """The next call to run: the first of the client whose turn it is (None: closed)."""
+    def _next(self, lane: _Lane) -> _Call | None:
+        """The next call of a lane to run (None: closed)."""
         with self._ready:
             while True:
-                while not self._turns and not self._closed:
+                while not lane.turns and not self._closed:
                     self._ready.wait()
-                if not self._turns:
+                if not lane.turns:
                     return None
-                client = self._turns.popleft()
-                queue = self._queues[client]
-                call = queue.popleft()
-                if queue:
-                    self._turns.append(client)  # its next call waits for the others' turns
-                else:
-                    del self._queues[client]
+                call = lane.take()
                 if call.future.set_running_or_notify_cancel():
                     return call
 
-    def _work(self) -> None:
-        lower_priority(self.nice)
-        while (call := self._next()) is not None:
+    def _work(self, lane: _Lane, nice: int) -> None:
+        lower_priority(nice)
+        while (call := self._next(lane)) is not None:
             try:
                 result = call.fn(*call.args)
             except BaseException as error:
@@ -249,15 +306,18 @@ class Job:
     """One admitted job of a client: its calls are queued as the client's; its place frees
     when the coroutine and all its calls have ended."""
 
-    def __init__(self, pool: FairPool, client: str, loop: asyncio.AbstractEventLoop) -> None:
+    def __init__(
+        self, pool: FairPool, client: str, loop: asyncio.AbstractEventLoop, bulk: bool = False
+    ) -> None:
         self._pool = pool
         self.client = client
         self._loop = loop
+        self._bulk = bulk
         self._holds = 1  # the job's own coroutine, plus one per unfinished call
 
     def call(self, fn: Callable[..., T], *args: Any) -> asyncio.Future[T]:
         """``fn(*args)`` on a worker; cancelling the returned future drops a call not started."""
-        future = self._pool._enqueue(self.client, fn, args, limited=False)
+        future = self._pool._enqueue(self.client, fn, args, limited=False, bulk=self._bulk)
         self._holds += 1
         future.add_done_callback(self._call_finished)
         return asyncio.wrap_future(future, loop=self._loop)
