@@ -13,9 +13,10 @@ from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service import examples
 from cartpole_ftc.service.deps import Client, Pool
 from cartpole_ftc.service.errors import body_errors
+from cartpole_ftc.service.json_body import JSONRoute
 from cartpole_ftc.service.openapi import BUSY, TOO_LARGE
 
-router = APIRouter(prefix="/api/analyze", tags=["analyze"])
+router = APIRouter(prefix="/api/analyze", tags=["analyze"], route_class=JSONRoute)
 
 
 @router.post("/gains", response_model=GainCheck, responses={**BUSY, **TOO_LARGE})

@@ -11,9 +11,10 @@ from cartpole_ftc.service import examples
 from cartpole_ftc.service.batches import run_batch
 from cartpole_ftc.service.deps import Client, Limits, Pool
 from cartpole_ftc.service.disconnects import unless_disconnected
+from cartpole_ftc.service.json_body import JSONRoute
 from cartpole_ftc.service.openapi import BUSY, NOT_JSON, TOO_LARGE
 
-router = APIRouter(prefix="/api", tags=["batch"])
+router = APIRouter(prefix="/api", tags=["batch"], route_class=JSONRoute)
 
 Batch = Annotated[BatchRequest, Body(openapi_examples=examples.BATCH)]
 

@@ -20,9 +20,10 @@ from cartpole_ftc.jobs.info import JobInfo
 from cartpole_ftc.jobs.specs import JobSpec
 from cartpole_ftc.service import examples
 from cartpole_ftc.service.deps import Background
+from cartpole_ftc.service.json_body import JSONRoute
 from cartpole_ftc.service.openapi import BUSY, NOT_FOUND, TOO_LARGE
 
-router = APIRouter(prefix="/api/jobs", tags=["jobs"])
+router = APIRouter(prefix="/api/jobs", tags=["jobs"], route_class=JSONRoute)
 
 JobId = Annotated[str, Path(description="the job's id", openapi_examples=examples.JOB_ID)]
 

@@ -11,9 +11,10 @@ from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import SimulationRequest, SimulationResult
 from cartpole_ftc.service import examples
 from cartpole_ftc.service.deps import Client, Pool
+from cartpole_ftc.service.json_body import JSONRoute
 from cartpole_ftc.service.openapi import BUSY, NOT_JSON, TOO_LARGE
 
-router = APIRouter(prefix="/api", tags=["simulate"])
+router = APIRouter(prefix="/api", tags=["simulate"], route_class=JSONRoute)
 
 Format = Literal["json", "csv"]
 FormatQuery = Annotated[
