@@ -21,10 +21,11 @@ own when ``nice`` is set: ``workers`` more threads, ``nice`` steps nicer (Linux)
 bulk calls only, by the same rules. When the cores are short, the event loop (health, the
 relay, the answers' bytes), the page's frames and the calls someone is waiting for (a
 simulate, a stream's run, a tab's run) go first, and bulk work takes what is left; when
-they are idle, bulk work has them all. The price: a bulk thread that holds the GIL while it
-waits for a core (validating runs, encoding JSON) makes this process's event loop wait too.
-Under the classroom load the tabs kept 24 poses/s with ``nice`` 10 and not with 0, and
-health's p99 was 611 ms against 176 ms (see the README's Classroom section).
+they are idle, bulk work has them all. The price, measured under the classroom load (see
+the README's Classroom section): the tabs kept 24 poses/s with ``nice`` 10 and not with 0,
+but health's p99 was 611 ms against 176 ms. The event loop shares this process's GIL with
+the bulk threads, and a niced holder is slower to hand it back; which of their Python parts
+matters is not pinned down (moving the batches' validation to the other lane did not help).
 
 Both are :class:`PoolFullError`, answered 503 with ``Retry-After``. At shutdown the calls
 still waiting fail with :class:`PoolClosedError` (also 503); running calls finish.
