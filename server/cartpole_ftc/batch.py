@@ -167,6 +167,13 @@ class BatchRequest(Strict):
             raise ValidationError.from_exception_data(type(self).__name__, errors)
         return planned
 
+    def plan_within(self, limits: Settings) -> Planned:
+        """Every run validated, and the batch's cost checked against ``limits`` (one
+        ValidationError for either): what a job holds before it runs."""
+        planned = self.expand()
+        check_cost(self, costs_of(planned), limits)
+        return planned
+
     def _resolved_base(self) -> dict[str, Any]:
         """The base, resolved (errors located under ``base``), kept: a batch run a slice at
         a time resolves it once, not once a slice."""

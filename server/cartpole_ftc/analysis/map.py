@@ -28,8 +28,6 @@ from cartpole_ftc.batch import (
     PlannedWork,
     RunSummary,
     apply_overrides,
-    check_cost,
-    costs_of,
 )
 from cartpole_ftc.merge import get_path
 from cartpole_ftc.results import resolve
@@ -116,8 +114,7 @@ class MapSpec(Strict):
         base = _checked_axes(self)
         batch = self.batch()
         try:
-            planned = batch.expand()
-            check_cost(batch, costs_of(planned), limits)
+            planned = batch.plan_within(limits)
         except ValidationError as error:  # located under grid: say cells instead
             raise _relocated(error, ("cells",), drop=1) from None
         return MapWork(planned=planned, batch=batch, spec=self, base=base)

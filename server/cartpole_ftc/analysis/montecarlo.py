@@ -35,8 +35,6 @@ from cartpole_ftc.batch import (
     Planned,
     PlannedWork,
     RunSummary,
-    check_cost,
-    costs_of,
 )
 from cartpole_ftc.merge import get_path, parse_path
 from cartpole_ftc.results import resolve
@@ -119,8 +117,7 @@ class MonteCarloSpec(Strict):
         base = self._checked_base()
         batch = BatchRequest(base=base, runs=self.draws(base))
         try:
-            planned = batch.expand()
-            check_cost(batch, costs_of(planned), limits)
+            planned = batch.plan_within(limits)
         except ValidationError as error:
             raise self._relocated(error) from None
         return MonteCarloWork(planned=planned, batch=batch, spec=self)

@@ -28,8 +28,6 @@ from cartpole_ftc.batch import (
     BatchResult,
     PlannedWork,
     RunSummary,
-    check_cost,
-    costs_of,
 )
 from cartpole_ftc.settings import Settings
 
@@ -57,9 +55,7 @@ class BatchJob(BatchRequest):
 
     def prepare(self, limits: Settings) -> BatchWork:
         """Every run validated and the batch's cost checked."""
-        planned = self.expand()
-        check_cost(self, costs_of(planned), limits)
-        return BatchWork(planned=planned, batch=self)
+        return BatchWork(planned=self.plan_within(limits), batch=self)
 
 
 @dataclass

@@ -200,7 +200,7 @@ class FairPool:
     def waiting(self, client: str) -> int:
         """Calls of ``client`` not started yet."""
         with self._ready:
-            lanes = {id(lane): lane for lane in self._lanes.values()}.values()
+            lanes = set(self._lanes.values())  # one lane when bulk work has none of its own
             return sum(len(lane.queues.get(client, ())) for lane in lanes)
 
     @asynccontextmanager

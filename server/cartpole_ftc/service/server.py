@@ -20,6 +20,11 @@ from cartpole_ftc.results import simulate
 from cartpole_ftc.service.app import create_app
 from cartpole_ftc.settings import Settings, get_settings
 
+# The page's frame thread, viser's loop and uvicorn's share one interpreter lock; handing it
+# over every 1 ms instead of 5 ms keeps a health check or a REST answer from waiting behind
+# several frames (p99 halved with 50 playing tabs on 2 cores). Page processes use it too.
+SWITCH_INTERVAL = 0.001  # s
+
 
 def serve(host: str = "127.0.0.1", port: int = 8000, *, viewer: bool = True) -> None:
     """Serve the app on ``host:port`` (loopback unless told otherwise) until interrupted."""
@@ -27,10 +32,7 @@ def serve(host: str = "127.0.0.1", port: int = 8000, *, viewer: bool = True) -> 
     app = create_app(settings, viewer=viewer)
     warm_up()
     freeze_startup_heap()
-    # The page's frame thread, viser's loop and uvicorn's share one interpreter lock; handing
-    # it over every 1 ms instead of 5 ms keeps a health check or a REST answer from waiting
-    # behind several frames (p99 halved with 50 playing tabs on 2 cores).
-    sys.setswitchinterval(0.001)
+    sys.setswitchinterval(SWITCH_INTERVAL)
     Server(uvicorn_config(app, settings, host, port)).run()
 
 

@@ -27,5 +27,7 @@ async def serve_page() -> None:
 
 
 if __name__ == "__main__":
-    sys.setswitchinterval(0.001)  # as the server's: the tabs' frames share one lock
+    from cartpole_ftc.service.server import SWITCH_INTERVAL
+
+    sys.setswitchinterval(SWITCH_INTERVAL)  # as the server's: the tabs' frames share one lock
     asyncio.run(serve_page())

@@ -149,13 +149,7 @@ def rss_bytes(pid: int) -> int:
 def pss_bytes(pid: int) -> int:
     """Proportional memory of ``pid`` and its descendants, bytes: each shared page (a
     library the processes share) counted once over them all, not once per process."""
-    total = 0
-    for each in process_tree(pid):
-        with contextlib.suppress(OSError):
-            for line in Path(f"/proc/{each}/smaps_rollup").read_text().splitlines():
-                if line.startswith("Pss:"):
-                    total += int(line.split()[1]) * 1024
-    return total
+    return _status_sum(pid, "Pss:", file="smaps_rollup") * 1024
 
 
 def peak_rss_bytes(pid: int) -> int:
@@ -163,13 +157,13 @@ def peak_rss_bytes(pid: int) -> int:
     return _status_sum(pid, "VmHWM:", tree=False) * 1024
 
 
-def _status_sum(pid: int, key: str, tree: bool = True) -> int:
-    """The sum of one /proc/<pid>/status field over ``pid`` and its descendants (or over
-    ``pid`` alone, without ``tree``)."""
+def _status_sum(pid: int, key: str, tree: bool = True, file: str = "status") -> int:
+    """The sum of one field of /proc/<pid>/``file`` over ``pid`` and its descendants (or
+    over ``pid`` alone, without ``tree``)."""
     total = 0
     for each in process_tree(pid) if tree else [pid]:
         with contextlib.suppress(OSError):
-            for line in Path(f"/proc/{each}/status").read_text().splitlines():
+            for line in Path(f"/proc/{each}/{file}").read_text().splitlines():
                 if line.startswith(key):
                     total += int(line.split()[1])
     return total
