@@ -10,6 +10,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from numpy.linalg import LinAlgError
 from scipy.linalg import solve_continuous_are
 
 from cartpole_ftc.plant import accelerations
@@ -48,4 +49,12 @@ def lqr_gain(M: float, m: float, l: float, g: float, q: list[float], r: float) -
 def _gain(M: float, m: float, l: float, g: float, q: tuple[float, ...], r: float) -> np.ndarray:
     A, B = linearise(M, m, l, g)
     P = solve_continuous_are(A, B, np.diag(q), np.array([[r]]))
-    return (B.T @ P).ravel() / r
+    gain = (B.T @ P).ravel() / r
+    # scipy (from 1.17) may return a P for a model that is not stabilisable (gravity 0)
+    # instead of raising: the closed loop itself tells whether the gain stabilises.
+    poles = np.linalg.eigvals(A - B @ gain[np.newaxis, :])
+    if not np.all(poles.real < 0):
+        raise LinAlgError(
+            f"the closed loop has poles {np.round(poles, 6)} not in the left half-plane"
+        )
+    return gain

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import control
 import numpy as np
+import pytest
+from numpy.linalg import LinAlgError
 
 from cartpole_ftc import simulate
 from cartpole_ftc.controllers.lqr import linearise, lqr_gain
@@ -27,6 +29,13 @@ def test_gain_agrees_with_python_control_and_is_stabilising():
     K = lqr_gain(M, m, l, g, q, r)
     np.testing.assert_allclose(K, np.ravel(K_reference), rtol=1e-8)
     assert np.all(np.linalg.eigvals(A - B @ K[None, :]).real < 0)
+
+
+def test_a_model_that_cannot_be_stabilised_has_no_gain():
+    # Without gravity the pole's angle and the cart's position move together (θ̈ = −ẍ/l):
+    # two modes stay at 0 whatever the force, and no gain stabilises the model.
+    with pytest.raises(LinAlgError, match="not in the left half-plane"):
+        lqr_gain(M, m, l, 0.0, [1.0, 1.0, 10.0, 1.0], 0.01)
 
 
 def test_lqr_settles_from_a_small_tilt_and_fails_from_a_large_one():
