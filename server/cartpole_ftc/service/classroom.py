@@ -18,7 +18,7 @@ The tabs, the users (REST and abusive) and the probe are three processes, so tha
 delays another's measurement; they share the server's cores as equals. It prints the tabs'
 pose rates (min / median), health latency (p50 / p99 / max), each REST user's latencies
 and 503s, each attack's outcome, the server's peak RSS (and each process's) and CPU, the
-machine's steal time, and the load generator's own CPU.
+machine's steal time and speed, and the load generator's own CPU.
 """
 
 from __future__ import annotations
@@ -60,6 +60,7 @@ T = TypeVar("T")
 
 POSE_MESSAGES = {"SetPositionMessage", "SetOrientationMessage"}
 HEALTH_PERIOD = 0.05  # s between two health probes
+SPEED_LOOP = 10_000_000  # steps of the loop that measures the machine's speed
 SETTLE = 2.0  # s from a tab's Run button arriving to its first press
 IDLE_RATE = 5.0  # pose updates/s below which a tab is not playing
 WARMUP = 8.0  # s from the start to the window: member processes up, the tabs' pages built
@@ -421,6 +422,7 @@ def classroom(url: str, pid: int, tabs: int, users: int, seconds: float) -> None
     """Play the class for ``seconds`` and print what it saw. The tabs, the users and the
     health probe are three processes, so that one's work does not delay another's
     measurement."""
+    speed = loop_seconds()  # before the class: the machine as it is, idle
     now = time.monotonic()
     window = Window(now + WARMUP, now + WARMUP + seconds)
     with ProcessPoolExecutor(3, mp_context=multiprocessing.get_context("spawn")) as members:
@@ -444,8 +446,19 @@ def classroom(url: str, pid: int, tabs: int, users: int, seconds: float) -> None
         f"load generator: CPU {played_tabs.result().cpu_percent:.0f} % of a core "
         f"for the tabs, {played_users.result().cpu_percent:.0f} % for the users, "
         f"{played_probe.result().cpu_percent:.0f} % for the probe; "
-        f"machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
+        f"machine load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; "
+        f"its speed before the class: {SPEED_LOOP:,} steps of a Python loop in {speed:.2f} s"
     )
+
+
+def loop_seconds() -> float:
+    """Seconds one core takes for SPEED_LOOP steps of a Python loop: a virtual machine's host
+    may slow its cores without counting it as steal time, and every figure follows."""
+    start = time.process_time()
+    total = 0
+    for step in range(SPEED_LOOP):
+        total += step
+    return time.process_time() - start
 
 
 def report(
