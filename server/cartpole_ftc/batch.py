@@ -291,6 +291,21 @@ def costs_of(planned: Planned) -> list[RunCost]:
     return [cost_of(request) for _, request in planned]
 
 
+def span_costs(batch: BatchRequest, start: int, stop: int) -> list[RunCost]:
+    """The costs of the batch's runs of index ``start`` to ``stop``, validated (a slice of
+    the planning of a batch too long to plan in one call)."""
+    return costs_of(batch.expand(start, stop))
+
+
+def encode_span(batch: BatchRequest, span: range) -> str:
+    """Run the batch's runs of index ``span`` (validated again: a planned batch keeps only
+    their costs) and encode their summaries as the JSON items of BatchResult's ``runs``
+    (NaN cannot occur: the core's numbers are finite)."""
+    chunk = batch.expand(span.start, span.stop)
+    summaries = evaluate_chunk(chunk, **batch.run_options)
+    return ",".join(summary.model_dump_json() for summary in summaries)
+
+
 def check_cost(batch: BatchRequest, costs: Sequence[RunCost], limits: Settings) -> None:
     """Raise ValidationError if the runs, together, are more work than a batch may be."""
     steps = sum(cost.steps for cost in costs)

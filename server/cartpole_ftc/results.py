@@ -31,6 +31,13 @@ def resolve(request: SimulationRequest | dict[str, Any]) -> SimulationRequest:
     return SimulationRequest.model_validate(request)
 
 
+def warm_up() -> None:
+    """Load the compiled loop (from numba's cache, or compile it once) for every controller,
+    so that a process's first run is as fast as every later one."""
+    for kind in ("api", "lqr", "none"):
+        run(resolve({"controller": {"kind": kind}, "duration": 0.01}))
+
+
 def simulate(request: SimulationRequest | dict[str, Any]) -> SimulationResult:
     """Run one simulation and return its result, trajectory included."""
     resolved = resolve(request)

@@ -37,10 +37,10 @@ class Settings(BaseSettings):
         10,
         ge=0,
         le=19,
-        description="bulk work (batches' and jobs' chunks) runs on as many threads again as "
-        "'workers', this much nicer than the server (Linux niceness): when the cores are short, "
-        "answers, health checks, the page's frames and the runs someone is waiting for go first; "
-        "0 runs everything on the 'workers' threads at the server's priority",
+        description="bulk work (batches' and jobs' chunks) runs in a child process of its own, "
+        "on as many threads again as 'workers', this much nicer than the server (niceness): "
+        "when the cores are short, answers, health checks, the page's frames and the runs "
+        "someone is waiting for go first",
     )
     max_client_jobs: int = Field(
         10,

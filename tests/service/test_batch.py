@@ -11,10 +11,9 @@ import time
 import httpx
 import pytest
 
-from cartpole_ftc.batch import BatchRequest, chunks, evaluate, evaluate_chunk
+from cartpole_ftc.batch import BatchRequest, chunks, evaluate
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
-from cartpole_ftc.service import batches
 
 from .support import ADDRESS, api_client, live_server, make_app, strict_json, wait_until
 
@@ -152,31 +151,35 @@ def test_chunks_group_consecutive_runs_by_control_steps() -> None:
     assert all(sum(r.control_steps for _, r in chunk[:-1]) < 4_000 for chunk in grouped)
 
 
-async def test_a_batch_holds_its_runs_costs_not_their_validated_requests(monkeypatch) -> None:
+async def test_the_server_process_holds_no_validated_requests_during_a_batch() -> None:
     # 10,000 validated requests weigh about 47 MB (4.7 kB each), and a client may have ten
-    # batches at once: a batch keeps only its runs' costs, and validates each chunk again on
-    # its worker, so what it holds at once is the chunks running (500 runs each here).
+    # batches at once: the server keeps only the runs' costs, and the bulk process validates
+    # each chunk again as it runs it, so the server's own heap holds no validated request.
     def held() -> int:
         gc.collect()  # count what is held, not garbage waiting for the collector
         return sum(isinstance(o, SimulationRequest) for o in gc.get_objects())
 
-    alive: list[int] = []
+    counts: list[int] = []
+    running = threading.Event()
 
-    def counted(chunk, *args, **kwargs):
-        alive.append(held())
-        return evaluate_chunk(chunk, *args, **kwargs)
+    def count_while_running() -> None:
+        while not running.wait(0.05):
+            counts.append(held())
 
-    monkeypatch.setattr(batches, "evaluate_chunk", counted)
     body = {"base": {"duration": 0.5}, "grid": {"initial_state.x": [0.01] * 10_000}}
     before = held()  # what earlier tests left
+    counter = threading.Thread(target=count_while_running)
     async with api_client(make_app()) as client:
-        response = await client.post("/api/batch", json=body)
+        counter.start()
+        try:
+            response = await client.post("/api/batch", json=body)
+        finally:
+            running.set()
+            counter.join()
     assert response.status_code == 200
     assert response.json()["count"] == 10_000
-    assert len(alive) == 20  # chunks of 250,000 control periods
-    # The two workers' chunks, and at times one that has just ended on the other worker
-    # between gc.collect() and the count, not yet collected. Held whole: 10,000.
-    assert max(alive) - before <= 3 * 500
+    assert len(counts) >= 5  # counted all along the batch (about 4 s on 2 cores)
+    assert max(counts) - before <= 0  # validated and held here: 10,000
 
 
 async def test_a_client_that_leaves_cancels_its_batch() -> None:

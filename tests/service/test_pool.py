@@ -12,6 +12,7 @@ from concurrent.futures import Future, wait
 
 import pytest
 
+from cartpole_ftc.service.bulk_process import BulkProcess
 from cartpole_ftc.service.pool import (
     ClientBusyError,
     ClientQueueFullError,
@@ -19,6 +20,9 @@ from cartpole_ftc.service.pool import (
     PoolClosedError,
     PoolFullError,
 )
+from cartpole_ftc.viewer.tabsbench import running
+
+from .support import wait_until
 
 pytestmark = pytest.mark.anyio
 
@@ -67,34 +71,57 @@ def own_niceness() -> int:
     return os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="per-thread niceness is Linux's")
-def test_bulk_calls_run_nicer_than_the_server_by_the_setting_and_others_do_not() -> None:
-    # The event loop, the page's frames and the calls someone waits for then get the cores
-    # first when they are short; bulk work takes what is left.
+def where_and_how_nice() -> tuple[int, int]:
+    """The calling process and its thread's niceness (a bulk call: module-level)."""
+    return os.getpid(), own_niceness()
+
+
+def test_bulk_calls_run_in_the_nicer_bulk_process_and_others_here() -> None:
+    # The event loop, the page's frames and the calls someone waits for keep this process's
+    # interpreter and get the cores first when they are short; bulk work takes what is left.
     server = own_niceness()
-    pool, same = FairPool(workers=2, nice=5), FairPool(workers=1)
+    pool = FairPool(workers=2, bulk=BulkProcess(nice=5))
     try:
-        bulk = {pool.submit("a", own_niceness, bulk=True).result(5) for _ in range(4)}
-        watched = {pool.submit("a", own_niceness).result(5) for _ in range(4)}
-        unchanged = {same.submit("a", own_niceness, bulk=flag).result(5) for flag in (True, False)}
+        bulk = {pool.submit("a", where_and_how_nice, bulk=True).result(30) for _ in range(4)}
+        watched = {pool.submit("a", where_and_how_nice).result(5) for _ in range(4)}
     finally:
         pool.shutdown()
-        same.shutdown()
-    assert bulk == {min(server + 5, 19)}
-    assert watched == unchanged == {server}
+    [(child, niceness)] = bulk
+    assert child != os.getpid()
+    if sys.platform.startswith("linux"):
+        assert niceness == min(server + 5, 19)
+    assert watched == {(os.getpid(), server)}
     assert own_niceness() == server  # the caller's own priority is left alone
 
 
-def test_a_watched_call_does_not_wait_for_bulk_calls() -> None:
-    pool, gate = FairPool(workers=1, nice=5), Gate()
+def test_without_a_bulk_process_bulk_calls_share_the_workers() -> None:
+    pool = FairPool(workers=1)
     try:
-        held = [pool.submit("bulk", gate.hold, bulk=True) for _ in range(3)]
-        alone = pool.submit("someone", lambda: "done").result(5)  # the bulk thread is held
+        bulk = pool.submit("a", lambda: threading.current_thread().name, bulk=True).result(5)
+    finally:
+        pool.shutdown()
+    assert bulk == "cartpole-ftc-worker-0"
+
+
+def test_a_watched_call_does_not_wait_for_bulk_calls() -> None:
+    pool = FairPool(workers=1, bulk=BulkProcess())
+    try:
+        pool.submit("bulk", os.getpid, bulk=True).result(30)  # the bulk process started
+        held = [pool.submit("bulk", time.sleep, 3, bulk=True) for _ in range(3)]
+        alone = pool.submit("someone", lambda: "done").result(2)  # the bulk lane is held
         assert alone == "done"
         assert not any(future.done() for future in held)
     finally:
-        gate.opened.set()
         pool.shutdown()
+
+
+def test_shutdown_ends_the_bulk_process() -> None:
+    bulk = BulkProcess()
+    pool = FairPool(workers=1, bulk=bulk)
+    child = pool.submit("a", os.getpid, bulk=True).result(30)
+    pool.shutdown()
+    assert bulk.pid is None
+    wait_until(lambda: not running(child), 5)
 
 
 def test_clients_are_served_in_turn_not_first_come_first_served() -> None:

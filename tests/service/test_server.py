@@ -12,6 +12,7 @@ import httpx
 import pytest
 
 from cartpole_ftc.service.server import Server, uvicorn_config
+from cartpole_ftc.viewer.tabsbench import running
 
 from .support import live_server, make_app, wait_until
 
@@ -110,3 +111,14 @@ def test_work_still_waiting_at_shutdown_is_answered_503_with_retry_after() -> No
     assert answer.status_code == 503
     assert answer.headers["retry-after"] == "1"
     assert "shutting down" in answer.json()["detail"][0]["msg"]
+
+
+def test_the_server_starts_the_bulk_process_with_itself_and_ends_it_with_itself() -> None:
+    # Started with the server, not with the first batch, which would wait a second for it.
+    app = make_app()
+    with live_server(app):
+        bulk = app.state.pool.bulk
+        wait_until(lambda: bulk.pid is not None, timeout=30, poll=0.05)
+        child = bulk.pid
+        assert running(child)
+    wait_until(lambda: not running(child), timeout=10)

@@ -18,6 +18,7 @@ from fastapi_offline import FastAPIOffline
 import cartpole_ftc
 from cartpole_ftc.service import errors, openapi
 from cartpole_ftc.service.background import JobService
+from cartpole_ftc.service.bulk_process import BulkProcess
 from cartpole_ftc.service.headers import SecurityHeaders
 from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.service.routes import analyze, batch, health, jobs, presets, simulate, stream
@@ -42,8 +43,12 @@ is as fast as possible), then `done`. Send `pause`, `resume`, `{"type": "speed",
 """
 
 
-def create_app(settings: Settings | None = None, *, viewer: bool = True) -> FastAPI:
-    """The application; ``viewer=False`` leaves out the 3D page (the API alone)."""
+def create_app(
+    settings: Settings | None = None, *, viewer: bool = True, bulk_process: bool = True
+) -> FastAPI:
+    """The application; ``viewer=False`` leaves out the 3D page (the API alone);
+    ``bulk_process=False`` runs bulk work on the pool's workers in this process, not in a
+    :class:`~cartpole_ftc.service.bulk_process.BulkProcess`."""
     settings = settings or get_settings()
     routers: list[APIRouter] = [
         health.router,
@@ -67,7 +72,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
         title="cartpole-ftc",
         version=cartpole_ftc.__version__,
         description=DESCRIPTION,
-        lifespan=_lifespan(settings, viewer_lifespan),
+        lifespan=_lifespan(settings, viewer_lifespan, bulk_process),
         max_body_size=settings.max_body_bytes,
     )
     app.state.settings = settings
@@ -79,7 +84,7 @@ def create_app(settings: Settings | None = None, *, viewer: bool = True) -> Fast
     return app
 
 
-def _lifespan(settings: Settings, viewer_lifespan: Lifespan | None) -> Lifespan:
+def _lifespan(settings: Settings, viewer_lifespan: Lifespan | None, bulk_process: bool) -> Lifespan:
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         async with AsyncExitStack() as stack:
@@ -88,7 +93,7 @@ def _lifespan(settings: Settings, viewer_lifespan: Lifespan | None) -> Lifespan:
                 client_queue=settings.max_client_queue,
                 client_jobs=settings.max_client_jobs,
                 retry_after=settings.retry_after,
-                nice=settings.worker_nice,
+                bulk=BulkProcess(nice=settings.worker_nice) if bulk_process else None,
             )
             stack.callback(pool.shutdown)
             app.state.pool = pool

@@ -1,9 +1,10 @@
 """Background jobs in the service: the store, the runner and the executor their chunks use.
 
-A submitted spec is prepared (every run validated, the cost checked) on the worker pool,
-off the event loop, so a bad spec is answered 422 at once; then it is queued on the
-:class:`~cartpole_ftc.jobs.runner.JobRunner`. The executor is chosen here, in one place:
-the Dask cluster of ``dask_scheduler`` when one is configured, else the local workers.
+A submitted spec is prepared (every run validated, the cost checked) in the worker pool's
+bulk process, off the event loop and this process's interpreter, so a bad spec is answered
+422 at once; then it is queued on the :class:`~cartpole_ftc.jobs.runner.JobRunner`. The
+executor is chosen here, in one place: the Dask cluster of ``dask_scheduler`` when one is
+configured, else the local workers (whose bulk calls run in that process too).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from cartpole_ftc import executors
 from cartpole_ftc.executors.choice import open_executor
 from cartpole_ftc.jobs.info import JobInfo, job_info
 from cartpole_ftc.jobs.runner import JobRunner
-from cartpole_ftc.jobs.specs import JobSpec, Work
+from cartpole_ftc.jobs.specs import JobSpec
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.pool import FairPool
@@ -53,8 +54,11 @@ class JobService:
         )
 
     async def submit(self, spec: JobSpec, client: str) -> JobInfo:
-        """Prepare ``spec`` on a worker and queue it (422 if invalid, 503 if full)."""
-        work = await self.pool.run(client, _prepare, spec, self.limits, bulk=True)
+        """Prepare ``spec`` in the bulk process and queue it (422 if invalid, 503 if full)."""
+        try:
+            work = await self.pool.run(client, spec.prepare, self.limits, bulk=True)
+        except ValidationError as error:  # located as pydantic locates the spec's own errors
+            raise RequestValidationError(body_errors(error, ("body", spec.kind))) from None
         text = spec.model_dump_json(by_alias=True)
         return job_info(self.runner.submit(spec.kind, text, work, client))
 
@@ -105,13 +109,6 @@ class JobService:
     def _expire(self) -> None:
         limits = self.limits
         self.store.expire(limits.job_max_age_days * 86400, int(limits.job_store_max_mb * 1e6))
-
-
-def _prepare(spec: JobSpec, limits: Settings) -> Work:
-    try:
-        return spec.prepare(limits)
-    except ValidationError as error:  # located as pydantic locates the spec's own errors
-        raise RequestValidationError(body_errors(error, ("body", spec.kind))) from None
 
 
 def _executors(

@@ -1,7 +1,8 @@
 """A batch on the worker pool: plan it, run it in chunks, encode the answer, all off the loop.
 
-A batch is one bulk job of its client in the fair pool (see :mod:`.pool`). Its runs are
-first validated on a worker (``BatchRequest.expand``, about 80 µs a run, :data:`PLAN_RUNS`
+A batch is one bulk job of its client in the fair pool (see :mod:`.pool`), so its calls run
+in the bulk process (:mod:`.bulk_process`), off this process's interpreter. Its runs are
+first validated there (``BatchRequest.expand``, about 80 µs a run, :data:`PLAN_RUNS`
 a call), keeping of each only its cost, which is checked against what a batch may cost
 (``max_batch_steps`` control periods in all, ``max_batch_samples`` returned samples when
 trajectories are asked for).
@@ -32,8 +33,8 @@ from cartpole_ftc.batch import (
     BatchRequest,
     RunCost,
     check_cost,
-    costs_of,
-    evaluate_chunk,
+    encode_span,
+    span_costs,
     spans,
 )
 from cartpole_ftc.service.errors import body_errors
@@ -53,9 +54,12 @@ async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Se
     async with AsyncExitStack() as stack:
         job = await stack.enter_async_context(pool.job(client, bulk=True))
         costs: list[RunCost] = []
-        for start in range(0, batch.count, PLAN_RUNS):
-            costs += await job.call(plan, batch, start, start + PLAN_RUNS)
-        await job.call(check, batch, costs, limits)
+        try:
+            for start in range(0, batch.count, PLAN_RUNS):
+                costs += await job.call(span_costs, batch, start, start + PLAN_RUNS)
+            check_cost(batch, costs, limits)  # a sum over the costs: ~1 ms for 10,000 runs
+        except ValidationError as error:
+            raise RequestValidationError(body_errors(error)) from None
         evaluate = partial(encode_span, batch)
         # With trajectories a chunk is bounded by its samples too: encoding them to JSON
         # costs more than running them, and holds the interpreter while it does.
@@ -90,29 +94,3 @@ class _StreamedBatch(StreamingResponse):
             await super().__call__(scope, receive, send)
         finally:
             await self._job.aclose()
-
-
-def plan(batch: BatchRequest, start: int, stop: int) -> list[RunCost]:
-    """The costs of the runs of index ``start`` to ``stop``, validated; errors are located
-    under ``body``."""
-    try:
-        return costs_of(batch.expand(start, stop))
-    except ValidationError as error:
-        raise RequestValidationError(body_errors(error)) from None
-
-
-def check(batch: BatchRequest, costs: list[RunCost], limits: Settings) -> None:
-    """The batch's cost checked against the limits; errors are located under ``body``."""
-    try:
-        check_cost(batch, costs, limits)
-    except ValidationError as error:
-        raise RequestValidationError(body_errors(error)) from None
-
-
-def encode_span(batch: BatchRequest, span: range) -> str:
-    """Run the batch's runs of index ``span`` (validated again: :func:`plan` kept only their
-    costs) and encode their summaries as the JSON items of BatchResult's ``runs`` (NaN
-    cannot occur: the core's numbers are finite)."""
-    chunk = batch.expand(span.start, span.stop)
-    summaries = evaluate_chunk(chunk, **batch.run_options)
-    return ",".join(summary.model_dump_json() for summary in summaries)

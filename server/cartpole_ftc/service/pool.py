@@ -17,15 +17,16 @@ Two limits, both per client, so a full queue refuses only the client that filled
   calls at a time.
 
 *Bulk* work (a batch's chunks, a job's: work nobody watches run by run) has lanes of its
-own when ``nice`` is set: ``workers`` more threads, ``nice`` steps nicer (Linux), serving
-bulk calls only, by the same rules. When the cores are short, the event loop (health, the
-relay, the answers' bytes), the page's frames and the calls someone is waiting for (a
-simulate, a stream's run, a tab's run) go first, and bulk work takes what is left; when
-they are idle, bulk work has them all. The price, measured under the classroom load (see
-the README's Classroom section): the tabs kept 24 poses/s with ``nice`` 10 and not with 0,
-but health's p99 was 611 ms against 176 ms. The event loop shares this process's GIL with
-the bulk threads, and a niced holder is slower to hand it back; which of their Python parts
-matters is not pinned down (moving the batches' validation to the other lane did not help).
+own when the pool is given a ``bulk`` runner (the app gives it a
+:class:`~cartpole_ftc.service.bulk_process.BulkProcess`): ``workers`` more threads, serving
+bulk calls only, by the same rules, each handing its call to the runner and waiting for it.
+The runner's child process has an interpreter lock of its own and a lower priority, so the
+Python half of bulk work (validating runs, encoding answers) neither holds this process's
+lock (the event loop's: health, the relay, every answer) nor takes the cores from the page's
+frames and the calls someone is waiting for (a simulate, a stream's run, a tab's run). Under
+the classroom load (see the README's Classroom section) health's p99 fell from 256 ms, with
+bulk work on nicer threads of this process, to 49–61 ms. When the cores are idle, bulk work
+has them all.
 
 Both are :class:`PoolFullError`, answered 503 with ``Retry-After``. At shutdown the calls
 still waiting fail with :class:`PoolClosedError` (also 503); running calls finish.
@@ -38,15 +39,13 @@ started is dropped from its queue when its future is cancelled.
 from __future__ import annotations
 
 import asyncio
-import os
-import sys
 import threading
 from collections import deque
 from collections.abc import AsyncIterator, Callable, Iterable
 from concurrent.futures import Future
 from contextlib import asynccontextmanager, suppress
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import Any, Protocol, TypeVar
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -93,6 +92,14 @@ class PoolClosedError(PoolFullError):
 
     def __init__(self, retry_after: int) -> None:
         super().__init__(f"the server is shutting down; retry after {retry_after} s", retry_after)
+
+
+class BulkRunner(Protocol):
+    """Where the bulk lanes' calls run (a :class:`~.bulk_process.BulkProcess`)."""
+
+    def run(self, fn: Callable[..., T], args: tuple[Any, ...]) -> T: ...
+
+    def close(self) -> None: ...
 
 
 @dataclass(eq=False)
@@ -144,8 +151,8 @@ class _Lane:
 
 
 class FairPool:
-    """``workers`` threads serving per-client queues round-robin (and, with ``nice``,
-    ``workers`` nicer threads serving the bulk calls)."""
+    """``workers`` threads serving per-client queues round-robin (and, with ``bulk``,
+    ``workers`` more threads handing the bulk calls to it)."""
 
     def __init__(
         self,
@@ -153,10 +160,10 @@ class FairPool:
         client_queue: int = 32,
         client_jobs: int = 10,
         retry_after: int = 1,
-        nice: int = 0,
+        bulk: BulkRunner | None = None,
     ) -> None:
         self.workers = workers
-        self.nice = nice
+        self.bulk = bulk
         self.client_queue = client_queue
         self.client_jobs = client_jobs
         self.retry_after = retry_after
@@ -164,18 +171,21 @@ class FairPool:
         self._ready = threading.Condition()
         self._closed = False
         watched = _Lane()
-        self._lanes = {False: watched, True: _Lane() if nice > 0 else watched}
+        self._lanes = {False: watched, True: _Lane() if bulk is not None else watched}
         self._threads = [
             threading.Thread(
-                target=self._work, args=(watched, 0), name=f"cartpole-ftc-worker-{i}", daemon=True
+                target=self._work,
+                args=(watched, _here),
+                name=f"cartpole-ftc-worker-{i}",
+                daemon=True,
             )
             for i in range(workers)
         ]
-        if nice > 0:
+        if bulk is not None:
             self._threads += [
                 threading.Thread(
                     target=self._work,
-                    args=(self._lanes[True], nice),
+                    args=(self._lanes[True], bulk.run),
                     name=f"cartpole-ftc-worker-bulk-{i}",
                     daemon=True,
                 )
@@ -246,6 +256,8 @@ class FairPool:
         for thread in self._threads:
             if thread is not threading.current_thread():
                 thread.join()
+        if self.bulk is not None:
+            self.bulk.close()
 
     def _enqueue(
         self, client: str, fn: Callable[..., T], args: tuple[Any, ...], limited: bool, bulk: bool
@@ -283,11 +295,10 @@ class FairPool:
                 if call.future.set_running_or_notify_cancel():
                     return call
 
-    def _work(self, lane: _Lane, nice: int) -> None:
-        lower_priority(nice)
+    def _work(self, lane: _Lane, run: Callable[[Callable[..., Any], tuple[Any, ...]], Any]) -> None:
         while (call := self._next(lane)) is not None:
             try:
-                result = call.fn(*call.args)
+                result = run(call.fn, call.args)
             except BaseException as error:
                 call.future.set_exception(error)
             else:
@@ -295,14 +306,8 @@ class FairPool:
             del call  # drop the result's reference before waiting for the next call
 
 
-def lower_priority(nice: int) -> None:
-    """Make the calling thread ``nice`` steps nicer (lower priority); Linux only, where a
-    thread has a niceness of its own (elsewhere the call would touch the whole process)."""
-    if nice <= 0 or not sys.platform.startswith("linux"):
-        return
-    thread = threading.get_native_id()
-    with suppress(OSError):  # never refused for a lower priority, but do not fail a worker
-        os.setpriority(os.PRIO_PROCESS, thread, os.getpriority(os.PRIO_PROCESS, thread) + nice)
+def _here(fn: Callable[..., T], args: tuple[Any, ...]) -> T:
+    return fn(*args)
 
 
 class Job:

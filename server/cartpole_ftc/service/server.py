@@ -16,7 +16,7 @@ import uvicorn
 from fastapi import FastAPI
 from uvicorn import Config
 
-from cartpole_ftc.results import simulate
+from cartpole_ftc.results import warm_up
 from cartpole_ftc.service.app import create_app
 from cartpole_ftc.settings import Settings, get_settings
 
@@ -63,25 +63,26 @@ def uvicorn_config(app: FastAPI, settings: Settings, host: str, port: int, **ext
 
 
 class Server(uvicorn.Server):
-    """uvicorn's server, which at shutdown first answers the work still waiting 503.
+    """uvicorn's server, which starts the pool's bulk process with the app (so that the
+    first batch does not wait a second or two for it), and at shutdown first answers the
+    work still waiting 503.
 
     uvicorn stops accepting connections, then waits for the open requests (at most
     ``timeout_graceful_shutdown`` s) before the app's lifespan ends; closing the pool first
     lets those requests end at once with 503 + Retry-After instead of being cut off.
     """
 
+    async def startup(self, sockets: Any = None) -> None:
+        await super().startup(sockets)  # the app's lifespan, which makes the pool, comes first
+        pool = getattr(self.config.app.state, "pool", None)
+        if pool is not None and pool.bulk is not None:
+            threading.Thread(target=pool.bulk.start, name="bulk-start", daemon=True).start()
+
     async def shutdown(self, sockets: Any = None) -> None:
         pool = getattr(self.config.app.state, "pool", None)
         if pool is not None:
             await asyncio.to_thread(pool.shutdown)  # running calls end within a chunk
         await super().shutdown(sockets)
-
-
-def warm_up() -> None:
-    """Load the compiled loop (from numba's cache, or compile it once) before the first
-    request, so that it is as fast as every later one."""
-    for kind in ("api", "lqr", "none"):
-        simulate({"controller": {"kind": kind}, "duration": 0.01})
 
 
 def freeze_startup_heap() -> None:

@@ -22,9 +22,8 @@ from contextlib import asynccontextmanager
 import viser
 from fastapi import FastAPI
 
-from cartpole_ftc.results import resolve
+from cartpole_ftc.results import warm_up
 from cartpole_ftc.service.background import JobService
-from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.address import css_width, from_cookie
 from cartpole_ftc.viewer.capacity import Capacity
 from cartpole_ftc.viewer.events import LANES, close_lane
@@ -159,11 +158,6 @@ def start_viser() -> viser.ViserServer:
     server.initial_camera.position, server.initial_camera.look_at = DESKTOP_CAMERA
     server.initial_camera.up = (0.0, 0.0, 1.0)
     return server
-
-
-def warm_up() -> None:
-    """Load the compiled core once, so that the first Run starts at once."""
-    run(resolve({"duration": 0.01}))
 
 
 @asynccontextmanager

@@ -18,7 +18,10 @@ async def serve_page() -> None:
     """A page process: the app's lifespan (pool, jobs, viser, tabs) until stdin closes."""
     from cartpole_ftc.service.app import create_app
 
-    app = create_app()
+    # A page's bulk work is its tabs' maps and tunings: their chunks share this process's
+    # workers in turn with the tabs' runs, rather than start a bulk process (~150 MB) for
+    # each page process.
+    app = create_app(bulk_process=False)
     async with app.router.lifespan_context(app):
         print(f"{PORT_PREFIX}{app.state.viser.get_port()}", flush=True)
         # Nobody reads the pipe from now on: anything printed later must not fill it.

@@ -110,6 +110,14 @@ async def _wait_up(port: int, process: subprocess.Popen, timeout: float = 120.0)
     raise RuntimeError("the server did not start")
 
 
+def running(pid: int) -> bool:
+    """Whether process ``pid`` exists and has not ended (a zombie has: it waits only for its
+    parent to read its exit status)."""
+    with contextlib.suppress(OSError, IndexError):
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    return False
+
+
 def process_tree(pid: int) -> list[int]:
     """``pid`` and all its descendants (from /proc)."""
     children: dict[int, list[int]] = {}

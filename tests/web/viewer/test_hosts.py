@@ -7,7 +7,13 @@ import time
 
 from cartpole_ftc.viewer.hosts import PageHost, PageHosts
 from cartpole_ftc.viewer.tabclient import Tab
-from cartpole_ftc.viewer.tabsbench import cpu_seconds, free_port, process_tree, server_process
+from cartpole_ftc.viewer.tabsbench import (
+    cpu_seconds,
+    free_port,
+    process_tree,
+    running,
+    server_process,
+)
 
 
 def test_a_new_tab_goes_to_the_process_with_the_fewest_tabs():
@@ -28,12 +34,17 @@ async def play(port: int, count: int, seconds: float) -> list[Tab]:
     return tabs
 
 
+def command_line(pid: int) -> str:
+    with open(f"/proc/{pid}/cmdline", "rb") as cmdline:
+        return cmdline.read().replace(b"\0", b" ").decode()
+
+
 def test_two_page_processes_draw_the_tabs_of_one_port_and_end_with_the_server():
     port = free_port()
     with server_process(port, {"CARTPOLE_FTC_PAGE_PROCESSES": "2"}) as server:
-        tree = process_tree(server.pid)
-        pages = [pid for pid in tree if pid != server.pid]
-        assert len(pages) == 2
+        children = [pid for pid in process_tree(server.pid) if pid != server.pid]
+        pages = [pid for pid in children if "cartpole_ftc.viewer.page_process" in command_line(pid)]
+        assert len(pages) == 2  # the others: the bulk process, multiprocessing's tracker
         before = [cpu_seconds(pid) for pid in pages]
         started = time.perf_counter()
         tabs = asyncio.run(play(port, 4, 2.0))
@@ -41,4 +52,4 @@ def test_two_page_processes_draw_the_tabs_of_one_port_and_end_with_the_server():
         spent = [cpu_seconds(pid) - was for pid, was in zip(pages, before, strict=True)]
         assert all(seconds > 0.2 for seconds in spent), spent  # both processes drew tabs
     time.sleep(1.0)
-    assert not [pid for pid in pages if pid in process_tree(1)]  # none outlives the server
+    assert not [pid for pid in children if running(pid)]  # none outlives the server

@@ -1,0 +1,145 @@
+"""The bulk process: a child of the server that runs the pool's bulk calls.
+
+A batch's runs are validated and its answer encoded in Python, which holds the interpreter
+lock while it runs. On the server's own interpreter that lock is the event loop's too: under
+the classroom load, ten maximal batches kept it busy enough that health waited 256 ms
+(p99) with the machine's cores not all in use. Here they run in one child process with an
+interpreter of its own, ``nice`` steps nicer than the server, on one thread per call the
+pool's bulk lanes send at a time (the compiled loop releases the lock, so these still run in
+parallel). One process, not one per thread: each costs about 125 MB.
+
+The child is a :class:`multiprocessing.managers.BaseManager` server: each calling thread
+speaks to it on a connection of its own, served by a thread of its own. Calls and their
+results travel pickled, so a bulk call is a module-level function (or a ``partial`` of one)
+of picklable arguments, as for the Dask executor; an exception raised in the child is raised
+again in the caller. The child starts with the first call (about a second, loading the
+compiled loop; ``serve`` starts it with the server instead), ends with
+:meth:`BulkProcess.close` or with its parent, however the parent ends, and is started again if
+it was lost.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import threading
+import traceback
+from collections.abc import Callable
+from contextlib import suppress
+from multiprocessing.managers import BaseManager
+from typing import Any, TypeVar
+
+from cartpole_ftc.service.pool import PoolFullError
+
+T = TypeVar("T")
+
+RETRY_AFTER = 1  # s: the next call starts another child
+
+
+class BulkProcessLostError(PoolFullError):
+    """The bulk process ended during a call (killed, out of memory), or is closed: 503."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(f"{message}; retry after {RETRY_AFTER} s", RETRY_AFTER)
+
+
+class _Runner:
+    """Lives in the child: runs what it is sent, and returns its exception rather than
+    raising it, so that the caller tells the call's errors from a lost connection."""
+
+    def run(self, fn: Callable[..., T], args: tuple[Any, ...]) -> tuple[bool, Any]:
+        try:
+            return True, fn(*args)
+        except Exception as error:
+            error.add_note(f"raised in the bulk process:\n{traceback.format_exc()}")
+            return False, error
+
+
+class _Manager(BaseManager):
+    pass
+
+
+_Manager.register("Runner", _Runner)
+
+
+class BulkProcess:
+    """One child process running calls on a thread per caller, ``nice`` steps nicer than
+    the server (where the system has niceness)."""
+
+    def __init__(self, nice: int = 0) -> None:
+        self.nice = nice
+        self._lock = threading.Lock()
+        self._manager: _Manager | None = None
+        self._runner: Any = None
+        self._closed = False
+
+    def run(self, fn: Callable[..., T], args: tuple[Any, ...]) -> T:
+        """``fn(*args)`` in the child (started if need be); BulkProcessLostError if the child
+        ends meanwhile."""
+        manager, runner = self._started()
+        try:
+            done, value = runner.run(fn, args)
+        except (EOFError, OSError) as error:  # the connection broke: the child has ended
+            self._forget(manager)
+            raise BulkProcessLostError("the bulk process ended during the call") from error
+        if not done:
+            raise value
+        return value
+
+    def start(self) -> None:
+        """Start the child now rather than with the first call (about a second)."""
+        with suppress(BulkProcessLostError):  # closed meanwhile: nothing to start
+            self._started()
+
+    @property
+    def pid(self) -> int | None:
+        """The child's process id, if it is running."""
+        with self._lock:
+            process = getattr(self._manager, "_process", None)
+            return process.pid if process is not None else None
+
+    def close(self) -> None:
+        """End the child (calls still running in it are cut off); later calls fail."""
+        with self._lock:
+            self._closed = True
+            manager, self._manager, self._runner = self._manager, None, None
+        if manager is not None:
+            manager.shutdown()
+
+    def _started(self) -> tuple[_Manager, Any]:
+        with self._lock:
+            if self._closed:
+                raise BulkProcessLostError("the bulk process is closed")
+            if self._manager is None:
+                # spawn: a fresh interpreter; forking a process with threads is unsafe.
+                manager = _Manager(ctx=multiprocessing.get_context("spawn"))
+                manager.start(_prepare_child, (self.nice,))
+                self._manager, self._runner = manager, manager.Runner()
+            return self._manager, self._runner
+
+    def _forget(self, manager: _Manager) -> None:
+        with self._lock:
+            if self._manager is not manager:
+                return  # another caller has already started a new one
+            self._manager, self._runner = None, None
+        with suppress(Exception):  # it is gone already
+            manager.shutdown()
+
+
+def _prepare_child(nice: int) -> None:
+    """In the child, before it serves: lower its priority, end with the parent, and load the
+    compiled loop so that the first call is as fast as the next."""
+    if nice > 0 and hasattr(os, "nice"):
+        with suppress(OSError):
+            os.nice(nice)
+    parent = multiprocessing.parent_process()
+    if parent is not None:
+        threading.Thread(target=_end_with, args=(parent,), daemon=True).start()
+    from cartpole_ftc.results import warm_up
+
+    warm_up()
+
+
+def _end_with(parent: Any) -> None:
+    parent.join()  # returns when the parent has ended, even by SIGKILL (its pipe closes)
+    os._exit(0)
