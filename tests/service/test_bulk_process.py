@@ -71,6 +71,13 @@ def test_a_lost_child_fails_its_call_and_the_next_starts_another(bulk: BulkProce
     assert not running(first)
 
 
+def test_a_child_lost_while_idle_is_replaced_before_the_next_call(bulk: BulkProcess) -> None:
+    first = bulk.run(os.getpid, ())
+    os.kill(first, signal.SIGKILL)
+    wait_until(lambda: not bulk.alive, 5)  # all its threads gone: a zombie may still have some
+    assert bulk.run(os.getpid, ()) not in (first, None)  # not a 503 for a call never sent
+
+
 def test_a_closed_bulk_process_refuses_calls() -> None:
     bulk = BulkProcess()
     child = bulk.run(os.getpid, ())

@@ -6,7 +6,8 @@ the classroom load, ten maximal batches kept it busy enough that health waited 2
 (p99) with the machine's cores not all in use. Here they run in one child process with an
 interpreter of its own, ``nice`` steps nicer than the server, on one thread per call the
 pool's bulk lanes send at a time (the compiled loop releases the lock, so these still run in
-parallel). One process, not one per thread: each costs about 125 MB.
+parallel). One process, not one per thread: each costs about 200 MB (RSS; 125 MB of it its
+own). With it, ``spawn`` starts multiprocessing's resource tracker, a process of 13 MB.
 
 The child is a :class:`multiprocessing.managers.BaseManager` server: each calling thread
 speaks to it on a connection of its own, served by a thread of its own. Calls and their
@@ -15,7 +16,8 @@ of picklable arguments, as for the Dask executor; an exception raised in the chi
 again in the caller. The child starts with the first call (about a second, loading the
 compiled loop; ``serve`` starts it with the server instead), ends with
 :meth:`BulkProcess.close` or with its parent, however the parent ends, and is started again if
-it was lost.
+it was lost (a call under way when it ends is answered 503). ``_manager._process`` is
+BaseManager's own child process; the standard library gives no public name for it.
 """
 
 from __future__ import annotations
@@ -76,11 +78,13 @@ class BulkProcess:
     def run(self, fn: Callable[..., T], args: tuple[Any, ...]) -> T:
         """``fn(*args)`` in the child (started if need be); BulkProcessLostError if the child
         ends meanwhile."""
-        manager, runner = self._started()
+        manager = None
         try:
+            manager, runner = self._started()
             done, value = runner.run(fn, args)
         except (EOFError, OSError) as error:  # the connection broke: the child has ended
-            self._forget(manager)
+            if manager is not None:
+                self._forget(manager)
             raise BulkProcessLostError("the bulk process ended during the call") from error
         if not done:
             raise value
@@ -92,11 +96,16 @@ class BulkProcess:
             self._started()
 
     @property
+    def alive(self) -> bool:
+        """Whether the child is running (False too once it has ended, until replaced)."""
+        with self._lock:
+            return self._manager is not None and self._manager._process.is_alive()
+
+    @property
     def pid(self) -> int | None:
         """The child's process id, if it is running."""
         with self._lock:
-            process = getattr(self._manager, "_process", None)
-            return process.pid if process is not None else None
+            return None if self._manager is None else self._manager._process.pid
 
     def close(self) -> None:
         """End the child (calls still running in it are cut off); later calls fail."""
@@ -110,6 +119,9 @@ class BulkProcess:
         with self._lock:
             if self._closed:
                 raise BulkProcessLostError("the bulk process is closed")
+            if self._manager is not None and not self._manager._process.is_alive():
+                self._end(self._manager)  # lost while idle: replaced before a call fails
+                self._manager = self._runner = None
             if self._manager is None:
                 # spawn: a fresh interpreter; forking a process with threads is unsafe.
                 manager = _Manager(ctx=multiprocessing.get_context("spawn"))
@@ -122,7 +134,11 @@ class BulkProcess:
             if self._manager is not manager:
                 return  # another caller has already started a new one
             self._manager, self._runner = None, None
-        with suppress(Exception):  # it is gone already
+        self._end(manager)
+
+    @staticmethod
+    def _end(manager: _Manager) -> None:
+        with suppress(Exception):  # it may be gone already
             manager.shutdown()
 
 

@@ -19,7 +19,7 @@ async def serve_page() -> None:
     from cartpole_ftc.service.app import create_app
 
     # A page's bulk work is its tabs' maps and tunings: their chunks share this process's
-    # workers in turn with the tabs' runs, rather than start a bulk process (~150 MB) for
+    # workers in turn with the tabs' runs, rather than start a bulk process (~200 MB) for
     # each page process.
     app = create_app(bulk_process=False)
     async with app.router.lifespan_context(app):
