@@ -176,8 +176,7 @@ class BatchRequest(Strict):
 
     def _resolved_base(self) -> dict[str, Any]:
         """The base, resolved (errors located under ``base``), kept: a batch run a slice at
-        a time resolves it once, not once a slice (a copy sent to another process, as each
-        call to the bulk process sends one, resolves it once a copy)."""
+        a time resolves it once, not once a slice (in each process it is sent to)."""
         if _BASE_PRESET not in self._starts:
             self._starts[_BASE_PRESET] = _validated(self.base, ("base",)).model_dump()
         return self._starts[_BASE_PRESET]

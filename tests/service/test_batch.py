@@ -187,6 +187,8 @@ async def test_a_client_that_leaves_cancels_its_batch() -> None:
     body = json.dumps({"base": {"duration": 40.0}, "grid": {"initial_state.x": [0.5] * 10_000}})
     app = make_app()
     with live_server(app) as address:
+        # Started with the server: a call waiting for it to start could not be cancelled.
+        await asyncio.to_thread(wait_until, lambda: app.state.pool.bulk.alive, 30, 0.05)
         host, port = address.rsplit(":", 1)
         reader, writer = await asyncio.open_connection(host, int(port))
         writer.write(

@@ -13,7 +13,12 @@ import time
 
 import pytest
 
-from cartpole_ftc.service.bulk_process import BulkProcess, BulkProcessLostError
+from cartpole_ftc.service.bulk_process import (
+    BulkProcess,
+    BulkProcessLostError,
+    Packed,
+    call_packed,
+)
 from cartpole_ftc.viewer.tabsbench import running
 
 from .support import wait_until
@@ -24,6 +29,12 @@ def stamped_nap(seconds: float) -> tuple[int, float, float]:
     start = time.time()
     time.sleep(seconds)
     return os.getpid(), start, time.time()
+
+
+def marked(items: list) -> int:
+    """Mark the list the call was given, and say how long it has grown."""
+    items.append(None)
+    return len(items)
 
 
 @pytest.fixture
@@ -41,6 +52,19 @@ def test_a_call_runs_in_a_child_and_its_exception_is_raised_here(bulk: BulkProce
     with pytest.raises(FileNotFoundError):  # the call's own OSError, not a lost process
         bulk.run(open, ("/nonexistent/file",))
     assert bulk.run(divmod, (9, 4)) == (2, 1)  # the same child serves on
+
+
+def test_a_packed_argument_is_unpickled_once_in_the_child_not_once_a_call(
+    bulk: BulkProcess,
+) -> None:
+    packed = Packed(list(range(100_000)))  # as a batch is, sent with each of its chunks
+    assert [bulk.run(call_packed, (marked, packed)) for _ in range(3)] == [
+        100_001,
+        100_002,
+        100_003,
+    ]  # one object in the child, marked by each call; a copy a call would give 100_001
+    assert call_packed(marked, packed) == 100_001  # here it is the object itself
+    assert len(packed.value) == 100_001
 
 
 def test_calls_from_two_threads_run_at_once_in_one_child(bulk: BulkProcess) -> None:

@@ -37,6 +37,7 @@ from cartpole_ftc.batch import (
     span_costs,
     spans,
 )
+from cartpole_ftc.service.bulk_process import Packed, call_packed
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.pool import FairPool
 from cartpole_ftc.settings import Settings
@@ -54,13 +55,14 @@ async def run_batch(batch: BatchRequest, pool: FairPool, client: str, limits: Se
     async with AsyncExitStack() as stack:
         job = await stack.enter_async_context(pool.job(client, bulk=True))
         costs: list[RunCost] = []
+        packed = Packed(batch)  # sent to the bulk process with every call
         try:
             for start in range(0, batch.count, PLAN_RUNS):
-                costs += await job.call(span_costs, batch, start, start + PLAN_RUNS)
+                costs += await job.call(call_packed, span_costs, packed, start, start + PLAN_RUNS)
             check_cost(batch, costs, limits)  # a sum over the costs: ~1 ms for 10,000 runs
         except ValidationError as error:
             raise RequestValidationError(body_errors(error)) from None
-        evaluate = partial(encode_span, batch)
+        evaluate = partial(call_packed, encode_span, packed)
         # With trajectories a chunk is bounded by its samples too: encoding them to JSON
         # costs more than running them, and holds the interpreter while it does.
         limit = CHUNK_SAMPLES if batch.include_trajectories else None
