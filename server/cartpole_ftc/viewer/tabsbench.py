@@ -110,11 +110,17 @@ async def _wait_up(port: int, process: subprocess.Popen, timeout: float = 120.0)
     raise RuntimeError("the server did not start")
 
 
+def stat_fields(pid: int) -> list[str]:
+    """The fields of /proc/``pid``/stat after the command's name (which may hold spaces and
+    parentheses): state, parent, …; OSError if there is no such process."""
+    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+
+
 def running(pid: int) -> bool:
     """Whether process ``pid`` exists and has not ended (a zombie has: it waits only for its
     parent to read its exit status)."""
     with contextlib.suppress(OSError, IndexError):
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+        return stat_fields(pid)[0] != "Z"
     return False
 
 
@@ -124,8 +130,8 @@ def process_tree(pid: int) -> list[int]:
     for entry in Path("/proc").iterdir():
         if entry.name.isdigit():
             with contextlib.suppress(OSError, IndexError, ValueError):
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-                children.setdefault(int(fields[1]), []).append(int(entry.name))
+                parent = int(stat_fields(int(entry.name))[1])
+                children.setdefault(parent, []).append(int(entry.name))
     found, todo = [], [pid]
     while todo:
         current = todo.pop()
@@ -139,7 +145,7 @@ def cpu_seconds(pid: int) -> float:
     total = 0
     for each in process_tree(pid):
         with contextlib.suppress(OSError, IndexError):
-            fields = Path(f"/proc/{each}/stat").read_text().rsplit(")", 1)[1].split()
+            fields = stat_fields(each)
             total += int(fields[11]) + int(fields[12])
     return total / CLOCK_TICKS
 
