@@ -16,6 +16,7 @@ from scipy.linalg import solve_continuous_are
 from cartpole_ftc.plant import accelerations
 
 _STEP = 1e-6  # central-difference step; the error is O(step²)
+NO_GAIN = "no LQR gain stabilises this model"
 
 
 def linearise(M: float, m: float, l: float, g: float) -> tuple[np.ndarray, np.ndarray]:
@@ -48,13 +49,16 @@ def lqr_gain(M: float, m: float, l: float, g: float, q: list[float], r: float) -
 @lru_cache(maxsize=256)
 def _gain(M: float, m: float, l: float, g: float, q: tuple[float, ...], r: float) -> np.ndarray:
     A, B = linearise(M, m, l, g)
-    P = solve_continuous_are(A, B, np.diag(q), np.array([[r]]))
+    try:
+        P = solve_continuous_are(A, B, np.diag(q), np.array([[r]]))
+    except LinAlgError as error:
+        raise LinAlgError(f"{NO_GAIN}: the Riccati equation has no solution ({error})") from None
     gain = (B.T @ P).ravel() / r
-    # scipy (from 1.17) may return a P for a model that is not stabilisable (gravity 0)
-    # instead of raising: the closed loop itself tells whether the gain stabilises.
+    # For a model that is not stabilisable (gravity 0) scipy 1.17 raises or returns a P,
+    # depending on the LAPACK build: the closed loop itself tells whether the gain stabilises.
     poles = np.linalg.eigvals(A - B @ gain[np.newaxis, :])
     if not np.all(poles.real < 0):
         raise LinAlgError(
-            f"the closed loop has poles {np.round(poles, 6)} not in the left half-plane"
+            f"{NO_GAIN}: the closed loop has poles {np.round(poles, 6)} not in the left half-plane"
         )
     return gain

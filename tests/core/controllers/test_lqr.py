@@ -34,7 +34,7 @@ def test_gain_agrees_with_python_control_and_is_stabilising():
 def test_a_model_that_cannot_be_stabilised_has_no_gain():
     # Without gravity the pole's angle and the cart's position move together (θ̈ = −ẍ/l):
     # two modes stay at 0 whatever the force, and no gain stabilises the model.
-    with pytest.raises(LinAlgError, match="not in the left half-plane"):
+    with pytest.raises(LinAlgError, match="no LQR gain stabilises this model"):
         lqr_gain(M, m, l, 0.0, [1.0, 1.0, 10.0, 1.0], 0.01)
 
 
