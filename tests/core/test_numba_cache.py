@@ -53,6 +53,7 @@ def test_the_loaded_package_caches_outside_its_folder():
 
 
 @pytest.mark.timeout(240)
+@pytest.mark.slow  # builds and installs the package into a fresh environment
 def test_an_installed_package_never_writes_into_its_folder(tmp_path, cli_server):
     """A non-editable install into a fresh venv (reusing this venv's dependencies, offline):
     a simulation and a server start leave its folder exactly as pip wrote it."""

@@ -20,9 +20,13 @@ from cartpole_ftc.settings import Settings
 ADDRESS = "127.0.0.1"  # the client address httpx's in-process transport reports
 
 
-def make_app(**limits: Any) -> FastAPI:
-    """The API alone (no 3D page), with settings overridden by ``limits``."""
-    return create_app(Settings(**limits), viewer=False)
+def make_app(*, bulk_process: bool = False, **limits: Any) -> FastAPI:
+    """The API alone (no 3D page), with settings overridden by ``limits``.
+
+    Bulk work runs on the pool's workers in this process unless ``bulk_process``: a child
+    process takes about a second to start and to end, which only the tests of what it does
+    (its memory, its interpreter lock, its life) should pay."""
+    return create_app(Settings(**limits), viewer=False, bulk_process=bulk_process)
 
 
 @asynccontextmanager

@@ -166,10 +166,10 @@ async def test_the_server_process_holds_no_validated_requests_during_a_batch() -
         while not running.wait(0.05):
             counts.append(held())
 
-    body = {"base": {"duration": 0.5}, "grid": {"initial_state.x": [0.01] * 10_000}}
+    body = {"base": {"duration": 0.5}, "grid": {"initial_state.x": [0.01] * 3_000}}
     before = held()  # what earlier tests left
     counter = threading.Thread(target=count_while_running)
-    async with api_client(make_app()) as client:
+    async with api_client(make_app(bulk_process=True)) as client:
         counter.start()
         try:
             response = await client.post("/api/batch", json=body)
@@ -177,15 +177,15 @@ async def test_the_server_process_holds_no_validated_requests_during_a_batch() -
             running.set()
             counter.join()
     assert response.status_code == 200
-    assert response.json()["count"] == 10_000
-    assert len(counts) >= 5  # counted all along the batch (about 4 s on 2 cores)
-    assert max(counts) - before <= 0  # validated and held here: 10,000
+    assert response.json()["count"] == 3_000
+    assert len(counts) >= 5  # counted all along the batch (about 1 s on 2 cores)
+    assert max(counts) - before <= 0  # validated and held here: 3,000
 
 
 async def test_a_client_that_leaves_cancels_its_batch() -> None:
     # A minute of both cores, asked for and abandoned half a second later.
     body = json.dumps({"base": {"duration": 40.0}, "grid": {"initial_state.x": [0.5] * 10_000}})
-    app = make_app()
+    app = make_app(bulk_process=True)
     with live_server(app) as address:
         # Started with the server: a call waiting for it to start could not be cancelled.
         await asyncio.to_thread(wait_until, lambda: app.state.pool.bulk.alive, 30, 0.05)

@@ -59,6 +59,7 @@ async def stream_one(address: str, request: dict[str, Any]) -> tuple[list[dict],
         return received, time.perf_counter() - start
 
 
+@pytest.mark.slow  # a class of streams played at speed 1 for 10 s
 @pytest.mark.usefixtures("frozen")
 async def test_50_streams_at_speed_1_deliver_every_frame_in_order() -> None:
     expected_t = simulate(STREAM_REQUEST).trajectory.t

@@ -115,7 +115,7 @@ def test_work_still_waiting_at_shutdown_is_answered_503_with_retry_after() -> No
 
 def test_the_server_starts_the_bulk_process_with_itself_and_ends_it_with_itself() -> None:
     # Started with the server, not with the first batch, which would wait a second for it.
-    app = make_app()
+    app = make_app(bulk_process=True)
     with live_server(app):
         bulk = app.state.pool.bulk
         wait_until(lambda: bulk.pid is not None, timeout=30, poll=0.05)

@@ -9,6 +9,7 @@ import time
 import pytest
 
 distributed = pytest.importorskip("distributed")
+pytestmark = pytest.mark.slow  # a cluster of worker processes: seconds to start and to stop
 
 from cartpole_ftc.analysis.map import MapSpec, run_map  # noqa: E402
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec, run_montecarlo  # noqa: E402
