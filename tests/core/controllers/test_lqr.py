@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import control
 import numpy as np
 import pytest
 from numpy.linalg import LinAlgError
@@ -23,6 +22,7 @@ def test_linearisation_matches_the_textbook_matrices():
 
 
 def test_gain_agrees_with_python_control_and_is_stabilising():
+    import control  # here, not at collection: it takes seconds to import
     q, r = [1.0, 1.0, 10.0, 1.0], 0.01
     A, B = linearise(M, m, l, g)
     K_reference, _, _ = control.lqr(A, B, np.diag(q), r)
