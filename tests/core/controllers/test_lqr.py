@@ -23,6 +23,7 @@ def test_linearisation_matches_the_textbook_matrices():
 
 def test_gain_agrees_with_python_control_and_is_stabilising():
     import control  # here, not at collection: it takes seconds to import
+
     q, r = [1.0, 1.0, 10.0, 1.0], 0.01
     A, B = linearise(M, m, l, g)
     K_reference, _, _ = control.lqr(A, B, np.diag(q), r)
