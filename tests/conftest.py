@@ -7,6 +7,7 @@ import os
 import shutil
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -39,6 +40,16 @@ def cli_server(tmp_path: Path) -> Callable[..., AbstractContextManager[str]]:
     """Start ``<command> serve --port <free port>`` as a process, as a user would; a context
     manager yielding its URL once ``/api/health`` answers, stopping it on exit."""
     return lambda command, **kw: _cli_server(command, log=tmp_path / "serve.log", **kw)
+
+
+@pytest.fixture(scope="session")
+def docs_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """One ``cartpole-ftc serve``, as a user starts it, for every document's examples (the
+    README's and the guides'): started by the first test that asks, stopped at the end."""
+    command = [str(Path(sys.executable).parent / "cartpole-ftc")]
+    log = tmp_path_factory.mktemp("docs-server") / "serve.log"
+    with _cli_server(command, log=log) as url:
+        yield url
 
 
 @contextmanager

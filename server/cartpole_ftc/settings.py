@@ -126,8 +126,8 @@ class Settings(BaseSettings):
         0.5,
         gt=0,
         le=1,
-        description="share of one core the page's frames may take; past it the playing tabs' "
-        "frame rate drops evenly",
+        description="share of one core the page's frames may take, in each page process; past "
+        "it the playing tabs' frame rate drops evenly",
     )
     data_dir: Path | None = Field(
         None,

@@ -24,7 +24,7 @@ The runner's child process has an interpreter lock of its own and a lower priori
 Python half of bulk work (validating runs, encoding answers) neither holds this process's
 lock (the event loop's: health, the relay, every answer) nor takes the cores from the page's
 frames and the calls someone is waiting for (a simulate, a stream's run, a tab's run). Under
-the classroom load (see the README's Classroom section) health's p99 fell from 256 ms, with
+the classroom load (see web/docs/classroom.md) health's p99 fell from 256 ms, with
 bulk work on nicer threads of this process, to 49–61 ms. When the cores are idle, bulk work
 has them all.
 

@@ -1,0 +1,69 @@
+"""The guide to jobs and analyses (web/docs/jobs.md): its blocks run as written, and say true."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import pytest
+
+from tests.doc_examples import ROOT, Block, Context, Examples, json_values
+
+
+def run_check(block: Block, ctx: Context) -> None:
+    """The gain check's block, as written; the verdicts the text beside it quotes."""
+    assert ctx.sh(block.text).stdout.splitlines()[0] == "linear limit: unstable, 11.87 ± 25.99j"
+    default = ctx.sh("cartpole-ftc check --preset hand-tuned").stdout.splitlines()[0]
+    assert default == "linear limit: stable, slowest mode −0.12 ± 1.63j (τ = 8.3 s)"
+    tuned = ctx.sh("cartpole-ftc check --preset scenario-1").stdout.splitlines()[0]
+    assert tuned == "linear limit: stable, slowest mode −1.08 ± 2.69j (τ = 0.92 s)"
+
+
+def run_analyses(block: Block, ctx: Context) -> None:
+    """The map and Monte Carlo commands: what they print and the files they write."""
+    out = ctx.sh(block.text).stdout
+    assert "map of 441 cells (initial_state.x × initial_state.theta, 21 a row)" in out
+    assert re.search(r"success rate: [\d.]+ \(95 % Wilson interval [\d.]+–[\d.]+\)", out)
+    assert len((ctx.folder / "map.csv").read_text().splitlines()) == 442
+    assert json.loads((ctx.folder / "mc.json").read_text())["samples"] == 200
+
+
+def run_job_curl(block: Block, ctx: Context) -> None:
+    """POST /api/jobs answers with the job's id and where to follow it."""
+    (job,) = json_values(ctx.sh(block.text).stdout)
+    assert job["kind"] == "montecarlo" and job["status"] in ("queued", "running")
+    assert job["urls"]["self"] == f"/api/jobs/{job['id']}"
+
+
+TUNE = "cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0 --out tuned.json"
+JOB_CURL = (
+    "curl -s -X POST http://127.0.0.1:8000/api/jobs -H 'Content-Type: application/json' "
+    """-d '{"kind": "montecarlo","""
+)
+EXAMPLES = Examples(
+    ROOT / "web" / "docs" / "jobs.md",
+    runners={
+        "cartpole-ftc check --preset paper-gains": run_check,
+        "cartpole-ftc map --preset scenario-1 --set duration=20 \\": run_analyses,
+        JOB_CURL: run_job_curl,
+    },
+    not_runnable={
+        TUNE: (
+            "3,000 runs, tens of seconds: python -m tests.benchmarks.tuner measures it, and "
+            "tests/core/test_cli.py runs tune on a small budget"
+        ),
+        "dask scheduler                           # on one machine: tcp://HOST:8786": (
+            "needs a Dask cluster on the network; tests/core/executors/test_dask.py starts a "
+            "LocalCluster of worker processes instead"
+        ),
+    },
+)
+
+
+def test_every_block_is_run_or_listed_as_not_runnable():
+    EXAMPLES.assert_claimed()
+
+
+@pytest.mark.timeout(240)
+def test_every_runnable_block_runs_as_written_and_its_claims_hold(docs_server, tmp_path):
+    EXAMPLES.assert_run(docs_server, tmp_path)
