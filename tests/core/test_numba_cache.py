@@ -73,6 +73,7 @@ def test_an_installed_package_never_writes_into_its_folder(tmp_path, cli_server)
         response = httpx.post(f"{url}/api/simulate", json={"preset": "scenario-1"}, timeout=60)
         assert response.status_code == 200
         assert httpx.get(url, timeout=30).status_code == 200
+        assert httpx.get(f"{url}/guide/rest-api", timeout=30).status_code == 200  # shipped
 
     assert _files(package) == before
     assert list((home / ".cache" / "cartpole-ftc" / "numba").rglob("*.nbi"))

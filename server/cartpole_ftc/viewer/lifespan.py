@@ -43,6 +43,7 @@ FALLBACK_ORIGIN = "http://127.0.0.1:8000"
 TITLEBAR: viser.theme.TitlebarConfig = {
     "buttons": (
         {"text": "About the method", "icon": "Description", "href": "/about"},
+        {"text": "Guides", "icon": None, "href": "/guide/"},
         {"text": "REST API (/docs)", "icon": None, "href": "/docs"},
     ),
     "image": None,
