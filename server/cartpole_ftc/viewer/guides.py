@@ -45,7 +45,7 @@ PAGE = """<!doctype html>
 <main class="guide">
 {body}
 </main>
-<footer>{nav}</footer>
+<footer><nav>{nav}</nav></footer>
 </body>
 </html>
 """

@@ -4,7 +4,7 @@ and from one another."""
 
 from __future__ import annotations
 
-from .conftest import open_page
+from .conftest import PHONE, open_page
 from .test_security import violations, watched_page
 
 
@@ -43,5 +43,22 @@ def test_the_3d_page_and_the_about_page_lead_to_the_guides(browser, server_url):
         page.locator('nav a[href="/guide/"]').click()
         page.get_by_role("heading", name="Guides", exact=True).wait_for()
         assert watched.errors == []
+    finally:
+        context.close()
+
+
+def test_on_a_phone_wide_tables_and_code_scroll_inside_the_page_not_the_page(browser, server_url):
+    context = browser.new_context(viewport=PHONE)
+    try:
+        page = context.new_page()
+        page.goto(server_url + "/guide/classroom")
+        page.get_by_role("heading", name="Limits", exact=True).wait_for()
+        width = page.evaluate("() => document.documentElement.scrollWidth")
+        assert width <= PHONE["width"]
+        wide = page.evaluate(
+            "() => [...document.querySelectorAll('main table, main pre')]"
+            ".filter((e) => e.scrollWidth > e.clientWidth).length"
+        )
+        assert wide > 0  # the limits table and the logs are wider than a phone, and scroll
     finally:
         context.close()
