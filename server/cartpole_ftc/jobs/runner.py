@@ -9,10 +9,22 @@ progress (runs done and, for a search, its best answer so far) to the store ever
 :data:`BEAT` seconds and picks up cancels asked for by any process. A cancel sets the job's
 flag, and the executor stops within one chunk (~50 ms per worker). Closing the runner stops
 the running jobs and stores them as ``interrupted``.
+
+*Listeners* hear a job's changes without reading the store: :meth:`JobRunner.subscribe` (or
+``listener=`` at submit, which cannot miss a quick job's end) registers a function called
+with the job's :class:`~cartpole_ftc.jobs.store.JobRecord` when it starts running, at each
+heartbeat whose progress or best so far differs from the last one told (so at most
+1 / :data:`BEAT` times a second), and when it ends, which is always the last call. Calls come
+in that order, one at a time, on the runner's own threads (a driver's for the status, the
+heartbeat's for progress) and outside the runner's lock; a listener must therefore return at
+once, never wait: the page hands the record to the tab's event lane, a websocket to its event
+loop. A listener that raises is logged and unsubscribed; the job and the other listeners
+carry on.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import threading
 from collections.abc import Callable
@@ -24,13 +36,14 @@ from pydantic import BaseModel
 from cartpole_ftc import executors
 from cartpole_ftc.executors import CancelledError
 from cartpole_ftc.jobs.specs import Work
-from cartpole_ftc.jobs.store import JobRecord, JobStore
+from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
 
 log = logging.getLogger(__name__)
 
 BEAT = 0.2  # s between progress writes (and cancel checks across processes)
 
 ExecutorFor = Callable[[str], executors.Executor]
+Listener = Callable[[JobRecord], None]  # told a job's record as it changes (see above)
 
 
 class JobsFullError(Exception):
@@ -52,6 +65,9 @@ class _Active:
     done: int = 0
     best: str | None = None  # JSON text of the work's best answer so far
     lock: threading.Lock = field(default_factory=threading.Lock)
+    listeners: list[Listener] = field(default_factory=list)  # guarded by the runner's lock
+    telling: threading.Lock = field(default_factory=threading.Lock)  # one call round at a time
+    told: tuple[int, str | None] = (0, None)  # the progress the listeners last heard
 
     def advance(self, runs: int) -> None:
         with self.lock:
@@ -87,15 +103,42 @@ class JobRunner:
         self._beat = threading.Thread(target=self._beat_loop, name="cartpole-ftc-beat", daemon=True)
         self._beat.start()
 
-    def submit(self, kind: str, spec_json: str, work: Work, client: str = "") -> JobRecord:
-        """Queue a prepared job; JobsFullError if the queue is full."""
+    def submit(
+        self,
+        kind: str,
+        spec_json: str,
+        work: Work,
+        client: str = "",
+        listener: Listener | None = None,
+    ) -> JobRecord:
+        """Queue a prepared job, ``listener`` subscribed to it from the start; JobsFullError
+        if the queue is full."""
         with self._lock:
             if len(self._active) >= self.capacity or self._closing.is_set():
                 raise JobsFullError(len(self._active), self.retry_after)
             record = self.store.add(kind, spec_json, work.total, client)
             job = self._active[record.id] = _Active(record, work)
+            if listener is not None:
+                job.listeners.append(listener)
         self._drivers.submit(self._drive, job)
         return record
+
+    def subscribe(self, job_id: str, listener: Listener) -> bool:
+        """Tell ``listener`` of the job's changes until it ends; False (and nothing will be
+        told) if this runner does not run the job: it has ended, or another process runs it."""
+        with self._lock:
+            job = self._active.get(job_id)
+            if job is None or job.record.status not in ACTIVE:
+                return False
+            job.listeners.append(listener)
+            return True
+
+    def unsubscribe(self, job_id: str, listener: Listener) -> None:
+        """Tell ``listener`` nothing more of the job (a call under way still ends)."""
+        with self._lock:
+            job = self._active.get(job_id)
+            if job is not None and listener in job.listeners:
+                job.listeners.remove(listener)
 
     def cancel(self, job_id: str) -> JobRecord | None:
         """Stop a job (wherever it runs); None if there is no such job."""
@@ -103,7 +146,10 @@ class JobRunner:
             job = self._active.get(job_id)
         if job is not None:
             job.cancel.set()
-        return self.store.request_cancel(job_id)
+        record = self.store.request_cancel(job_id)
+        if job is not None and record is not None and record.status == "cancelled":
+            self._tell_status(job, "cancelled")  # it was still queued: it ends now
+        return record
 
     def close(self) -> None:
         """Stop every job: running and queued ones are stored as ``interrupted``."""
@@ -117,9 +163,11 @@ class JobRunner:
 
     def _drive(self, job: _Active) -> None:
         job_id = job.record.id
+        status = "failed"  # unless it ends otherwise
         try:
             if job.cancel.is_set() or not self.store.start(job_id):
                 raise CancelledError
+            self._tell_status(job, "running")
             executor = self._executor_for(job.record.client)
             result: BaseModel = job.work.execute(
                 executor, job.advance, job.cancel, on_best=job.keep_best
@@ -132,18 +180,58 @@ class JobRunner:
             log.exception("job %s failed", job_id)
             self.store.finish(
                 job_id,
-                "failed",
+                status,
                 done=job.done,
                 best=job.best,
                 error=f"{type(error).__name__}: {error}",
             )
         else:
-            self.store.finish(job_id, "done", done=job.done, best=job.best, result=text)
+            status = "done"
+            self.store.finish(job_id, status, done=job.done, best=job.best, result=text)
         finally:
             with self._lock:
                 self._active.pop(job_id, None)
+            # The last word: nobody can subscribe to a job that is no longer active.
+            self._tell_status(job, status)
             if self._on_finished is not None:
                 self._on_finished()
+
+    def _tell_status(self, job: _Active, status: str) -> None:
+        """Tell the listeners the job's stored record: its status has just become ``status``."""
+        try:
+            record = self.store.get(job.record.id)
+        except Exception:  # a closed or busy file: the listeners hear what is known here
+            log.warning("could not read job %s for its listeners", job.record.id)
+            record = None
+        if record is None or record.status != status:
+            record = dataclasses.replace(job.record, status=status, done=job.done, best=job.best)
+        with job.telling:
+            if job.record.status not in ACTIVE:
+                return  # its end has been told already
+            job.record = record
+            self._tell(job, record)
+
+    def _tell_progress(self, job: _Active) -> None:
+        """Tell the listeners the job's progress if it moved since they last heard."""
+        with job.telling:
+            progress = (job.done, job.best)
+            if job.record.status != "running" or progress == job.told:
+                return
+            job.told = progress
+            self._tell(job, dataclasses.replace(job.record, done=job.done, best=job.best))
+
+    def _tell(self, job: _Active, record: JobRecord) -> None:
+        """Call each listener with ``record`` (holding ``job.telling``, so calls keep order)."""
+        with self._lock:
+            listeners = list(job.listeners)
+        for listener in listeners:
+            try:
+                listener(record)
+            except Exception:  # a listener's bug must not stop the job or the others
+                log.exception("a listener of job %s failed; it is unsubscribed", record.id)
+                with self._lock:
+                    if listener in job.listeners:
+                        job.listeners.remove(listener)
 
     def _beat_loop(self) -> None:
         while not self._closing.wait(BEAT):
@@ -155,3 +243,5 @@ class JobRunner:
                         job.cancel.set()
                 except Exception:  # a busy or closed file: try again next beat
                     log.warning("could not record the progress of job %s", job.record.id)
+                    continue
+                self._tell_progress(job)

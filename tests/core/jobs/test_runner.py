@@ -1,8 +1,10 @@
-"""Facts about the job runner: results stored, cancel, a bounded queue, interrupted on close."""
+"""Facts about the job runner: results stored, cancel, a bounded queue, interrupted on close,
+and listeners told of a job's changes."""
 
 from __future__ import annotations
 
 import json
+import threading
 import time
 
 import pytest
@@ -10,7 +12,7 @@ import pytest
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.executors import LocalExecutor
 from cartpole_ftc.jobs.runner import JobRunner, JobsFullError
-from cartpole_ftc.jobs.store import JobStore
+from cartpole_ftc.jobs.store import FINISHED, JobStore
 from cartpole_ftc.settings import Settings
 
 SMALL = {
@@ -86,3 +88,88 @@ def test_closing_the_runner_marks_the_running_job_interrupted(tmp_path):
     runner.close()
     executor.close()
     assert JobStore(tmp_path / "jobs.sqlite3").get(job_id).status == "interrupted"
+
+
+class Heard:
+    """A listener that keeps the records it is told; ``ended`` is set by a finished one."""
+
+    def __init__(self, fail: bool = False) -> None:
+        self.records: list = []
+        self.fail = fail
+        self.ended = threading.Event()
+
+    def __call__(self, record) -> None:
+        self.records.append(record)
+        if record.status in FINISHED:
+            self.ended.set()
+        if self.fail:
+            raise RuntimeError("a listener's bug")
+
+
+def submit_heard(runner: JobRunner, spec: dict, *listeners: Heard) -> str:
+    model = MapSpec.model_validate(spec)
+    work = model.prepare(Settings())
+    first, *others = listeners
+    job_id = runner.submit("map", model.model_dump_json(), work, listener=first).id
+    for listener in others:
+        assert runner.subscribe(job_id, listener)
+    return job_id
+
+
+def test_a_listener_hears_the_start_the_progress_in_order_and_the_end_last(runner):
+    heard = Heard()
+    several_chunks = {**LONG, "axes": [{**axis, "steps": 8} for axis in LONG["axes"]]}
+    job_id = submit_heard(runner, several_chunks, heard)
+    assert heard.ended.wait(60)
+    wait_for(runner, job_id, ("done",))
+    statuses = [record.status for record in heard.records]
+    assert statuses[0] == "running" and statuses[-1] == "done"
+    assert set(statuses[:-1]) == {"running"}  # one end, and nothing after it
+    done = [record.done for record in heard.records]
+    assert done == sorted(done) and len(set(done)) > 2  # several steps, never backwards
+    assert heard.records[-1] == runner.store.get(job_id)  # the end is the record as stored
+
+
+def test_a_listener_that_raises_is_dropped_and_the_job_and_the_others_carry_on(runner):
+    failing, heard = Heard(fail=True), Heard()
+    job_id = submit_heard(runner, SMALL, failing, heard)
+    assert heard.ended.wait(60)
+    assert wait_for(runner, job_id, ("done",)).done == 4
+    assert len(failing.records) == 1  # called once, then unsubscribed
+    assert heard.records[-1].status == "done"
+
+
+def test_unsubscribe_stops_the_calls(runner):
+    heard = Heard()
+    job_id = submit_heard(runner, LONG, heard)
+    deadline = time.monotonic() + 30
+    while not any(record.done for record in heard.records):
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+    runner.unsubscribe(job_id, heard)
+    told = len(heard.records)
+    later = heard.records[-1].done
+    while runner.store.get(job_id).done <= later:  # more progress than it was told: beats went by
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+    runner.cancel(job_id)
+    wait_for(runner, job_id, ("cancelled",))
+    assert len(heard.records) == told
+
+
+def test_a_job_cancelled_while_queued_ends_for_its_listeners_at_once(runner):
+    running, queued = Heard(), Heard()
+    first = submit_heard(runner, LONG, running)
+    second = submit_heard(runner, SMALL, queued)
+    runner.cancel(second)
+    assert queued.ended.is_set() and queued.records[-1].status == "cancelled"
+    runner.cancel(first)
+    assert running.ended.wait(5)
+
+
+def test_there_is_nothing_to_subscribe_to_once_a_job_has_ended(runner):
+    heard = Heard()
+    job_id = submit_heard(runner, SMALL, heard)
+    assert heard.ended.wait(60)
+    wait_for(runner, job_id, ("done",))
+    assert not runner.subscribe(job_id, Heard())
