@@ -1,15 +1,35 @@
-"""Background jobs in the service: the store, the runner and the executor their chunks use.
+"""Background jobs in the service: the one door into them, for the REST API and the page.
 
 A submitted spec is prepared (every run validated, the cost checked) in the worker pool's
-bulk process, off the event loop and this process's interpreter, so a bad spec is answered
-422 at once; then it is queued on the :class:`~cartpole_ftc.jobs.runner.JobRunner`. The
-executor is chosen here, in one place: the Dask cluster of ``dask_scheduler`` when one is
-configured, else the local workers (whose bulk calls run in that process too).
+bulk process, off the event loop and this process's interpreter, so a bad spec is refused at
+once (422 over REST); then it is queued on the :class:`~cartpole_ftc.jobs.runner.JobRunner`.
+Both doors go through :meth:`JobService.queue`, one coroutine on the app's event loop:
+``POST /api/jobs`` awaits it, and the page's panels, which run on the tab's event threads
+and not on that loop, call :meth:`JobService.submit_from_thread`, which runs the same
+coroutine on the loop with :func:`asyncio.run_coroutine_threadsafe` and waits for it. Not a
+second, blocking path: the pool's per-client admission (``FairPool.job``: how many requests
+a client has being served) is state of the event loop alone, so only a coroutine there can
+pass through it; this way a page's job is prepared where a REST job is, refused with the
+same errors and counted against the same limits. Cancel (:meth:`~JobService.cancel`) and
+the result (:meth:`~JobService.result`) have one door each too, and progress is followed by
+callback (:meth:`~JobService.follow`, the runner's listeners), not by reading the store.
+
+Each page process (``CARTPOLE_FTC_PAGE_PROCESSES`` > 1, see :mod:`cartpole_ftc.viewer.hosts`)
+runs the app's lifespan of its own, so its tabs' jobs go through that process's JobService:
+its loop, its pool (prepared on its workers: a page process has no bulk process of its own),
+its runner. The store is the one SQLite file they all share, so ``GET /api/jobs`` of the app
+lists those jobs with their progress and results, and ``DELETE`` reaches them through the
+store's cancel flag, which the page process's heartbeat reads within :data:`~cartpole_ftc.
+jobs.runner.BEAT` s; their events websocket, served by the app, follows the store.
+
+The executor is chosen here, in one place: the Dask cluster of ``dask_scheduler`` when one
+is configured, else the local workers (whose bulk calls run in that process too).
 """
 
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import logging
 from collections.abc import AsyncIterator, Callable
 from functools import partial
@@ -21,26 +41,29 @@ from pydantic import ValidationError
 from cartpole_ftc import executors
 from cartpole_ftc.executors.choice import open_executor
 from cartpole_ftc.jobs.info import JobInfo, job_info
-from cartpole_ftc.jobs.runner import JobRunner
+from cartpole_ftc.jobs.runner import JobRunner, Listener
 from cartpole_ftc.jobs.specs import JobSpec
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
 from cartpole_ftc.service.errors import body_errors
-from cartpole_ftc.service.pool import FairPool
+from cartpole_ftc.service.pool import FairPool, PoolClosedError, PoolFullError
 from cartpole_ftc.settings import Settings
 
 log = logging.getLogger(__name__)
 
 STORE_FILE = "jobs.sqlite3"
-EVENT_PERIOD = 0.2  # s between looks at a job for its events websocket
+EVENT_PERIOD = 0.2  # s between looks at a job another process runs, for its events websocket
 LISTED = 100  # jobs in GET /api/jobs
+ACCEPT_TIMEOUT = 120.0  # s a page's thread waits for its job to be prepared and queued
 
 
 class JobService:
-    """The jobs of one app: submit, look up, cancel, follow."""
+    """The jobs of one app: submit, look up, cancel, follow. Made in the app's lifespan, on
+    its event loop, which :meth:`submit_from_thread` hands the page's jobs to."""
 
     def __init__(self, settings: Settings, pool: FairPool) -> None:
         self.limits = settings
         self.pool = pool
+        self._loop = asyncio.get_running_loop()
         self.store = JobStore(settings.data_path / STORE_FILE)
         self._expire()
         self.executor_for, self._close_executor = _executors(settings, pool)
@@ -53,14 +76,50 @@ class JobService:
             on_finished=self._expire,
         )
 
+    async def queue(self, spec: JobSpec, client: str, listener: Listener | None = None) -> JobInfo:
+        """Prepare ``spec`` in the bulk process and queue it, ``listener`` told of its changes
+        (see :mod:`cartpole_ftc.jobs.runner`). Raises ValidationError if it is invalid or
+        too costly, PoolFullError or JobsFullError if the client or the queue is full."""
+        work = await self.pool.run(client, spec.prepare, self.limits, bulk=True)
+        text = spec.model_dump_json(by_alias=True)
+        return job_info(self.runner.submit(spec.kind, text, work, client, listener))
+
     async def submit(self, spec: JobSpec, client: str) -> JobInfo:
-        """Prepare ``spec`` in the bulk process and queue it (422 if invalid, 503 if full)."""
+        """``POST /api/jobs``: :meth:`queue`, an invalid spec answered 422 naming its field."""
         try:
-            work = await self.pool.run(client, spec.prepare, self.limits, bulk=True)
+            return await self.queue(spec, client)
         except ValidationError as error:  # located as pydantic locates the spec's own errors
             raise RequestValidationError(body_errors(error, ("body", spec.kind))) from None
-        text = spec.model_dump_json(by_alias=True)
-        return job_info(self.runner.submit(spec.kind, text, work, client))
+
+    def submit_from_thread(
+        self, spec: JobSpec, client: str, listener: Listener | None = None
+    ) -> JobInfo:
+        """:meth:`queue` from a thread that is not the loop's (a tab's event thread), waiting
+        for its answer; its errors as :meth:`queue` raises them. PoolClosedError once the app
+        has stopped, PoolFullError if the job is not accepted within ACCEPT_TIMEOUT s."""
+        try:
+            future = asyncio.run_coroutine_threadsafe(
+                self.queue(spec, client, listener), self._loop
+            )
+        except RuntimeError:  # the loop has closed: the app is shutting down
+            raise PoolClosedError(self.limits.retry_after) from None
+        try:
+            return future.result(ACCEPT_TIMEOUT)
+        except concurrent.futures.TimeoutError:
+            future.cancel()  # not queued after all: nobody would follow it
+            raise PoolFullError(
+                f"the job was not accepted within {ACCEPT_TIMEOUT:g} s; try again",
+                self.limits.retry_after,
+            ) from None
+
+    def follow(self, job_id: str, listener: Listener) -> bool:
+        """Tell ``listener`` of the job's changes until it ends; False if this process does
+        not run it (it has ended, or another process runs it): then read :meth:`record`."""
+        return self.runner.subscribe(job_id, listener)
+
+    def unfollow(self, job_id: str, listener: Listener) -> None:
+        """Tell ``listener`` nothing more of the job."""
+        self.runner.unsubscribe(job_id, listener)
 
     def record(self, job_id: str) -> JobRecord:
         """The stored job, or 404."""
@@ -73,32 +132,54 @@ class JobService:
         """The job's report as JSON, with ``result`` once it is done."""
         record = self.record(job_id)
         text = job_info(record).model_dump_json()
-        result = self.store.result(job_id) if record.status == "done" else None
+        result = self.result(job_id) if record.status == "done" else None
         return text[:-1] + f',"result":{result or "null"}}}'
+
+    def result(self, job_id: str) -> str | None:
+        """The finished job's result as JSON text; None if it has none (not done, or gone)."""
+        return self.store.result(job_id)
 
     def listing(self) -> list[JobInfo]:
         """The newest jobs, without results."""
         return [job_info(record) for record in self.store.list(LISTED)]
 
     def cancel(self, job_id: str) -> JobInfo:
-        """Stop the job; its report after the request."""
+        """Stop the job (whichever process runs it); its report after the request, or 404."""
         self.record(job_id)
         record = self.runner.cancel(job_id)
         assert record is not None
         return job_info(record)
 
     async def events(self, job_id: str) -> AsyncIterator[JobInfo]:
-        """The job's report each time it changes, until it has ended."""
-        last = None
-        while True:
-            info = job_info(self.record(job_id))
-            current = (info.status, info.progress.done, info.progress.best)
-            if current != last:
-                yield info
-                last = current
-            if info.status not in ACTIVE:
-                return
-            await asyncio.sleep(EVENT_PERIOD)
+        """The job's report each time it changes, until it has ended (404 if there is none):
+        pushed by the runner when this process runs the job, else read from the store every
+        EVENT_PERIOD s."""
+        loop = asyncio.get_running_loop()
+        updates: asyncio.Queue[JobRecord] = asyncio.Queue()
+
+        def heard(record: JobRecord) -> None:  # on the runner's thread: hand over, at once
+            loop.call_soon_threadsafe(updates.put_nowait, record)
+
+        record = self.record(job_id)  # first: every record heard afterwards is as new or newer
+        pushed = self.follow(job_id, heard)
+        try:
+            last = None
+            while True:
+                info = job_info(record)
+                current = (info.status, info.progress.done, info.progress.best)
+                if current != last:
+                    yield info
+                    last = current
+                if info.status not in ACTIVE:
+                    return
+                if pushed:
+                    record = await updates.get()
+                else:
+                    await asyncio.sleep(EVENT_PERIOD)
+                    record = self.record(job_id)
+        finally:
+            if pushed:
+                self.unfollow(job_id, heard)
 
     def close(self) -> None:
         """Stop the running jobs (stored as interrupted), the executor and the store."""

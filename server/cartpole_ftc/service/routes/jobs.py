@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from contextlib import aclosing
 from typing import Annotated, Any
 
 from fastapi import (
@@ -72,8 +73,9 @@ async def events(websocket: WebSocket, job_id: str, jobs: Background) -> None:
     """Push the job's report whenever its progress or status changes, then close."""
     await websocket.accept()
     try:
-        async for info in jobs.events(job_id):
-            await websocket.send_text(info.model_dump_json())
+        async with aclosing(jobs.events(job_id)) as reports:  # a gone client stops following
+            async for info in reports:
+                await websocket.send_text(info.model_dump_json())
     except HTTPException as error:
         await websocket.send_json({"type": "error", "detail": error.detail})
     except WebSocketDisconnect:
