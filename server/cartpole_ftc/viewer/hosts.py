@@ -9,8 +9,11 @@ input closes, so it never outlives the app.
 
 In a page process, a tab's simulations and its panels' jobs run on that process's pool: the
 API's fair share covers the REST clients among themselves, and each page process's tabs
-among themselves. A job started from a page is cancelled from that page (its runner is in
-that process); the REST API sees its progress and result in the shared store.
+among themselves. A tab's job goes through that process's own
+:class:`~cartpole_ftc.service.background.JobService` (prepared on its workers, run by its
+runner, its progress told to the tab by callback); the app's REST API lists it and reads
+its progress and result from the shared store, and ``DELETE`` stops it through the store's
+cancel flag, which the page process's heartbeat picks up.
 """
 
 from __future__ import annotations

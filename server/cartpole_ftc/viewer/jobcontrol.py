@@ -1,49 +1,92 @@
 """A job started from the page: Run and Cancel buttons, a progress bar and a status line.
 
-The job goes through the app's background jobs (:class:`~cartpole_ftc.service.background.
-JobService`), like one posted to ``/api/jobs``: it is listed there, runs on the same
-workers, and its result is kept. A watcher thread follows its progress in the store a few
-times a second and, once it is done, hands the result's JSON text to ``on_result``.
+The job goes through the app's one door into jobs,
+:meth:`~cartpole_ftc.service.background.JobService.submit_from_thread`, as one posted to
+``/api/jobs`` does: prepared in the same place, refused with the same errors and limits,
+listed there, run on the same workers, its result kept. Its progress arrives by callback: the
+runner tells the control's listener on the runner's own thread, and the listener only keeps
+the record and queues one redraw in the tab's event lane (:mod:`.events`; a redraw already
+waiting stands for it), so the runner never waits for the page, and the widgets are written
+on the tab's own thread, in order with its clicks. Once the job is done, its result's JSON
+text goes to ``on_result``; ``on_progress`` hears every report drawn (a panel's own lines).
 """
 
 from __future__ import annotations
 
 import logging
-import threading
-import time
 from collections.abc import Callable
 from typing import Any
 
 from pydantic import ValidationError
 from viser import GuiApi
 
-from cartpole_ftc.jobs.store import ACTIVE
+from cartpole_ftc.jobs.info import JobInfo, JobProgress, job_info
+from cartpole_ftc.jobs.store import ACTIVE, JobRecord
 from cartpole_ftc.service.background import JobService
-from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.events import LANES, from_user
 
 log = logging.getLogger(__name__)
-WATCH_PERIOD = 0.2  # s between looks at the job's progress
+SHOWN_ERRORS = 3  # refusals listed in the status line
+
+
+def page_client(tab: int) -> str:
+    """The client a tab's jobs are queued as (the pool's fair share, the job's owner)."""
+    return f"page:{tab}"
+
+
+def refusal(error: ValueError) -> str:
+    """Why a spec was refused: its first few fields and rules, or the error's words."""
+    if isinstance(error, ValidationError):
+        return "Refused: " + "; ".join(
+            f"{'.'.join(map(str, e['loc']))}: {e['msg']}" if e["loc"] else e["msg"]
+            for e in error.errors()[:SHOWN_ERRORS]
+        )
+    return f"Refused: {error}"
+
+
+def progress_line(progress: JobProgress) -> str:
+    """Runs done of the total, time so far and to go (s)."""
+    words = f"{progress.done:,} of {progress.total:,} runs, {progress.elapsed:.0f} s"
+    if progress.eta is not None:
+        words += f", about {progress.eta:.0f} s to go"
+    return words + "."
+
+
+def ended_line(what: str, info: JobInfo) -> str:
+    """How a job ended: ``Done in 3.2 s.``, ``Map cancelled.``, ``Search failed: …``."""
+    if info.status == "done":
+        return f"Done in {info.progress.elapsed:.1f} s."
+    return f"{what} {info.status}" + (f": {info.error}" if info.error else ".")
 
 
 class JobControl:
-    """Run, Cancel, a progress bar and a status line for one kind of job of one tab."""
+    """Run, Cancel, a progress bar and a status line for one kind of job of one tab
+    (``tab``: its viser client id); ``what`` names the job in the status line."""
 
     def __init__(
         self,
         gui: GuiApi,
         jobs: JobService,
-        client: str,
+        tab: int,
         label: str,
         make_spec: Callable[[], Any],
         on_result: Callable[[str], None],
+        *,
+        what: str = "Job",
+        hint: str | None = None,
+        on_progress: Callable[[JobInfo], None] | None = None,
     ) -> None:
         self.jobs = jobs
-        self.client = client
+        self.tab = tab
+        self.client = page_client(tab)
         self.make_spec = make_spec
         self.on_result = on_result
+        self.on_progress = on_progress
+        self.what = what
         self.job_id: str | None = None
-        self.closed = threading.Event()
-        self.run_button = gui.add_button(label)
+        self.closed = False
+        self._latest: JobRecord | None = None  # the newest record the runner told
+        self.run_button = gui.add_button(label, hint=hint)
         self.cancel_button = gui.add_button("Cancel", disabled=True, color="red")
         self.bar = gui.add_progress_bar(0.0, animated=False)
         self.status = gui.add_markdown("")
@@ -51,71 +94,86 @@ class JobControl:
         self.cancel_button.on_click(from_user(lambda _: self.cancel()))
 
     def start(self) -> None:
-        """Validate the spec, queue the job and follow it."""
+        """Make the spec, submit it through the job service and follow it (on the tab's
+        event thread: it waits for the job to be prepared, as REST's answer does)."""
+        if self.job_id is not None or self.closed:
+            return
         try:
             spec = self.make_spec()
-            work = spec.prepare(self.jobs.limits)
-        except ValidationError as error:
-            self.status.content = "Refused: " + "; ".join(
-                f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in error.errors()[:3]
-            )
+        except ValueError as error:  # pydantic's ValidationError is a ValueError
+            self.status.content = refusal(error)
             return
-        except ValueError as error:
-            self.status.content = f"Refused: {error}"
-            return
+        self.run_button.disabled = True
+        self.status.content = "Preparing…"
         try:
-            record = self.jobs.runner.submit(
-                spec.kind, spec.model_dump_json(by_alias=True), work, self.client
-            )
-        except Exception as error:  # the queue is full: say so and which limit
-            self.status.content = f"Not started: {error}"
+            info = self.jobs.submit_from_thread(spec, self.client, self._heard)
+        except ValidationError as error:
+            self._idle(refusal(error))
             return
-        self.job_id = record.id
+        except Exception as error:  # the client's or the app's queue is full: which limit
+            self._idle(f"Not started: {error}")
+            return
+        self.job_id = info.id
         self.bar.value = 0.0
         self.bar.animated = True
-        self.run_button.disabled = True
         self.cancel_button.disabled = False
-        self.status.content = f"Queued: {record.total} runs."
-        threading.Thread(target=self._watch, args=(record.id,), daemon=True).start()
+        self.status.content = f"Queued: {info.progress.total:,} runs."
+        self._progress(info)
+        self._show()  # what the runner may have told while the job was being queued
 
     def cancel(self) -> None:
-        """Stop the job that is running."""
+        """Stop the job that is running (its end arrives as any other change)."""
         if self.job_id is not None:
-            self.jobs.runner.cancel(self.job_id)
+            self.jobs.cancel(self.job_id)
 
     def close(self) -> None:
-        """The tab has gone: stop its job and the watcher."""
-        self.closed.set()
-        self.cancel()
+        """The tab has gone: stop its job and hear nothing more of it."""
+        self.closed = True
+        job_id = self.job_id
+        if job_id is not None:
+            self.jobs.unfollow(job_id, self._heard)
+            self.jobs.cancel(job_id)
 
-    def _watch(self, job_id: str) -> None:
-        while not self.closed.is_set():
-            record = self.jobs.store.get(job_id)
-            if record is None:
-                return
-            percent = 100.0 * record.done / max(1, record.total)
-            self.bar.value = min(100.0, percent)
-            if record.status not in ACTIVE:
-                self._ended(record.status, job_id, record.elapsed, record.error)
-                return
-            self.status.content = (
-                f"{record.status.capitalize()}: {record.done} of {record.total} runs."
-            )
-            time.sleep(WATCH_PERIOD)
+    def _heard(self, record: JobRecord) -> None:
+        """The runner's listener (on its thread): keep the record, redraw in the tab's lane."""
+        self._latest = record
+        LANES.submit(self.tab, self._show, key=self)
 
-    def _ended(self, status: str, job_id: str, elapsed: float, error: str | None) -> None:
+    def _show(self) -> None:
+        """Draw the newest record told of the job being followed."""
+        record = self._latest
+        if self.closed or record is None or record.id != self.job_id:
+            return
+        info = job_info(record)
+        self.bar.value = round(100.0 * info.progress.fraction, 1)
+        if record.status in ACTIVE:
+            if record.status == "running":
+                self.status.content = progress_line(info.progress)
+            self._progress(info)
+            return
+        self._idle(ended_line(self.what, info))
+        self._progress(info)
+        if record.status == "done":
+            self.bar.value = 100.0
+            self._result(record.id)
+
+    def _idle(self, line: str) -> None:
+        """No job any more: Run again, no Cancel, ``line`` in the status."""
+        self.job_id = None
         self.bar.animated = False
         self.run_button.disabled = False
         self.cancel_button.disabled = True
-        self.job_id = None
-        if status != "done":
-            self.status.content = f"{status.capitalize()}." + (f" {error}" if error else "")
+        self.status.content = line
+
+    def _progress(self, info: JobInfo) -> None:
+        if self.on_progress is not None:
+            self.on_progress(info)
+
+    def _result(self, job_id: str) -> None:
+        text = self.jobs.result(job_id)
+        if text is None:
             return
-        self.bar.value = 100.0
-        self.status.content = f"Done in {elapsed:.1f} s."
-        result = self.jobs.store.result(job_id)
-        if result is not None:
-            try:
-                self.on_result(result)
-            except Exception:  # a drawing failure must not leave the panel stuck
-                log.exception("showing the result of job %s failed", job_id)
+        try:
+            self.on_result(text)
+        except Exception:  # a drawing failure must not leave the panel stuck
+            log.exception("showing the result of job %s failed", job_id)

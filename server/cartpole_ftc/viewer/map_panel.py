@@ -99,7 +99,7 @@ class MapPanel:
         gui: GuiApi,
         scene: SceneApi,
         jobs: JobService,
-        client: str,
+        tab: int,
         base: Callable[[], dict[str, Any] | None],
         play: Callable[[dict[str, Any]], None],
     ) -> None:
@@ -118,7 +118,7 @@ class MapPanel:
         self.second_to = gui.add_number("Up to", 1.4, step=0.1)
         self.steps = gui.add_number("Cells per axis", 21, min=2, max=100, step=1)
         self.colour_by = gui.add_dropdown("Colour by", tuple(COLOUR_BY))
-        self.job = JobControl(gui, jobs, client, "Run map", self.spec, self.show)
+        self.job = JobControl(gui, jobs, tab, "Run map", self.spec, self.show, what="Map")
         self.legend = gui.add_markdown("")
         self.cell_text = gui.add_markdown("")
         for menu in (self.first, self.second):
@@ -186,7 +186,7 @@ class MapPanel:
         self.play(self.result.cell_request(index))
 
     def close(self) -> None:
-        """The tab has gone."""
+        """The tab has gone: stop its job."""
         self.job.close()
 
     def _axis_labels(self, result: MapResult) -> list[Any]:

@@ -44,7 +44,7 @@ class RobustnessPanel:
         self,
         gui: GuiApi,
         jobs: JobService,
-        client: str,
+        tab: int,
         base: Callable[[], dict[str, Any] | None],
         play: Callable[[dict[str, Any]], None],
     ) -> None:
@@ -56,7 +56,9 @@ class RobustnessPanel:
         self.seed = gui.add_number("Seed", 0, min=0, max=2**31 - 1, step=1)
         self.spread = gui.add_slider("M, m, l ± [%]", min=0, max=50, step=1, initial_value=20)
         self.amplitude = gui.add_number("Disturbance up to [N]", 0.0, min=0.0, max=1e4, step=0.5)
-        self.job = JobControl(gui, jobs, client, "Run Monte Carlo", self.spec, self.show)
+        self.job = JobControl(
+            gui, jobs, tab, "Run Monte Carlo", self.spec, self.show, what="Monte Carlo"
+        )
         self.summary = gui.add_markdown("")
         self.histogram = gui.add_uplot(
             (np.zeros(1), np.zeros(1)),
@@ -130,5 +132,5 @@ class RobustnessPanel:
             self.play(self.result.worst_case.request)
 
     def close(self) -> None:
-        """The tab has gone."""
+        """The tab has gone: stop its job."""
         self.job.close()

@@ -117,7 +117,7 @@ class Session:
         self.address_given = address  # the page's address when the tab opened
         self.css_width = css_width  # px; 0 when the browser did not say
         self.jobs = jobs  # the app's background jobs, for the Map, Robustness and Tune panels
-        self.panels: list[MapPanel | RobustnessPanel] = []
+        self.panels: list[MapPanel | RobustnessPanel | TunePanel] = []  # they run jobs
         self.lock = threading.RLock()
         self.clock = Clock()
         self.stats = Stats()
@@ -168,14 +168,9 @@ class Session:
         self.controls = Controls(gui, self.resolved, self.edited)
         self.verdict = VerdictLine(gui, self.controls)
         if self.jobs is not None:
-            self.tuner = TunePanel(
-                gui,
-                self.jobs,
-                lambda: self.resolved,
-                self.use_gains,
-                self.stopped,
-                f"page-{self.client.client_id}",
-            )
+            tab = self.client.client_id
+            self.tuner = TunePanel(gui, self.jobs, tab, self.current, self.use_gains)
+            self.panels.append(self.tuner)
         with gui.add_folder("Export, link and REST API", expand_by_default=False):
             self.address = Address(gui, origin)
             self.exports = Exports(gui, self.client, origin)
@@ -199,16 +194,12 @@ class Session:
 
     def _add_analysis_tabs(self, panel: Any) -> None:
         assert self.jobs is not None
-        who = f"page:{self.client.client_id}"
+        gui, tab, jobs = self.client.gui, self.client.client_id, self.jobs
         with panel.add_tab("Map"):
-            self.map_panel = MapPanel(
-                self.client.gui, self.client.scene, self.jobs, who, self.current, self.play
-            )
+            self.map_panel = MapPanel(gui, self.client.scene, jobs, tab, self.current, self.play)
         with panel.add_tab("Robustness"):
-            self.robustness = RobustnessPanel(
-                self.client.gui, self.jobs, who, self.current, self.play
-            )
-        self.panels = [self.map_panel, self.robustness]
+            self.robustness = RobustnessPanel(gui, jobs, tab, self.current, self.play)
+        self.panels += [self.map_panel, self.robustness]
 
     def _preset_title(self, modified: bool = False) -> str:
         title = f"**{PRESETS[self.preset].title}**"

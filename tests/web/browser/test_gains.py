@@ -79,10 +79,11 @@ def test_a_running_tune_can_be_cancelled_from_the_page(tab):
     set_number(page, "Budget", "20000")
     page.get_by_role("button", name="Tune").click()
     progress = page.locator("p").filter(has_text="of 20,000 runs")
-    expect(progress).to_be_visible(timeout=SLOW)  # runs done of the budget, time, to go
-    running = r" of 20,000 runs, \d+ s, about \d+ s to go"
-    best = re.compile(running + r"; best so far \d+(\.\d+)? s with β = \(\d")
-    expect(progress).to_have_text(best, timeout=SLOW)  # the start's worst case, then better
+    running = re.compile(r" of 20,000 runs, \d+ s, about \d+ s to go")
+    expect(progress).to_have_text(running, timeout=SLOW)  # runs done of the budget, time, to go
+    best = page.locator("p").filter(has_text="Best so far")
+    found = re.compile(r"Best so far \d+(\.\d+)? s with β = \(\d")
+    expect(best).to_have_text(found, timeout=SLOW)  # the start's worst case, then better
     cancel = page.get_by_role("button", name="Cancel")
     expect(cancel).to_be_enabled(timeout=SLOW)
     cancel.click()

@@ -1,22 +1,17 @@
-"""Facts about the Tune panel's words and what Use these gains loads."""
+"""Facts about the Tune panel: its best-so-far line, its result line, what Use these gains
+loads, and that its Run, Cancel, progress bar and status line are a job control's."""
 
 from __future__ import annotations
 
 from cartpole_ftc.analysis.tune import TuneBest, TuneSpec, tune
-from cartpole_ftc.jobs.info import JobProgress
 from cartpole_ftc.results import resolve
-from cartpole_ftc.viewer.tune_panel import progress_line, result_line, tuned_request
+from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.tune_panel import TunePanel, best_words, result_line, tuned_request
 
-RUNNING = JobProgress(done=1240, total=3000, fraction=1240 / 3000, elapsed=12.2, eta=17.3)
-
-
-def test_progress_reads_runs_of_the_budget_time_so_far_and_to_go():
-    assert progress_line(RUNNING) == "<small>1,240 of 3,000 runs, 12 s, about 17 s to go.</small>"
-    starting = JobProgress(done=0, total=1000, fraction=0.0, elapsed=0.2, eta=None)
-    assert progress_line(starting) == "<small>0 of 1,000 runs, 0 s.</small>"
+from .support import wait_until
 
 
-def test_progress_gives_the_best_worst_case_and_gains_so_far_to_three_figures():
+def test_the_best_so_far_gives_the_worst_case_and_gains_to_three_figures():
     best = TuneBest(
         objective=4.1234,
         objective_kind="settling_time",
@@ -24,14 +19,9 @@ def test_progress_gives_the_best_worst_case_and_gains_so_far_to_three_figures():
         ell=1,
         gamma=1.0,
     )
-    assert progress_line(RUNNING.model_copy(update={"best": best})) == (
-        "<small>1,240 of 3,000 runs, 12 s, about 17 s to go; "
-        "best so far 4.12 s with β = (1.08, 0.283, 4.07, 73.8).</small>"
-    )
+    assert best_words(best) == "Best so far 4.12 s with β = (1.08, 0.283, 4.07, 73.8)"
     energy = best.model_copy(update={"objective": 51234.0, "objective_kind": "control_energy"})
-    assert progress_line(RUNNING.model_copy(update={"best": energy})).endswith(
-        "; best so far 5.12e+04 N²·s with β = (1.08, 0.283, 4.07, 73.8).</small>"
-    )
+    assert best_words(energy) == "Best so far 5.12e+04 N²·s with β = (1.08, 0.283, 4.07, 73.8)"
 
 
 def test_the_result_line_gives_the_worst_case_the_start_and_the_gains():
@@ -50,3 +40,24 @@ def test_use_these_gains_keeps_everything_but_the_tuned_fields():
     assert (tuned.controller.ell, tuned.controller.gamma) == (2, 1.0)
     assert tuned.disturbance == request.disturbance
     assert tuned.controller.theta_max == request.controller.theta_max
+
+
+def test_its_run_cancel_bar_and_status_are_a_job_control_s_and_it_keeps_its_best_line(jobs_app):
+    app, _ = jobs_app
+    server = app.state.viser
+    used = []
+    panel = TunePanel(server.gui, app.state.background, 3, lambda: {"preset": "scenario-1"}, used)
+    assert isinstance(panel.job, JobControl) and panel.job.run_button.label == "Tune"
+    panel.budget.value = 20_000
+    panel.job.start()
+    job = panel.job
+    assert job.run_button.disabled and not job.cancel_button.disabled and panel.use.disabled
+    wait_until(lambda: panel.found.content.startswith("<small>Best so far "))  # by callback
+    wait_until(lambda: "of 20,000 runs" in job.status.content and job.bar.value > 0)
+    job.cancel()
+    wait_until(lambda: job.status.content == "Search cancelled.")
+    assert not job.run_button.disabled and job.cancel_button.disabled
+    assert panel.found.content.startswith("<small>Best so far ")  # kept once it ends
+    assert panel.use.disabled and panel.result is None
+    panel.apply()
+    assert used == []  # no gains to use from a cancelled search

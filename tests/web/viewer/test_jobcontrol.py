@@ -1,0 +1,109 @@
+"""Facts about a job started from the page: it goes through the service's one door (prepared
+where a REST job is, listed by the API), its progress arrives by callback, and its lines."""
+
+from __future__ import annotations
+
+import pytest
+from pydantic import ValidationError
+
+from cartpole_ftc.analysis.map import MapSpec
+from cartpole_ftc.jobs.info import JobInfo, JobProgress
+from cartpole_ftc.viewer.jobcontrol import ended_line, page_client, progress_line, refusal
+from cartpole_ftc.viewer.map_panel import MapPanel
+
+from .support import wait_until
+
+TAB = 7  # a viser client id
+BASE = {"preset": "scenario-1", "duration": 2.0}
+RUNNING = JobProgress(done=1240, total=3000, fraction=1240 / 3000, elapsed=12.2, eta=17.3)
+
+
+def info(status: str, error: str | None = None) -> JobInfo:
+    return JobInfo(
+        id="x",
+        kind="map",
+        status=status,
+        progress=RUNNING,
+        created=0.0,
+        error=error,
+        urls={},
+    )
+
+
+def test_progress_reads_runs_of_the_total_time_so_far_and_to_go():
+    assert progress_line(RUNNING) == "1,240 of 3,000 runs, 12 s, about 17 s to go."
+    starting = JobProgress(done=0, total=1000, fraction=0.0, elapsed=0.2, eta=None)
+    assert progress_line(starting) == "0 of 1,000 runs, 0 s."
+
+
+def test_the_end_says_how_long_it_took_or_how_it_ended_and_why():
+    assert ended_line("Map", info("done")) == "Done in 12.2 s."
+    assert ended_line("Search", info("cancelled")) == "Search cancelled."
+    assert ended_line("Map", info("failed", "ValueError: x")) == "Map failed: ValueError: x"
+
+
+def test_a_refusal_names_the_fields_and_their_rules():
+    axes = [{"path": path, "from": 0, "to": 1, "steps": 0} for path in ("x", "theta")]
+    axes = [{**axis, "path": f"initial_state.{axis['path']}"} for axis in axes]
+    with pytest.raises(ValidationError) as caught:
+        MapSpec.model_validate({"base": BASE, "axes": axes})
+    assert refusal(caught.value) == (
+        "Refused: axes.0.steps: Input should be greater than or equal to 2; "
+        "axes.1.steps: Input should be greater than or equal to 2"
+    )
+    assert refusal(ValueError("the settings are invalid")) == "Refused: the settings are invalid"
+
+
+def spy_on_preparation(app, monkeypatch) -> list[tuple[str, str, bool]]:
+    """(client, function, bulk) of every call the app's pool runs as a job of its own."""
+    pool, calls = app.state.pool, []
+    original = pool.run
+
+    async def run(client, fn, *args, bulk=False, **kwargs):
+        calls.append((client, fn.__qualname__, bulk))
+        return await original(client, fn, *args, bulk=bulk, **kwargs)
+
+    monkeypatch.setattr(pool, "run", run)
+    return calls
+
+
+def map_panel(app, base=BASE) -> MapPanel:
+    server = app.state.viser
+    panel = MapPanel(server.gui, server.scene, app.state.background, TAB, lambda: base, print)
+    panel.steps.value = 2
+    return panel
+
+
+def test_a_page_job_is_prepared_where_a_rest_job_is_and_listed_by_the_api(jobs_app, monkeypatch):
+    app, client = jobs_app
+    calls = spy_on_preparation(app, monkeypatch)
+    panel = map_panel(app)
+    panel.job.start()  # as the Run map button does, on a thread other than the app's loop
+    job_id = panel.job.job_id
+    assert job_id is not None and panel.job.run_button.disabled
+    listed = {job["id"]: job for job in client.get("/api/jobs").json()}
+    assert listed[job_id]["kind"] == "map" and listed[job_id]["progress"]["total"] == 4
+    spec = MapSpec.model_validate_json(panel.spec().model_dump_json()).model_dump(by_alias=True)
+    assert client.post("/api/jobs", json={"kind": "map", **spec}).status_code == 202
+    assert calls == [
+        (page_client(TAB), "MapSpec.prepare", True),
+        ("testclient", "MapSpec.prepare", True),
+    ]
+    wait_until(lambda: panel.result is not None)  # told by the runner, drawn in the tab's lane
+    assert len(panel.result.cells) == 4
+    assert panel.job.status.content.startswith("Done in") and not panel.job.run_button.disabled
+    assert client.get(f"/api/jobs/{job_id}").json()["status"] == "done"
+    panel.close()
+
+
+def test_a_page_job_is_refused_with_the_errors_and_limits_of_rest(jobs_app, monkeypatch):
+    app, _ = jobs_app
+    panel = map_panel(app, {**BASE, "duration": 1e9})
+    panel.job.start()
+    assert panel.job.job_id is None and not panel.job.run_button.disabled
+    assert panel.job.status.content.startswith("Refused: base.duration")
+    monkeypatch.setattr(app.state.background.runner, "capacity", 0)
+    panel = map_panel(app)
+    panel.job.start()
+    assert panel.job.job_id is None
+    assert "CARTPOLE_FTC_MAX_QUEUED_JOBS" in panel.job.status.content
