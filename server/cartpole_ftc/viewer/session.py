@@ -36,10 +36,11 @@ from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import outcome
 from cartpole_ftc.viewer.address import Address, requested
 from cartpole_ftc.viewer.clock import Clock, playback_speed
-from cartpole_ftc.viewer.controls import Controls, describe, preset_request, problems
+from cartpole_ftc.viewer.controls import Controls
 from cartpole_ftc.viewer.convergence import ConvergenceView
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.exports import Exports
+from cartpole_ftc.viewer.form import describe, preset_request, problems
 from cartpole_ftc.viewer.frames import FrameScheduler
 from cartpole_ftc.viewer.ghost import Ghost
 from cartpole_ftc.viewer.kicks import KickPanel, kick, with_kick

@@ -1,4 +1,4 @@
-"""Facts about the inputs: built from the schema, and what request they send."""
+"""Facts about the inputs' table: built from the schema, and what request the inputs send."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pydantic import ValidationError
 
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
-from cartpole_ftc.viewer.controls import (
+from cartpole_ftc.viewer.form import (
     CHOICES,
     NUMBERS,
     TOGGLES,

@@ -1,0 +1,357 @@
+"""The inputs' table and the request they describe, read from the schema: no widgets here.
+
+Each input edits one field of :class:`~cartpole_ftc.schema.SimulationRequest`, named by
+its dotted path (``controller.beta[0]``). Its range, its description and whether it is an
+integer come from the schema itself, so the page and the API cannot disagree; the unit is
+written here and a test checks it against the schema's description. The request a tab
+sends is its preset plus the fields that differ from it, so ``{"preset": "scenario-1"}``
+stays that short until a gain is changed. :mod:`.controls` builds the inputs from this
+table; :mod:`.tab_state` turns what they hold into the tab's request.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from typing import Any, get_args
+
+from pydantic import BaseModel, ValidationError
+
+from cartpole_ftc.merge import get_path, parse_path, set_path
+from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import SimulationRequest
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """A field's range from the schema; ``None`` means unbounded on that side."""
+
+    low: float | None
+    high: float | None
+    low_open: bool = False
+    high_open: bool = False
+    integer: bool = False
+
+    def text(self) -> str:
+        """The range in interval notation, e.g. ``(0, 1e6]``."""
+        low = "−∞" if self.low is None else number_text(self.low)
+        high = "∞" if self.high is None else number_text(self.high)
+        return f"{'(' if self.low_open else '['}{low}, {high}{')' if self.high_open else ']'}"
+
+
+@dataclass(frozen=True)
+class Number:
+    """A number input for one request field."""
+
+    path: str
+    symbol: str
+    unit: str
+    step: float
+    when: tuple[str, frozenset[str]] | None = None  # (kind field, kinds where shown)
+
+    @property
+    def bounds(self) -> Bounds:
+        """The field's range, read from the schema."""
+        return schema_bounds(self.path)
+
+    @property
+    def label(self) -> str:
+        """Symbol, unit and range, e.g. ``M [kg] [0.001, 1e4]``."""
+        unit = f" [{self.unit}]" if self.unit else ""
+        return f"{self.symbol}{unit} {self.bounds.text()}"
+
+
+@dataclass(frozen=True)
+class Toggle:
+    """A checkbox that makes a nullable field ``None`` (and disables its inputs)."""
+
+    path: str
+    label: str
+    none_when: bool
+    numbers: tuple[str, ...]
+    hint: str
+
+    @property
+    def key(self) -> str:
+        """The checkbox's key among the form's values (its path is a number's too)."""
+        return f"ticked:{self.path}"
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A dropdown for a literal field; ``options`` maps what is shown to the value sent."""
+
+    path: str
+    label: str
+    options: dict[str, str]
+    hint: str
+
+
+@dataclass(frozen=True)
+class Section:
+    """A folder of inputs."""
+
+    title: str
+    items: tuple[Number | Toggle | Choice, ...]
+    expanded: bool = False
+
+
+API = ("controller.kind", frozenset({"api"}))
+LQR = ("controller.kind", frozenset({"lqr"}))
+FEEDBACK = ("controller.kind", frozenset({"api", "lqr"}))
+ACTING = ("disturbance.kind", frozenset({"sine", "step", "noise"}))
+SINE = ("disturbance.kind", frozenset({"sine"}))
+NOISE = ("disturbance.kind", frozenset({"noise"}))
+
+SECTIONS = (
+    Section(
+        "Controller",
+        (
+            Choice(
+                "controller.kind",
+                "Controller",
+                {
+                    "api — finite-time (chapter)": "api",
+                    "lqr — linear baseline": "lqr",
+                    "none — u = 0": "none",
+                },
+                "api: adding a power integrator with adaptive Ĝ (8.64)–(8.65); lqr: LQR on "
+                "the nominal model linearised upright; none: no force.",
+            ),
+            *(Number(f"controller.beta[{i}]", f"β{i + 1}", "", 0.01, API) for i in range(4)),
+            Number("controller.ell", "ℓ", "", 1, API),
+            Number("controller.gamma", "γ", "", 0.1, API),
+            Number("controller.g_hat0", "Ĝ(0)", "N", 0.1, API),
+            Number("controller.theta_max", "θ_max", "rad", 0.01, API),
+            *(
+                Number(f"controller.q[{i}]", f"Q{name}", unit, 0.1, LQR)
+                for i, (name, unit) in enumerate(
+                    [("x", "1/m²"), ("ẋ", "s²/m²"), ("θ", "1/rad²"), ("θ̇", "s²/rad²")]
+                )
+            ),
+            Number("controller.r", "R", "1/N²", 0.001, LQR),
+            Number("controller.x_ref", "x_ref", "m", 0.1, FEEDBACK),
+            Toggle(
+                "controller.u_max",
+                "Actuator limit",
+                none_when=False,
+                numbers=("controller.u_max",),
+                hint="Clip the force to |u| ≤ u_max; unticked: no limit.",
+            ),
+            Number("controller.u_max", "u_max", "N", 1.0),
+        ),
+        expanded=True,
+    ),
+    Section(
+        "Plant (true) and controller's model",
+        (
+            Number("plant.cart_mass", "M", "kg", 0.1),
+            Number("plant.pole_mass", "m", "kg", 0.1),
+            Number("plant.pole_length", "l", "m", 0.01),
+            Number("plant.gravity", "g", "m/s²", 0.01),
+            Toggle(
+                "model",
+                "Model = plant",
+                none_when=True,
+                numbers=("model.cart_mass", "model.pole_mass", "model.pole_length"),
+                hint="Ticked: the controller knows the plant exactly. Unticked: it uses the "
+                "nominal values below (model uncertainty).",
+            ),
+            Number("model.cart_mass", "M̂", "kg", 0.1),
+            Number("model.pole_mass", "m̂", "kg", 0.1),
+            Number("model.pole_length", "l̂", "m", 0.01),
+        ),
+    ),
+    Section(
+        "Initial state",
+        (
+            Number("initial_state.x", "x(0)", "m", 0.1),
+            Number("initial_state.x_dot", "ẋ(0)", "m/s", 0.1),
+            Number("initial_state.theta", "θ(0)", "rad", 0.01),
+            Number("initial_state.theta_dot", "θ̇(0)", "rad/s", 0.1),
+        ),
+    ),
+    Section(
+        "Disturbance on the cart",
+        (
+            Choice(
+                "disturbance.kind",
+                "Disturbance",
+                {"none": "none", "sine": "sine", "step": "step", "noise": "noise"},
+                "sine: A·sin(ωt + φ); step: A; noise: Gaussian with standard deviation A, "
+                "held over each control period; it acts for t_start ≤ t < t_end.",
+            ),
+            Number("disturbance.amplitude", "A", "N", 0.1, ACTING),
+            Number("disturbance.frequency", "ω", "rad/s", 0.1, SINE),
+            Number("disturbance.phase", "φ", "rad", 0.1, SINE),
+            Number("disturbance.t_start", "t_start", "s", 0.5, ACTING),
+            Toggle(
+                "disturbance.t_end",
+                "Until the end",
+                none_when=True,
+                numbers=("disturbance.t_end",),
+                hint="Ticked: the disturbance acts until the end of the run.",
+            ),
+            Number("disturbance.t_end", "t_end", "s", 0.5, ACTING),
+            Number("disturbance.seed", "seed", "", 1, NOISE),
+        ),
+    ),
+    Section(
+        "Timing",
+        (
+            Number("duration", "duration", "s", 1.0),
+            Number("control_period", "Ts", "s", 0.0001),
+            Number("output_period", "sample every", "s", 0.001),
+        ),
+    ),
+)
+NUMBERS = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Number)}
+TOGGLES = {item.key: item for s in SECTIONS for item in s.items if isinstance(item, Toggle)}
+CHOICES = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Choice)}
+# Shown in a number input while its nullable field is None.
+PLACEHOLDERS = {"controller.u_max": 100.0}
+
+
+def number_text(value: float) -> str:
+    """A bound in few characters: ``0.001``, ``1e4``, ``4294967295``."""
+    if float(value).is_integer() and abs(value) < 1e10:
+        if abs(value) >= 1e4 and math.log10(abs(value)).is_integer():
+            return f"{'-' if value < 0 else ''}1e{int(math.log10(abs(value)))}"
+        return str(int(value))
+    return f"{value:g}".replace("e+0", "e").replace("e-0", "e-").replace("e+", "e")
+
+
+def _field(path: str) -> tuple[Any, list[Any], str]:
+    """(annotation, metadata, description) of the schema field at ``path``."""
+    model: type[BaseModel] = SimulationRequest
+    annotation: Any = None
+    metadata: list[Any] = []
+    description = ""
+    for part in parse_path(path):
+        if isinstance(part, int):
+            item = get_args(annotation)[0]
+            annotation, info = get_args(item)
+            metadata = info.metadata
+            continue
+        info = model.model_fields[part]
+        annotation, metadata, description = info.annotation, info.metadata, info.description
+        nested = [a for a in (annotation, *get_args(annotation)) if _is_model(a)]
+        if nested:
+            model = nested[0]
+    return annotation, metadata, description or ""
+
+
+def _is_model(annotation: Any) -> bool:
+    return isinstance(annotation, type) and issubclass(annotation, BaseModel)
+
+
+def schema_bounds(path: str) -> Bounds:
+    """The range of the field at ``path``, from its ``Field(ge=…, lt=…)`` constraints."""
+    annotation, metadata, _ = _field(path)
+    low = high = None
+    low_open = high_open = False
+    for rule in metadata:
+        for name in ("ge", "gt", "le", "lt"):
+            value = getattr(rule, name, None)
+            if value is None:
+                continue
+            if name in ("ge", "gt"):
+                low, low_open = float(value), name == "gt"
+            else:
+                high, high_open = float(value), name == "lt"
+    options = get_args(annotation)
+    integer = annotation is int or (int in options and float not in options)
+    return Bounds(low, high, low_open, high_open, integer)
+
+
+def schema_description(path: str) -> str:
+    """The schema's description of the field at ``path``."""
+    return _field(path)[2]
+
+
+def form_values(request: SimulationRequest) -> dict[str, Any]:
+    """What every input shows for a resolved request (nullable fields: see PLACEHOLDERS)."""
+    tree = request.model_dump()
+    if tree["model"] is None:
+        tree["model"] = request.nominal.model_dump()
+    values: dict[str, Any] = {}
+    for path in NUMBERS:
+        value = get_path(tree, path)
+        if value is None:
+            value = PLACEHOLDERS.get(path, request.duration)
+        values[path] = value
+    for path in CHOICES:
+        values[path] = get_path(tree, path)
+    for key, toggle in TOGGLES.items():
+        values[key] = (get_path(request.model_dump(), toggle.path) is None) == toggle.none_when
+    return values
+
+
+def full_request(base: SimulationRequest, values: dict[str, Any]) -> dict[str, Any]:
+    """The whole request (no preset) that the inputs' ``values`` describe."""
+    tree = base.model_dump(exclude={"preset"})
+    if tree["model"] is None:
+        tree["model"] = base.nominal.model_dump()
+    for path, value in values.items():
+        if path in NUMBERS or path in CHOICES:
+            set_path(tree, path, value)
+    for key, toggle in TOGGLES.items():
+        if values[key] == toggle.none_when:
+            set_path(tree, toggle.path, None)
+    return tree
+
+
+def overrides(full: dict[str, Any], base: dict[str, Any]) -> dict[str, Any]:
+    """The parts of ``full`` that differ from ``base``; nested objects are compared field by
+    field, lists and numbers as wholes."""
+    changed: dict[str, Any] = {}
+    for key, value in full.items():
+        before = base.get(key)
+        if isinstance(value, dict) and isinstance(before, dict):
+            inner = overrides(value, before)
+            if inner:
+                changed[key] = inner
+        elif value != before:
+            changed[key] = copy.deepcopy(value)
+    return changed
+
+
+def preset_request(preset: str, values: dict[str, Any]) -> dict[str, Any]:
+    """The request to send: ``{"preset": name}`` plus what the inputs changed."""
+    base = resolve({"preset": preset})
+    full = full_request(base, values)
+    return {"preset": preset, **overrides(full, base.model_dump(exclude={"preset"}))}
+
+
+def problems(error: ValidationError) -> list[tuple[str, str]]:
+    """(dotted path, message) of every refusal, in the schema's own words."""
+    found = []
+    for item in error.errors():
+        path = ""
+        for part in item["loc"]:
+            path += f"[{part}]" if isinstance(part, int) else f"{'.' if path else ''}{part}"
+        found.append((path, item["msg"]))
+    return found
+
+
+def inputs_of(path: str) -> list[str]:
+    """The inputs that edit the field at ``path``: itself, or its items and sub-fields (a
+    refusal of ``controller.q`` as a whole concerns all four weights)."""
+    if path in NUMBERS or path in CHOICES:
+        return [path]
+    return [p for p in (*NUMBERS, *CHOICES) if p.startswith((f"{path}[", f"{path}."))]
+
+
+def describe(path: str, message: str) -> str:
+    """A refusal named after the inputs a user sees, e.g. ``β1 (controller.beta[0]): …``."""
+    names = []
+    for found in inputs_of(path):
+        item = NUMBERS.get(found) or CHOICES[found]
+        names.append(item.symbol if isinstance(item, Number) else item.label)
+    return f"{', '.join(names) or path} ({path}): {message}"
+
+
+def shown(when: tuple[str, frozenset[str]] | None, values: dict[str, Any]) -> bool:
+    """Whether an input applies under the chosen kinds."""
+    return when is None or values[when[0]] in when[1]
