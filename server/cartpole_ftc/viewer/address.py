@@ -18,6 +18,7 @@ from viser import GuiApi
 
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.viewer.exports import copyable
+from cartpole_ftc.viewer.tab_state import TabState
 
 PAGE_COOKIE = "cartpole_page"
 WIDTH_COOKIE = "cartpole_width"
@@ -84,3 +85,10 @@ class Address:
         self.text.content = copyable(
             "Link to these settings", link(self.origin, request), 2, "link", "Copy link"
         )
+
+    def settings_changed(self, state: TabState) -> None:
+        """Follow what the inputs say, even while it is invalid (a reload keeps it)."""
+        self.show(state.edited)
+
+    def close(self) -> None:
+        """Nothing runs for the address."""

@@ -19,6 +19,7 @@ from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.results import simulate
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.tab_state import TabState
 
 SIMULATE_PATH = "/api/simulate"
 
@@ -106,6 +107,14 @@ class Exports:
         self.csv.disabled = self.json.disabled = resolved is None
         if request is not None:
             self.text.content = export_html(request, self.origin)
+
+    def settings_changed(self, state: TabState) -> None:
+        """Follow the tab's request (nothing to export while it is invalid)."""
+        valid = state.resolved is not None
+        self.update(state.request if valid else None, state.resolved)
+
+    def close(self) -> None:
+        """Nothing runs for the exports."""
 
     def _send(self, kind: str) -> None:
         request, resolved = self.request, self.resolved

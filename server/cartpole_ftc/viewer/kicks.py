@@ -1,40 +1,28 @@
 """Kicks from the page: a short force pulse on the cart at the playback time.
 
 **Kick ←** and **Kick →** (and the keys ← →) add ``{"time": t, "force": ∓F, "duration":
-D}`` to the request's ``kicks`` at the current playback time t; the session re-simulates
-the run with it at once and playback goes on from t, so the student sees the controller
-recover. The kicked request is the tab's request from then on: export, Copy link and the
-REST API all reproduce it exactly. F (N) and D (s) are inputs, 20 N for 0.1 s at first.
+D}`` to the request's ``kicks`` at the current playback time t (:func:`~cartpole_ftc.viewer.
+tab_state.with_kick`); the session re-simulates the run with it at once and playback goes on
+from t, so the student sees the controller recover. The kicked request is the tab's request
+from then on: export, Copy link and the REST API all reproduce it exactly. F (N) and D (s)
+are inputs, 20 N for 0.1 s at first.
 """
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Callable
-from typing import Any
 
 from viser import GuiApi
 
 from cartpole_ftc.schema import MAX_KICK_DURATION, MAX_KICK_FORCE
 from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.tab_state import TabState
 
 DEFAULT_FORCE = 20.0  # N
 DEFAULT_DURATION = 0.1  # s
 LEFT, RIGHT = "Kick ←", "Kick →"
 GROUP = "Kick the cart (← →)"  # the buttons' group; the keys are page.js's
 FORCE, LENGTH, CLEAR = "kick force (N)", "kick length (s)", "Clear kicks"
-
-
-def kick(t: float, direction: int, force: float, duration: float) -> dict[str, float]:
-    """One kick at ``t`` s pushing towards −x (``direction`` −1) or +x (+1)."""
-    return {"time": round(t, 6), "force": direction * abs(force), "duration": duration}
-
-
-def with_kick(request: dict[str, Any], added: dict[str, float]) -> dict[str, Any]:
-    """A copy of ``request`` whose ``kicks`` also hold ``added``, in time order."""
-    kicked = copy.deepcopy(request)
-    kicked["kicks"] = sorted([*kicked.get("kicks", []), added], key=lambda k: k["time"])
-    return kicked
 
 
 def kicks_line(kicks: list[dict[str, float]]) -> str:
@@ -85,3 +73,10 @@ class KickPanel:
         """List the request's kicks."""
         self.listing.content = kicks_line(kicks)
         self.clear.visible = bool(kicks)
+
+    def settings_changed(self, state: TabState) -> None:
+        """List the kicks of the tab's request."""
+        self.show(state.kicks)
+
+    def close(self) -> None:
+        """Nothing runs for the kicks."""

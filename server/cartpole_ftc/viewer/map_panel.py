@@ -22,6 +22,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.tab_state import TabState
 
 FIELDS = {
     "x0 [m]": "initial_state.x",
@@ -184,6 +185,9 @@ class MapPanel:
             f"{cell.status}, settling {settling}, peak |u| {cell.peak_force:.4g} N."
         )
         self.play(self.result.cell_request(index))
+
+    def settings_changed(self, state: TabState) -> None:
+        """Nothing to redraw: the map reads the settings when it is run."""
 
     def close(self) -> None:
         """The tab has gone: stop its job."""

@@ -20,6 +20,7 @@ from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.tab_state import TabState
 
 LQR_PRESET = "lqr-baseline"
 FOLDER = "Compare with a reference"
@@ -116,3 +117,9 @@ class ReferencePanel:
             "3D view.</small>"
         )
         self.table.content = comparison_table(run, reference)
+
+    def settings_changed(self, state: TabState) -> None:
+        """Nothing: the reference stays through edits, presets and kicks."""
+
+    def close(self) -> None:
+        """Nothing runs for the reference."""

@@ -21,6 +21,7 @@ from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.tab_state import TabState
 
 FREQUENCIES = (0.5, 5.0)  # rad/s
 HISTOGRAM_COLOUR = "#3462b2"
@@ -130,6 +131,9 @@ class RobustnessPanel:
         """Load the worst sample's request into the controls and play it."""
         if self.result is not None:
             self.play(self.result.worst_case.request)
+
+    def settings_changed(self, state: TabState) -> None:
+        """Nothing to redraw: the monte carlo reads the settings when it is run."""
 
     def close(self) -> None:
         """The tab has gone: stop its job."""

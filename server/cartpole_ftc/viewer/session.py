@@ -1,12 +1,15 @@
-"""One browser tab: its inputs, its request, its run, its playback; private to its client.
+"""One browser tab's widgets: they draw its :class:`~cartpole_ftc.viewer.tab_state.TabState`
+and turn what the user does into changes of it; private to its client.
 
 Everything is built on the tab's own ``client.gui`` and ``client.scene``, so two tabs never
-see each other's cart, charts or status. A tab owns no thread:
+see each other's cart, charts or status. The panels beside the controls (kicks, reference,
+link, exports, Map, Robustness, Tune) are told alike when the settings change and when the
+tab closes (:class:`~cartpole_ftc.viewer.panel.Panel`). A tab owns no thread:
 
 * its frames are drawn by the server's one
-  :class:`~cartpole_ftc.viewer.frames.FrameScheduler`, up to ~60 per second: the pose of
-  the cart and pole inside ``client.atomic()``; at 12 Hz the live charts, the time slider
-  and the status line. It is drawn only while something moves or a change waits to be shown;
+  :class:`~cartpole_ftc.viewer.frames.FrameScheduler`, up to ~60 per second, by its
+  :class:`~cartpole_ftc.viewer.tab_view.TabView`, only while something moves or a change
+  waits to be shown;
 * its simulations — the preview after each edit (the whole run for the new settings, in
   milliseconds) and a Run whose settings have no preview yet — run on the service's shared
   workers (``submit``). One preview at a time: edits made while it works are coalesced
@@ -22,7 +25,6 @@ import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import Future
-from dataclasses import dataclass, field
 from typing import Any
 
 from pydantic import ValidationError
@@ -32,34 +34,28 @@ from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
-from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import outcome
 from cartpole_ftc.viewer.address import Address, requested
-from cartpole_ftc.viewer.clock import Clock, playback_speed
 from cartpole_ftc.viewer.controls import Controls
-from cartpole_ftc.viewer.convergence import ConvergenceView
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.exports import Exports
-from cartpole_ftc.viewer.form import describe, preset_request, problems
+from cartpole_ftc.viewer.form import describe, problems
 from cartpole_ftc.viewer.frames import FrameScheduler
-from cartpole_ftc.viewer.ghost import Ghost
-from cartpole_ftc.viewer.kicks import KickPanel, kick, with_kick
+from cartpole_ftc.viewer.kicks import KickPanel
 from cartpole_ftc.viewer.map_panel import MapPanel
+from cartpole_ftc.viewer.panel import Panel
 from cartpole_ftc.viewer.player import Actions, Player
-from cartpole_ftc.viewer.plots import CHARTS, PREVIEW, ChartSet
-from cartpole_ftc.viewer.recording import Pose, Recording
-from cartpole_ftc.viewer.reference import ReferencePanel, describe_run, lqr_request
+from cartpole_ftc.viewer.plots import PREVIEW, ChartSet
+from cartpole_ftc.viewer.recording import Recording
+from cartpole_ftc.viewer.reference import ReferencePanel, lqr_request
 from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
-from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, CartPoleScene, camera_pose
+from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, camera_pose
+from cartpole_ftc.viewer.tab_state import Problems, Stats, TabState
+from cartpole_ftc.viewer.tab_view import TabView
 from cartpole_ftc.viewer.tune_panel import TunePanel, tuned_request
 from cartpole_ftc.viewer.verdict import VerdictLine
 
 LOG = logging.getLogger(__name__)
-CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
-CHARTS_EVERY = 5  # frames per chart update at least
-SLOWEST_CHARTS = 1.0  # s: charts update at least this often, however full the class
-PAPERWORK_AFTER = 2  # frames a kicked run plays before the texts around it change
-DEFAULT_PRESET = "scenario-1"
 CONTROLS_WIDTH = 340  # px
 CHARTS_WIDTH = 400  # px
 BUSY = "The server is busy: press Run again in a moment."
@@ -67,40 +63,8 @@ BUSY = "The server is busy: press Run again in a moment."
 Submit = Callable[..., "Future[Recording]"]  # submit(fn, *args) on the shared workers
 
 
-@dataclass
-class Stats:
-    """What a tab has sent during its last run: frame and chart times (s), and the bytes of
-    chart data in each chart update."""
-
-    frames: list[float] = field(default_factory=list)
-    charts: list[float] = field(default_factory=list)
-    chart_bytes: list[int] = field(default_factory=list)
-    chart_seconds: list[float] = field(default_factory=list)  # server time per update
-    run_clicked: float = 0.0
-    first_frame: float | None = None  # s from the Run click's arrival to the first frame
-    kick_clicked: float = 0.0
-    kicked_from: Recording | None = None  # the run a kick replaced
-    first_kicked_pose: float | None = None  # s from a kick's arrival to its first new pose
-
-    def rate(self, times: list[float]) -> float:
-        """Mean rate (Hz) of the events at ``times``."""
-        if len(times) < 2 or times[-1] <= times[0]:
-            return 0.0
-        return (len(times) - 1) / (times[-1] - times[0])
-
-
-def chart_interval(frame_period: float, rate: float) -> float:
-    """Seconds until a playing tab's next chart update. At the full frame rate ``rate``
-    (Hz), every CHARTS_EVERY frames (12 Hz at 60 Hz). When many tabs play and the shared
-    budget stretches every tab's ``frame_period`` (s) by a load factor, charts stretch by
-    its square: a chart update costs a few poses, and the motion is what must stay smooth,
-    so the charts give way first (about once a second with 50 tabs on 2 cores)."""
-    load = max(1.0, frame_period * rate)
-    return min(SLOWEST_CHARTS, max(CHART_PERIOD, CHARTS_EVERY * frame_period * load))
-
-
 class Session:
-    """The state of one tab; drawn by ``frames``, simulated by ``submit``."""
+    """The widgets of one tab over its ``state``; drawn by ``frames``, simulated by ``submit``."""
 
     def __init__(
         self,
@@ -118,42 +82,43 @@ class Session:
         self.address_given = address  # the page's address when the tab opened
         self.css_width = css_width  # px; 0 when the browser did not say
         self.jobs = jobs  # the app's background jobs, for the Map, Robustness and Tune panels
-        self.panels: list[MapPanel | RobustnessPanel | TunePanel] = []  # they run jobs
-        self.lock = threading.RLock()
-        self.clock = Clock()
-        self.stats = Stats()
-        self.preset = DEFAULT_PRESET
-        self.request: dict[str, Any] = {"preset": self.preset}
-        self.resolved: SimulationRequest | None = resolve(self.request)
-        self.recording: Recording | None = None
-        self.preview: Recording | None = None
-        self.dirty = False
-        # What a kick changes besides the scene (texts, export, link, preview), done once the
-        # kicked run's first frames are out: the browser shows the new motion first.
-        self.paperwork: Callable[[], None] | None = None
-        self.paperwork_frames = 0
-        self.kicks: list[dict[str, float]] = []
-        self.reference: Recording | None = None
-        self.speed = 1.0  # the chosen playback speed
-        self.charted: Recording | None = None  # the run the charts are set up for
-        self.chart_due = 0.0  # perf_counter time of the next chart update
-        self.stopped = threading.Event()
-        self.previewing: Future[Recording] | None = None  # the preview being simulated
-        self.preview_again = False  # settings changed while it was
-        self.running: Future[Recording] | None = None  # a Run's simulation, if it needs one
+        self.state = TabState()
+        self.panels: list[Panel] = []  # told of new settings and of the tab's end
         self._build(origin)
+
+    # What tests and benchmarks read of the state.
+    @property
+    def stats(self) -> Stats:
+        """What the tab has sent during its last run."""
+        return self.state.stats
+
+    @property
+    def resolved(self) -> SimulationRequest | None:
+        """The tab's validated request; None while an input is invalid."""
+        return self.state.resolved
+
+    @property
+    def preview(self) -> Recording | None:
+        """The simulation of the latest valid settings."""
+        return self.state.preview
+
+    @property
+    def stopped(self) -> threading.Event:
+        """Set once the tab has gone."""
+        return self.state.stopped
 
     def _build(self, origin: str) -> None:
         gui = self.client.gui
         gui.main_panel.dock_left()
         gui.main_panel.set_width(CONTROLS_WIDTH)
+        preset = self.state.preset
         self.preset_menu = gui.add_dropdown(
-            "Preset", tuple(PRESETS), initial_value=self.preset, hint="a named starting point"
+            "Preset", tuple(PRESETS), initial_value=preset, hint="a named starting point"
         )
         self.preset_menu.on_update(from_user(lambda _: self.pick(self.preset_menu.value)))
         self.title = gui.add_markdown(self._preset_title())
         with gui.add_folder("About this preset", expand_by_default=False):
-            self.description = gui.add_markdown(PRESETS[self.preset].description)
+            self.description = gui.add_markdown(PRESETS[preset].description)
         self.player = Player(
             gui, Actions(self.run, self.pause, self.reset, self.set_speed, self.seek)
         )
@@ -166,50 +131,51 @@ class Session:
         self.notice = gui.add_markdown("", visible=False)
         self.preview_text = gui.add_markdown("Preview: …")
         self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
-        self.controls = Controls(gui, self.resolved, self.edited)
+        assert self.state.resolved is not None  # a preset's request is valid
+        self.controls = Controls(gui, self.state.resolved, self.edited)
         self.verdict = VerdictLine(gui, self.controls)
+        self.panels = [self.kick_panel, self.reference_panel]
         if self.jobs is not None:
             tab = self.client.client_id
-            self.tuner = TunePanel(gui, self.jobs, tab, self.current, self.use_gains)
+            self.tuner = TunePanel(gui, self.jobs, tab, self.state.current, self.use_gains)
             self.panels.append(self.tuner)
         with gui.add_folder("Export, link and REST API", expand_by_default=False):
             self.address = Address(gui, origin)
             self.exports = Exports(gui, self.client, origin)
+        self.panels += [self.address, self.exports]
+        self.view = TabView(
+            self.client,
+            self.state,
+            self.frames,
+            self.player,
+            self.reference_panel,
+            (self.status, self.metrics),
+        )
         panel = gui.add_panel()
-        with panel.add_tab("Live plots"):
-            self.charts = ChartSet(gui, CHARTS)
-            gui.add_markdown(
-                "Arrows in the 3D view: orange, the control force u; purple, the "
-                "disturbance d while it acts. Read the charts: [About](/about)."
-            )
-            self.legend = gui.add_markdown("")
-        with panel.add_tab("Convergence"):
-            self.convergence = ConvergenceView(gui)
+        self.view.add_charts(gui, panel)
         if self.jobs is not None:
-            self._add_analysis_tabs(panel)
+            self._add_analysis_tabs(panel, self.jobs)
         panel.dock_right()
         panel.set_width(CHARTS_WIDTH)
-        self.scene = CartPoleScene(self.client.scene)
-        self.ghost = Ghost(self.client.scene)
-        self.exports.update(self.request, self.resolved)
+        self.exports.settings_changed(self.state)
 
-    def _add_analysis_tabs(self, panel: Any) -> None:
-        assert self.jobs is not None
-        gui, tab, jobs = self.client.gui, self.client.client_id, self.jobs
+    def _add_analysis_tabs(self, panel: Any, jobs: JobService) -> None:
+        gui, tab, current = self.client.gui, self.client.client_id, self.state.current
         with panel.add_tab("Map"):
-            self.map_panel = MapPanel(gui, self.client.scene, jobs, tab, self.current, self.play)
+            self.map_panel = MapPanel(gui, self.client.scene, jobs, tab, current, self.play)
         with panel.add_tab("Robustness"):
-            self.robustness = RobustnessPanel(gui, jobs, tab, self.current, self.play)
+            self.robustness = RobustnessPanel(gui, jobs, tab, current, self.play)
         self.panels += [self.map_panel, self.robustness]
 
     def _preset_title(self, modified: bool = False) -> str:
-        title = f"**{PRESETS[self.preset].title}**"
-        return title + (f" — *modified from `{self.preset}`*" if modified else "")
+        preset = self.state.preset
+        title = f"**{PRESETS[preset].title}**"
+        return title + (f" — *modified from `{preset}`*" if modified else "")
 
     # Lifecycle ---------------------------------------------------------------------------
 
     def start(self) -> None:
-        """Show the default preset and ask for its preview."""
+        """Show the page's address (or the default preset) and ask for its preview."""
         camera = self.client.camera
         position, look_at = camera_pose(self.css_width or camera.image_width)
         if position != DESKTOP_CAMERA[0]:
@@ -221,12 +187,13 @@ class Session:
 
     def close(self) -> None:
         """The tab has gone: nothing is drawn, simulated or written for it afterwards."""
-        self.stopped.set()
+        state = self.state
+        state.stopped.set()
         self.frames.discard(self)
         for panel in self.panels:
             panel.close()
-        with self.lock:
-            pending = [f for f in (self.previewing, self.running) if f is not None]
+        with state.lock:
+            pending = [f for f in (state.previewing, state.running) if f is not None]
         for future in pending:
             future.cancel()  # not started yet: dropped from the workers' queue
 
@@ -235,92 +202,77 @@ class Session:
     def open_address(self, request: dict[str, Any] | None) -> None:
         """Show the settings the page's address named (a preset, or a whole request with
         its kicks); a request the schema refuses opens its preset instead."""
-        if request is None:
-            self.edited()
-            return
-        preset = request.get("preset")
-        self.preset = preset if preset in PRESETS else DEFAULT_PRESET
-        self.preset_menu.value = self.preset
-        self.description.content = PRESETS[self.preset].description
-        try:
-            shown = resolve(request)
-        except (ValueError, TypeError):  # pydantic's ValidationError is a ValueError
-            shown = resolve({"preset": self.preset})
-        self.controls.apply(shown)
-        self.kicks = [kick.model_dump() for kick in shown.kicks]
+        if request is not None:
+            with self.state.lock:
+                shown = self.state.open(request)
+                self.preset_menu.value = self.state.preset
+                self.description.content = PRESETS[self.state.preset].description
+                self.controls.apply(shown)
         self.edited()
 
     def pick(self, name: str) -> None:
         """A preset was chosen: every input takes its values, kicks go, playback resets."""
-        with self.lock:
-            self.preset = name
-            self.kicks = []
-            self.controls.apply(resolve({"preset": name}))
+        with self.state.lock:
+            self.controls.apply(self.state.choose(name))
             self.description.content = PRESETS[name].description
-            self.recording = None
             self.edited()
             self.reset()
 
-    def current(self) -> dict[str, Any] | None:
-        """The tab's request, or None while an input is invalid."""
-        with self.lock:
-            return None if self.resolved is None else dict(self.request)
-
     def play(self, request: dict[str, Any]) -> None:
         """Load a full request (a map's cell, a worst case) into the inputs and run it."""
-        with self.lock:
+        with self.state.lock:
             self.open_address(request)
-            self.recording = None
+            self.state.recording = None
         self.run()
 
     def edited(self) -> None:
         """An input changed: validate the request, mark refusals, ask for a preview."""
-        with self.lock:
-            request = preset_request(self.preset, self.controls.values())
-            if self.kicks:
-                request["kicks"] = self.kicks
-            self.title.content = self._preset_title(len(request) > 1)
-            self.kick_panel.show(self.kicks)
-            self.address.show(request)
-            try:
-                resolved = resolve(request)
-            except ValidationError as error:
-                found = problems(error)
-                self.controls.mark({path for path, _ in found})
-                self.notice.content = outcome.invalid([describe(p, m) for p, m in found])
-                self.notice.visible = True
-                self.resolved = None
-                self.player.set_enabled(False)
-                self.exports.update(None, None)
-                return
-            self.controls.mark(set())
-            self.notice.visible = False
-            self.request, self.resolved = request, resolved
-            self.player.set_enabled(True)
-            self.exports.update(request, resolved)
-        self._want_preview()
+        state = self.state
+        with state.lock:
+            found = state.edit(self.controls.values())
+            self._settings_changed()
+            self.controls.mark({path for path, _ in found})
+            if found:
+                self._notice(found)
+            else:
+                self.notice.visible = False
+            self.player.set_enabled(not found)
+        if not found:
+            self._want_preview()
+
+    def _settings_changed(self) -> None:
+        """Redraw what follows the settings: the heading and every panel."""
+        self.title.content = self._preset_title(self.state.modified)
+        for panel in self.panels:
+            panel.settings_changed(self.state)
+
+    def _notice(self, found: Problems) -> None:
+        self.notice.content = outcome.invalid([describe(path, rule) for path, rule in found])
+        self.notice.visible = True
 
     def use_gains(self, fields: dict[str, Any]) -> None:
         """Tuned controller fields go into the inputs, as if typed."""
-        with self.lock:
-            self.controls.apply(tuned_request(self.resolved or resolve(self.request), fields))
+        state = self.state
+        with state.lock:
+            self.controls.apply(tuned_request(state.resolved or resolve(state.request), fields))
         self.edited()
 
     def run(self) -> None:
         """Run: play the current settings from 0, simulated on a worker unless their
         preview has simulated them already."""
-        with self.lock:
-            if self.resolved is None:
+        state = self.state
+        with state.lock:
+            wanted = state.to_run()
+            if wanted is None:
                 return
-            self.stats = Stats(run_clicked=time.perf_counter())
-            preview = self.preview
-            if preview is not None and preview.request == self.resolved:
-                self._play(preview)  # the preview already simulated these settings
+            state.stats = Stats(run_clicked=time.perf_counter())
+            if isinstance(wanted, Recording):
+                self._play(wanted)  # the preview already simulated these settings
                 return
-            if self.running is not None:
-                self.running.cancel()  # an earlier Run's settings are not wanted any more
+            if state.running is not None:
+                state.running.cancel()  # an earlier Run's settings are not wanted any more
             try:
-                self.running = future = self.submit(Recording.of, self.resolved)
+                state.running = future = self.submit(Recording.of, wanted)
             except Exception:  # the workers refuse more work from this client for now
                 self.notice.content, self.notice.visible = BUSY, True
                 return
@@ -328,12 +280,13 @@ class Session:
 
     def _ran(self, future: Future[Recording]) -> None:
         """A Run's simulation has ended (on a worker): play it if it is still wanted."""
-        if future.cancelled() or self.stopped.is_set():
+        state = self.state
+        if future.cancelled() or state.stopped.is_set():
             return
-        with self.lock:
-            if future is not self.running:
+        with state.lock:
+            if future is not state.running:
                 return  # a newer Run or edit replaced it
-            self.running = None
+            state.running = None
             try:
                 recording = future.result()
             except Exception:
@@ -343,10 +296,9 @@ class Session:
             self._play(recording)  # the settings of the click, as when it ran at once
 
     def _play(self, recording: Recording) -> None:
-        """Load ``recording`` and play it from 0 (holding the lock)."""
-        self._load(recording)
-        self.clock.start(recording.end)
-        self.clock.speed = playback_speed(self.speed, recording.end)
+        """Play ``recording`` from 0 (holding the lock)."""
+        self.state.play(recording)
+        self.view.loaded(recording)
         self.player.show_paused(False)
         self.metrics.content = ""
         self._redraw()
@@ -354,41 +306,33 @@ class Session:
     def kick(self, direction: int) -> None:
         """Kick ← (−1) or → (+1) at the playback time: re-simulate the run with the pulse
         and play on from there."""
-        with self.lock:
-            recording, t = self.recording, self.clock.t
-            if self.resolved is None or recording is None or t >= self.resolved.duration:
+        state = self.state
+        with state.lock:
+            request = state.kicked(*self.kick_panel.size(), direction)
+            if request is None:
                 return
-            self.stats.kick_clicked = time.perf_counter()
-            self.stats.kicked_from, self.stats.first_kicked_pose = recording, None
-            force, duration = self.kick_panel.size()
-            request = with_kick(self.request, kick(t, direction, force, duration))
+            recording = state.recording
+            stats = state.stats
+            stats.kick_clicked = time.perf_counter()
+            stats.kicked_from, stats.first_kicked_pose = recording, None
             try:
                 resolved = resolve(request)
             except ValidationError as error:
-                self.notice.content = outcome.invalid([describe(p, m) for p, m in problems(error)])
-                self.notice.visible = True
+                self._notice(problems(error))
                 return
         kicked = self._simulate(resolved)
-        with self.lock:
-            if kicked is None or self.recording is not recording:
+        with state.lock:
+            if kicked is None or state.recording is not recording:
                 return  # refused, or another run was loaded meanwhile
-            self.kicks = request["kicks"]
-            self.request, self.resolved = request, resolved
-            self._load(kicked, keep_time=True)
-            self.clock.end = kicked.end
-            self.clock.speed = playback_speed(self.speed, kicked.end)
-            self.clock.playing = t < kicked.end
-            self.paperwork, self.paperwork_frames = self._kick_paperwork, PAPERWORK_AFTER
+            state.take_kick(request, resolved, kicked)
+            self.view.loaded(kicked, keep_time=True)
             self._redraw()
 
     def _kick_paperwork(self) -> None:
-        """The rest of a kick, once its run plays: controls, texts, export, link, preview."""
-        self.player.show_paused(not self.clock.playing)
+        """The rest of a kick, once its run plays: controls, texts, panels, preview."""
+        self.player.show_paused(not self.state.clock.playing)
         self.metrics.content = ""
-        self.kick_panel.show(self.kicks)
-        self.title.content = self._preset_title(True)
-        self.address.show(self.request)
-        self.exports.update(self.request, self.resolved)
+        self._settings_changed()
         self._want_preview()
 
     def _simulate(self, resolved: SimulationRequest) -> Recording | None:
@@ -397,27 +341,26 @@ class Session:
         try:
             return self.submit(Recording.of, resolved).result()
         except Exception:
-            with self.lock:
+            with self.state.lock:
                 self.notice.content, self.notice.visible = BUSY, True
             return None
 
     def clear_kicks(self) -> None:
         """Drop the request's kicks (the next Run plays the settings without them)."""
-        with self.lock:
-            self.kicks = []
+        with self.state.lock:
+            self.state.kicks = []
         self.edited()
 
     def keep_reference(self) -> None:
         """Pin the loaded run (or, before any Run, these settings' run) as the reference."""
-        with self.lock:
-            recording = self.recording or self.preview
+        with self.state.lock:
+            recording = self.state.recording or self.state.preview
             if recording is not None:
                 self._set_reference(recording)
 
     def compare_lqr(self) -> None:
         """Simulate these settings under LQR and make that run the reference."""
-        with self.lock:
-            resolved = self.resolved
+        resolved = self.state.resolved
         if resolved is None:
             return
         reference = self._simulate(resolve(lqr_request(resolved)))
@@ -429,187 +372,82 @@ class Session:
         self._set_reference(None)
 
     def _set_reference(self, reference: Recording | None) -> None:
-        with self.lock:
-            self.reference = reference
-            if reference is not None:
-                self.ghost.set_pole_length(reference.request.plant.pole_length)
-            self.charted = None  # the charts reload with (or without) the overlay
-            shown = self.recording.run if self.recording and self.clock.finished else None
-            self._compare(shown)
+        with self.state.lock:
+            self.state.reference = reference
+            self.view.set_reference(reference)
             self._redraw()
 
     def pause(self) -> None:
         """Pause or resume playback."""
-        with self.lock:
-            self.clock.toggle_pause()
-            self.player.show_paused(not self.clock.playing and not self.clock.finished)
+        clock = self.state.clock
+        with self.state.lock:
+            clock.toggle_pause()
+            self.player.show_paused(not clock.playing and not clock.finished)
             self._redraw()
 
     def reset(self) -> None:
         """Back to t = 0 of the loaded run, or to the initial state of the settings."""
-        with self.lock:
-            self.clock.stop()
+        state = self.state
+        with state.lock:
+            state.clock.stop()
             self.player.show_paused(False)
-            if self.recording is None and self.resolved is not None:
-                self._load(Recording.of(self.resolved))  # where these settings start
+            if state.recording is None and state.resolved is not None:
+                where = Recording.of(state.resolved)  # where these settings start
+                state.load(where)
+                self.view.loaded(where)
             self.status.content = outcome.READY
             self.metrics.content = ""
             self._redraw()
 
     def set_speed(self, speed: float) -> None:
         """Playback speed in simulated seconds per wall second."""
-        with self.lock:
-            self.speed = speed
-            self.clock.speed = playback_speed(speed, self.clock.end)
+        with self.state.lock:
+            self.state.set_speed(speed)
 
     def seek(self, t: float) -> None:
         """The time slider moved to ``t`` s."""
-        with self.lock:
-            if self.recording is None:
+        with self.state.lock:
+            if self.state.recording is None:
                 return
-            self.clock.seek(t)
+            self.state.clock.seek(t)
             self._redraw()
 
     # Drawing -----------------------------------------------------------------------------
 
     def _redraw(self) -> None:
         """Show the current state at once (and keep drawing while it plays)."""
-        self.dirty = True
-        if not self.stopped.is_set():
+        self.state.dirty = True
+        if not self.state.stopped.is_set():
             self.frames.wake(self)
 
     def frame(self, wall_seconds: float) -> bool:
         """One frame (called by the scheduler); True while there is more to draw."""
-        if self.stopped.is_set():
+        state = self.state
+        if state.stopped.is_set():
             return False
-        if not self.lock.acquire(blocking=False):
+        if not state.lock.acquire(blocking=False):
             return True  # busy with an event of its own: drawn at its next turn
         try:
-            self._frame(wall_seconds)
-            return self.clock.playing or self.dirty or self.paperwork is not None
+            ended = state.clock.advance(wall_seconds)
+            if state.paperwork_due():
+                self._kick_paperwork()
+            self.view.draw(ended)
+            return state.clock.playing or state.dirty or state.paperwork_frames is not None
         finally:
-            self.lock.release()
-
-    def _load(self, recording: Recording, keep_time: bool = False) -> None:
-        """Put a run in the 3D view at t = 0 (or, for a kicked run, where playback stands);
-        the charts follow with the next chart update, so that the first pose of a run
-        reaches the browser first. The slider spans the new run at once."""
-        self.recording = recording
-        if not keep_time:
-            self.clock.load(recording.end)
-        with self.client.atomic():
-            self.scene.load(recording)
-            if keep_time:
-                self.scene.show(recording.pose(self.clock.t))
-        self.chart_due = time.perf_counter() + CHART_PERIOD
-
-    def _chart_run(self, recording: Recording) -> None:
-        """Point the charts, the slider and the arrow legend at a new run."""
-        self.charted = recording
-        with self.client.atomic():
-            self.charts.load(recording, self.reference)
-            self.convergence.load(recording, self.reference)
-        self._compare(None)
-        self.player.set_range(recording.end, recording.request.output_period, self.clock.t)
-        self.legend.content = (
-            f"Arrow scale: u, 1 m ≙ {self.scene.force_scale:g} N; "
-            f"d, 1 m ≙ {self.scene.disturbance_scale:g} N."
-        )
-
-    def _frame(self, wall_seconds: float) -> None:
-        """Advance the clock and draw what changed."""
-        with self.lock:
-            recording = self.recording
-            ended = self.clock.advance(wall_seconds)
-            self._paperwork_due()
-            if recording is None or not (self.clock.playing or ended or self.dirty):
-                return
-            dirty, self.dirty = self.dirty, False
-            t = self.clock.t
-            pose = recording.pose(t)
-            reference = self.reference
-            now = time.perf_counter()
-            with self.client.atomic():  # one websocket message for the whole frame
-                self.scene.show(pose)
-                self.ghost.show(reference.pose(min(t, reference.end)) if reference else None)
-                self._failure_cue(recording, pose)
-                if ended or now >= self.chart_due or (dirty and not self.clock.playing):
-                    self.chart_due = now + chart_interval(self.frames.period(), self.frames.rate)
-                    self._charts(recording, t, now)
-            # Sent now rather than at the end of viser's 1/60 s message window: a click's
-            # first pose reaches the browser up to a window sooner; a frame is one message
-            # either way.
-            self.client.flush()
-            if not self.stats.frames and self.stats.run_clicked:
-                self.stats.first_frame = now - self.stats.run_clicked
-            self._kick_seen(pose, now)
-            self.stats.frames.append(now)
-
-    def _paperwork_due(self) -> None:
-        """Count the frames since a kick; do its paperwork once PAPERWORK_AFTER have gone."""
-        if self.paperwork is None:
-            return
-        self.paperwork_frames -= 1
-        if self.paperwork_frames < 0:
-            paperwork, self.paperwork = self.paperwork, None
-            paperwork()
-
-    def _compare(self, run: Run | None) -> None:
-        """The reference table: the reference alone, or beside ``run`` once it has played."""
-        reference = self.reference
-        named = "" if reference is None else describe_run(reference.request)
-        self.reference_panel.show(run, reference.run if reference else None, named)
-
-    def _failure_cue(self, recording: Recording, pose: Pose) -> None:
-        """At the end of a diverged run, the pole turns red and a marker shows where."""
-        run = recording.run
-        if run.status == "diverged" and self.clock.finished:
-            self.scene.show_failure(pose, f"diverged at t = {run.stop_time:.3g} s")
-        else:
-            self.scene.show_failure(None)
-
-    def _kick_seen(self, pose: Pose, now: float) -> None:
-        """Time the first pose of a kicked run that differs from the run it replaced."""
-        before = self.stats.kicked_from
-        if before is None or self.stats.first_kicked_pose is not None:
-            return
-        old = before.pose(min(pose.t, before.end))
-        if abs(old.x - pose.x) > 1e-12 or abs(old.theta - pose.theta) > 1e-12:
-            self.stats.first_kicked_pose = now - self.stats.kick_clicked
-
-    def _charts(self, recording: Recording, t: float, now: float) -> None:
-        if self.charted is not recording:
-            self._chart_run(recording)
-        started = time.perf_counter()
-        with self.client.atomic():
-            sent = self.charts.show(recording, t) + self.convergence.show(recording, t)
-        self.stats.chart_seconds.append(time.perf_counter() - started)
-        self.stats.chart_bytes.append(sent)
-        self.stats.charts.append(now)
-        self.player.time.value = round(t, 6)
-        if self.clock.finished:
-            self.status.content = outcome.final_outcome(recording.run)
-            self.metrics.content = outcome.metrics_line(recording.run)
-            self.player.show_paused(False)
-            self._compare(recording.run)
-        elif self.clock.playing or self.clock.t > 0:
-            slow = self.clock.speed if self.clock.speed < self.speed else None
-            self.status.content = outcome.playing(t, recording.end, not self.clock.playing, slow)
+            state.lock.release()
 
     # Previews ----------------------------------------------------------------------------
 
     def _want_preview(self) -> None:
         """Simulate the current settings for the preview, once the one in progress (if any)
         has ended: edits meanwhile collapse into one simulation of the latest settings."""
-        with self.lock:
-            if self.stopped.is_set() or self.resolved is None:
+        state = self.state
+        with state.lock:
+            wanted = state.preview_wanted()
+            if wanted is None:
                 return
-            if self.previewing is not None:
-                self.preview_again = True
-                return
-            self.preview_again = False
             try:
-                self.previewing = future = self.submit(Recording.of, self.resolved)
+                state.previewing = future = self.submit(Recording.of, wanted)
             except Exception:  # refused for now: the next edit asks again
                 self.preview_text.content = "Preview: the server is busy; edit to retry."
                 return
@@ -617,10 +455,9 @@ class Session:
 
     def _previewed(self, future: Future[Recording]) -> None:
         """A preview's simulation has ended (on a worker): show it, then the next one."""
-        with self.lock:
-            self.previewing = None
-            again = self.preview_again
-        if future.cancelled() or self.stopped.is_set():
+        with self.state.lock:
+            again = self.state.preview_ended()
+        if future.cancelled() or self.state.stopped.is_set():
             return
         try:
             self._preview(future.result())
@@ -631,14 +468,15 @@ class Session:
 
     def _preview(self, recording: Recording) -> None:
         """Show a simulation of the settings in the preview chart."""
-        with self.lock:
-            if self.stopped.is_set():
+        state = self.state
+        with state.lock:
+            if state.stopped.is_set():
                 return
             self.verdict.show(recording.request)
-            self.preview = recording
+            shown = state.previewed(recording)
             self.preview_chart.load(recording)
             self.preview_chart.show(recording, recording.end)
             self.preview_text.content = outcome.preview_line(recording.run)
-            if not self.clock.playing and self.clock.t == 0.0:
-                self._load(recording)  # the 3D view shows where the new settings start
+            if shown:  # the 3D view shows where the new settings start
+                self.view.loaded(recording)
                 self._redraw()

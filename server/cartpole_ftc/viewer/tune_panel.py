@@ -24,6 +24,7 @@ from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.tab_state import TabState
 
 DEFAULT_BUDGET = 1000  # runs: about 5 s of two idle cores for 40 s runs
 INTRO = (
@@ -97,6 +98,9 @@ class TunePanel:
         if self.result is not None:
             fields = self.result.controller.model_dump(include={"beta", "ell", "gamma"})
             self.use_gains(fields)
+
+    def settings_changed(self, state: TabState) -> None:
+        """Nothing to redraw: the search reads the settings when Tune is pressed."""
 
     def close(self) -> None:
         """The tab has gone: stop its search."""

@@ -1,10 +1,10 @@
-"""Facts about a tab's session that need no browser: how often its charts follow its poses."""
+"""Facts about a tab's view that need no browser: how often its charts follow its poses."""
 
 from __future__ import annotations
 
 import pytest
 
-from cartpole_ftc.viewer.session import (
+from cartpole_ftc.viewer.tab_view import (
     CHART_PERIOD,
     CHARTS_EVERY,
     SLOWEST_CHARTS,

@@ -1,0 +1,172 @@
+"""What follows playback in one tab, drawn frame by frame from its
+:class:`~cartpole_ftc.viewer.tab_state.TabState`: the cart–pole and the reference's ghost in
+3D, the live charts and the convergence view, the time slider and the outcome lines.
+
+The server's one :class:`~cartpole_ftc.viewer.frames.FrameScheduler` draws a playing tab up
+to ~60 times a second (through its session): the pose of the cart and pole inside
+``client.atomic()``, one websocket message per frame; at 12 Hz, fewer when a full class
+stretches the frames, the live charts, the slider and the status line. A run just loaded
+shows its first pose at once and its charts at the next chart update, so that the pose of a
+click reaches the browser first.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from viser import ClientHandle, GuiApi
+
+from cartpole_ftc.simulator import Run
+from cartpole_ftc.viewer import outcome
+from cartpole_ftc.viewer.convergence import ConvergenceView
+from cartpole_ftc.viewer.frames import FrameScheduler
+from cartpole_ftc.viewer.ghost import Ghost
+from cartpole_ftc.viewer.player import Player
+from cartpole_ftc.viewer.plots import CHARTS, ChartSet
+from cartpole_ftc.viewer.recording import Pose, Recording
+from cartpole_ftc.viewer.reference import ReferencePanel, describe_run
+from cartpole_ftc.viewer.scene import CartPoleScene
+from cartpole_ftc.viewer.tab_state import TabState
+
+CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
+CHARTS_EVERY = 5  # frames per chart update at least
+SLOWEST_CHARTS = 1.0  # s: charts update at least this often, however full the class
+
+
+def chart_interval(frame_period: float, rate: float) -> float:
+    """Seconds until a playing tab's next chart update. At the full frame rate ``rate``
+    (Hz), every CHARTS_EVERY frames (12 Hz at 60 Hz). When many tabs play and the shared
+    budget stretches every tab's ``frame_period`` (s) by a load factor, charts stretch by
+    its square: a chart update costs a few poses, and the motion is what must stay smooth,
+    so the charts give way first (about once a second with 50 tabs on 2 cores)."""
+    load = max(1.0, frame_period * rate)
+    return min(SLOWEST_CHARTS, max(CHART_PERIOD, CHARTS_EVERY * frame_period * load))
+
+
+class TabView:
+    """The widgets that follow one tab's playback; the player, the outcome lines and the
+    reference table are the session's, drawn here too."""
+
+    def __init__(
+        self,
+        client: ClientHandle,
+        state: TabState,
+        frames: FrameScheduler,
+        player: Player,
+        reference_panel: ReferencePanel,
+        lines: tuple[Any, Any],
+    ) -> None:
+        self.client, self.state, self.frames = client, state, frames
+        self.player, self.reference_panel = player, reference_panel
+        self.status, self.metrics = lines  # the outcome and metrics markdown
+        self.scene = CartPoleScene(client.scene)
+        self.ghost = Ghost(client.scene)
+        self.chart_due = 0.0  # perf_counter time of the next chart update
+
+    def add_charts(self, gui: GuiApi, panel: Any) -> None:
+        """The Live plots and Convergence tabs of the right-hand ``panel``."""
+        with panel.add_tab("Live plots"):
+            self.charts = ChartSet(gui, CHARTS)
+            gui.add_markdown(
+                "Arrows in the 3D view: orange, the control force u; purple, the "
+                "disturbance d while it acts. Read the charts: [About](/about)."
+            )
+            self.legend = gui.add_markdown("")
+        with panel.add_tab("Convergence"):
+            self.convergence = ConvergenceView(gui)
+
+    def loaded(self, recording: Recording, keep_time: bool = False) -> None:
+        """A run was just loaded: show it at t = 0 (or, for a kicked run, where playback
+        stands); its charts follow with the next chart update."""
+        with self.client.atomic():
+            self.scene.load(recording)
+            if keep_time:
+                self.scene.show(recording.pose(self.state.clock.t))
+        self.chart_due = time.perf_counter() + CHART_PERIOD
+
+    def set_reference(self, reference: Recording | None) -> None:
+        """The reference changed: the ghost's pole, the table, and charts reloaded with (or
+        without) its overlay."""
+        if reference is not None:
+            self.ghost.set_pole_length(reference.request.plant.pole_length)
+        self.state.charted = None
+        self.compare(self.state.shown_run())
+
+    def compare(self, run: Run | None) -> None:
+        """The reference table: the reference alone, or beside ``run`` once it has played."""
+        reference = self.state.reference
+        named = "" if reference is None else describe_run(reference.request)
+        self.reference_panel.show(run, reference.run if reference else None, named)
+
+    def draw(self, ended: bool) -> None:
+        """Draw the frame of the clock's time (``ended``: this step reached the run's end),
+        if anything changed; called by the session holding the state's lock."""
+        state, clock = self.state, self.state.clock
+        recording = state.recording
+        if recording is None or not (clock.playing or ended or state.dirty):
+            return
+        dirty, state.dirty = state.dirty, False
+        t = clock.t
+        pose = recording.pose(t)
+        reference = state.reference
+        now = time.perf_counter()
+        with self.client.atomic():  # one websocket message for the whole frame
+            self.scene.show(pose)
+            self.ghost.show(reference.pose(min(t, reference.end)) if reference else None)
+            self._failure_cue(recording, pose)
+            if ended or now >= self.chart_due or (dirty and not clock.playing):
+                self.chart_due = now + chart_interval(self.frames.period(), self.frames.rate)
+                self._charts(recording, t, now)
+        # Sent now rather than at the end of viser's 1/60 s message window: a click's first
+        # pose reaches the browser up to a window sooner; a frame is one message either way.
+        self.client.flush()
+        stats = state.stats
+        if not stats.frames and stats.run_clicked:
+            stats.first_frame = now - stats.run_clicked
+        stats.kick_seen(pose, now)
+        stats.frames.append(now)
+
+    def _failure_cue(self, recording: Recording, pose: Pose) -> None:
+        """At the end of a diverged run, the pole turns red and a marker shows where."""
+        run = recording.run
+        if run.status == "diverged" and self.state.clock.finished:
+            self.scene.show_failure(pose, f"diverged at t = {run.stop_time:.3g} s")
+        else:
+            self.scene.show_failure(None)
+
+    def _chart_run(self, recording: Recording) -> None:
+        """Point the charts, the slider and the arrow legend at a new run."""
+        state = self.state
+        state.charted = recording
+        with self.client.atomic():
+            self.charts.load(recording, state.reference)
+            self.convergence.load(recording, state.reference)
+        self.compare(None)
+        self.player.set_range(recording.end, recording.request.output_period, state.clock.t)
+        self.legend.content = (
+            f"Arrow scale: u, 1 m ≙ {self.scene.force_scale:g} N; "
+            f"d, 1 m ≙ {self.scene.disturbance_scale:g} N."
+        )
+
+    def _charts(self, recording: Recording, t: float, now: float) -> None:
+        """The charts, the slider and the status at ``t`` s (the outcome once finished)."""
+        state, clock = self.state, self.state.clock
+        if state.charted is not recording:
+            self._chart_run(recording)
+        started = time.perf_counter()
+        with self.client.atomic():
+            sent = self.charts.show(recording, t) + self.convergence.show(recording, t)
+        stats = state.stats
+        stats.chart_seconds.append(time.perf_counter() - started)
+        stats.chart_bytes.append(sent)
+        stats.charts.append(now)
+        self.player.time.value = round(t, 6)
+        if clock.finished:
+            self.status.content = outcome.final_outcome(recording.run)
+            self.metrics.content = outcome.metrics_line(recording.run)
+            self.player.show_paused(False)
+            self.compare(recording.run)
+        elif clock.playing or clock.t > 0:
+            slow = clock.speed if clock.speed < state.speed else None
+            self.status.content = outcome.playing(t, recording.end, not clock.playing, slow)
