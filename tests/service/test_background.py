@@ -7,6 +7,8 @@ import time
 import pytest
 from fastapi.testclient import TestClient
 
+from cartpole_ftc.service import background
+
 from .support import make_app, strict_json
 
 SMALL_MAP = {
@@ -158,3 +160,32 @@ def test_a_restart_keeps_finished_jobs_and_reports_running_ones_interrupted(tmp_
         interrupted = api.get(f"/api/jobs/{running}").json()
         assert interrupted["status"] == "interrupted"
         assert interrupted["result"] is None
+
+
+def events_of(api: TestClient, job: dict) -> list[dict]:
+    """The reports a job's events websocket sends until it ends."""
+    with api.websocket_connect(job["urls"]["events"]) as ws:
+        events = [ws.receive_json()]
+        while events[-1]["status"] in ("queued", "running"):
+            events.append(ws.receive_json())
+    return events
+
+
+def test_the_events_of_a_job_run_here_are_pushed_by_the_runner_not_polled(api, monkeypatch):
+    monkeypatch.setattr(background, "EVENT_PERIOD", 60.0)  # a poller would look once a minute
+    started = time.monotonic()
+    events = events_of(api, submit(api, LONG_MAP | {"base": {"duration": 20.0}}))  # ~4 s of work
+    assert events[-1]["status"] == "done" and time.monotonic() - started < 50
+    assert len({event["progress"]["done"] for event in events}) > 2  # steps between the looks
+
+
+def test_the_events_of_a_job_another_process_runs_are_read_from_the_shared_store(tmp_path):
+    with (
+        TestClient(make_app(data_dir=tmp_path)) as runs,
+        TestClient(make_app(data_dir=tmp_path)) as api,
+    ):
+        job = submit(runs, LONG_MAP | {"base": {"duration": 20.0}})
+        events = events_of(api, job)
+    done = [event["progress"]["done"] for event in events]
+    assert events[-1]["status"] == "done" and done[-1] == 400
+    assert done == sorted(done) and len(set(done)) > 2
