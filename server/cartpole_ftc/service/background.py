@@ -5,12 +5,14 @@ bulk process, off the event loop and this process's interpreter, so a bad spec i
 once (422 over REST); then it is queued on the :class:`~cartpole_ftc.jobs.runner.JobRunner`.
 Both doors go through :meth:`JobService.queue`, one coroutine on the app's event loop:
 ``POST /api/jobs`` awaits it, and the page's panels, which run on the tab's event threads
-and not on that loop, call :meth:`JobService.submit_from_thread`, which runs the same
-coroutine on the loop with :func:`asyncio.run_coroutine_threadsafe` and waits for it. Not a
-second, blocking path: the pool's per-client admission (``FairPool.job``: how many requests
-a client has being served) is state of the event loop alone, so only a coroutine there can
-pass through it; this way a page's job is prepared where a REST job is, refused with the
-same errors and counted against the same limits. Cancel (:meth:`~JobService.cancel`) and
+and not on that loop, call :meth:`JobService.submit_from_thread`, which hands the same
+coroutine to the loop with :func:`asyncio.run_coroutine_threadsafe` and returns its future.
+Not a second, blocking path: the pool's per-client admission (``FairPool.job``: how many
+requests a client has being served) is state of the event loop alone, so only a coroutine
+there can pass through it; this way a page's job is prepared where a REST job is, refused
+with the same errors and counted against the same limits. The tab's thread does not wait
+for the answer: preparing a 10,000-run Monte Carlo takes 3–5 s, and the tabs share a few
+event threads. Cancel (:meth:`~JobService.cancel`) and
 the result (:meth:`~JobService.result`) have one door each too, and progress is followed by
 callback (:meth:`~JobService.follow`, the runner's listeners), not by reading the store.
 
@@ -45,7 +47,7 @@ from cartpole_ftc.jobs.runner import JobRunner, Listener
 from cartpole_ftc.jobs.specs import JobSpec
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
 from cartpole_ftc.service.errors import body_errors
-from cartpole_ftc.service.pool import FairPool, PoolClosedError, PoolFullError
+from cartpole_ftc.service.pool import FairPool, PoolClosedError
 from cartpole_ftc.settings import Settings
 
 log = logging.getLogger(__name__)
@@ -53,7 +55,6 @@ log = logging.getLogger(__name__)
 STORE_FILE = "jobs.sqlite3"
 EVENT_PERIOD = 0.2  # s between looks at a job another process runs, for its events websocket
 LISTED = 100  # jobs in GET /api/jobs
-ACCEPT_TIMEOUT = 120.0  # s a page's thread waits for its job to be prepared and queued
 
 
 class JobService:
@@ -93,24 +94,15 @@ class JobService:
 
     def submit_from_thread(
         self, spec: JobSpec, client: str, listener: Listener | None = None
-    ) -> JobInfo:
-        """:meth:`queue` from a thread that is not the loop's (a tab's event thread), waiting
-        for its answer; its errors as :meth:`queue` raises them. PoolClosedError once the app
-        has stopped, PoolFullError if the job is not accepted within ACCEPT_TIMEOUT s."""
+    ) -> concurrent.futures.Future[JobInfo]:
+        """:meth:`queue` from a thread that is not the loop's (a tab's event thread): the
+        future of its answer or of its error (as :meth:`queue` raises them), at once, so the
+        thread need not wait while the job is prepared (seconds for a 10,000-run Monte
+        Carlo). PoolClosedError once the app has stopped."""
         try:
-            future = asyncio.run_coroutine_threadsafe(
-                self.queue(spec, client, listener), self._loop
-            )
+            return asyncio.run_coroutine_threadsafe(self.queue(spec, client, listener), self._loop)
         except RuntimeError:  # the loop has closed: the app is shutting down
             raise PoolClosedError(self.limits.retry_after) from None
-        try:
-            return future.result(ACCEPT_TIMEOUT)
-        except concurrent.futures.TimeoutError:
-            future.cancel()  # not queued after all: nobody would follow it
-            raise PoolFullError(
-                f"the job was not accepted within {ACCEPT_TIMEOUT:g} s; try again",
-                self.limits.retry_after,
-            ) from None
 
     def follow(self, job_id: str, listener: Listener) -> bool:
         """Tell ``listener`` of the job's changes until it ends; False if this process does

@@ -3,18 +3,21 @@
 The job goes through the app's one door into jobs,
 :meth:`~cartpole_ftc.service.background.JobService.submit_from_thread`, as one posted to
 ``/api/jobs`` does: prepared in the same place, refused with the same errors and limits,
-listed there, run on the same workers, its result kept. Its progress arrives by callback: the
-runner tells the control's listener on the runner's own thread, and the listener only keeps
-the record and queues one redraw in the tab's event lane (:mod:`.events`; a redraw already
-waiting stands for it), so the runner never waits for the page, and the widgets are written
-on the tab's own thread, in order with its clicks. Once the job is done, its result's JSON
-text goes to ``on_result``; ``on_progress`` hears every report drawn (a panel's own lines).
+listed there, run on the same workers, its result kept. Neither the tab nor the runner waits
+for the other, and the widgets are written on the tab's own thread, in its event lane
+(:mod:`.events`), in order with its clicks: the service's answer (queued, or why not) is
+handed to the lane when it comes; the job's progress arrives by callback, the runner telling
+the control's listener on the runner's own thread, and the listener only keeps the record and
+queues one redraw in the lane (a redraw already waiting stands for it). Once the job is done,
+its result's JSON text goes to ``on_result``; ``on_progress`` hears every report drawn (a
+panel's own lines).
 """
 
 from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from concurrent.futures import Future
 from typing import Any
 
 from pydantic import ValidationError
@@ -94,8 +97,8 @@ class JobControl:
         self.cancel_button.on_click(from_user(lambda _: self.cancel()))
 
     def start(self) -> None:
-        """Make the spec, submit it through the job service and follow it (on the tab's
-        event thread: it waits for the job to be prepared, as REST's answer does)."""
+        """Make the spec and submit it through the job service; the answer (the job queued,
+        or why not) is drawn in the tab's lane once the job has been prepared."""
         if self.job_id is not None or self.closed:
             return
         try:
@@ -106,12 +109,25 @@ class JobControl:
         self.run_button.disabled = True
         self.status.content = "Preparing…"
         try:
-            info = self.jobs.submit_from_thread(spec, self.client, self._heard)
+            answer = self.jobs.submit_from_thread(spec, self.client, self._heard)
+        except Exception as error:  # the app is shutting down
+            self._idle(f"Not started: {error}")
+            return
+        answer.add_done_callback(lambda done: LANES.submit(self.tab, self._accepted, done))
+
+    def _accepted(self, answer: Future[JobInfo]) -> None:
+        """The job service has answered: follow the job, or say why it was not queued."""
+        try:
+            info = answer.result()
         except ValidationError as error:
             self._idle(refusal(error))
             return
         except Exception as error:  # the client's or the app's queue is full: which limit
             self._idle(f"Not started: {error}")
+            return
+        if self.closed:  # the tab went while the job was being prepared
+            self.jobs.unfollow(info.id, self._heard)
+            self.jobs.cancel(info.id)
             return
         self.job_id = info.id
         self.bar.value = 0.0
@@ -119,7 +135,7 @@ class JobControl:
         self.cancel_button.disabled = False
         self.status.content = f"Queued: {info.progress.total:,} runs."
         self._progress(info)
-        self._show()  # what the runner may have told while the job was being queued
+        self._show()  # what the runner may have told while the answer was on its way
 
     def cancel(self) -> None:
         """Stop the job that is running (its end arrives as any other change)."""

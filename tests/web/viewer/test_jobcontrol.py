@@ -3,6 +3,8 @@ where a REST job is, listed by the API), its progress arrives by callback, and i
 
 from __future__ import annotations
 
+import asyncio
+
 import pytest
 from pydantic import ValidationError
 
@@ -74,25 +76,29 @@ def map_panel(app, base=BASE) -> MapPanel:
     return panel
 
 
+def listed(client) -> dict[str, dict]:
+    """The jobs ``GET /api/jobs`` lists, by id."""
+    return {job["id"]: job for job in client.get("/api/jobs").json()}
+
+
 def test_a_page_job_is_prepared_where_a_rest_job_is_and_listed_by_the_api(jobs_app, monkeypatch):
     app, client = jobs_app
     calls = spy_on_preparation(app, monkeypatch)
+    before = listed(client)
     panel = map_panel(app)
     panel.job.start()  # as the Run map button does, on a thread other than the app's loop
-    job_id = panel.job.job_id
-    assert job_id is not None and panel.job.run_button.disabled
-    listed = {job["id"]: job for job in client.get("/api/jobs").json()}
-    assert listed[job_id]["kind"] == "map" and listed[job_id]["progress"]["total"] == 4
+    assert panel.job.run_button.disabled  # while the job is prepared, and then while it runs
+    wait_until(lambda: panel.result is not None)  # told by the runner, drawn in the tab's lane
+    assert len(panel.result.cells) == 4
+    assert panel.job.status.content.startswith("Done in") and not panel.job.run_button.disabled
+    (job,) = [job for job_id, job in listed(client).items() if job_id not in before]
+    assert job["kind"] == "map" and job["status"] == "done" and job["progress"]["total"] == 4
     spec = MapSpec.model_validate_json(panel.spec().model_dump_json()).model_dump(by_alias=True)
     assert client.post("/api/jobs", json={"kind": "map", **spec}).status_code == 202
     assert calls == [
         (page_client(TAB), "MapSpec.prepare", True),
         ("testclient", "MapSpec.prepare", True),
     ]
-    wait_until(lambda: panel.result is not None)  # told by the runner, drawn in the tab's lane
-    assert len(panel.result.cells) == 4
-    assert panel.job.status.content.startswith("Done in") and not panel.job.run_button.disabled
-    assert client.get(f"/api/jobs/{job_id}").json()["status"] == "done"
     panel.close()
 
 
@@ -100,10 +106,33 @@ def test_a_page_job_is_refused_with_the_errors_and_limits_of_rest(jobs_app, monk
     app, _ = jobs_app
     panel = map_panel(app, {**BASE, "duration": 1e9})
     panel.job.start()
+    wait_until(lambda: panel.job.status.content.startswith("Refused: base.duration"))
     assert panel.job.job_id is None and not panel.job.run_button.disabled
-    assert panel.job.status.content.startswith("Refused: base.duration")
     monkeypatch.setattr(app.state.background.runner, "capacity", 0)
     panel = map_panel(app)
     panel.job.start()
-    assert panel.job.job_id is None
-    assert "CARTPOLE_FTC_MAX_QUEUED_JOBS" in panel.job.status.content
+    wait_until(lambda: "CARTPOLE_FTC_MAX_QUEUED_JOBS" in panel.job.status.content)
+    assert panel.job.job_id is None and not panel.job.run_button.disabled
+
+
+def test_a_job_accepted_after_its_tab_has_gone_is_cancelled(jobs_app, monkeypatch):
+    app, client = jobs_app
+    pool = app.state.pool
+    original = pool.run
+
+    async def slow(*args, **kwargs):  # a long preparation: the tab closes meanwhile
+        await asyncio.sleep(0.5)
+        return await original(*args, **kwargs)
+
+    monkeypatch.setattr(pool, "run", slow)
+    before = listed(client)
+    panel = map_panel(app, {**BASE, "duration": 100.0})
+    panel.steps.value = 20  # ~20 s of one core once it starts
+    panel.job.start()
+    panel.close()
+
+    def new_jobs() -> list[dict]:
+        return [job for job_id, job in listed(client).items() if job_id not in before]
+
+    wait_until(lambda: new_jobs() and new_jobs()[0]["status"] not in ("queued", "running"))
+    assert new_jobs()[0]["status"] == "cancelled" and panel.job.job_id is None

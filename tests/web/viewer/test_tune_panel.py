@@ -51,7 +51,8 @@ def test_its_run_cancel_bar_and_status_are_a_job_control_s_and_it_keeps_its_best
     panel.budget.value = 20_000
     panel.job.start()
     job = panel.job
-    assert job.run_button.disabled and not job.cancel_button.disabled and panel.use.disabled
+    wait_until(lambda: not job.cancel_button.disabled)  # queued: it can be cancelled
+    assert job.run_button.disabled and panel.use.disabled
     wait_until(lambda: panel.found.content.startswith("<small>Best so far "))  # by callback
     wait_until(lambda: "of 20,000 runs" in job.status.content and job.bar.value > 0)
     job.cancel()
