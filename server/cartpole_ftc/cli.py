@@ -1,4 +1,5 @@
-"""The ``cartpole-ftc`` command: simulate from the shell, list presets, start the server.
+"""The ``cartpole-ftc`` command: simulate from the shell, list presets, start the server,
+play a class against it.
 
     cartpole-ftc simulate --preset scenario-2 --set controller.beta=[0.6,0.2,1.3,97] --out run.csv
     cartpole-ftc check --preset paper-gains
@@ -7,6 +8,7 @@
     cartpole-ftc montecarlo --preset scenario-1 --vary plant.cart_mass=uniform:-0.2:0.2:relative
     cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0 --out tuned.json
     cartpole-ftc serve --host 127.0.0.1 --port 8000
+    cartpole-ftc classroom --tabs 50 --users 10 --seconds 30
 
 A bad ``--set`` or request is reported on one line and the exit code is 2; with
 ``simulate --check`` the exit code is 1 when the run did not converge.
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
@@ -99,6 +102,31 @@ def _serve(args: argparse.Namespace) -> int:
         get_settings.cache_clear()
     serve(host=args.host, port=args.port)
     return 0
+
+
+def _classroom(args: argparse.Namespace) -> int:
+    _check_classroom(args)
+    # the load's clients (httpx, websockets, viser's protocol) load only when asked for
+    from cartpole_ftc.classroom.load import play_class, play_class_on_own_server
+
+    play = (args.tabs, args.users, args.seconds)
+    if args.url is None:
+        play_class_on_own_server(*play)
+    else:
+        play_class(args.url.rstrip("/"), args.pid, *play)
+    return 0
+
+
+def _check_classroom(args: argparse.Namespace) -> None:
+    for name in ("tabs", "users"):
+        if getattr(args, name) < 0:
+            raise UsageError(f"--{name} {getattr(args, name)}: must be 0 or more")
+    if not 0 < args.seconds < math.inf:
+        raise UsageError(f"--seconds {args.seconds:g}: must be a number of seconds above 0")
+    if (args.url is None) != (args.pid is None):
+        raise UsageError("--url and --pid go together (--pid: to read the server's memory, CPU)")
+    if args.pid is not None and not Path(f"/proc/{args.pid}").is_dir():
+        raise UsageError(f"--pid {args.pid}: no such process on this machine")
 
 
 def _map(args: argparse.Namespace) -> int:
@@ -365,6 +393,23 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--port", type=int, default=8000, help="port (default 8000)")
     serve.add_argument("--dask", metavar="ADDRESS", help="run jobs on this Dask scheduler")
     serve.set_defaults(command=_serve)
+
+    room = commands.add_parser(
+        "classroom",
+        help="play a class against a server before the lesson, and report",
+        description="Play a class at once against a server, each member from an address of "
+        "its own on loopback: tabs of the 3D page pressing Run, REST users simulating, a bad "
+        "student's attacks, a health probe; then print the tabs' pose rates, health latency, "
+        "the users' answers, each attack's outcome, and the server's memory and CPU.",
+    )
+    room.add_argument("--tabs", type=int, default=50, help="tabs of the 3D page (default 50)")
+    room.add_argument("--users", type=int, default=10, help="REST users (default 10)")
+    room.add_argument(
+        "--seconds", type=float, default=30.0, help="how long to measure (default 30)"
+    )
+    room.add_argument("--url", help="a running server (default: start one on a free port)")
+    room.add_argument("--pid", type=int, help="with --url: the server's process id")
+    room.set_defaults(command=_classroom)
 
     roa = commands.add_parser("map", help="map where the controller works over two fields")
     _job_options(roa)

@@ -19,7 +19,7 @@ from cartpole_ftc.service.bulk_process import (
     Packed,
     call_packed,
 )
-from cartpole_ftc.viewer.tabsbench import running
+from tests.support.processes import running
 
 from .support import wait_until
 

@@ -15,8 +15,9 @@ from typing import Any
 import pytest
 from websockets.asyncio.client import connect
 
+from cartpole_ftc.classroom.server import server_process
 from cartpole_ftc.results import simulate
-from cartpole_ftc.service.bench import health_during_batch, server_process
+from tests.support.health import health_during_batch
 
 from .support import api_client, live_server, make_app, wait_until
 
@@ -28,9 +29,9 @@ STREAM_REQUEST = {"preset": "scenario-1", "duration": 10.0, "output_period": 0.0
 
 async def test_health_keeps_answering_while_a_1000_run_batch_executes() -> None:
     # Were the batch on the event loop, health could not answer until it ended. How fast it
-    # answers (goal < 100 ms) is measured by python -m cartpole_ftc.service.bench.
-    with server_process() as url:
-        latencies, _ = await health_during_batch(url, runs=1000)
+    # answers (goal < 100 ms) is measured by python -m tests.benchmarks.service.
+    with server_process(viewer=False) as served:
+        latencies, _ = await health_during_batch(served.url, runs=1000)
     assert len(latencies) >= 20
 
 

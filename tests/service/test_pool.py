@@ -20,7 +20,7 @@ from cartpole_ftc.service.pool import (
     PoolClosedError,
     PoolFullError,
 )
-from cartpole_ftc.viewer.tabsbench import running
+from tests.support.processes import running
 
 from .support import wait_until
 

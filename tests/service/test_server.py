@@ -12,7 +12,7 @@ import httpx
 import pytest
 
 from cartpole_ftc.service.server import Server, uvicorn_config
-from cartpole_ftc.viewer.tabsbench import running
+from tests.support.processes import running
 
 from .support import live_server, make_app, wait_until
 

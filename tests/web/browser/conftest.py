@@ -19,7 +19,7 @@ from fastapi import FastAPI
 
 from cartpole_ftc.service.app import create_app
 from cartpole_ftc.service.server import serving
-from cartpole_ftc.viewer.bench import CHROMIUM, CHROMIUM_ARGS, DESKTOP
+from tests.support.browser import CHROMIUM, CHROMIUM_ARGS, DESKTOP
 
 from .support import wait_ready
 

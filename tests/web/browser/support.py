@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from cartpole_ftc.viewer.bench import CART_X
+from tests.support.browser import CART_X
 
 READY_TIMEOUT = 30_000  # ms
 OUTCOME = re.compile(r"Outcome: (converged|completed|diverged)")

@@ -1,12 +1,12 @@
 """What a playing run sends: poses more often than charts, charts decimated to a budget.
 
 The rates themselves (goals: poses ~60 Hz, charts 10–15 Hz) are measured by
-``python -m cartpole_ftc.viewer.bench``, not asserted on wall time here.
+``python -m tests.benchmarks.page``, not asserted on wall time here.
 """
 
 from __future__ import annotations
 
-from cartpole_ftc.viewer.bench import measure_playback
+from tests.support.browser import measure_playback
 
 CHART_POINT_BUDGET = 4 * 1200 * 5 * 8  # bytes: ≤ 1,200 points of ≤ 5 arrays in 4 charts
 

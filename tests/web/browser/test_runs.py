@@ -6,7 +6,7 @@ import time
 
 from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.simulator import run
-from cartpole_ftc.viewer.bench import first_motion_ms
+from tests.support.browser import first_motion_ms
 
 from .conftest import keep_screenshot, open_page
 from .support import choose, outcome, wait_ready
@@ -18,7 +18,7 @@ def play_fast(page) -> None:
 
 
 def test_the_cart_moves_as_soon_as_run_is_pressed(tab):
-    # The time it takes (goal ≤ 100 ms) is measured by python -m cartpole_ftc.viewer.bench.
+    # The time it takes (goal ≤ 100 ms) is measured by python -m tests.benchmarks.page.
     latencies = first_motion_ms(tab.page)
     assert None not in latencies, f"the cart did not move within 5 s: {latencies}"
 

@@ -5,15 +5,11 @@ from __future__ import annotations
 import asyncio
 import time
 
+from cartpole_ftc.classroom.server import server_process
+from cartpole_ftc.classroom.tab import Tab
+from cartpole_ftc.classroom.usage import cpu_seconds, process_tree
 from cartpole_ftc.viewer.hosts import PageHost, PageHosts
-from cartpole_ftc.viewer.tabclient import Tab
-from cartpole_ftc.viewer.tabsbench import (
-    cpu_seconds,
-    free_port,
-    process_tree,
-    running,
-    server_process,
-)
+from tests.support.processes import running
 
 
 def test_a_new_tab_goes_to_the_process_with_the_fewest_tabs():
@@ -40,15 +36,14 @@ def command_line(pid: int) -> str:
 
 
 def test_two_page_processes_draw_the_tabs_of_one_port_and_end_with_the_server():
-    port = free_port()
-    with server_process(port, {"CARTPOLE_FTC_PAGE_PROCESSES": "2"}) as server:
+    with server_process({"CARTPOLE_FTC_PAGE_PROCESSES": "2"}) as server:
         children = [pid for pid in process_tree(server.pid) if pid != server.pid]
         pages = [pid for pid in children if "cartpole_ftc.viewer.page_process" in command_line(pid)]
         assert len(pages) == 2  # the others: the bulk process, multiprocessing's tracker
         before = [cpu_seconds(pid) for pid in pages]
-        started = time.perf_counter()
-        tabs = asyncio.run(play(port, 4, 2.0))
-        assert all(tab.rate(started, time.perf_counter()) > 5 for tab in tabs)  # all four play
+        started = time.monotonic()
+        tabs = asyncio.run(play(server.port, 4, 2.0))
+        assert all(tab.rate(started, time.monotonic()) > 5 for tab in tabs)  # all four play
         spent = [cpu_seconds(pid) - was for pid, was in zip(pages, before, strict=True)]
         assert all(seconds > 0.2 for seconds in spent), spent  # both processes drew tabs
     time.sleep(1.0)

@@ -13,13 +13,13 @@ from collections.abc import Iterator
 import httpx
 import pytest
 
+from cartpole_ftc.classroom.tab import Tab
 from cartpole_ftc.service.app import create_app
 from cartpole_ftc.service.server import serving
 from cartpole_ftc.settings import Settings
 from cartpole_ftc.viewer import session as session_module
 from cartpole_ftc.viewer.capacity import TRY_AGAIN_LATER
 from cartpole_ftc.viewer.recording import Recording
-from cartpole_ftc.viewer.tabclient import Tab
 
 BETA1 = "β1 (0, 1e6]"
 

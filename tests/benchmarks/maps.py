@@ -1,9 +1,10 @@
-"""Benchmark of maps and Monte Carlo: ``python -m cartpole_ftc.analysis.bench_maps [--no-dask]``.
+"""Benchmark of maps and Monte Carlo: ``python -m tests.benchmarks.maps [--no-dask]``.
 
 Prints the time of a 100 × 100 region-of-attraction map of scenario-1 (duration 20 s) on the
-local pool [goal ≤ 30 s on 2 cores], of a 1,000-sample Monte Carlo, how long a cancel takes
-to stop a running map [goal ≤ 0.5 s], and the same Monte Carlo on a Dask LocalCluster of
-two single-threaded worker processes, with its overhead against the local pool.
+local pool [goal ≤ 30 s on 2 cores], of a 1,000-sample Monte Carlo (reported beside it), how
+long a cancel takes to stop a running map [goal ≤ 0.5 s], and the same Monte Carlo on a
+Dask LocalCluster of two single-threaded worker processes, with its overhead against the
+local pool (what moving the runs to a cluster costs).
 """
 
 from __future__ import annotations
@@ -99,7 +100,11 @@ def cancel_latency(executor: Executor, after: float = 1.0) -> float:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmarks and print one line each."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m tests.benchmarks.maps",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--no-dask", action="store_true", help="skip the LocalCluster")
     args = parser.parse_args(argv)
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")

@@ -1,12 +1,12 @@
-"""Benchmark of the tuner: ``python -m cartpole_ftc.analysis.bench [--budget N] [--seed S]``.
+"""Benchmark of the tuner: ``python -m tests.benchmarks.tuner [--budget N] [--seed S]``.
 
 From the hand-tuned gains (preset ``hand-tuned``, the request's default), with the default
 cases (the 8 corners of ±20 % on M, m, l, the chapter's initial state) and a budget of
 3,000 runs, it reports the worst-case settling time of the start and of the tuned gains over
 the corners, their peak |u| and max |x| against the limits (300 N, 10 m), the runs spent,
 the wall time and the CPU time of all threads, and the goal (worst case ≤ 7.0 s in ≤ 60 s on
-2 cores). Then it starts the same search again,
-cancels it after one second and measures how long the work takes to stop.
+2 cores). Then it starts the same search again, cancels it after one second and measures
+how long the work takes to stop.
 
 Wall time depends on what else runs on the machine; the CPU time does much less, and CPU
 time / workers is what the wall time would be on otherwise idle cores.
@@ -85,7 +85,11 @@ def report(result: TuneResult, spec: TuneSpec, wall: float, cpu: float, workers:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its report."""
-    parser = argparse.ArgumentParser(prog="python -m cartpole_ftc.analysis.bench")
+    parser = argparse.ArgumentParser(
+        prog="python -m tests.benchmarks.tuner",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--budget", type=int, default=3000, help="runs (default 3000)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--workers", type=int, default=get_settings().workers)

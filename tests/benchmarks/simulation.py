@@ -1,13 +1,16 @@
-"""Benchmark of the simulation core: ``python -m cartpole_ftc.bench``.
+"""Benchmark of the simulation core: ``python -m tests.benchmarks.simulation``.
 
 Measures, on this machine:
 
 1. a fresh process's first run (import, loading the compiled loop from numba's cache, one
-   ``scenario-2`` run), in a subprocess;
-2. one ``scenario-2`` run (40 s at 1 ms: 40,000 control steps), median after warm-up;
-3. 1,000 ``scenario-1`` runs with different gains, as one batch on every core;
+   ``scenario-2`` run), in a subprocess (goal ≤ 3 s);
+2. one ``scenario-2`` run (40 s at 1 ms: 40,000 control steps), median after warm-up
+   (goal ≤ 10 ms);
+3. 1,000 ``scenario-1`` runs with different gains, as one batch on every core (goal
+   ≤ 10 s);
 4. the same sampled-data closed loop driven by python-control's ``input_output_response``
-   (a discrete-time ``nlsys`` whose update is the same controller and RK4 step), and the ratio.
+   (a discrete-time ``nlsys`` whose update is the same controller and RK4 step), and the
+   ratio: python-control (the test extra) is the reference for the loop's speed.
 """
 
 from __future__ import annotations
@@ -76,7 +79,7 @@ def batch_seconds(count: int, workers: int) -> tuple[float, int]:
 
 def python_control_seconds(request: SimulationRequest) -> tuple[float, float]:
     """(wall time in s, max state difference from ours) of the loop in python-control."""
-    import control as ct  # benchmark-only dependency (the test extra)
+    import control as ct  # the test extra
 
     plant, ctrl, dist = request.plant, request.controller, request.disturbance
     q, S = exponents(4, ctrl.ell)
@@ -122,7 +125,11 @@ def python_control_seconds(request: SimulationRequest) -> tuple[float, float]:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its numbers."""
-    parser = argparse.ArgumentParser(prog="python -m cartpole_ftc.bench", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="python -m tests.benchmarks.simulation",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--repeats", type=int, default=50, help="single-run repetitions")
     parser.add_argument("--batch", type=int, default=1000, help="runs in the batch")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)

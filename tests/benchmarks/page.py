@@ -1,4 +1,4 @@
-"""Benchmark of the page in a real browser: ``python -m cartpole_ftc.viewer.bench``.
+"""Benchmark of the page in a real browser: ``python -m tests.benchmarks.page``.
 
 Needs the test extra (Playwright's Python package) and Debian's Chromium at
 ``/usr/bin/chromium``. It serves the whole app on a free loopback port, opens the page at
@@ -13,8 +13,9 @@ Needs the test extra (Playwright's Python package) and Debian's Chromium at
 - what a reference run costs each chart update: the server's time to compute and send
   one update of every chart, and its bytes, without and with the LQR reference overlaid.
 
-The browser tests use the same probes to check the behaviour (the cart moves, charts are
-decimated and slower than poses) without asserting on wall time.
+The browser tests use the same probes (:mod:`tests.support.browser`) to check the
+behaviour without asserting on wall time. A class of tabs without a browser is measured by
+``python -m tests.benchmarks.tabs``.
 """
 
 from __future__ import annotations
@@ -22,68 +23,19 @@ from __future__ import annotations
 import argparse
 import statistics
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from fastapi import FastAPI
 
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-]
-DESKTOP = {"width": 1280, "height": 720}
-
-CART_X = (
-    "() => { const pose = window.__viserMutable?.nodePoseData?.['/track/cart'];"
-    " return pose && pose.position ? pose.position[0] : null; }"
+from tests.support.browser import (
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    DESKTOP,
+    FIRST_MOTION,
+    first_motion_ms,
+    measure_playback,
+    newest_stats,
 )
-
-# Clicks a button (Run unless named) and resolves with the ms until the scene's cart pose
-# first changes (null if it has not after 5 s); polled at every animation frame, as the
-# user would see it.
-FIRST_MOTION = """(name) => new Promise((resolve) => {
-    const read = READ_CART_X;
-    const start = read();
-    const button = [...document.querySelectorAll('button')]
-        .find((b) => b.textContent.trim() === (name ?? 'Run'));
-    const clicked = performance.now();
-    button.click();
-    const poll = () => {
-        const x = read();
-        if (x !== null && x !== start) resolve(performance.now() - clicked);
-        else if (performance.now() - clicked > 5000) resolve(null);
-        else requestAnimationFrame(poll);
-    };
-    requestAnimationFrame(poll);
-})""".replace("READ_CART_X", CART_X)
-
-
-@dataclass(frozen=True)
-class Playback:
-    """What the server sent while one run played: rates in Hz, sizes in bytes."""
-
-    pose_rate: float
-    chart_rate: float
-    poses: int
-    charts: int
-    largest_chart_update: int
-    bytes_per_second: float
-
-
-def first_motion_ms(page: Any, clicks: int = 3) -> list[float | None]:
-    """For each of ``clicks`` Reset-then-Run, ms from the click to the cart's first motion."""
-    page.wait_for_timeout(1000)  # the page has settled, as it has when a user clicks
-    latencies = []
-    for _ in range(clicks):
-        page.get_by_role("button", name="Reset").click()
-        page.wait_for_timeout(500)
-        latencies.append(page.evaluate(FIRST_MOTION))
-    return latencies
 
 
 def kick_ms(page: Any, kicks: int = 3) -> list[float | None]:
@@ -116,53 +68,15 @@ def chart_cost(app: FastAPI, page: Any, seconds: float = 4.0) -> ChartCost:
     return ChartCost(statistics.mean(stats.chart_seconds), statistics.mean(stats.chart_bytes))
 
 
-def newest_stats(app: FastAPI) -> Any:
-    """The stats of the tab whose run started last."""
-    sessions = list(app.state.viewer_sessions.open.values())
-    return max(sessions, key=lambda s: s.stats.run_clicked).stats
-
-
-def measure_playback(app: FastAPI, page: Any, seconds: float = 5.5) -> Playback:
-    """Play the current preset at 8× for ``seconds`` of wall time and count what was sent."""
-    received: list[int] = []
-    page.on(
-        "websocket", lambda socket: socket.on("framereceived", lambda f: received.append(len(f)))
-    )
-    page.reload()
-    page.get_by_text("Outcome:").first.wait_for(timeout=30_000)
-    page.get_by_label("Speed", exact=True).click()
-    page.get_by_role("option", name="8×", exact=True).click()
-    page.wait_for_timeout(500)
-    received.clear()
-    page.get_by_role("button", name="Run").click()
-    page.wait_for_timeout(seconds * 1000)
-    stats = newest_stats(app)
-    return Playback(
-        pose_rate=stats.rate(stats.frames),
-        chart_rate=stats.rate(stats.charts),
-        poses=len(stats.frames),
-        charts=len(stats.charts),
-        largest_chart_update=max(stats.chart_bytes),
-        bytes_per_second=sum(received) / seconds,
-    )
-
-
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its numbers."""
-    parser = argparse.ArgumentParser(prog="python -m cartpole_ftc.viewer.bench")
-    parser.add_argument("--clicks", type=int, default=7, help="Run clicks to time")
-    parser.add_argument(
-        "--tabs",
-        help="instead: a class of browserless tabs, e.g. 1,25,50 (see viewer/tabsbench.py)",
+    parser = argparse.ArgumentParser(
+        prog="python -m tests.benchmarks.page",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--idle", type=int, default=0, help="with --tabs: idle tabs to add")
-    parser.add_argument("--seconds", type=float, default=8.0, help="with --tabs: each window")
+    parser.add_argument("--clicks", type=int, default=7, help="Run and Kick clicks to time")
     args = parser.parse_args(argv)
-    if args.tabs:
-        from cartpole_ftc.viewer import tabsbench
-
-        tabsbench.run([int(n) for n in args.tabs.split(",")], args.idle, args.seconds)
-        return
     if not CHROMIUM.exists():
         raise SystemExit(f"Chromium not found at {CHROMIUM}: apt-get install chromium")
     from playwright.sync_api import sync_playwright  # the test extra

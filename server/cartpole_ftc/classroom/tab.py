@@ -1,16 +1,20 @@
 """A tab without a browser: viser's websocket protocol spoken by a few lines of asyncio.
 
-Many of these measure what a class of tabs costs the server far more cheaply than as many
-Chromium pages. A tab connects to the app's ``/`` with the ``viser-v<version>`` subprotocol
-and sends a camera message (the server builds a tab's page only after the first one); it
-then reads viser's message windows, finds its Run button, presses it as the page does
-(a ``GuiUpdateMessage`` setting the button's value) and counts its *pose updates*: the
-windows that move the cart (a ``SetPositionMessage`` of ``/track/cart``).
+The classroom load plays a class with these; the tests and the tabs benchmark use the same
+client. Many of them measure what a class of tabs costs the server far more cheaply than
+as many Chromium pages. A tab connects to the app's ``/`` with the ``viser-v<version>``
+subprotocol and sends a camera message (the server builds a tab's page only after the
+first one); it then reads viser's message windows, finds its Run button, presses it as the
+page does (a ``GuiUpdateMessage`` setting the button's value) and counts its *pose
+updates*: the windows that move the cart (a ``SetPositionMessage`` of ``/track/cart``).
 
 viser's wire format, server to client (``viser/infra/_infra.py``, ``_message_producer``):
 8 bytes msgpack length, 8 bytes compressed length (both little-endian), the zstd-compressed
 msgpack ``{"messages": [...], ...}``, then the raw binary buffers (charts), which are not
 read here. Client to server: one plain msgpack message with its ``type``.
+
+Times are ``time.monotonic()`` seconds: one clock for every process of a machine, so that
+the classroom's member processes measure over one window.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ import viser
 import zstandard
 from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed
-from websockets.typing import Subprotocol
+from websockets.typing import Origin, Subprotocol
 
 SUBPROTOCOL = Subprotocol(f"viser-v{viser.__version__}")
 CART = "/track/cart"
@@ -65,16 +69,23 @@ def press(uuid: str) -> bytes:
     return set_value(uuid, True)
 
 
+def pose_rate(poses: list[float], since: float, until: float) -> float:
+    """Pose updates per second among the times ``poses`` between two times, s."""
+    count = sum(1 for t in poses if since <= t < until)
+    return count / (until - since) if until > since else 0.0
+
+
 @dataclass
 class Tab:
     """One simulated tab: its socket, its controls by label, the times of its poses."""
 
     url: str  # ws://host:port/
     source: str | None = None  # the local address to connect from (a client of its own)
+    origin: str | None = None  # the page's address, sent as a browser sends it (Origin)
     socket: ClientConnection | None = None
     controls: dict[str, str] = field(default_factory=dict)  # label → uuid
     values: dict[str, Any] = field(default_factory=dict)  # label → initial value
-    poses: list[float] = field(default_factory=list)  # perf_counter of each pose window
+    poses: list[float] = field(default_factory=list)  # time.monotonic() of each pose window
     windows: int = 0
     received: int = 0  # bytes
     closed: str | None = None  # why the server closed the tab, if it did
@@ -93,6 +104,7 @@ class Tab:
             compression=None,
             open_timeout=timeout,
             local_addr=(self.source, 0) if self.source else None,
+            origin=Origin(self.origin) if self.origin else None,
         )
         self._reader = asyncio.create_task(self._read())
         with contextlib.suppress(ConnectionClosed):  # refused at once: ``closed`` says why
@@ -110,9 +122,8 @@ class Tab:
         await self.socket.send(set_value(self.controls[label], value))
 
     def rate(self, since: float, until: float) -> float:
-        """Pose updates per second between two perf_counter times."""
-        count = sum(1 for t in self.poses if since <= t < until)
-        return count / (until - since) if until > since else 0.0
+        """Pose updates per second between two ``time.monotonic()`` times."""
+        return pose_rate(self.poses, since, until)
 
     async def close(self) -> None:
         """Close the socket and stop reading."""
@@ -155,6 +166,6 @@ class Tab:
                     self.controls[label] = message["uuid"]
                     self.values[label] = message.get("value")
         if moved:
-            self.poses.append(time.perf_counter())
+            self.poses.append(time.monotonic())
             if RUN_LABEL in self.controls:
                 self._ready.set()
