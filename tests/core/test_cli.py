@@ -252,3 +252,18 @@ def test_montecarlo_refuses_a_bad_distribution_on_one_line(capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "plant.cart_mass" in err
+
+
+def test_classroom_refuses_a_bad_option_on_one_line_naming_it_before_starting_anything(capsys):
+    for argv, named in (
+        (["--tabs", "-1"], "--tabs -1"),
+        (["--users", "-3"], "--users -3"),
+        (["--seconds", "0"], "--seconds 0"),
+        (["--seconds", "inf"], "--seconds inf"),
+        (["--url", "http://127.0.0.1:8000"], "--url and --pid"),
+        (["--pid", "1"], "--url and --pid"),
+        (["--url", "http://127.0.0.1:8000", "--pid", str(2**22 + 1)], f"--pid {2**22 + 1}"),
+    ):
+        assert main(["classroom", *argv]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and err.startswith(f"cartpole-ftc: error: {named}")
