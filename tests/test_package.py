@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import ast
 import re
+import runpy
 import subprocess
 import sys
 import tomllib
 from collections.abc import Iterator
 from importlib.metadata import packages_distributions
 from pathlib import Path
+
+import pytest
 
 import cartpole_ftc
 
@@ -59,9 +62,8 @@ def test_the_package_holds_no_benchmark():
 
 def test_every_folder_of_the_package_is_a_package_it_ships():
     shipped = set(PYPROJECT["tool"]["setuptools"]["packages"])
-    folders = {
-        ".".join(("cartpole_ftc", *init.parent.relative_to(PACKAGE).parts))
-        for init in PACKAGE.rglob("__init__.py")
+    folders = {  # a folder without __init__.py is a namespace package, shipped only if listed
+        ".".join(("cartpole_ftc", *path.parent.relative_to(PACKAGE).parts)) for path in modules()
     }
     assert "cartpole_ftc.classroom" in folders
     assert folders <= shipped, folders - shipped
@@ -84,13 +86,17 @@ def normalised(name: str) -> str:
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
-def test_the_classroom_command_is_installed_with_the_package_and_explains_itself():
-    for command in (
-        [str(BIN / "cartpole-ftc"), "classroom", "--help"],
-        [sys.executable, "-m", "cartpole_ftc.classroom", "--help"],
-    ):
-        done = subprocess.run(command, capture_output=True, text=True, timeout=120, check=False)
-        assert done.returncode == 0, done.stderr
-        assert done.stdout.startswith("usage: cartpole-ftc classroom")
+def test_the_classroom_command_is_installed_with_the_package_and_explains_itself(
+    monkeypatch, capsys
+):
+    script = [str(BIN / "cartpole-ftc"), "classroom", "--help"]
+    done = subprocess.run(script, capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    monkeypatch.setattr(sys, "argv", ["-m", "--help"])
+    with pytest.raises(SystemExit) as module_exit:  # python -m cartpole_ftc.classroom --help
+        runpy.run_module("cartpole_ftc.classroom", run_name="__main__")
+    assert module_exit.value.code == 0
+    for shown in (done.stdout, capsys.readouterr().out):
+        assert shown.startswith("usage: cartpole-ftc classroom")
         for option in ("--tabs", "--users", "--seconds", "--url", "--pid"):
-            assert option in done.stdout
+            assert option in shown
