@@ -40,6 +40,7 @@ from cartpole_ftc.classroom.usage import SPEED_LOOP, Usage, loop_seconds
 
 WARMUP = 8.0  # s from the start to the window: member processes up, the tabs' pages built
 SAMPLE_PERIOD = 0.2  # s between two readings of the server's usage
+LATE = 0.5  # s: a member process beginning later than this after the window's start is said
 
 
 def play_class(url: str, pid: int, tabs: int, users: int, seconds: float) -> None:
@@ -80,6 +81,12 @@ def report(
     rates = sorted(tab.rate(window.start, window.end) for tab in tabs.result)
     failed = [tab.failure for tab in tabs.result if tab.failure]
     lines = [f"measured over {window.end - window.start:.0f} s"]
+    for name, played in (("tabs", tabs), ("REST users", users), ("health probe", probe)):
+        if played.late > LATE:
+            lines.append(
+                f"warning: {name}: began {played.late:.1f} s into the window (its process "
+                "started late: the machine is busy), so its figures cover less than the window"
+            )
     if rates:
         lines.append(
             f"tabs: {len(rates)}, pose updates/s per tab: min {rates[0]:.1f}, "

@@ -55,14 +55,19 @@ class Window:
 
 @dataclass
 class Played(Generic[T]):
-    """What one member process saw, and the CPU it took over the window, % of a core."""
+    """What one member process saw, the CPU it took over the window (% of a core), and how
+    late it began (s after the window's start; 0 when on time)."""
 
     result: T
     cpu_percent: float
+    late: float = 0.0
 
 
 def member(play: Callable[..., Awaitable[T]], window: Window, *args: Any) -> Played[T]:
-    """``play(window, *args)`` in this member process, and its CPU."""
+    """``play(window, *args)`` in this member process, and its CPU. On a machine too busy
+    to start the process before the window, the window is still the window: what this
+    member saw then is less than the window, and ``late`` says by how much."""
+    late = max(0.0, time.monotonic() - window.start)
 
     async def measured() -> tuple[T, float]:
         task = asyncio.create_task(play(window, *args))
@@ -73,7 +78,7 @@ def member(play: Callable[..., Awaitable[T]], window: Window, *args: Any) -> Pla
         return await task, spent
 
     result, cpu = asyncio.run(measured())
-    return Played(result, 100 * cpu / (window.end - window.start))
+    return Played(result, 100 * cpu / (window.end - window.start), late)
 
 
 # The tabs ---------------------------------------------------------------------------------

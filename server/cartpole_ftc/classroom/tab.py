@@ -23,16 +23,18 @@ import asyncio
 import contextlib
 import time
 from dataclasses import dataclass, field
+from importlib.metadata import version
 from typing import Any
 
 import msgspec
-import viser
 import zstandard
 from websockets.asyncio.client import ClientConnection, connect
 from websockets.exceptions import ConnectionClosed
 from websockets.typing import Origin, Subprotocol
 
-SUBPROTOCOL = Subprotocol(f"viser-v{viser.__version__}")
+# viser's version from its metadata: importing viser itself takes seconds, and a class's
+# member processes each need only this string.
+SUBPROTOCOL = Subprotocol(f"viser-v{version('viser')}")
 CART = "/track/cart"
 RUN_LABEL = "Run"
 CAMERA: dict[str, Any] = {
