@@ -22,6 +22,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import statistics
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
@@ -47,9 +48,14 @@ def play_class(url: str, pid: int, tabs: int, users: int, seconds: float) -> Non
     """Play the class against the server at ``url`` (process ``pid``) for ``seconds`` and
     print what it saw."""
     speed = loop_seconds()  # before the class: the machine as it is, idle
+    # Forked, the member processes are ready at once: spawned, each would first import the
+    # command's modules again (the console script imports the whole CLI), which on a busy
+    # 2-core machine made them begin 18 s late. Nothing here runs a thread yet.
+    context = multiprocessing.get_context("fork")
+    sys.stdout.flush()  # or the members would print again what is still buffered
     now = time.monotonic()
     window = Window(now + WARMUP, now + WARMUP + seconds)
-    with ProcessPoolExecutor(3, mp_context=multiprocessing.get_context("spawn")) as members:
+    with ProcessPoolExecutor(3, mp_context=context) as members:
         played_tabs = members.submit(member, play_tabs, window, url, tabs)
         played_users = members.submit(member, play_users, window, url, users)
         played_probe = members.submit(member, play_probe, window, url)
