@@ -10,7 +10,8 @@ Run from the repository's root, in the virtual environment with the test extra:
     python -m tests.benchmarks.tuner        # the tuner: 3,000 runs from the hand-tuned gains
 
 Each module's docstring says what it measures and against what goal; ``--help`` lists its
-options. Their names do not start with ``test_``, so pytest does not collect them; what
-they share with the tests lives in :mod:`tests.support`. The numbers depend on what else
-the machine runs: on a shared machine they are noisy.
+options (``arguments`` builds that command line for each). Their names do not start with
+``test_``, so pytest does not collect them; what they share with the tests lives in
+:mod:`tests.support`. The numbers depend on what else the machine runs: on a shared
+machine they are noisy.
 """

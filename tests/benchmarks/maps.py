@@ -9,7 +9,6 @@ local pool (what moving the runs to a cluster costs).
 
 from __future__ import annotations
 
-import argparse
 import os
 import threading
 import time
@@ -18,6 +17,7 @@ from cartpole_ftc.analysis.map import MapSpec, run_map
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec, run_montecarlo
 from cartpole_ftc.executors import CancelledError, Executor, LocalExecutor
 from cartpole_ftc.settings import Settings
+from tests.benchmarks.arguments import benchmark_parser
 
 WORKERS = 2
 MAP = {
@@ -100,11 +100,7 @@ def cancel_latency(executor: Executor, after: float = 1.0) -> float:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmarks and print one line each."""
-    parser = argparse.ArgumentParser(
-        prog="python -m tests.benchmarks.maps",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    parser = benchmark_parser("tests.benchmarks.maps", __doc__)
     parser.add_argument("--no-dask", action="store_true", help="skip the LocalCluster")
     args = parser.parse_args(argv)
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")

@@ -20,13 +20,13 @@ behaviour without asserting on wall time. A class of tabs without a browser is m
 
 from __future__ import annotations
 
-import argparse
 import statistics
 from dataclasses import dataclass
 from typing import Any
 
 from fastapi import FastAPI
 
+from tests.benchmarks.arguments import benchmark_parser
 from tests.support.browser import (
     CHROMIUM,
     CHROMIUM_ARGS,
@@ -70,11 +70,7 @@ def chart_cost(app: FastAPI, page: Any, seconds: float = 4.0) -> ChartCost:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its numbers."""
-    parser = argparse.ArgumentParser(
-        prog="python -m tests.benchmarks.page",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    parser = benchmark_parser("tests.benchmarks.page", __doc__)
     parser.add_argument("--clicks", type=int, default=7, help="Run and Kick clicks to time")
     args = parser.parse_args(argv)
     if not CHROMIUM.exists():

@@ -9,21 +9,17 @@ answers' median, p95 and max.
 
 from __future__ import annotations
 
-import argparse
 import asyncio
 import statistics
 
 from cartpole_ftc.classroom.server import server_process
+from tests.benchmarks.arguments import benchmark_parser
 from tests.support.health import health_during_batch
 
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its numbers."""
-    parser = argparse.ArgumentParser(
-        prog="python -m tests.benchmarks.service",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    parser = benchmark_parser("tests.benchmarks.service", __doc__)
     parser.add_argument("--runs", type=int, default=1000, help="runs in the batch (1000)")
     args = parser.parse_args(argv)
     if args.runs < 1:

@@ -15,7 +15,6 @@ Measures, on this machine:
 
 from __future__ import annotations
 
-import argparse
 import os
 import statistics
 import subprocess
@@ -32,6 +31,7 @@ from cartpole_ftc.plant import pole_input_gain
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import _rk4_step, run
+from tests.benchmarks.arguments import benchmark_parser
 
 FIRST_RUN = """
 import time
@@ -125,11 +125,7 @@ def python_control_seconds(request: SimulationRequest) -> tuple[float, float]:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its numbers."""
-    parser = argparse.ArgumentParser(
-        prog="python -m tests.benchmarks.simulation",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    parser = benchmark_parser("tests.benchmarks.simulation", __doc__)
     parser.add_argument("--repeats", type=int, default=50, help="single-run repetitions")
     parser.add_argument("--batch", type=int, default=1000, help="runs in the batch")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)

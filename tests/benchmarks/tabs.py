@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from cartpole_ftc.classroom.server import server_process
 from cartpole_ftc.classroom.tab import Tab
 from cartpole_ftc.classroom.usage import cpu_seconds
+from tests.benchmarks.arguments import benchmark_parser
 from tests.support.processes import thread_count
 
 HEALTH_PERIOD = 0.1  # s between health probes
@@ -192,11 +193,7 @@ def tab_counts(text: str) -> list[int]:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its rows."""
-    parser = argparse.ArgumentParser(
-        prog="python -m tests.benchmarks.tabs",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    parser = benchmark_parser("tests.benchmarks.tabs", __doc__)
     parser.add_argument(
         "--tabs", type=tab_counts, default=[1, 25, 50], help="classes of playing tabs (1,25,50)"
     )

@@ -14,14 +14,16 @@ time / workers is what the wall time would be on otherwise idle cores.
 
 from __future__ import annotations
 
-import argparse
 import os
 import threading
 import time
 
+from pydantic import ValidationError
+
 from cartpole_ftc.analysis.tune import TuneResult, TuneSpec, tune
 from cartpole_ftc.executors import CancelledError, LocalExecutor
 from cartpole_ftc.settings import get_settings
+from tests.benchmarks.arguments import benchmark_parser
 
 START = {"preset": "hand-tuned"}  # the gains scenario-1 had before they were tuned
 GOAL_SETTLING = 7.0  # s, worst case over the corners
@@ -85,16 +87,16 @@ def report(result: TuneResult, spec: TuneSpec, wall: float, cpu: float, workers:
 
 def main(argv: list[str] | None = None) -> None:
     """Run the benchmark and print its report."""
-    parser = argparse.ArgumentParser(
-        prog="python -m tests.benchmarks.tuner",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    parser = benchmark_parser("tests.benchmarks.tuner", __doc__)
     parser.add_argument("--budget", type=int, default=3000, help="runs (default 3000)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--workers", type=int, default=get_settings().workers)
     args = parser.parse_args(argv)
     spec = TuneSpec(base=START, budget=args.budget, seed=args.seed)
+    try:
+        spec.prepare()  # a budget too small for one generation is refused before the timing
+    except ValidationError as error:
+        parser.error(f"--budget {args.budget}: {error.errors()[0]['msg']}")
     print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     timed_tune(TuneSpec(budget=24, seed=args.seed, popsize=2), 1)  # load the compiled loop
     result, wall, cpu = timed_tune(spec, args.workers)
