@@ -186,7 +186,7 @@ def _tune(args: argparse.Namespace) -> int:
 
 def _tune_note(report: Any) -> str:
     if report.best_objective is None:
-        return "no feasible gains yet"
+        return report.note or "no feasible gains yet"
     beta = ", ".join(f"{b:.3g}" for b in report.best_controller["beta"])
     return f"worst case {report.best_objective:.4g}, β = ({beta})"
 

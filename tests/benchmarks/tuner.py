@@ -4,7 +4,7 @@ From the hand-tuned gains (preset ``hand-tuned``, the request's default), with t
 cases (the 8 corners of ±20 % on M, m, l, the chapter's initial state) and a budget of
 3,000 runs, it reports the worst-case settling time of the start and of the tuned gains over
 the corners, their peak |u| and max |x| against the limits (300 N, 10 m), the runs spent,
-the wall time and the CPU time of all threads, and the goal (worst case ≤ 7.0 s in ≤ 60 s on
+the wall time and the CPU time of all threads, and the goal (worst case ≤ 4.0 s in ≤ 60 s on
 2 cores). Then it starts the same search again, cancels it after one second and measures
 how long the work takes to stop.
 
@@ -26,7 +26,7 @@ from cartpole_ftc.settings import get_settings
 from tests.benchmarks.arguments import benchmark_parser
 
 START = {"preset": "hand-tuned"}  # the gains scenario-1 had before they were tuned
-GOAL_SETTLING = 7.0  # s, worst case over the corners
+GOAL_SETTLING = 4.0  # s, worst case over the corners
 GOAL_SECONDS = 60.0  # s on 2 cores
 
 

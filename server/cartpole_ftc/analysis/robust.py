@@ -14,14 +14,27 @@ limit (m). Its *value* under an objective is then
   the output period), m·s² with radians counted as metres;
 * ``control_energy`` — ∫u² dt, N²·s.
 
-An infeasible run has no value but a *violation* > 0 that grows with how badly it fails
-(earlier divergence, larger excess over a limit), so a search can still tell the less bad of
-two infeasible candidates apart without ever choosing one.
+An infeasible run has no value but a *shortfall*: why it failed (``diverged``; ``force_limit``
+or ``excursion_limit``, the first limit it broke; ``unsettled``, bounded and within the limits
+but never settled), how long it *held* — the time before it diverged or first broke a limit
+(from the samples, to the output period), the whole duration if it did neither — and how
+*far* it went past the limits: (peak |u| / limit − 1)⁺ + (max |x| / limit − 1)⁺, plus the whole
+decades its error ended short of the tolerance (:func:`decades_short`). Its *violation* is
+
+    1 + LASTING · (1 − held / duration) + (1 − LASTING) · far / (1 + far),
+
+in [1, 2): 1 for failing at all, plus a fraction that grows with how soon it failed and then
+with how far. LASTING = 0.999 makes that order all but strict: how far only tells apart runs
+that held about equally long (the same to a thousandth of the run), as runs that never
+settle, or that break the force limit at once. A feasible run's violation is 0. So a search
+can tell the less bad of two infeasible candidates apart, and follow the slope, without
+ever choosing one.
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -31,12 +44,18 @@ from pydantic import Field
 
 from cartpole_ftc.batch import Planned
 from cartpole_ftc.results import metrics_of
-from cartpole_ftc.schema import Metrics, SimulationRequest, Strict
+from cartpole_ftc.schema import TRAJECTORY_COLUMNS, Metrics, SimulationRequest, Strict
 from cartpole_ftc.simulator import Run, run
 
 Objective = Literal["settling_time", "itae", "control_energy"]
-UNSETTLED = 0.5  # violation of a bounded run that never settles
-DIVERGED = 1.0  # violation of a diverged run, plus the share of the run it did not last
+Failure = Literal["diverged", "force_limit", "excursion_limit", "unsettled"]
+LASTING = 0.999  # of a violation's fraction: how soon it failed; the rest is how far
+MAX_VIOLATION = 2.0 - 1e-6  # below 2 however far a run went, even added to 1e9 (candidates)
+X, THETA, U_MIN, U_MAX = (TRAJECTORY_COLUMNS.index(c) for c in ("x", "theta", "u_min", "u_max"))
+
+
+# (status, reason, metrics, value, violation, failure, held_for) of one run: CaseResult's fields
+Scored = tuple[str, str | None, Metrics, float | None, float, Failure | None, float | None]
 
 
 @dataclass(frozen=True)
@@ -55,7 +74,37 @@ class CaseResult(Strict):
     reason: str | None
     metrics: Metrics
     value: float | None = Field(description="the objective's value; null when infeasible")
-    violation: float = Field(description="0 when feasible; > 0 grows with the failure")
+    violation: float = Field(
+        description="0 when feasible; in [1, 2) when not, growing with how soon and how far "
+        "it failed (see held_for and failure)"
+    )
+    failure: Failure | None = Field(
+        None,
+        description="why it is infeasible: diverged, force_limit or excursion_limit (the first "
+        "limit it broke) or unsettled (never settled); null when feasible",
+    )
+    held_for: float | None = Field(
+        None,
+        description="s it held before it diverged or first broke a limit (the whole duration "
+        "if it did neither); null when feasible",
+    )
+
+
+@dataclass(frozen=True)
+class Shortfall:
+    """How a run fell short of feasible: why, for how long it held (s) and by how much."""
+
+    failure: Failure
+    held_for: float
+    excess: float
+    duration: float
+
+    @property
+    def violation(self) -> float:
+        """In [1, 2): see the module docstring."""
+        soon = 1.0 - min(self.held_for / self.duration, 1.0)
+        far = self.excess / (1.0 + self.excess)
+        return min(1.0 + LASTING * soon + (1.0 - LASTING) * far, MAX_VIOLATION)
 
 
 def corner_plants(plant: dict[str, float], mismatch: float) -> list[dict[str, float]]:
@@ -93,16 +142,63 @@ def case_overrides(
 
 def score(outcome: Run, request: SimulationRequest, objective: Objective, limits: Limits):
     """(value or None, violation) of one finished run; see the module docstring."""
-    violation = max(0.0, outcome.peak_force / limits.peak_force - 1.0) + max(
+    value, short = judge(outcome, request, objective, limits)
+    return value, 0.0 if short is None else short.violation
+
+
+def judge(
+    outcome: Run, request: SimulationRequest, objective: Objective, limits: Limits
+) -> tuple[float | None, Shortfall | None]:
+    """(value, None) of a feasible run, (None, its shortfall) of an infeasible one."""
+    short = shortfall(outcome, request, limits)
+    if short is not None:
+        return None, short
+    return objective_value(outcome, request, objective), None
+
+
+def shortfall(outcome: Run, request: SimulationRequest, limits: Limits) -> Shortfall | None:
+    """How the run fell short of feasible; None when it did not."""
+    excess = max(0.0, outcome.peak_force / limits.peak_force - 1.0) + max(
         0.0, outcome.max_cart_excursion / limits.excursion - 1.0
     )
+    failures = _breaches(outcome, limits)
     if outcome.status == "diverged":
-        violation += DIVERGED + 1.0 - outcome.stop_time / request.duration
-    elif outcome.status != "converged":
-        violation += UNSETTLED
-    if violation > 0:
-        return None, violation
-    return objective_value(outcome, request, objective), 0.0
+        failures.append((outcome.stop_time, "diverged"))
+    if not failures and outcome.status == "converged":
+        return None
+    held, failure = min(failures, default=(request.duration, "unsettled"))  # the first wrong
+    return Shortfall(failure, held, excess + decades_short(outcome), request.duration)
+
+
+def _breaches(outcome: Run, limits: Limits) -> list[tuple[float, Failure]]:
+    """(first sample time over the limit, which limit) of each limit the run broke."""
+    samples, found = outcome.samples, []
+    if outcome.peak_force > limits.peak_force:
+        force = np.maximum(np.abs(samples[:, U_MIN]), np.abs(samples[:, U_MAX]))
+        found.append((_first_time(samples, force > limits.peak_force), "force_limit"))
+    if outcome.max_cart_excursion > limits.excursion:
+        over = np.abs(samples[:, X]) > limits.excursion
+        found.append((_first_time(samples, over), "excursion_limit"))
+    return found
+
+
+def _first_time(samples: np.ndarray, over: np.ndarray) -> float:
+    """The time of the first sample where ``over`` holds (the last sample's if none does: the
+    metrics saw the breach between samples)."""
+    index = int(np.argmax(over)) if over.any() else len(over) - 1
+    return float(samples[index, 0])
+
+
+def decades_short(outcome: Run) -> int:
+    """Whole decades between the tolerance and the smallest decade level (1e-1, 1e-2, …) the
+    error ended below for good (``error_decades``); one more than the levels above the
+    tolerance when it did not end below any, as a run that diverged."""
+    above = [level for level, _ in outcome.error_decades if level > outcome.settling_tolerance]
+    held = [level for level, time in outcome.error_decades if time is not None]
+    low = min(held, default=math.inf)
+    if low <= outcome.settling_tolerance:
+        return 0
+    return len(above) + 1 if low == math.inf else sum(level <= low for level in above)
 
 
 def objective_value(outcome: Run, request: SimulationRequest, objective: Objective) -> float:
@@ -118,18 +214,19 @@ def itae(samples: np.ndarray, x_ref: float) -> float:
     """∫ t·max(|x − x_ref|, |θ|) dt by the trapezoid rule over the samples (columns t, x, ẋ,
     θ, …)."""
     t = samples[:, 0]
-    error = np.maximum(np.abs(samples[:, 1] - x_ref), np.abs(samples[:, 3]))
+    error = np.maximum(np.abs(samples[:, X] - x_ref), np.abs(samples[:, THETA]))
     return float(np.trapezoid(t * error, t))
 
 
-def evaluate(
-    chunk: Planned, objective: Objective, limits: Limits
-) -> list[tuple[str, str | None, Metrics, float | None, float]]:
-    """Run each planned (overrides, request); (status, reason, metrics, value, violation)
-    per run. Module-level, so any executor can run a chunk of it."""
+def evaluate(chunk: Planned, objective: Objective, limits: Limits) -> list[Scored]:
+    """Run each planned (overrides, request); (status, reason, metrics, value, violation,
+    failure, held_for) per run. Module-level, so any executor can run a chunk of it."""
     scored = []
     for _, request in chunk:
         outcome = run(request)
-        value, violation = score(outcome, request, objective, limits)
-        scored.append((outcome.status, outcome.reason, metrics_of(outcome), value, violation))
+        value, short = judge(outcome, request, objective, limits)
+        judged = (
+            (0.0, None, None) if short is None else (short.violation, short.failure, short.held_for)
+        )
+        scored.append((outcome.status, outcome.reason, metrics_of(outcome), value, *judged))
     return scored

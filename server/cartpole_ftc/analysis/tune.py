@@ -4,13 +4,20 @@ The search minimises the worst case, over the cases of :mod:`~cartpole_ftc.analy
 (by default the 8 corners of ±20 % on M, m, l with the controller's model nominal, from
 the request's initial state, under its disturbance), of an objective: the settling time by
 default, ITAE or ∫u² dt on request. A candidate is *infeasible* when any case diverges,
-never settles, or exceeds the peak-force or excursion limit; infeasible candidates rank
-after every feasible one (by how badly they fail, so the search can climb out of them) and
-are never returned as the answer. If no candidate is feasible the result says so.
+never settles, or exceeds the peak-force or excursion limit.
+
+Infeasible candidates are ranked, not tied (:mod:`~cartpole_ftc.analysis.candidates`): after
+every feasible one, by the fraction of cases that held, then by how long the failing cases
+held before they diverged or broke a limit, then by how far past a limit they went. So from
+gains that fail everywhere the search still has a slope to follow toward feasibility. The
+answer is the best feasible candidate; when none was found, the closest one, said to be
+infeasible, with how many cases it holds (``cases_held`` of ``case_count``), in words too.
 
 It searches in log space, y = ln β (and ln γ), so that one step multiplies a gain by the same
 factor whatever its size and every gain stays positive; ℓ is an integer coordinate, rounded.
-It starts from the request's gains, whose worst case is measured first.
+It starts from the request's gains, whose cases are run first: when they fail, the tuner says
+so before it searches (``start_verdict``, and the progress's ``note``: "the starting gains
+diverge on 8 of 8 cases; searching for feasible gains").
 
 Why ``cma`` and not optuna: ``cma`` is the reference CMA-ES (by the method's author), a small
 numpy-only package with an ask/tell interface, so a whole generation's candidates × cases go
@@ -18,29 +25,42 @@ through our :class:`~cartpole_ftc.executors.Executor` at once, with box bounds a
 coordinates built in; its random numbers come from a generator we pass, so the same seed and
 budget give the same gains even with other tunes running in the process. optuna's CMA
 sampler drives one trial at a time through a study with its own storage and parallelism,
-which would duplicate our executor and job store for no gain here.
+which would duplicate our executor and job store for no gain here. ``cma`` takes seconds to
+import, so it is imported where a search starts, not with this module.
 
-The budget counts runs (evaluations of one case); the search stops when the next generation
-would exceed it, when the best worst case has not improved by 0.1 % for ``stall_generations``
-generations, or when CMA-ES itself converges. Runs go through the executor in chunks of about
-50 ms of one core; progress is reported after each chunk, and setting ``cancel`` stops the
-work within a chunk (:class:`~cartpole_ftc.executors.CancelledError`).
+The budget counts runs (evaluations of one case). When the starting gains fail, their
+neighbourhood is known to be the wrong place, so the first CMA-ES run looks wide: a step of
+``WIDE_SIGMA`` (3 in ln gain, a factor e³ ≈ 20 a standard deviation) and twice the population.
+When a CMA-ES run ends of its own accord (its fitness flat, its steps too small to matter:
+``tolflatfitness``, ``tolfun``, ``tolx``, …), or while no candidate is feasible the closest has
+not come closer for ``FEASIBILITY_PATIENCE`` generations, the search *restarts* in the manner
+of IPOP-CMA-ES (Auger & Hansen, 2005), with twice the last run's population: from the start
+again with the first run's step while no candidate holds any case, else from the best so far
+with the first run's step halved at each restart, so that a rare good find is built on rather
+than forgotten. (On the small bench of ``tests/core/analysis/test_tune.py``, over 12 seeds at
+2,400 runs, this held 7.8 of 8 cases on average, against 6.6 restarting from the start, 5.9
+always from the best, and 7.4 for a random search of log-uniform β in [0.01, 100].) The
+search stops only when the next generation would exceed the budget, or once a feasible best
+has not improved by 0.1 % for ``stall_generations`` generations. Runs go through the executor
+in chunks of about 50 ms of one core; progress is reported after each chunk, and setting
+``cancel`` stops the work within a chunk (:class:`~cartpole_ftc.executors.CancelledError`).
 """
 
 from __future__ import annotations
 
 import math
 import threading
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
 from typing import Any, Literal
 
-import cma
 import numpy as np
 from pydantic import Field, StrictBool, ValidationError
 
 import cartpole_ftc
+from cartpole_ftc.analysis.candidates import Candidate, failing
 from cartpole_ftc.analysis.gains import require_api
 from cartpole_ftc.analysis.robust import (
     CaseResult,
@@ -61,8 +81,9 @@ from cartpole_ftc.schema import (
 from cartpole_ftc.settings import Settings, get_settings
 
 MAX_TUNE_RUNS = get_settings().max_tune_runs
-INFEASIBLE = 1e9  # above any feasible worst case (settling ≤ 600 s, ∫u² ≤ 300²·600 N²s)
 STALL_IMPROVEMENT = 1e-3  # relative: less than this is no progress
+WIDE_SIGMA = 3.0  # ln(gain), the largest sigma0: a factor e³ ≈ 20 a standard deviation
+FEASIBILITY_PATIENCE = 5  # generations without a step toward feasibility end a CMA-ES run
 BETA_BOUNDS = (1e-3, 1e5)
 GAMMA_BOUNDS = (1e-3, 1e3)
 ELL_BOUNDS = (1, 10)
@@ -96,10 +117,26 @@ class TuneSpec(Strict):
     )
     peak_force_limit: float = Field(300.0, gt=0, le=1e6, description="feasible: peak |u| ≤ this, N")
     excursion_limit: float = Field(10.0, gt=0, le=1e4, description="feasible: max |x| ≤ this, m")
-    sigma0: float = Field(0.5, gt=0, le=3, description="initial step of CMA-ES in ln(gain)")
-    popsize: int | None = Field(None, ge=2, le=64, description="candidates per generation")
+    sigma0: float = Field(
+        0.5,
+        gt=0,
+        le=3,
+        description="initial step of CMA-ES in ln(gain), from feasible starting gains (from "
+        "infeasible ones the search starts wide, at 3)",
+    )
+    popsize: int | None = Field(
+        None,
+        ge=2,
+        le=64,
+        description="candidates per generation (null: CMA-ES's 4 + ⌊3 ln N⌋ for N searched "
+        "gains); twice this from infeasible starting gains, and doubled at each restart",
+    )
     stall_generations: int = Field(
-        15, ge=1, le=1000, description="stop after this many generations without improvement"
+        15,
+        ge=1,
+        le=1000,
+        description="stop after this many generations without improvement of the best "
+        "feasible worst case (with none feasible yet the search restarts instead)",
     )
 
     def request(self) -> SimulationRequest:
@@ -118,12 +155,13 @@ class TuneSpec(Strict):
 
 @dataclass(frozen=True)
 class TuneProgress:
-    """How a search is going: runs done of the budget, time (s), the best so far."""
+    """How a search is going: runs done of the budget, time (s), the best so far, in words."""
 
     progress: Progress
     generation: int
     best_objective: float | None
     best_controller: dict[str, Any] | None
+    note: str | None = None  # where the search stands, in words (see TuneStanding.note)
 
 
 class TuneBest(Strict):
@@ -141,10 +179,23 @@ class TuneBest(Strict):
     gamma: float = Field(description="its adaptation gain γ (the base request's unless searched)")
 
 
+class TuneStanding(Strict):
+    """Where a running search stands: in words, and its best feasible controller so far."""
+
+    note: str = Field(
+        description="e.g. 'the starting gains diverge on 8 of 8 cases; searching for feasible "
+        "gains (the closest so far hold on 5 of 8 cases)'"
+    )
+    best: TuneBest | None = Field(description="the best feasible controller; null: none yet")
+
+
 class TuneResult(Strict):
     """The tuned controller, its worst case, and every case it was judged on."""
 
-    controller: Controller = Field(description="the request's controller with the tuned gains")
+    controller: Controller = Field(
+        description="the request's controller with the gains found: the best feasible ones, or "
+        "when none were found (feasible false) the closest to feasible"
+    )
     objective: float | None = Field(description="worst case of the tuned gains; null: none found")
     objective_kind: Objective
     feasible: bool = Field(description="some candidate met every limit on every case")
@@ -152,37 +203,33 @@ class TuneResult(Strict):
         description="worst case of the request's own gains; null if they are infeasible"
     )
     cases: list[CaseResult] = Field(description="the returned controller on every case")
+    cases_held: int = Field(description="how many cases the returned controller holds")
+    case_count: int = Field(description="how many cases every candidate was judged on")
+    start_cases_held: int = Field(description="how many cases the request's own gains hold")
+    start_verdict: str = Field(
+        description="the request's own gains, in words, as the search said first"
+    )
+    verdict: str = Field(description="what the search found, in words")
     evaluations: int = Field(description="runs spent")
     generations: int
+    restarts: int = Field(description="how many times CMA-ES started afresh (see stopped)")
     budget: int
     seed: int
-    stopped: str = Field(description="why the search stopped, in words")
+    stopped: str = Field(description="why the search stopped, and why it restarted, in words")
     seconds: float = Field(description="wall time of the search, s")
     version: str
 
 
-@dataclass
-class Candidate:
-    """One controller scored on every case."""
-
-    controller: dict[str, Any]
-    cases: list[CaseResult]
-
-    @property
-    def feasible(self) -> bool:
-        return all(case.violation == 0 for case in self.cases)
-
-    @property
-    def objective(self) -> float | None:
-        """The worst case's value, or None when infeasible."""
-        return max(c.value for c in self.cases) if self.feasible else None
-
-    @property
-    def fitness(self) -> float:
-        """What CMA-ES minimises: the worst case, or beyond every feasible one."""
-        if self.feasible:
-            return float(self.objective)
-        return INFEASIBLE + sum(case.violation for case in self.cases)
+def read_standing(text: str | None) -> tuple[TuneBest | None, str | None]:
+    """(best so far, note) of a job's stored standing; a bare best so far, as stored before
+    standings had words, reads as one without a note."""
+    if not text:
+        return None, None
+    try:
+        standing = TuneStanding.model_validate_json(text)
+    except ValidationError:
+        return TuneBest.model_validate_json(text), None
+    return standing.best, standing.note
 
 
 class SearchSpace:
@@ -205,10 +252,11 @@ class SearchSpace:
             self.start.append(math.log(gamma))
             self.scales.append(1.0)
         self.bounds = [low, high]
+        # CMA-ES's own default, 4 + ⌊3 ln N⌋, without importing cma
+        self.popsize = spec.popsize or 4 + int(3 * math.log(len(self.start)))
 
-    def options(self, spec: TuneSpec) -> dict[str, Any]:
+    def options(self, rng: np.random.Generator, popsize: int) -> dict[str, Any]:
         """CMA-ES options: bounds, integer ℓ, our own random numbers, no output."""
-        rng = np.random.default_rng(spec.seed)
         options: dict[str, Any] = {
             "bounds": self.bounds,
             "CMA_stds": self.scales,
@@ -218,12 +266,20 @@ class SearchSpace:
             "verb_disp": 0,
             "verb_log": 0,
             "maxiter": math.inf,
+            "popsize": popsize,
         }
         if self.tune_ell:
             options["integer_variables"] = [4]
-        if spec.popsize is not None:
-            options["popsize"] = spec.popsize
         return options
+
+    def strategy(
+        self, rng: np.random.Generator, mean: Sequence[float], sigma: float, popsize: int
+    ) -> Any:
+        """A CMA-ES run from ``mean`` with step ``sigma`` (in ln gain) and ``popsize``
+        candidates a generation, drawing on ``rng``."""
+        import cma  # seconds to import: only where a search runs
+
+        return cma.CMAEvolutionStrategy(list(mean), sigma, self.options(rng, popsize))
 
     def controller(self, y: Sequence[float]) -> dict[str, Any]:
         """The controller fields of a search vector."""
@@ -241,7 +297,7 @@ ProgressCallback = Callable[[TuneProgress], None]
 
 
 class Search:
-    """One run of the tuner: its cases, its executor, its counts and its best so far."""
+    """One run of the tuner: its cases, its executor, its counts, its start and best so far."""
 
     def __init__(
         self,
@@ -250,7 +306,7 @@ class Search:
         on_progress: ProgressCallback | None = None,
         cancel: threading.Event | None = None,
         on_runs: Callable[[int], None] | None = None,
-        on_best: Callable[[TuneBest], None] | None = None,
+        on_best: Callable[[TuneStanding], None] | None = None,
     ) -> None:
         self.spec = spec
         self.request = spec.request()
@@ -258,6 +314,8 @@ class Search:
         states = [s.model_dump() for s in spec.initial_states] if spec.initial_states else None
         self.cases = case_overrides(self.request, spec.mismatch, states)
         self.limits = Limits(spec.peak_force_limit, spec.excursion_limit)
+        self.space = SearchSpace(spec, self.request.controller)
+        self.rng = np.random.default_rng(spec.seed)  # every restart draws on it in turn
         self.executor = executor
         self.on_progress = on_progress
         self.on_runs = on_runs
@@ -266,15 +324,23 @@ class Search:
         self.progress = Progress(total=spec.budget)
         self.lock = threading.Lock()
         self.generation = 0
-        self.best: Candidate | None = None
+        self.restarts: list[str] = []  # why each restart happened
+        self.best: Candidate | None = None  # the best feasible candidate
+        self.closest: Candidate | None = None  # the best of all: `best` once there is one
         self.start: Candidate | None = None
+        self.standing: TuneStanding | None = None
+
+    @property
+    def unit(self) -> str:
+        return OBJECTIVE_UNITS[self.spec.objective]
 
     def planned(self, controller: dict[str, Any]) -> Planned:
         """(case overrides, validated request) per case for a controller."""
         return [(o, _validated(self.base, {**o, "controller": controller})) for o in self.cases]
 
-    def score(self, controllers: list[dict[str, Any]]) -> list[Candidate]:
-        """Every controller on every case, through the executor in chunks."""
+    def score(self, points: Sequence[Sequence[float]]) -> list[Candidate]:
+        """Every point's controller on every case, through the executor in chunks."""
+        controllers = [self.space.controller(point) for point in points]
         planned = [item for c in controllers for item in self.planned(c)]
         parts = list(chunks(planned))
         work = partial(evaluate, objective=self.spec.objective, limits=self.limits)
@@ -282,9 +348,17 @@ class Search:
         flat = [item for part in scored for item in part]
         n = len(self.cases)
         return [
-            Candidate(controller, self._case_results(flat[i * n : (i + 1) * n]))
-            for i, controller in enumerate(controllers)
+            Candidate(
+                tuple(float(v) for v in point),
+                controller,
+                self._case_results(flat[i * n : (i + 1) * n]),
+            )
+            for i, (point, controller) in enumerate(zip(points, controllers, strict=True))
         ]
+
+    def fits(self, popsize: int) -> bool:
+        """Whether a generation of ``popsize`` candidates fits in what is left of the budget."""
+        return self.progress.done + popsize * len(self.cases) <= self.spec.budget
 
     def _case_results(self, scored: list) -> list[CaseResult]:
         return [
@@ -295,8 +369,10 @@ class Search:
                 metrics=metrics,
                 value=value,
                 violation=violation,
+                failure=failure,
+                held_for=held_for,
             )
-            for overrides, (status, reason, metrics, value, violation) in zip(
+            for overrides, (status, reason, metrics, value, violation, failure, held_for) in zip(
                 self.cases, scored, strict=True
             )
         ]
@@ -319,25 +395,60 @@ class Search:
                 generation=self.generation,
                 best_objective=None if best is None else best.objective,
                 best_controller=None if best is None else best.controller,
+                note=None if self.standing is None else self.standing.note,
             )
         )
 
+    def begin(self, start: Candidate) -> None:
+        """Take the start's scores: the first closest, the first best if feasible, the first
+        words."""
+        self.start = self.closest = start
+        if start.feasible:
+            self.best = start
+        self._tell()
+
     def offer(self, candidates: list[Candidate]) -> bool:
-        """Keep the best feasible candidate (telling ``on_best`` when it changes); True if
-        the best improved by 0.1 % or more."""
-        improved, previous = False, self.best
+        """Keep the best feasible candidate and the closest of all (telling ``on_best`` when
+        the standing changes); True if the search made progress: the best improved by 0.1 %
+        or more, the first feasible candidate came, or (none yet) the closest came closer."""
+        improved = False
         for candidate in candidates:
-            if not candidate.feasible:
-                continue
-            if self.best is None:
-                self.best, improved = candidate, True
-            elif candidate.objective < self.best.objective:
-                gain = (self.best.objective - candidate.objective) / abs(self.best.objective)
-                improved = improved or gain >= STALL_IMPROVEMENT
-                self.best = candidate
-        if self.best is not previous and self.on_best is not None:
-            self.on_best(self.best_so_far())
+            if candidate.feasible:
+                improved = self._better(candidate) or improved
+            elif self.best is None and candidate.fitness < self.closest.fitness:
+                improved = improved or candidate.closer_than(self.closest)
+                self.closest = candidate
+        self._tell()
         return improved
+
+    def _better(self, candidate: Candidate) -> bool:
+        """Keep a feasible candidate if it is the best; True if that is progress."""
+        if self.best is None:
+            self.best = self.closest = candidate
+            return True
+        if candidate.objective >= self.best.objective:
+            return False
+        gain = (self.best.objective - candidate.objective) / abs(self.best.objective)
+        self.best = self.closest = candidate
+        return gain >= STALL_IMPROVEMENT
+
+    def _tell(self) -> None:
+        standing = TuneStanding(note=self.note(), best=self.best_so_far())
+        if standing != self.standing:
+            self.standing = standing
+            if self.on_best is not None:
+                self.on_best(standing)
+
+    def note(self) -> str:
+        """Where the search stands, in words: the start first, then how close it has come."""
+        if self.start.feasible:
+            return starting(self.start, self.unit)
+        if self.best is not None:
+            return starting(self.start, self.unit) + "; feasible gains found"
+        words = start_verdict(self.start, self.unit)
+        if self.closest.held > self.start.held:
+            words += f" (the closest so far hold on {held_of(self.closest)})"
+        return words
 
     def best_so_far(self) -> TuneBest | None:
         """The best feasible candidate's worst case and controller fields, or None."""
@@ -364,8 +475,7 @@ class TuneWork:
         base = request.model_dump(exclude={"preset"})
         for overrides in self.cases:  # a case the schema refuses is refused now, not mid-way
             _validated(base, overrides)
-        space = SearchSpace(spec, request.controller)
-        popsize = cma.CMAEvolutionStrategy(space.start, spec.sigma0, space.options(spec)).popsize
+        popsize = SearchSpace(spec, request.controller).popsize
         _check_budget(spec, (popsize + 1) * len(self.cases))
 
     @property
@@ -380,10 +490,11 @@ class TuneWork:
         cancel: threading.Event | None = None,
         on_progress: ProgressCallback | None = None,
         *,
-        on_best: Callable[[TuneBest], None] | None = None,
+        on_best: Callable[[TuneStanding], None] | None = None,
     ) -> TuneResult:
-        """Search on ``executor``; ``on_runs(n)`` as n more runs finish, ``on_best(best)``
-        each time the best so far changes. CancelledError if ``cancel`` is set."""
+        """Search on ``executor``; ``on_runs(n)`` as n more runs finish, ``on_best(standing)``
+        each time the search's standing (its words, its best so far) changes. CancelledError
+        if ``cancel`` is set."""
         return _search(Search(self.spec, executor, on_progress, cancel, on_runs, on_best))
 
 
@@ -406,37 +517,88 @@ def tune(
 
 
 def _search(search: Search) -> TuneResult:
-    spec = search.spec
-    space = SearchSpace(spec, search.request.controller)
-    strategy = cma.CMAEvolutionStrategy(space.start, spec.sigma0, space.options(spec))
-    per_generation = strategy.popsize * len(search.cases)
-    start = search.score([space.controller(space.start)])[0]
-    search.start = start
-    search.offer([start])
+    spec, space = search.spec, search.space
+    search.begin(search.score([space.start])[0])
     search.report()
-    stall, stopped = 0, ""
-    while not stopped:
-        if search.progress.done + per_generation > spec.budget:
+    first = _first_run(search)
+    strategy = space.strategy(search.rng, space.start, *first)
+    stall = 0
+    while True:
+        if not search.fits(strategy.popsize):
             stopped = f"the budget of {spec.budget} runs is spent"
             break
         ys = strategy.ask()
-        candidates = search.score([space.controller(y) for y in ys])
+        candidates = search.score(ys)
         strategy.tell(ys, [c.fitness for c in candidates])
         search.generation += 1
         stall = 0 if search.offer(candidates) else stall + 1
         search.report()
-        if stall >= spec.stall_generations:
+        if search.best is not None and stall >= spec.stall_generations:
             stopped = f"no improvement of 0.1 % in {stall} generations"
-        elif strategy.stop():
-            stopped = "CMA-ES converged (" + ", ".join(sorted(strategy.stop())) + ")"
-    return _result(search, start, stopped)
+            break
+        ended = _ended(strategy, stall, search.best is None)
+        if ended:
+            strategy = _restart(search, ended, *first)
+            stall = 0
+            if strategy is None:
+                stopped = f"the budget of {spec.budget} runs is spent"
+                break
+    return _result(search, stopped + _restarted(search.restarts))
 
 
-def _result(search: Search, start: Candidate, stopped: str) -> TuneResult:
-    best = search.best or start
+def _first_run(search: Search) -> tuple[float, int]:
+    """(step, population) of the first CMA-ES run: the spec's from feasible starting gains;
+    from infeasible ones, whose neighbourhood is known to fail, ``WIDE_SIGMA`` and twice the
+    population, as far as the budget allows (it holds one generation of the spec's)."""
+    popsize = search.space.popsize
+    if search.start.feasible:
+        return search.spec.sigma0, popsize
+    left = (search.spec.budget - search.progress.done) // len(search.cases)
+    return WIDE_SIGMA, max(popsize, min(2 * popsize, left))
+
+
+def _ended(strategy: Any, stall: int, infeasible: bool) -> str:
+    """Why this CMA-ES run is over, in words; empty while it goes on."""
+    if strategy.stop():
+        return "CMA-ES converged (" + ", ".join(sorted(strategy.stop())) + ")"
+    if infeasible and stall >= FEASIBILITY_PATIENCE:
+        return f"no step toward feasibility in {stall} generations"
+    return ""
+
+
+def _restart(search: Search, why: str, sigma: float, popsize: int) -> Any:
+    """The k-th fresh CMA-ES run after the first (of step ``sigma`` and ``popsize``): 2^k times
+    the population, trimmed to what is left of the budget (None if not even two candidates
+    fit); from the best candidate so far with the step halved k times once it holds any case,
+    else from the start again with the same step."""
+    search.restarts.append(why)
+    k = len(search.restarts)
+    left = (search.spec.budget - search.progress.done) // len(search.cases)
+    popsize = min(popsize * 2**k, left)
+    if popsize < 2:
+        return None
+    if search.closest.held == 0:
+        return search.space.strategy(search.rng, search.space.start, sigma, popsize)
+    return search.space.strategy(search.rng, search.closest.point, sigma / 2**k, popsize)
+
+
+def _restarted(reasons: list[str]) -> str:
+    """The restarts, in words, to follow why the search stopped: each reason once, with how
+    many times it came when more than once."""
+    if not reasons:
+        return ""
+    times = "once" if len(reasons) == 1 else f"{len(reasons)} times"
+    counts = Counter(reasons)
+    each = "; ".join(why if n == 1 else f"{n} × {why}" for why, n in counts.items())
+    return f", after restarting {times} ({each})"
+
+
+def _result(search: Search, stopped: str) -> TuneResult:
+    best, start = search.closest, search.start
     controller = search.request.controller.model_copy(update=best.controller)
+    verdict = final_verdict(best, search.unit)
     if search.best is None:
-        stopped += "; no candidate met every limit on every case, so the gains are unchanged"
+        stopped += f"; no candidate met every limit on every case: {verdict}"
     return TuneResult(
         controller=Controller.model_validate(controller.model_dump()),
         objective=best.objective,
@@ -444,13 +606,57 @@ def _result(search: Search, start: Candidate, stopped: str) -> TuneResult:
         feasible=search.best is not None,
         start_objective=start.objective,
         cases=best.cases,
+        cases_held=best.held,
+        case_count=len(best.cases),
+        start_cases_held=start.held,
+        start_verdict=start_verdict(start, search.unit),
+        verdict=verdict,
         evaluations=search.progress.done,
         generations=search.generation,
+        restarts=len(search.restarts),
         budget=search.spec.budget,
         seed=search.spec.seed,
         stopped=stopped,
         seconds=search.progress.elapsed,
         version=cartpole_ftc.__version__,
+    )
+
+
+def held_of(candidate: Candidate) -> str:
+    """How many cases a candidate holds, e.g. '6 of 8 cases'."""
+    return f"{candidate.held} of {len(candidate.cases)} cases"
+
+
+def all_cases(n: int) -> str:
+    """'all 8 cases', or 'the one case'."""
+    return "the one case" if n == 1 else f"all {n} cases"
+
+
+def starting(start: Candidate, unit: str) -> str:
+    """How the request's own gains fare, in words."""
+    if start.feasible:
+        return f"the starting gains hold on {all_cases(len(start.cases))}, worst case " + (
+            f"{start.objective:.4g} {unit}"
+        )
+    return f"the starting gains {failing(start.cases)}"
+
+
+def start_verdict(start: Candidate, unit: str) -> str:
+    """What the search says first: how the request's own gains fare, and if they fail, that
+    it searches for feasible ones."""
+    words = starting(start, unit)
+    return words if start.feasible else words + "; searching for feasible gains"
+
+
+def final_verdict(found: Candidate, unit: str) -> str:
+    """What the search found, in words: how many cases its answer holds when not all."""
+    if found.feasible:
+        return f"the gains found hold on {all_cases(len(found.cases))}, worst case " + (
+            f"{found.objective:.4g} {unit}"
+        )
+    return (
+        f"no gains found hold on {all_cases(len(found.cases))}; the closest, returned, hold on "
+        f"{held_of(found)} and {failing(found.cases)}"
     )
 
 
@@ -485,13 +691,17 @@ def _located(error: ValidationError, prefix: tuple[str | int, ...]) -> Validatio
 
 
 def tune_summary(result: TuneResult) -> str:
-    """The result in a few lines of plain text."""
+    """The result in a few lines of plain text, the start's verdict first."""
     unit = OBJECTIVE_UNITS[result.objective_kind]
     start = "infeasible" if result.start_objective is None else f"{result.start_objective:.4g}"
     found = "none feasible" if result.objective is None else f"{result.objective:.4g} {unit}"
     beta = ", ".join(f"{b:.6g}" for b in result.controller.beta)
     lines = [
-        f"worst-case {result.objective_kind}: {found} (the start: {start})",
+        result.start_verdict,
+        result.verdict,
+        f"worst-case {result.objective_kind}: {found} (the start: {start}); "
+        f"cases held: {result.cases_held} of {result.case_count} "
+        f"(the start: {result.start_cases_held})",
         f"beta = [{beta}], ell = {result.controller.ell}, gamma = {result.controller.gamma:.6g}",
         f"{result.evaluations} runs, {result.generations} generations, "
         f"{result.seconds:.1f} s; stopped: {result.stopped}",

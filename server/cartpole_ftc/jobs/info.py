@@ -1,6 +1,6 @@
 """How a job is reported: its status, progress (runs done of total, elapsed and ETA in
-seconds, and a search's best so far) and where to find it; the same shape for REST answers
-and websocket events."""
+seconds, and a search's best so far and standing in words) and where to find it; the same
+shape for REST answers and websocket events."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
-from cartpole_ftc.analysis.tune import TuneBest
+from cartpole_ftc.analysis.tune import TuneBest, read_standing
 from cartpole_ftc.executors import Progress
 from cartpole_ftc.jobs.store import JobRecord
 
@@ -29,6 +29,13 @@ class JobProgress(BaseModel):
         description="a tune job's best feasible controller so far (β, ℓ, γ) and its worst-case "
         "objective (s for settling time), kept once the job ends; null for other kinds and "
         "before any candidate met every limit",
+    )
+    note: str | None = Field(
+        None,
+        description="a tune job's standing in words: whether the starting gains hold on every "
+        "case (e.g. 'the starting gains diverge on 8 of 8 cases; searching for feasible gains') "
+        "and, until a candidate meets every limit, how many cases the closest so far holds; "
+        "null for other kinds",
     )
 
 
@@ -51,6 +58,7 @@ def job_info(record: JobRecord) -> JobInfo:
     elapsed = record.elapsed
     progress = Progress(record.total, record.done, started=time.monotonic() - elapsed)
     running = record.status == "running"
+    best, note = read_standing(record.best)
     return JobInfo(
         id=record.id,
         kind=record.kind,
@@ -61,7 +69,8 @@ def job_info(record: JobRecord) -> JobInfo:
             fraction=progress.fraction,
             elapsed=elapsed,
             eta=progress.eta if running else (0.0 if record.status == "done" else None),
-            best=TuneBest.model_validate_json(record.best) if record.best else None,
+            best=best,
+            note=note,
         ),
         created=record.created,
         error=record.error,

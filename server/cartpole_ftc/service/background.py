@@ -158,7 +158,7 @@ class JobService:
             last = None
             while True:
                 info = job_info(record)
-                current = (info.status, info.progress.done, info.progress.best)
+                current = (info.status, info.progress.done, info.progress.best, info.progress.note)
                 if current != last:
                     yield info
                     last = current

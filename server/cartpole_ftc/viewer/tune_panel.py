@@ -5,9 +5,11 @@
 :class:`~cartpole_ftc.viewer.jobcontrol.JobControl`, as the Map and Robustness panels do: it
 shares the service's bounded queue, is listed at ``/api/jobs`` like any other job, and its
 Run, Cancel, progress bar and status line (runs done of the budget, elapsed time, ETA) are the
-control's. The panel adds its best-so-far line (the best worst case and β found so far, told
-with the job's progress), then what the search found, and **Use these gains**, which loads
-the tuned β (and ℓ, γ) into the inputs and so re-runs the preview.
+control's. The panel adds its standing line, told with the job's progress: the best worst
+case and β found so far, and what the search said of the starting gains (that they fail on
+so many cases while it looks for feasible ones, and how close it has come). Then what the
+search found, and **Use these gains**, which loads the tuned β (and ℓ, γ) into the inputs
+and so re-runs the preview.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from typing import Any
 from viser import GuiApi
 
 from cartpole_ftc.analysis.tune import OBJECTIVE_UNITS, TuneBest, TuneResult, TuneSpec
-from cartpole_ftc.jobs.info import JobInfo
+from cartpole_ftc.jobs.info import JobInfo, JobProgress
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
@@ -84,8 +86,7 @@ class TunePanel:
         if info.status in ("queued", "running"):
             self.result = None
         self.use.disabled = self.result is None
-        best = info.progress.best
-        self.found.content = "" if best is None else f"<small>{best_words(best)}.</small>"
+        self.found.content = standing_words(info.progress)
 
     def show(self, text: str) -> None:
         """The search is done: what it found, and its gains to use."""
@@ -107,6 +108,17 @@ class TunePanel:
         self.job.close()
 
 
+def standing_words(progress: JobProgress) -> str:
+    """Where the search stands: its best so far, then what it said of the starting gains and
+    how close it has come (alone until a candidate holds every case); empty before either."""
+    words = []
+    if progress.best is not None:
+        words.append(best_words(progress.best) + ".")
+    if progress.note is not None:
+        words.append(progress.note[0].upper() + progress.note[1:] + ".")
+    return f"<small>{' '.join(words)}</small>" if words else ""
+
+
 def best_words(best: TuneBest) -> str:
     """The best worst case so far and its gains, to three figures."""
     beta = ", ".join(f"{b:.3g}" for b in best.beta)
@@ -117,9 +129,13 @@ def best_words(best: TuneBest) -> str:
 def result_line(result: TuneResult) -> str:
     """What the search found, in words."""
     start = "infeasible" if result.start_objective is None else f"{result.start_objective:.2f} s"
-    if not result.feasible:
-        return f"<small>No gains met every limit on every case ({result.stopped}).</small>"
     beta = ", ".join(f"{b:.4g}" for b in result.controller.beta)
+    if not result.feasible:
+        verdict = result.verdict[0].upper() + result.verdict[1:]
+        return (
+            f"<small>{verdict}: β = ({beta}); {result.evaluations} runs in "
+            f"{result.seconds:.1f} s.</small>"
+        )
     return (
         f"<small>Worst case over {len(result.cases)} cases: **{result.objective:.2f} s** "
         f"(these settings: {start}); β = ({beta}); {result.evaluations} runs in "

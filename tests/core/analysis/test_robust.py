@@ -1,4 +1,4 @@
-"""Facts about robust scoring: the cases, feasibility and the objectives."""
+"""Facts about robust scoring: the cases, feasibility, the objectives and how runs fall short."""
 
 from __future__ import annotations
 
@@ -6,12 +6,15 @@ import numpy as np
 import pytest
 
 from cartpole_ftc.analysis.robust import (
+    LASTING,
     Limits,
     case_overrides,
     corner_plants,
+    decades_short,
     evaluate,
     itae,
     score,
+    shortfall,
 )
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
@@ -47,14 +50,43 @@ def test_a_settled_run_within_the_limits_is_worth_its_settling_time():
     assert value == outcome.control_energy
 
 
-def test_a_run_over_a_limit_is_infeasible_by_its_excess():
-    request = resolve({"preset": "hand-tuned"})  # peak |u| ≈ 130 N, max |x| ≈ 8 m
+def test_a_run_over_a_limit_is_infeasible_held_until_it_first_broke_it_and_by_its_excess():
+    request = resolve({"preset": "hand-tuned"})  # peak |u| ≈ 130 N at once, max |x| ≈ 8 m
     outcome = run(request)
     value, violation = score(outcome, request, "settling_time", Limits(peak_force=100.0))
-    assert value is None
-    assert violation == pytest.approx(outcome.peak_force / 100.0 - 1.0)
-    _, violation = score(outcome, request, "settling_time", Limits(excursion=4.0))
-    assert violation == pytest.approx(outcome.max_cart_excursion / 4.0 - 1.0)
+    short = shortfall(outcome, request, Limits(peak_force=100.0))
+    assert value is None and short.failure == "force_limit" and short.held_for == 0.0
+    assert short.excess == pytest.approx(outcome.peak_force / 100.0 - 1.0)
+    far = short.excess / (1 + short.excess)
+    assert violation == short.violation == pytest.approx(1 + LASTING + (1 - LASTING) * far)
+    short = shortfall(outcome, request, Limits(excursion=4.0))
+    first_over = outcome.samples[np.abs(outcome.samples[:, 1]) > 4.0][0, 0]
+    assert short.failure == "excursion_limit" and short.held_for == first_over > 0
+    assert short.excess == pytest.approx(outcome.max_cart_excursion / 4.0 - 1.0)
+    soon = 1 - first_over / request.duration
+    assert short.violation == pytest.approx(
+        1 + LASTING * soon + (1 - LASTING) * short.excess / (1 + short.excess)
+    )
+
+
+def test_a_run_that_never_settles_held_the_whole_run_and_ended_decades_short():
+    request = resolve({"preset": "hand-tuned", **SHORT, "duration": 12.0})  # below 1e-1 at 9.5 s
+    outcome = run(request)
+    assert outcome.status == "completed" and outcome.error_decades[:2] == (
+        (0.1, 9.532),
+        (0.01, None),
+    )
+    short = shortfall(outcome, request, Limits(peak_force=1e6, excursion=1e6))
+    assert short.failure == "unsettled" and short.held_for == 12.0
+    assert short.excess == decades_short(outcome) == 2  # 1e-1 is two decades above 1e-3
+    assert shortfall(run(resolve({"preset": "hand-tuned"})), request, Limits()) is None
+
+
+def test_decades_short_counts_whole_decades_to_the_tolerance():
+    settled = run(resolve({"preset": "hand-tuned"}))
+    diverged = run(resolve({"preset": "paper-gains"}))
+    assert decades_short(settled) == 0
+    assert decades_short(diverged) == 3  # not even below 1e-1 for good: one past 1e-1, 1e-2
 
 
 def test_diverging_is_worse_than_not_settling_and_diverging_sooner_is_worse_still():
@@ -85,3 +117,6 @@ def test_evaluating_a_chunk_scores_each_run_in_order():
     scored = evaluate([({}, r) for r in requests], "settling_time", Limits())
     assert [s[0] for s in scored] == ["converged", "converged"]
     assert [s[3] for s in scored] == [run(r).settling_time for r in requests]
+    assert [s[4:] for s in scored] == [(0.0, None, None)] * 2  # no violation, failure, held_for
+    (failing,) = evaluate([({}, requests[0])], "settling_time", Limits(peak_force=1.0))
+    assert failing[3] is None and failing[4] >= 1 and failing[5:] == ("force_limit", 0.0)

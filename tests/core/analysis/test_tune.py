@@ -5,12 +5,16 @@ from __future__ import annotations
 import threading
 from concurrent.futures import ThreadPoolExecutor
 
+import numpy as np
 import pytest
 from pydantic import ValidationError
 
+from cartpole_ftc.analysis.robust import Limits, case_overrides, evaluate
 from cartpole_ftc.analysis.tune import SearchSpace, TuneSpec, tune
+from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.executors import CancelledError, LocalExecutor
 from cartpole_ftc.jobs.specs import job_spec
+from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.schema import DEFAULT_BETA, Controller
 from cartpole_ftc.settings import get_settings
 
@@ -51,13 +55,102 @@ def test_the_tuned_worst_case_beats_the_start_on_every_corner_within_the_limits(
     assert result.controller.beta != list(DEFAULT_BETA)
 
 
-def test_when_nothing_meets_the_limits_nothing_is_chosen():
+def test_when_nothing_meets_the_limits_the_closest_gains_come_back_said_to_be_infeasible():
     result = tune(spec(budget=40, peak_force_limit=1.0, mismatch=0.0))
     assert not result.feasible
     assert result.objective is None and result.start_objective is None
-    assert result.controller.beta == list(DEFAULT_BETA)  # the start, unchanged
-    assert "no candidate met every limit" in result.stopped
-    assert all(case.violation > 0 for case in result.cases)
+    assert (result.cases_held, result.case_count, result.start_cases_held) == (0, 1, 0)
+    assert all(case.violation >= 1 and case.failure == "force_limit" for case in result.cases)
+    assert result.start_verdict == (
+        "the starting gains exceed the force limit on 1 of 1 cases; searching for feasible gains"
+    )
+    assert result.verdict == (
+        "no gains found hold on the one case; the closest, returned, hold on 0 of 1 cases and "
+        "exceed the force limit on 1 of 1 cases"
+    )
+    assert "no candidate met every limit on every case: " + result.verdict in result.stopped
+    # The closest of all it tried, the starting gains among them: no worse than those.
+    (start,) = evaluate([({}, resolve(BASE))], "settling_time", Limits(peak_force=1.0))
+    assert result.cases[0].violation <= start[4]
+
+
+# A light bench at 50 Hz with a 5 N motor, adaptation off (its sign term chatters at this
+# rate): the request's default gains (β4 = 97) fail on every corner of ±20 %. Runs are short.
+BENCH = {
+    "plant": {"cart_mass": 0.3, "pole_mass": 0.1, "pole_length": 0.2},
+    "controller": {"u_max": 5.0, "gamma": 0.0},
+    "initial_state": {"x": 0.0, "theta": 0.05},
+    "control_period": 0.02,
+    "output_period": 0.02,
+    "duration": 15.0,
+}
+RANDOM_BETA = (1e-2, 1e2)  # a random search's box: narrower than the tuner's, and about the answer
+
+
+def random_search_held(budget: int, seed: int) -> int:
+    """The most corners any of budget / 8 log-uniform random β holds on BENCH."""
+    request = resolve(BENCH)
+    corners = case_overrides(request, 0.2)
+    rng = np.random.default_rng(seed)
+    low, high = np.log(RANDOM_BETA)
+    most = 0
+    for beta in np.exp(rng.uniform(low, high, (budget // len(corners), 4))):
+        controller = {**request.controller.model_dump(), "beta": beta.tolist()}
+        planned = [
+            ({}, resolve(apply_overrides(request.model_dump(), {**c, "controller": controller})))
+            for c in corners
+        ]
+        scored = evaluate(planned, "settling_time", Limits())
+        most = max(most, sum(s[4] == 0 for s in scored))
+    return most
+
+
+def test_from_failing_gains_it_says_so_first_and_finds_gains_as_good_as_a_random_search():
+    # Over seeds 0-11 at this budget the tuner held 7.8 corners on average, the random search
+    # 7.4; the tuner held as many or more for 11 of the 12 seeds.
+    budget = 2400
+    reports = []
+    result = tune(TuneSpec(base=BENCH, budget=budget, seed=0), on_progress=reports.append)
+    said = "the starting gains fail on 8 of 8 cases (diverge on 4, never settle on 4)"
+    notes = [r.note for r in reports if r.note is not None]
+    assert notes[0] == result.start_verdict == said + "; searching for feasible gains"
+    assert result.start_cases_held == 0 and result.start_objective is None
+    assert result.cases_held >= random_search_held(budget, seed=0)
+    assert result.cases_held == sum(case.violation == 0 for case in result.cases)
+    nominal = simulate({**BENCH, "controller": result.controller.model_dump()})
+    assert nominal.status == "converged"
+    assert nominal.metrics.peak_force <= 5.0 and nominal.metrics.max_cart_excursion <= 10.0
+    assert result.feasible  # here all 8: said so as it happens, and in the answer
+    assert notes[-1] == said + "; feasible gains found"
+    closer = [int(n.split("hold on ")[-1][0]) for n in notes if "(the closest so far" in n]
+    assert closer and closer == sorted(closer) and closer[0] > 0 and closer[-1] < 8
+    assert (
+        result.verdict
+        == f"the gains found hold on all 8 cases, worst case {result.objective:.4g} s"
+    )
+
+
+def test_a_flat_fitness_restarts_the_search_until_the_budget_is_spent():
+    # From the set-point every candidate is settled from t = 0: nothing tells any two apart.
+    still = {**BASE, "initial_state": {"x": 0.0, "theta": 0.0}}
+    result = tune(TuneSpec(base=still, budget=400, popsize=4, mismatch=0.0))
+    assert result.feasible and result.objective == 0.0
+    assert result.restarts >= 2
+    assert result.stopped.startswith(
+        f"the budget of 400 runs is spent, after restarting {result.restarts} times "
+        f"({result.restarts} × CMA-ES converged (tolfun))"
+    )
+    assert 400 - result.evaluations < 4 * 2**result.restarts  # the next generation did not fit
+
+
+def test_a_feasible_start_is_said_with_its_worst_case():
+    reports = []
+    result = tune(spec(budget=40, seed=5), on_progress=reports.append)
+    note = next(r.note for r in reports if r.note is not None)
+    assert note == result.start_verdict
+    assert (
+        note == f"the starting gains hold on all 8 cases, worst case {result.start_objective:.4g} s"
+    )
 
 
 def test_progress_counts_runs_up_to_the_budget_and_the_best_only_improves():
@@ -75,7 +168,7 @@ def test_progress_counts_runs_up_to_the_budget_and_the_best_only_improves():
 def test_the_search_stops_early_when_it_stalls():
     result = tune(spec(budget=2000, seed=2, mismatch=0.0, stall_generations=2))
     assert result.evaluations < 2000
-    assert result.stopped.startswith("no improvement") or result.stopped.startswith("CMA-ES")
+    assert result.stopped.startswith("no improvement of 0.1 % in 2 generations")
 
 
 def test_a_budget_below_the_start_and_one_generation_is_refused_naming_the_budget():
@@ -131,6 +224,14 @@ def test_ell_and_gamma_can_be_searched_too_within_their_bounds():
     result = tune(spec(budget=40, seed=4, mismatch=0.0, tune_ell=True, tune_gamma=True))
     assert isinstance(result.controller.ell, int) and 1 <= result.controller.ell <= 10
     assert 1e-3 <= result.controller.gamma <= 1e3
+
+
+def test_the_default_population_is_cma_es_own_without_importing_it():
+    import cma
+
+    for tuned in ({}, {"tune_ell": True}, {"tune_ell": True, "tune_gamma": True}):
+        space = SearchSpace(TuneSpec(**tuned), Controller())
+        assert space.popsize == cma.CMAEvolutionStrategy(space.start, 0.5).popsize
 
 
 def test_the_search_space_is_the_logarithm_of_the_gains():
