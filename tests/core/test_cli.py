@@ -145,6 +145,22 @@ def test_tune_writes_the_controller_its_worst_case_and_every_case(tmp_path, caps
     assert "72 runs in" in out and "worst-case settling_time:" in out
 
 
+def test_tune_from_failing_gains_says_so_first_and_how_many_cases_its_answer_holds(
+    tmp_path, capsys
+):
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps({"peak_force_limit": 1.0}))  # no gains can keep to 1 N
+    code = main(["tune", "--spec", str(spec), "--budget", "72", *SHORT_TUNE])
+    assert code == 1  # nothing feasible
+    out = capsys.readouterr().out.splitlines()
+    summary = out[out.index(next(line for line in out if " runs in " in line)) + 1 :]
+    assert summary[0] == (
+        "the starting gains exceed the force limit on 8 of 8 cases; searching for feasible gains"
+    )
+    assert summary[1].startswith("no gains found hold on all 8 cases; the closest, returned, ")
+    assert "cases held: 0 of 8 (the start: 0)" in summary[2]
+
+
 def test_tune_refuses_a_budget_too_small_on_one_line(capsys):
     assert main(["tune", "--budget", "10", *SHORT_TUNE]) == 2
     err = capsys.readouterr().err.strip()

@@ -64,9 +64,26 @@ def test_the_events_and_the_status_carry_the_best_so_far_which_ends_as_the_resul
     assert result["objective"] < result["start_objective"]
 
 
+def test_failing_starting_gains_are_said_first_and_the_answer_says_how_many_cases_hold(api):
+    job = submit(api, {**TUNE, "peak_force_limit": 1.0})  # no gains can keep to 1 N
+    with api.websocket_connect(job["urls"]["events"]) as ws:
+        events = [ws.receive_json()]
+        while events[-1]["status"] in ("queued", "running"):
+            events.append(ws.receive_json())
+    said = "the starting gains exceed the force limit on 8 of 8 cases; searching for feasible gains"
+    notes = [event["progress"]["note"] for event in events if event["progress"]["note"]]
+    assert notes and set(notes) == {said}  # none closer: the words stay the start's
+    done = strict_json(api.get(f"/api/jobs/{job['id']}").text)
+    result = done["result"]
+    assert done["progress"]["note"] == result["start_verdict"] == said
+    assert done["progress"]["best"] is None and result["feasible"] is False
+    assert (result["cases_held"], result["case_count"], result["start_cases_held"]) == (0, 8, 0)
+    assert result["verdict"].startswith("no gains found hold on all 8 cases; the closest, ")
+
+
 def test_other_kinds_have_no_best_so_far_and_the_docs_give_its_unit(api):
     done = wait_for(api, submit(api, SMALL_MAP)["id"], ("done",))
-    assert done["progress"]["best"] is None
+    assert done["progress"]["best"] is None and done["progress"]["note"] is None
     schemas = api.get("/openapi.json").json()["components"]["schemas"]
     assert "(s for settling time)" in schemas["JobProgress"]["properties"]["best"]["description"]
     assert "s for settling_time" in schemas["TuneBest"]["properties"]["objective"]["description"]

@@ -10,7 +10,14 @@ import pytest
 from pydantic import ValidationError
 
 from cartpole_ftc.analysis.robust import Limits, case_overrides, evaluate
-from cartpole_ftc.analysis.tune import SearchSpace, TuneSpec, tune
+from cartpole_ftc.analysis.tune import (
+    SearchSpace,
+    TuneBest,
+    TuneSpec,
+    TuneStanding,
+    read_standing,
+    tune,
+)
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.executors import CancelledError, LocalExecutor
 from cartpole_ftc.jobs.specs import job_spec
@@ -253,6 +260,14 @@ def test_a_tune_is_a_job_kind_that_runs_through_an_executor():
         executor.close()
     assert sum(runs) == result.evaluations == 40
     assert result.objective_kind == "settling_time"
+
+
+def test_a_standing_is_read_back_with_its_words_and_a_bare_best_as_before():
+    best = TuneBest(objective=4.0, objective_kind="settling_time", beta=[1.0] * 4, ell=1, gamma=1)
+    standing = TuneStanding(note="the starting gains diverge on 8 of 8 cases", best=best)
+    assert read_standing(standing.model_dump_json()) == (best, standing.note)
+    assert read_standing(best.model_dump_json()) == (best, None)  # as a job stored it before
+    assert read_standing(None) == (None, None)
 
 
 def test_the_search_options_are_true_booleans_not_numbers():

@@ -1,12 +1,19 @@
-"""Facts about the Tune panel: its best-so-far line, its result line, what Use these gains
-loads, and that its Run, Cancel, progress bar and status line are a job control's."""
+"""Facts about the Tune panel: its best-so-far and standing line, its result line, what Use
+these gains loads, and that its Run, Cancel, progress bar and status line are a job control's."""
 
 from __future__ import annotations
 
 from cartpole_ftc.analysis.tune import TuneBest, TuneSpec, tune
+from cartpole_ftc.jobs.info import JobProgress
 from cartpole_ftc.results import resolve
 from cartpole_ftc.viewer.jobcontrol import JobControl
-from cartpole_ftc.viewer.tune_panel import TunePanel, best_words, result_line, tuned_request
+from cartpole_ftc.viewer.tune_panel import (
+    TunePanel,
+    best_words,
+    result_line,
+    standing_words,
+    tuned_request,
+)
 
 from .support import wait_until
 
@@ -31,6 +38,39 @@ def test_the_result_line_gives_the_worst_case_the_start_and_the_gains():
     assert f"**{result.objective:.2f} s**" in line
     assert f"(these settings: {result.start_objective:.2f} s)" in line
     assert f"β = ({result.controller.beta[0]:.4g}, " in line
+
+
+def test_the_standing_line_gives_the_best_so_far_then_what_was_said_of_the_start():
+    progress = JobProgress(done=8, total=800, fraction=0.01, elapsed=0.2, eta=19.8)
+    assert standing_words(progress) == ""
+    said = progress.model_copy(
+        update={"note": "the starting gains diverge on 8 of 8 cases; searching for feasible gains"}
+    )
+    assert standing_words(said) == (
+        "<small>The starting gains diverge on 8 of 8 cases; searching for feasible gains.</small>"
+    )
+    best = TuneBest(objective=2.5, objective_kind="settling_time", beta=[1.0] * 4, ell=1, gamma=1)
+    found = said.model_copy(
+        update={
+            "best": best,
+            "note": "the starting gains diverge on 8 of 8 cases; feasible gains found",
+        }
+    )
+    assert standing_words(found) == (
+        "<small>Best so far 2.5 s with β = (1, 1, 1, 1). "
+        "The starting gains diverge on 8 of 8 cases; feasible gains found.</small>"
+    )
+
+
+def test_the_result_line_of_a_search_that_found_nothing_feasible_says_how_close_it_came():
+    base = {"preset": "scenario-1", "duration": 15.0, "control_period": 0.002}
+    result = tune(TuneSpec(base=base, budget=40, popsize=4, peak_force_limit=1.0, mismatch=0.0))
+    beta = ", ".join(f"{b:.4g}" for b in result.controller.beta)
+    assert result_line(result) == (
+        "<small>No gains found hold on the one case; the closest, returned, hold on 0 of 1 "
+        f"cases and exceed the force limit on 1 of 1 cases: β = ({beta}); "
+        f"{result.evaluations} runs in {result.seconds:.1f} s.</small>"
+    )
 
 
 def test_use_these_gains_keeps_everything_but_the_tuned_fields():
