@@ -25,8 +25,9 @@ PAPER_BETA = [13.0, 12.0, 11.0, 20.0]
 # The request's default gains (schema.DEFAULT_BETA): small outer gains, a large inner one.
 HAND_TUNED_BETA = [0.65, 0.23, 1.26, 97.0]
 # The best worst case over scenario-1's eight ±20 % corners of M, m and l found from the
-# hand-tuned gains by
-# `cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0`.
+# hand-tuned gains by `cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0` when the
+# tuner still ranked failing candidates by their summed excess. Ranked by how close they came,
+# the same command now finds β = (1.0879, 0.2857, 4.1104, 76.649): 3.89 s in the worst corner.
 TUNED_BETA = [1.0807, 0.2829, 4.0733, 73.751]
 
 PRESETS: dict[str, Preset] = {
@@ -40,8 +41,10 @@ PRESETS: dict[str, Preset] = {
                 "the pole tilted π/3 rad (60°). The finite-time controller (adding a power "
                 "integrator, ℓ = 1, adaptive Ĝ with γ = 1) uses the tuned gains "
                 "β = (1.0807, 0.2829, 4.0733, 73.751), found by `cartpole-ftc tune --preset "
-                "hand-tuned --budget 3000 --seed 0`: the best worst case over the eight ±20 % "
-                "corners of M, m and l, at most 300 N and 10 m. The first force is its largest, "
+                "hand-tuned --budget 3000 --seed 0` in the tuner's first version (today's finds "
+                "slightly different gains from it, 3.89 s in the worst corner): the best worst "
+                "case over the eight ±20 % corners of M, m and l, at most 300 N and 10 m. The "
+                "first force is its largest, "
                 "279 N: the cart darts out to x ≈ 3.7 m within 0.6 s while the pole swings over "
                 "to −0.94 rad, and max(|x|, |θ|) stays below 1e-3 from t ≈ 3.6 s (3.96 s in the "
                 "worst ±20 % corner), before the LQR baseline (7.1 s). The price is force: "
