@@ -334,6 +334,9 @@ def _summary(result: SimulationResult) -> str:
         f"iae_theta: {m.iae_theta:.4g} rad s",
         f"max_cart_excursion: {m.max_cart_excursion:.4g} m",
         f"final_g_hat: {m.final_g_hat:.4g} N",
+        f"saturation: {100 * m.saturation:.3g} % of the control periods at the actuator limit",
+        f"chatter: {_steady(m.chatter, lambda c: f'{c:.4g} N RMS of u_k - u_(k-1)')}",
+        "steady_rms: " + _steady(m.steady_rms, lambda r: f"x {r.x:.3g} m, theta {r.theta:.3g} rad"),
         "error_decades: last above "
         + ", ".join(
             f"{d.level:.0e}: " + ("not settled" if d.time is None else f"{d.time:.3f} s")
@@ -341,6 +344,13 @@ def _summary(result: SimulationResult) -> str:
         ),
     ]
     return "\n".join(lines)
+
+
+def _steady(value: Any, text: Callable[[Any], str]) -> str:
+    """A metric of the duration's last quarter, or why there is none."""
+    if value is None:
+        return "none (the run ended before the last quarter of its duration)"
+    return text(value) + " over the last quarter"
 
 
 def _output_path(name: str) -> Path:

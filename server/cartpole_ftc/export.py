@@ -11,7 +11,7 @@ import io
 import json
 from typing import Any
 
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationResult
+from cartpole_ftc.schema import SimulationResult
 
 
 def result_to_csv(result: SimulationResult) -> str:
@@ -20,8 +20,9 @@ def result_to_csv(result: SimulationResult) -> str:
     for line in _metadata(result):
         out.write(f"# {line}\n")
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(TRAJECTORY_COLUMNS)
-    columns = [getattr(result.trajectory, name) for name in TRAJECTORY_COLUMNS]
+    names = result.trajectory.columns()
+    writer.writerow(names)
+    columns = [getattr(result.trajectory, name) for name in names]
     for row in zip(*columns, strict=True):
         writer.writerow("" if value is None else repr(value) for value in row)
     return out.getvalue()
@@ -38,13 +39,21 @@ def _metadata(result: SimulationResult) -> list[str]:
         f"request: {result.request.model_dump_json()}",
         "row k holds the state at t_k and the force u_k applied over [t_k, t_k + control_period)",
         "u_min and u_max bound the force over the row's bin [t_k, t_k + output_period)",
+        *_rig_lines(result),
     ]
 
 
+def _rig_lines(result: SimulationResult) -> list[str]:
+    if result.trajectory.x_measured is None:
+        return []
+    return ["x_measured … theta_dot_estimated are what the controller saw at t_k (the rig's)"]
+
+
 def _text(value: Any) -> str:
-    """A metric as text: empty for null, JSON for a list, the exact float otherwise."""
+    """A metric as text: empty for null, JSON for a list or an object, the exact float
+    otherwise."""
     if value is None:
         return ""
-    if isinstance(value, list):
+    if isinstance(value, list | dict):
         return json.dumps(value, separators=(",", ":"))
     return repr(value)

@@ -12,14 +12,14 @@ import numpy as np
 
 import cartpole_ftc
 from cartpole_ftc.schema import (
-    TRAJECTORY_COLUMNS,
     ErrorDecade,
     Metrics,
     SimulationRequest,
     SimulationResult,
+    SteadyRMS,
     Trajectory,
 )
-from cartpole_ftc.simulator import Run, run
+from cartpole_ftc.simulator import RIG_COLUMNS, Run, run
 
 _Z_COLUMNS = {"z1", "z2", "z3", "z4"}
 
@@ -67,13 +67,19 @@ def metrics_of(outcome: Run) -> Metrics:
         error_decades=[
             ErrorDecade(level=level, time=time) for level, time in outcome.error_decades
         ],
+        saturation=outcome.saturation,
+        chatter=outcome.chatter,
+        steady_rms=None
+        if outcome.steady_rms is None
+        else SteadyRMS(x=outcome.steady_rms[0], theta=outcome.steady_rms[1]),
     )
 
 
 def trajectory_of(samples: np.ndarray) -> Trajectory:
-    """Column-wise samples; NaN (z outside |θ| < π/2) becomes None."""
+    """Column-wise samples (a run's, or rows of it); NaN (z outside |θ| < π/2) becomes None.
+    Samples of a run with a rig have what its controller saw as their last columns."""
     columns: dict[str, list[float | None]] = {}
-    for name, column in zip(TRAJECTORY_COLUMNS, samples.T, strict=True):
+    for name, column in zip(RIG_COLUMNS[: samples.shape[1]], samples.T, strict=True):
         values = column.tolist()
         if name in _Z_COLUMNS and not np.isfinite(column).all():
             values = [v if np.isfinite(v) else None for v in values]

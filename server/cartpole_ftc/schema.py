@@ -15,22 +15,17 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 from numpy.linalg import LinAlgError
-from pydantic import (
-    BaseModel,
-    ConfigDict,
-    Field,
-    ModelWrapValidatorHandler,
-    ValidationError,
-    model_validator,
-)
-from pydantic_core import InitErrorDetails, PydanticCustomError
+from pydantic import Field, ModelWrapValidatorHandler, ValidationError, model_validator
+from pydantic_core import InitErrorDetails
 
 from cartpole_ftc import presets
-from cartpole_ftc.bounds import MAX_ERRORS, exactly, too_many_fields
+from cartpole_ftc.bounds import exactly
 from cartpole_ftc.controllers.lqr import lqr_gain
-from cartpole_ftc.field_paths import unknown_field_message
 from cartpole_ftc.merge import deep_merge
+from cartpole_ftc.plant import COULOMB_VELOCITY, damping_time
+from cartpole_ftc.rig.schema import Rig
 from cartpole_ftc.settings import get_settings
+from cartpole_ftc.strict import Strict, field_error  # field_error: re-exported, used widely
 
 LIMITS = get_settings()
 MAX_DURATION = LIMITS.max_duration  # s
@@ -46,17 +41,7 @@ MAX_KICK_DURATION = 10.0  # s: a pulse, not a second disturbance window
 MAX_KICK_FORCE = 1e4  # N, as for the disturbance's amplitude
 # The error levels of metrics.error_decades, m and rad: 1e-1 … 1e-8.
 ERROR_DECADE_LEVELS = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
-
-
-def field_error(
-    loc: tuple[str | int, ...], kind: str, message: str, value: Any
-) -> InitErrorDetails:
-    """A validation error at ``loc`` that names its rule (``kind``) and says it in words."""
-    return InitErrorDetails(
-        type=PydanticCustomError(kind, message),
-        loc=loc,
-        input=value,
-    )
+SETTLING_TOLERANCE = 1e-3  # m and rad, unless the request sets another
 
 
 def _preset_overrides(name: Any) -> dict[str, Any]:
@@ -71,32 +56,9 @@ def _preset_overrides(name: Any) -> dict[str, Any]:
     raise ValidationError.from_exception_data("SimulationRequest", [error])
 
 
-def booleans_as_numbers(data: Any, fields: dict[str, Any]) -> list[InitErrorDetails]:
-    """Errors for true/false given to a field (or an item of a list field) that is not a
-    boolean, and for anything but true/false given to one that is."""
-    if not isinstance(data, dict):
-        return []
-    errors = []
-    for name, value in data.items():
-        field = fields.get(name)
-        if field is None:
-            continue
-        if field.annotation is bool:  # pydantic reads 0, 1 and "yes" as booleans
-            if not isinstance(value, bool):
-                errors.append(field_error((name,), "bool_type", "true or false is expected", value))
-        elif isinstance(value, bool):
-            errors.append(field_error((name,), "bool_type", _NOT_A_BOOLEAN, value))
-        # A long list is refused by its own bound; scanning it here would cost its length.
-        elif isinstance(value, list) and len(value) <= MAX_ERRORS:
-            errors += [
-                field_error((name, index), "bool_type", _NOT_A_BOOLEAN, item)
-                for index, item in enumerate(value)
-                if isinstance(item, bool)
-            ]
-    return errors[:MAX_ERRORS]
-
-
-_NOT_A_BOOLEAN = "a number is expected, not a boolean"
+def _within(prefix: tuple[str | int, ...], error: InitErrorDetails) -> InitErrorDetails:
+    """An error of a part of the request, located from the request."""
+    return {**error, "loc": prefix + tuple(error["loc"])}
 
 
 def _gain_count_message(count: int) -> str:
@@ -106,70 +68,29 @@ def _gain_count_message(count: int) -> str:
     )
 
 
-class Strict(BaseModel):
-    """Base: unknown fields and NaN/Infinity are refused; an unknown field's error names the
-    closest valid one."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _sized_and_no_booleans(cls, data: Any) -> Any:
-        # Counted before the fields are: each unknown key would otherwise be one error.
-        # __pydantic_fields__ is model_fields without its deprecation wrapper: this runs for
-        # every object of every request, 10,000 times in a batch.
-        fields = cls.__pydantic_fields__
-        error = too_many_fields(data, len(fields))
-        if error is not None:
-            raise error
-        # pydantic reads true as 1 in a number field; a boolean there is a mistake.
-        errors = booleans_as_numbers(data, fields)
-        if errors:
-            raise ValidationError.from_exception_data(cls.__name__, errors)
-        return data
-
-    @model_validator(mode="wrap")
-    @classmethod
-    def _name_unknown_fields(cls, data: Any, handler: ModelWrapValidatorHandler) -> Any:
-        try:
-            return handler(data)
-        except ValidationError as error:
-            items = error.errors(include_url=False)
-            if not any(_unknown_here(item) for item in items):
-                raise
-            rewritten = [
-                _suggesting(cls, item) if _unknown_here(item) else _kept(item) for item in items
-            ]
-            raise ValidationError.from_exception_data(error.title, rewritten) from None
-
-
-def _unknown_here(item: Any) -> bool:
-    """An unknown field of the model being validated itself (nested ones are named there)."""
-    return item["type"] == "extra_forbidden" and len(item["loc"]) == 1
-
-
-def _suggesting(model: type[BaseModel], item: Any) -> InitErrorDetails:
-    message = unknown_field_message(str(item["loc"][0]), model.model_fields)
-    return field_error(item["loc"], "extra_forbidden", message, item["input"])
-
-
-def _kept(item: Any) -> InitErrorDetails:
-    kind = PydanticCustomError(item["type"], item["msg"], item.get("ctx"))
-    return InitErrorDetails(type=kind, loc=item["loc"], input=item["input"])
-
-
 # Positive, and no smaller than a gram or a millimetre: below that the model means nothing.
 Mass = Annotated[float, Field(ge=1e-3, le=1e4, description="mass, kg")]
 Length = Annotated[float, Field(ge=1e-3, le=100, description="pivot-to-centre-of-mass distance, m")]
 
 
 class Plant(Strict):
-    """The true cart–pole (8.71): what is simulated."""
+    """The true cart–pole (8.71): what is simulated (see :mod:`cartpole_ftc.plant`)."""
 
     cart_mass: Mass = Field(2.0, description="cart mass M, kg")
-    pole_mass: Mass = Field(1.0, description="pole mass m (point mass at distance l), kg")
+    pole_mass: Mass = Field(1.0, description="pole mass m, kg")
     pole_length: Length = Field(0.5, description="pivot to pole's centre of mass l, m")
     gravity: float = Field(9.81, ge=0, le=100, description="gravitational acceleration g, m/s²")
+    pole_inertia: float = Field(
+        0.0, ge=0, le=1e4, description="J of the pole about its centre of mass, kg·m²; 0: a point"
+    )
+    cart_friction: float = Field(0.0, ge=0, le=1e4, description="viscous on the cart, N·s/m")
+    cart_coulomb: float = Field(
+        0.0,
+        ge=0,
+        le=1e4,
+        description=f"Coulomb on the cart, N, smoothed as F_c·tanh(ẋ/{COULOMB_VELOCITY:g} m/s)",
+    )
+    pivot_friction: float = Field(0.0, ge=0, le=1e4, description="viscous at the pivot, N·m·s/rad")
 
 
 class NominalModel(Strict):
@@ -325,6 +246,17 @@ class SimulationRequest(Strict):
         le=10,
         description="spacing of the returned samples, s; a multiple of control_period",
     )
+    rig: Rig | None = Field(
+        None,
+        description="the bench: track, watchdog, actuator, sensors, delay; null: the ideal one",
+    )
+    settling_tolerance: float = Field(
+        SETTLING_TOLERANCE,
+        gt=0,
+        le=10,
+        description="the band of settling_time: max(|x − x_ref|, |θ|) below it, m and rad "
+        "(a rig's encoders cannot resolve much less than their counts)",
+    )
 
     @model_validator(mode="wrap")
     @classmethod
@@ -379,6 +311,9 @@ class SimulationRequest(Strict):
                 )
             )
         errors += self._kick_errors()
+        errors += self._friction_errors()
+        if self.rig is not None:
+            errors += [_within(("rig",), e) for e in self.rig.errors_at(self.control_period)]
         if self.controller.kind == "api":
             errors += self._api_errors()
         if self.controller.kind == "lqr":
@@ -395,6 +330,41 @@ class SimulationRequest(Strict):
             )
             for index, kick in enumerate(self.kicks)
             if kick.time >= self.duration
+        ]
+
+    def _friction_errors(self) -> list[InitErrorDetails]:
+        """Frictions so stiff that one control period is longer than the time constant they
+        give (:func:`~cartpole_ftc.plant.damping_time`): RK4 would not follow them."""
+        p = self.plant
+        # the pole about the pivot with the cart free: the least inertia it shows, kg·m²
+        pole = p.pole_inertia + p.pole_mass * p.pole_length**2 * p.cart_mass / (
+            p.cart_mass + p.pole_mass
+        )
+        # field → (its value, the inertia it brakes, the damping it adds up to)
+        dampings = {
+            ("plant", "cart_friction"): (p.cart_friction, p.cart_mass, p.cart_friction),
+            ("plant", "cart_coulomb"): (
+                p.cart_coulomb,
+                p.cart_mass,
+                p.cart_coulomb / COULOMB_VELOCITY,
+            ),
+            ("plant", "pivot_friction"): (p.pivot_friction, pole, p.pivot_friction),
+        }
+        motor = self.rig.actuator if self.rig is not None else None
+        if motor is not None and motor.back_emf_damping > 0:
+            total = p.cart_friction + motor.back_emf_damping
+            dampings["rig", "actuator", "back_emf"] = (motor.back_emf, p.cart_mass, total)
+        return [
+            field_error(
+                loc,
+                "too_stiff",
+                f"this friction brakes with a time constant of {damping_time(inertia, d):.3g} "
+                f"s, shorter than the control period ({self.control_period:g} s): the "
+                "integrator would not follow it",
+                value,
+            )
+            for loc, (value, inertia, d) in dampings.items()
+            if damping_time(inertia, d) < self.control_period
         ]
 
     def _lqr_errors(self) -> list[InitErrorDetails]:
@@ -477,6 +447,8 @@ TRAJECTORY_COLUMNS = (
     "u_min",
     "u_max",
 )
+# What the controller saw, in every run with a rig (the columns of Trajectory after the above).
+MEASURED_COLUMNS = ("x_measured", "theta_measured", "x_dot_estimated", "theta_dot_estimated")
 
 
 class ErrorDecade(Strict):
@@ -489,6 +461,13 @@ class ErrorDecade(Strict):
     )
 
 
+class SteadyRMS(Strict):
+    """Root mean squares of the true state's error at the control instants of a window."""
+
+    x: float = Field(description="RMS of x − x_ref, m")
+    theta: float = Field(description="RMS of θ, rad")
+
+
 class Metrics(Strict):
     """Summary numbers of one run."""
 
@@ -497,7 +476,7 @@ class Metrics(Strict):
         "s; null if it never does"
     )
     settling_tolerance: float = Field(description="tolerance of settling_time, m and rad")
-    peak_force: float = Field(description="max |u| of the controller's force, N")
+    peak_force: float = Field(description="max |u| of the force the cart got, N")
     control_energy: float = Field(description="∫u² dt, N²·s")
     iae_x: float = Field(description="∫|x − x_ref| dt, m·s")
     iae_theta: float = Field(description="∫|θ| dt, rad·s")
@@ -508,6 +487,23 @@ class Metrics(Strict):
         "was above it, checked every control period; the differences between consecutive "
         "levels are the times per decade (shrinking: finite time; constant: exponential)"
     )
+    saturation: float = Field(
+        description="share of the control periods in which the force (controller.u_max, "
+        "rig.actuator's limit) or the motor's voltage was clipped at its limit, 0 … 1"
+    )
+    chatter: float | None = Field(
+        description="RMS of u_k − u_{k−1} over the control periods of the duration's last "
+        "quarter, N; null if the run ended before it"
+    )
+    steady_rms: SteadyRMS | None = Field(
+        description="RMS of the true x − x_ref and θ over the duration's last quarter (the "
+        "floor that sensors and chattering leave); null if the run ended before it"
+    )
+
+
+def _measured(description: str) -> Any:
+    """A column of what the controller saw: left out of a run without a rig."""
+    return Field(None, description=f"with a rig: {description}", exclude_if=lambda v: v is None)
 
 
 class Trajectory(Strict):
@@ -515,7 +511,9 @@ class Trajectory(Strict):
     applied over [t_k, t_k + Ts). z1..z4 (8.73) use the nominal l; they are null where
     |θ| ≥ π/2, outside the transform's domain. u_min and u_max bound the force over every
     control period of the row's output bin [t_k, t_k + output_period), so a force that
-    alternates each period shows as a band instead of being aliased."""
+    alternates each period shows as a band instead of being aliased. A run with a rig adds
+    what its controller saw: the measured positions (counted and noisy) and the velocities
+    it used (true or estimated)."""
 
     t: list[float] = Field(description="sample times t_k, every output_period from 0, s")
     x: list[float] = Field(description="cart position x, m")
@@ -526,19 +524,32 @@ class Trajectory(Strict):
     z2: list[float | None] = Field(description="z2 = ẋ + l·θ̇·sec θ (8.73), m/s")
     z3: list[float | None] = Field(description="z3 = θ (8.73), rad")
     z4: list[float | None] = Field(description="z4 = θ̇ (8.73), rad/s")
-    u: list[float] = Field(description="the controller's force on the cart over [t_k, t_k + Ts), N")
+    u: list[float] = Field(
+        description="the force the cart got at t_k, N: the controller's, held over "
+        "[t_k, t_k + Ts), after the rig's actuator and delay (a DC motor's falls with ẋ)"
+    )
     g_hat: list[float] = Field(description="adaptive gain Ĝ (8.65) at t_k, N")
     u_min: list[float] = Field(description="least u over the row's output bin, N")
     u_max: list[float] = Field(description="greatest u over the row's output bin, N")
+    # Only a run with a rig has these (they would repeat x … θ̇ otherwise).
+    x_measured: list[float] | None = _measured("the cart position the controller saw, m")
+    theta_measured: list[float] | None = _measured("the pole angle the controller saw, rad")
+    x_dot_estimated: list[float] | None = _measured("the cart velocity it used, m/s")
+    theta_dot_estimated: list[float] | None = _measured("the angular velocity it used, rad/s")
+
+    def columns(self) -> tuple[str, ...]:
+        """The names of the columns it holds, in order."""
+        return TRAJECTORY_COLUMNS + (() if self.x_measured is None else MEASURED_COLUMNS)
 
 
 class SimulationResult(Strict):
     """The outcome of one run."""
 
-    status: Literal["converged", "completed", "diverged"] = Field(
-        description="converged: settled within tolerance; diverged: stopped early"
+    status: Literal["converged", "completed", "diverged", "tripped"] = Field(
+        description="converged: settled within tolerance; diverged: stopped early, the state "
+        "or the controller lost; tripped: stopped by the rig's track end or watchdog"
     )
-    reason: str | None = Field(description="why the run diverged, in words")
+    reason: str | None = Field(description="why the run diverged or tripped, in words")
     t_end: float = Field(description="time of the last sample, s")
     metrics: Metrics = Field(description="summary numbers of the run")
     trajectory: Trajectory = Field(description="the samples, column-wise")

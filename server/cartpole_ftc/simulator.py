@@ -1,24 +1,33 @@
 """The sampled-data closed loop: controller at every control period, plant by RK4 in between.
 
-At t_k = k·Ts the controller reads the true state, computes u_k (held constant over
-[t_k, t_k + Ts), zero-order hold) and the plant is advanced by one classical RK4 step with
-u_k plus the disturbance and the kicks' mean force over the period. Ĝ advances by
-Ts·γ·|σ_k| after each period, so u_k uses Ĝ_k. A run stops as *diverged* when the state
-grows without bound (a component beyond ``STATE_BOUND``, or NaN), or when |θ| ≥ θ_max under
-the ``api`` controller (the normal form (8.73) is singular at ±π/2). Metrics accumulate at
-the control rate; samples are kept every output period, each with the least and greatest force
-over the control periods of its output bin.
+At t_k = k·Ts the rig's sensors read the true state (:mod:`cartpole_ftc.rig`: counted,
+noisy, velocities estimated; the true state itself without a rig), the controller computes
+its force from what they read, the actuator turns it into a command held over
+[t_k, t_k + Ts) (zero-order hold: a clipped force, or a motor's voltage), the delay line
+passes it on d periods later, and the plant is advanced by one classical RK4 step under the
+command's force plus the disturbance and the kicks' mean force over the period. A DC motor's
+back-EMF brakes with the true ẋ inside the step. Ĝ advances by Ts·γ·|σ_k| after each
+period, so u_k uses Ĝ_k.
 
-The error e_k = max(|x_k − x_ref|, |θ_k|) is checked at every control instant, for the
-settling time and for the time per decade (:data:`ERROR_DECADE_LEVELS`): for each level, the
-last t_k at which e_k was above it.
+A run stops as *diverged* when the state grows without bound (a component beyond
+``STATE_BOUND``, or NaN), or when the controller's |θ| reaches θ_max under the ``api``
+controller (the normal form (8.73) is singular at ±π/2); as *tripped* when the true |x|
+passes the rig's track end or |θ| its watchdog's angle limit, checked at every control
+instant. Metrics accumulate at the control rate; samples are kept every output period, each
+with the least and greatest force over the control periods of its output bin.
+
+The error e_k = max(|x_k − x_ref|, |θ_k|) of the true state is checked at every control
+instant, for the settling time and for the time per decade (:data:`ERROR_DECADE_LEVELS`):
+for each level, the last t_k at which e_k was above it. Over the duration's last quarter the
+loop also sums what the steady state costs: the jumps u_k − u_{k−1} (chatter) and the
+squares of x − x_ref and θ (steady RMS).
 
 With ``stop_when_settled`` a run may end before its duration, as *converged*: once every
 disturbance window and kick is over and e_k has stayed below the tolerance × QUIET_FACTOR
 (a hundredth) for QUIET_HOLD (1 s). Maps use it: the runs that matter to them, status,
 settling time and peak force, are then the full runs' (their tests compare the two), and a
 settled cell costs a fraction of a full run. Metrics that integrate over the run (∫u² dt,
-IAE) stop there too.
+IAE, the last quarter's) stop there too.
 
 :func:`run` is the one entry point: a validated request in, a :class:`Run` out.
 """
@@ -36,35 +45,55 @@ from cartpole_ftc.controllers.lqr import lqr_gain
 from cartpole_ftc.disturbances import disturbance_force, held_kick_force, loop_inputs
 from cartpole_ftc.normal_form import to_normal_form
 from cartpole_ftc.plant import accelerations, pole_input_gain
-from cartpole_ftc.schema import ERROR_DECADE_LEVELS, TRAJECTORY_COLUMNS, SimulationRequest
+from cartpole_ftc.rig.actuator import command, drive
+from cartpole_ftc.rig.delay import delayed
+from cartpole_ftc.rig.loop import loop_rig
+from cartpole_ftc.rig.sensors import sense
+from cartpole_ftc.rig.track import ANGLE_LIMIT, TRACK_END, trip_reason, tripped
+from cartpole_ftc.schema import (
+    ERROR_DECADE_LEVELS,
+    MEASURED_COLUMNS,
+    TRAJECTORY_COLUMNS,
+    Plant,
+    SimulationRequest,
+)
 
-SETTLING_TOLERANCE = 1e-3  # m and rad
 QUIET_FACTOR = 1e-2  # of the tolerance: an error this small is far inside it
 QUIET_HOLD = 1.0  # s the error must stay that small before a run may stop early
 
 CONTROLLERS = {"none": 0, "api": 1, "lqr": 2}
 RUNNING, BLEW_UP, LEFT_DOMAIN = 0, 1, 2
+# A trip is the track's or the watchdog's code of rig.track, moved past the loop's own stops.
+TRIP_OFFSET = 2
+TRIPPED_TRACK, TRIPPED_ANGLE = TRIP_OFFSET + TRACK_END, TRIP_OFFSET + ANGLE_LIMIT
 # A state this large has left any physical meaning; stopping here also keeps every metric
 # (∫u² dt included) a finite number.
 STATE_BOUND = 1e6
 N_COLUMNS = len(TRAJECTORY_COLUMNS)
+RIG_COLUMNS = TRAJECTORY_COLUMNS + MEASURED_COLUMNS
 U_MIN, U_MAX = TRAJECTORY_COLUMNS.index("u_min"), TRAJECTORY_COLUMNS.index("u_max")
 _LEVELS = np.array(ERROR_DECADE_LEVELS)
+# The loop's sums, in the order of its metrics array.
+PEAK, ENERGY, IAE_X, IAE_THETA, EXCURSION, G_HAT = range(6)
+CLIPPED, PERIODS, JUMPS2, JUMPS, X2, THETA2, QUARTER = range(6, 13)
 
 
 @dataclass(frozen=True)
 class Run:
     """What :func:`run` returns: samples as an array, and the run's outcome.
 
-    ``samples`` has shape (rows, len(TRAJECTORY_COLUMNS)) in that order; z columns are NaN
-    where |θ| ≥ π/2. ``settling_time`` is None when the run never settled.
+    ``samples`` has shape (rows, len(columns)) in the order of ``columns``; z columns are
+    NaN where |θ| ≥ π/2. ``settling_time`` is None when the run never settled.
     ``error_decades`` pairs each of ERROR_DECADE_LEVELS with the last time (s) the error was
-    above it: 0.0 if it never was, None if it still was at the end or the run diverged.
+    above it: 0.0 if it never was, None if it still was at the end or the run stopped early.
+    ``chatter`` and ``steady_rms`` (x, θ) cover the duration's last quarter (None if the run
+    ended before it); ``limits`` are the rig's [track half-length, angle limit].
     """
 
     samples: np.ndarray
     stop: int
     stop_time: float
+    stop_x: float
     stop_theta: float
     settling_time: float | None
     settling_tolerance: float
@@ -75,10 +104,21 @@ class Run:
     max_cart_excursion: float
     final_g_hat: float
     error_decades: tuple[tuple[float, float | None], ...]
+    saturation: float
+    chatter: float | None
+    steady_rms: tuple[float, float] | None
+    limits: tuple[float, float]
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """The names of the samples' columns: a run with a rig adds what its controller saw."""
+        return RIG_COLUMNS if self.samples.shape[1] > N_COLUMNS else TRAJECTORY_COLUMNS
 
     @property
     def status(self) -> str:
-        """converged, completed or diverged."""
+        """converged, completed, diverged or tripped."""
+        if self.stop in (TRIPPED_TRACK, TRIPPED_ANGLE):
+            return "tripped"
         if self.stop != RUNNING:
             return "diverged"
         return "completed" if self.settling_time is None else "converged"
@@ -96,38 +136,38 @@ class Run:
                 f"|θ| reached {abs(self.stop_theta):.4g} rad at t = {self.stop_time:.4g} s, "
                 "leaving the normal form's domain (theta_max): the controller lost the pole"
             )
+        if self.stop in (TRIPPED_TRACK, TRIPPED_ANGLE):
+            return trip_reason(
+                self.stop - TRIP_OFFSET,
+                np.array(self.limits),
+                self.stop_x,
+                self.stop_theta,
+                self.stop_time,
+            )
         return None
 
 
 def run(
     request: SimulationRequest,
-    tolerance: float = SETTLING_TOLERANCE,
+    tolerance: float | None = None,
     stop_when_settled: bool = False,
 ) -> Run:
     """Simulate a validated request; with ``stop_when_settled``, end it once it has settled
-    for good (see the module docstring)."""
-    plant, nominal, ctrl = request.plant, request.nominal, request.controller
+    for good (see the module docstring). ``tolerance`` defaults to the request's."""
+    tolerance = request.settling_tolerance if tolerance is None else tolerance
+    plant, ctrl = request.plant, request.controller
     q, S = exponents(len(ctrl.beta), ctrl.ell)
     beta = np.asarray(ctrl.beta, dtype=np.float64)
-    gain = np.zeros(4)
-    if ctrl.kind == "lqr":
-        gain = lqr_gain(
-            nominal.cart_mass,
-            nominal.pole_mass,
-            nominal.pole_length,
-            plant.gravity,
-            ctrl.q,
-            ctrl.r,
-        )
     steps = request.control_steps
-    inputs = loop_inputs(request)
+    rig = loop_rig(request.rig, request.control_period, steps)
     s0 = request.initial_state
-    samples = np.empty((steps // request.steps_per_output + 2, N_COLUMNS))
+    width = N_COLUMNS if request.rig is None else len(RIG_COLUMNS)
+    samples = np.empty((steps // request.steps_per_output + 2, width))
     last_above = np.full(_LEVELS.shape[0], -1, dtype=np.int64)
-    stop, rows, stop_time, stop_theta, settled_step, metrics = _closed_loop(
+    stop, rows, stop_time, stop_state, settled_step, metrics = _closed_loop(
         np.array([s0.x, s0.x_dot, s0.theta, s0.theta_dot], dtype=np.float64),
-        np.array([plant.cart_mass, plant.pole_mass, plant.pole_length, plant.gravity]),
-        float(nominal.pole_length),
+        plant_parameters(plant),
+        float(request.nominal.pole_length),
         CONTROLLERS[ctrl.kind],
         beta[-1],
         gain_roots(beta, q),
@@ -137,9 +177,10 @@ def run(
         float(ctrl.g_hat0),
         float(ctrl.x_ref),
         float(ctrl.theta_max),
-        gain,
+        _lqr_gain(request),
         math.inf if ctrl.u_max is None else float(ctrl.u_max),
-        inputs,
+        loop_inputs(request),
+        rig,
         float(request.control_period),
         steps,
         request.steps_per_output,
@@ -150,23 +191,65 @@ def run(
         _LEVELS,
         last_above,
     )
-    samples = samples[:rows]
     ts = request.control_period
     return Run(
-        samples=samples,
+        samples=samples[:rows],
         stop=stop,
         stop_time=stop_time,
-        stop_theta=stop_theta,
+        stop_x=stop_state[0],
+        stop_theta=stop_state[1],
         settling_time=None if settled_step < 0 or stop != RUNNING else settled_step * ts,
         settling_tolerance=tolerance,
-        peak_force=metrics[0],
-        control_energy=metrics[1],
-        iae_x=metrics[2],
-        iae_theta=metrics[3],
-        max_cart_excursion=metrics[4],
-        final_g_hat=metrics[5],
+        peak_force=metrics[PEAK],
+        control_energy=metrics[ENERGY],
+        iae_x=metrics[IAE_X],
+        iae_theta=metrics[IAE_THETA],
+        max_cart_excursion=metrics[EXCURSION],
+        final_g_hat=metrics[G_HAT],
         error_decades=_decades(last_above, stop, round(stop_time / ts), steps, ts, tolerance),
+        saturation=metrics[CLIPPED] / metrics[PERIODS] if metrics[PERIODS] else 0.0,
+        chatter=_rms(metrics[JUMPS2], metrics[JUMPS]),
+        steady_rms=None
+        if metrics[QUARTER] == 0
+        else (_rms(metrics[X2], metrics[QUARTER]), _rms(metrics[THETA2], metrics[QUARTER])),
+        limits=(float(rig.limits[0]), float(rig.limits[1])),
     )
+
+
+def plant_parameters(plant: Plant) -> np.ndarray:
+    """The plant as the compiled functions take it: [M kg, m kg, l m, g m/s², J kg·m²,
+    cart viscous N·s/m, cart Coulomb N, pivot viscous N·m·s/rad]."""
+    return np.array(
+        [
+            plant.cart_mass,
+            plant.pole_mass,
+            plant.pole_length,
+            plant.gravity,
+            plant.pole_inertia,
+            plant.cart_friction,
+            plant.cart_coulomb,
+            plant.pivot_friction,
+        ]
+    )
+
+
+def _lqr_gain(request: SimulationRequest) -> np.ndarray:
+    """The LQR's K on the nominal model (zeros for the other controllers)."""
+    ctrl, nominal = request.controller, request.nominal
+    if ctrl.kind != "lqr":
+        return np.zeros(4)
+    return lqr_gain(
+        nominal.cart_mass,
+        nominal.pole_mass,
+        nominal.pole_length,
+        request.plant.gravity,
+        ctrl.q,
+        ctrl.r,
+    )
+
+
+def _rms(total: float, count: float) -> float | None:
+    return None if count == 0 else math.sqrt(total / count)
 
 
 def quiet_from(request: SimulationRequest) -> int:
@@ -194,25 +277,27 @@ def _decades(
 
 
 @njit(cache=True, nogil=True)
-def _rates(s, t, step, u, plant, disturbance):
-    """ṡ of (8.72) at state ``s`` (a 4-tuple) under u plus the disturbance at time t."""
+def _rates(s, t, step, u, damping, plant, disturbance):
+    """ṡ of the plant (:mod:`cartpole_ftc.plant`) at state ``s`` (a 4-tuple) under u plus
+    the disturbance at time t, with ``damping`` (N·s/m, the motor's) added to the cart's."""
     kind, params, noise = disturbance
     total = u + disturbance_force(t, step, kind, params, noise)
-    x_ddot, theta_ddot = accelerations(s[2], s[3], total, plant[0], plant[1], plant[2], plant[3])
+    M, m, l, g, J, b, F_c, c = plant  # as plant_parameters orders them
+    x_ddot, theta_ddot = accelerations(s[2], s[3], total, M, m, l, g, s[1], J, b + damping, F_c, c)
     return s[1], x_ddot, s[3], theta_ddot
 
 
 @njit(cache=True, nogil=True)
-def _rk4_step(s, t, step, u, plant, ts, disturbance):
+def _rk4_step(s, t, step, u, plant, ts, disturbance, damping=0.0):
     """One classical RK4 step over [t, t + ts] with the force u held (zero-order hold)."""
     h = 0.5 * ts
-    k1 = _rates(s, t, step, u, plant, disturbance)
+    k1 = _rates(s, t, step, u, damping, plant, disturbance)
     s2 = (s[0] + h * k1[0], s[1] + h * k1[1], s[2] + h * k1[2], s[3] + h * k1[3])
-    k2 = _rates(s2, t + h, step, u, plant, disturbance)
+    k2 = _rates(s2, t + h, step, u, damping, plant, disturbance)
     s3 = (s[0] + h * k2[0], s[1] + h * k2[1], s[2] + h * k2[2], s[3] + h * k2[3])
-    k3 = _rates(s3, t + h, step, u, plant, disturbance)
+    k3 = _rates(s3, t + h, step, u, damping, plant, disturbance)
     s4 = (s[0] + ts * k3[0], s[1] + ts * k3[1], s[2] + ts * k3[2], s[3] + ts * k3[3])
-    k4 = _rates(s4, t + ts, step, u, plant, disturbance)
+    k4 = _rates(s4, t + ts, step, u, damping, plant, disturbance)
     w = ts / 6.0
     return (
         s[0] + w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
@@ -250,6 +335,7 @@ def _closed_loop(
     lqr_k,
     u_max,
     inputs,
+    rig,
     ts,
     steps,
     every,
@@ -261,38 +347,61 @@ def _closed_loop(
     last_above,
 ):
     """The loop over control periods. Fills ``out`` and ``last_above`` (per level, the last
-    step whose error was above it, −1 if none) and returns (stop, rows, stop time, θ at stop,
-    first settled step or −1, [peak |u|, ∫u² dt, IAE x, IAE θ, max |x|, Ĝ]). From step
+    step whose error was above it, −1 if none) and returns (stop, rows, stop time, (x, θ) at
+    stop, first settled step or −1, the metrics array indexed by PEAK … QUARTER). From step
     ``quiet_step`` on (never if −1), ``hold`` steps in a row with the error below
     tolerance × QUIET_FACTOR end the run at the last of them."""
     s = (state0[0], state0[1], state0[2], state0[3])
     kind_d, params, noise, kicks = inputs
     disturbance = (kind_d, params, noise)
+    limits, actuator, motor, sensing, resolution, sensor_noise, velocity, coeffs, line = rig
+    memory = np.zeros((2, 4))  # the velocity filters' (rig.sensors.sense)
     z = np.empty(4)
+    seen = s
     g_hat = g_hat0
-    peak = energy = iae_x = iae_theta = excursion = 0.0
-    settled, rows, stop, u, t, quiet = 0, 0, 0, 0.0, 0.0, 0
+    metrics = np.zeros(13)
+    metrics[G_HAT] = g_hat0
+    settled, rows, stop, u, t, quiet, previous = 0, 0, 0, 0.0, 0.0, 0, 0.0
     quiet_level = tolerance * QUIET_FACTOR
-    close_bin = False
+    quarter = steps - steps // 4  # the first step of the duration's last quarter
+    close_bin, final_row = False, False
+    stop_x, stop_theta = 0.0, 0.0
     for k in range(steps + 1):
         t = k * ts
-        if kind == 1 and abs(s[2]) >= theta_max:
-            stop = 2  # u keeps the last value applied, for the record below
+        seen = sense(s, k, resolution, sensor_noise, velocity, coeffs, memory) if sensing else s
+        trip = tripped(s[0], s[2], limits)
+        if trip != 0:
+            stop, final_row = TRIP_OFFSET + trip, True  # u keeps the last value, for the row
+            stop_x, stop_theta = s[0], s[2]
+            metrics[EXCURSION] = max(metrics[EXCURSION], abs(s[0]))  # where it hit the stop
             break
-        z[0], z[1], z[2], z[3] = to_normal_form(s[0], s[1], s[2], s[3], l_nominal)
-        sigma = 0.0
+        if kind == 1 and abs(seen[2]) >= theta_max:
+            stop, final_row = LEFT_DOMAIN, True
+            stop_x, stop_theta = s[0], seen[2]
+            break
+        z[0], z[1], z[2], z[3] = to_normal_form(seen[0], seen[1], seen[2], seen[3], l_nominal)
+        # The controller, written here: as a function of its own it cost 15 % of the loop.
+        wanted, sigma = 0.0, 0.0
         if kind == 1:
             v, sigma = virtual_law(z, x_ref, beta_n, roots, q, S, g_hat)
             # Only the sign of b4 is used (Assumption 8.2), −sign(cos θ) whatever the masses.
-            u = force(v, pole_input_gain(s[2], plant[0], plant[1], l_nominal))
+            wanted = force(v, pole_input_gain(seen[2], plant[0], plant[1], l_nominal))
         elif kind == 2:
-            u = -(lqr_k[0] * (s[0] - x_ref) + lqr_k[1] * s[1] + lqr_k[2] * s[2] + lqr_k[3] * s[3])
-        if not math.isfinite(u):
-            stop = 1
+            wanted = -(
+                lqr_k[0] * (seen[0] - x_ref)
+                + lqr_k[1] * seen[1]
+                + lqr_k[2] * seen[2]
+                + lqr_k[3] * seen[3]
+            )
+        if not math.isfinite(wanted):
+            stop = BLEW_UP
             break
-        u = min(max(u, -u_max), u_max)
+        limited = min(max(wanted, -u_max), u_max)
+        held, at_limit = command(limited, seen[1], actuator, motor)
+        pushed, damping = drive(delayed(line, k, held), actuator, motor)
+        u = pushed - damping * s[1]  # the force the cart gets at t_k
         if k % every == 0 or k == steps:
-            _record(out, rows, t, s, z, u, g_hat)
+            _record(out, rows, t, s, z, u, g_hat, seen, l_nominal, sensing)
             rows += 1
         else:  # u_k is applied within the last recorded row's output bin
             out[rows - 1, U_MIN] = min(out[rows - 1, U_MIN], u)
@@ -303,7 +412,9 @@ def _closed_loop(
         for j in range(levels.shape[0]):
             if error > levels[j]:
                 last_above[j] = k
-        excursion = max(excursion, abs(s[0]))
+        metrics[EXCURSION] = max(metrics[EXCURSION], abs(s[0]))
+        if k >= quarter:
+            _steady(metrics, s[0] - x_ref, s[2])
         if 0 <= quiet_step <= k:
             quiet = quiet + 1 if error < quiet_level else 0
             if quiet >= hold:
@@ -311,37 +422,75 @@ def _closed_loop(
                 break
         if k == steps:
             break
-        peak = max(peak, abs(u))
-        energy += u * u * ts
-        iae_x += abs(s[0] - x_ref) * ts
-        iae_theta += abs(s[2]) * ts
-        pushed = u + held_kick_force(t, ts, kicks)  # held over the period, as u is
-        following = _rk4_step(s, t, k, pushed, plant, ts, disturbance)
+        _period(metrics, u, ts, s[0] - x_ref, s[2], at_limit or abs(wanted) >= u_max)
+        if k >= quarter and k > 0:
+            metrics[JUMPS2] += (u - previous) ** 2
+            metrics[JUMPS] += 1.0
+        previous = u
+        kicked = pushed + held_kick_force(t, ts, kicks)  # held over the period, as u is
+        following = _rk4_step(s, t, k, kicked, plant, ts, disturbance, damping)
         g_hat += ts * gamma * abs(sigma)
+        metrics[G_HAT] = g_hat
         if not _bounded(following):
-            stop = 1  # s is the last bounded state, at t
+            stop, final_row = BLEW_UP, k % every != 0  # s is the last bounded state, at t
             break
         s = following
+    if stop in (RUNNING, BLEW_UP):  # where the run ended (a trip or LEFT_DOMAIN kept its own)
+        stop_x, stop_theta = s[0], s[2]
     if stop != 0:
-        if math.isfinite(u) and (stop == 2 or k % every != 0):
-            z[0], z[1], z[2], z[3] = to_normal_form(s[0], s[1], s[2], s[3], l_nominal)
-            _record(out, rows, t, s, z, u, g_hat)
+        if final_row:
+            _record_state(out, rows, t, s, z, u, g_hat, seen, l_nominal)
             rows += 1
         settled = -1
     elif settled > steps:
         settled = -1
     elif close_bin:  # an early end closes its output bin with a row, as at k == steps
-        _record(out, rows, t, s, z, u, g_hat)
+        _record(out, rows, t, s, z, u, g_hat, seen, l_nominal, sensing)
         rows += 1
-    metrics = np.array([peak, energy, iae_x, iae_theta, excursion, g_hat])
-    return stop, rows, t, s[2], settled, metrics
+    return stop, rows, t, (stop_x, stop_theta), settled, metrics
 
 
 @njit(cache=True, nogil=True)
-def _record(out, row, t, s, z, u, g_hat):
+def _period(metrics, u, ts, x_error, theta, at_limit):
+    """Adds one control period's force and errors to the run's sums."""
+    metrics[PEAK] = max(metrics[PEAK], abs(u))
+    metrics[ENERGY] += u * u * ts
+    metrics[IAE_X] += abs(x_error) * ts
+    metrics[IAE_THETA] += abs(theta) * ts
+    metrics[PERIODS] += 1.0
+    if at_limit:
+        metrics[CLIPPED] += 1.0
+
+
+@njit(cache=True, nogil=True)
+def _steady(metrics, x_error, theta):
+    """Adds one control instant of the last quarter to the steady RMS sums."""
+    metrics[X2] += x_error * x_error
+    metrics[THETA2] += theta * theta
+    metrics[QUARTER] += 1.0
+
+
+@njit(cache=True, nogil=True)
+def _record_state(out, row, t, s, z, u, g_hat, seen, l_nominal):
+    """A row at a stop: z of the true state, whatever the controller computed."""
+    z[0], z[1], z[2], z[3] = to_normal_form(s[0], s[1], s[2], s[3], l_nominal)
+    _record(out, row, t, s, z, u, g_hat, seen, l_nominal, False)
+
+
+@njit(cache=True, nogil=True)
+def _record(out, row, t, s, z, u, g_hat, seen, l_nominal, sensing):
+    """Row ``row``: the true state and its z (the controller's own z when it sees the true
+    state), u, Ĝ and, in a run with a rig, what the controller saw."""
     out[row, 0] = t
     out[row, 1], out[row, 2], out[row, 3], out[row, 4] = s[0], s[1], s[2], s[3]
-    out[row, 5], out[row, 6], out[row, 7], out[row, 8] = z[0], z[1], z[2], z[3]
+    if sensing:
+        out[row, 5], out[row, 6], out[row, 7], out[row, 8] = to_normal_form(
+            s[0], s[1], s[2], s[3], l_nominal
+        )
+    else:
+        out[row, 5], out[row, 6], out[row, 7], out[row, 8] = z[0], z[1], z[2], z[3]
     out[row, 9] = u
     out[row, 10] = g_hat
     out[row, U_MIN] = out[row, U_MAX] = u
+    if out.shape[1] > N_COLUMNS:
+        out[row, 13], out[row, 14], out[row, 15], out[row, 16] = seen[0], seen[2], seen[1], seen[3]

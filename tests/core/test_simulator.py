@@ -12,7 +12,8 @@ from scipy.integrate import solve_ivp
 
 from cartpole_ftc import simulate
 from cartpole_ftc.controllers.lqr import lqr_gain
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS
+from cartpole_ftc.plant import energy
+from cartpole_ftc.schema import MEASURED_COLUMNS, TRAJECTORY_COLUMNS
 
 
 def read_reference(path: Path) -> np.ndarray:
@@ -458,3 +459,215 @@ def test_an_early_end_keeps_the_decades_down_to_its_quiet_level_only(gamma):
     assert early.stop_time < 40.0
     assert early.error_decades[:5] == full.error_decades[:5]  # down to 1e-5
     assert all(t is None for _, t in early.error_decades[5:])  # not watched long enough
+
+
+# --- the bench: friction, inertia and the rig in the loop ------------------------------------
+
+RIGID = {"pole_inertia": 0.02, "cart_friction": 1.5, "cart_coulomb": 0.8, "pivot_friction": 0.03}
+
+
+def rigid_rates(t, s):
+    """The uncontrolled cart–pole with J and friction, from its Lagrangian, independently."""
+    M, m, l, g = 2.0, 1.0, 0.5, 9.81
+    J, b, F_c, c = (RIGID[k] for k in RIGID)
+    x_dot, theta, theta_dot = s[1], s[2], s[3]
+    mass = np.array([[M + m, m * l * math.cos(theta)], [m * l * math.cos(theta), m * l * l + J]])
+    friction = b * x_dot + F_c * math.tanh(x_dot / 0.01)
+    rhs = [m * l * theta_dot**2 * math.sin(theta) - friction, m * g * l * math.sin(theta)]
+    rhs[1] -= c * theta_dot
+    x_ddot, theta_ddot = np.linalg.solve(mass, rhs)
+    return [x_dot, x_ddot, theta_dot, theta_ddot]
+
+
+def test_agrees_with_dop853_on_an_uncontrolled_run_with_inertia_and_friction():
+    start = [0.1, 0.8, 2.0, 3.0]
+    result = simulate(
+        {
+            "plant": RIGID,
+            "controller": {"kind": "none"},
+            "initial_state": dict(zip(("x", "x_dot", "theta", "theta_dot"), start, strict=True)),
+            "duration": 5.0,
+            "output_period": 0.01,
+        }
+    )
+    t = np.array(result.trajectory.t)
+    solution = solve_ivp(rigid_rates, (0, 5.0), start, "DOP853", t, rtol=1e-12, atol=1e-12)
+    ours = columns(result)
+    ours_states = np.column_stack([ours["x"], ours["x_dot"], ours["theta"], ours["theta_dot"]])
+    np.testing.assert_allclose(ours_states, solution.y.T, atol=1e-7)
+    e = energy(ours_states, 2.0, 1.0, 0.5, 9.81, RIGID["pole_inertia"])
+    assert e[-1] < e[0] - 1.0  # the friction really acted (it took out more than 1 J)
+
+
+def test_a_coasting_cart_trips_at_the_end_of_the_track_when_it_gets_there():
+    # The pole hangs at rest, no force: the cart coasts at v0, so it passes the limit at
+    # (limit − x0)/v0, and the run ends at the first control instant after that.
+    x0, v0, limit = 0.1, 0.3, 0.35
+    result = simulate(
+        {
+            "controller": {"kind": "none"},
+            "initial_state": {"x": x0, "x_dot": v0, "theta": math.pi, "theta_dot": 0.0},
+            "rig": {"track": {"half_length": limit}},
+            "duration": 3.0,
+        }
+    )
+    assert result.status == "tripped"
+    arrival = (limit - x0) / v0
+    assert arrival < result.t_end <= arrival + 0.001
+    assert result.trajectory.t[-1] == result.t_end and result.trajectory.x[-1] > 0.35
+    assert result.reason.startswith("the cart reached the end of the track (half_length 0.35 m)")
+    assert f"at t = {result.t_end:.4g} s" in result.reason
+    assert result.metrics.settling_time is None
+    assert result.metrics.max_cart_excursion == result.trajectory.x[-1]
+    assert all(d.time is None for d in result.metrics.error_decades)
+
+
+def test_the_watchdog_trips_when_the_pole_falls_past_its_angle():
+    result = simulate(
+        {
+            "controller": {"kind": "none"},
+            "initial_state": {"x": 0.0, "theta": 0.05},
+            "rig": {"angle_limit": 0.3},
+        }
+    )
+    assert result.status == "tripped" and "angle_limit (0.3 rad)" in result.reason
+    assert abs(result.trajectory.theta[-1]) > 0.3 >= abs(result.trajectory.theta[-2])
+
+
+IDEAL_RIG = {"track": None, "angle_limit": None, "actuator": None, "sensors": None, "delay": 0}
+
+
+@pytest.mark.parametrize("preset", ["scenario-2", "lqr-baseline", "paper-gains"])
+def test_an_ideal_rig_computes_exactly_the_numbers_of_no_rig_and_shows_the_true_state(preset):
+    bare = simulate({"preset": preset, "duration": 10.0})
+    rigged = simulate({"preset": preset, "duration": 10.0, "rig": IDEAL_RIG})
+    for name in TRAJECTORY_COLUMNS:
+        assert getattr(rigged.trajectory, name) == getattr(bare.trajectory, name), name
+    assert rigged.metrics == bare.metrics and rigged.status == bare.status
+    c = columns(rigged, TRAJECTORY_COLUMNS + MEASURED_COLUMNS)
+    for seen, true in zip(MEASURED_COLUMNS, ("x", "theta", "x_dot", "theta_dot"), strict=True):
+        np.testing.assert_array_equal(c[seen], c[true])
+    assert bare.trajectory.x_measured is None  # and no rig, no such columns
+    assert "x_measured" not in bare.model_dump_json()
+
+
+SENSED = {
+    "preset": "lqr-baseline",
+    "initial_state": {"x": 0.1, "theta": 0.1},
+    "duration": 5.0,
+    "output_period": 0.001,
+    "rig": {
+        "sensors": {
+            "cart_resolution": 1e-3,
+            "angle_resolution": 2 * math.pi / 4096,
+            "noise": {"x": 2e-3, "theta": 1e-3},
+            "seed": 5,
+            "velocity": {"kind": "filtered_difference", "cutoff": 20.0, "damping": 0.7},
+        }
+    },
+}
+
+
+def test_the_measured_columns_are_whole_counts_of_the_encoders():
+    c = columns(simulate(SENSED), ("x", "x_measured", "theta", "theta_measured"))
+    for name, resolution in (("x_measured", 1e-3), ("theta_measured", 2 * math.pi / 4096)):
+        counts = np.rint(c[name] / resolution)
+        np.testing.assert_array_equal(counts * resolution, c[name])
+        assert len(np.unique(counts)) > 5  # they really do move
+    assert np.any(c["x_measured"] != c["x"])
+
+
+def test_the_same_seed_gives_the_same_run_and_another_seed_another():
+    first, again = simulate(SENSED), simulate(SENSED)
+    other = simulate({**SENSED, "rig": {"sensors": {**SENSED["rig"]["sensors"], "seed": 6}}})
+    assert first.trajectory == again.trajectory and first.metrics == again.metrics
+    assert first.trajectory.x_measured != other.trajectory.x_measured
+    assert first.trajectory.x != other.trajectory.x  # the controller saw, and did, otherwise
+
+
+def test_the_controller_sees_only_the_sensors():
+    # The LQR's force at t = 0 is −K·(what it measured), not −K·(the true state); the
+    # filtered velocities start at rest whatever the true ones are.
+    sensed = simulate({**SENSED, "initial_state": {"x": 0.1, "x_dot": 0.3, "theta": 0.1}})
+    c = columns(sensed, ("u", "x_measured", "theta_measured", "x_dot_estimated"))
+    K = lqr_gain(2.0, 1.0, 0.5, 9.81, [1.0, 1.0, 10.0, 1.0], 0.01)
+    assert c["x_dot_estimated"][0] == 0.0
+    seen = [c["x_measured"][0], 0.0, c["theta_measured"][0], 0.0]
+    assert c["u"][0] == pytest.approx(-float(K @ seen), rel=1e-12)
+
+
+def test_a_delay_applies_the_same_forces_later():
+    base = {"preset": "hand-tuned", "duration": 1.0, "output_period": 0.001}
+    delayed = columns(simulate({**base, "rig": {"delay": 3}}))
+    assert np.all(delayed["u"][:3] == 0.0)
+    first = columns(simulate(base))["u"][0]
+    assert delayed["u"][3] == pytest.approx(first, rel=1e-6)  # the state barely moved by then
+
+
+def test_a_force_actuator_limits_the_force_and_counts_the_saturated_periods():
+    result = simulate({"preset": "hand-tuned", "rig": {"actuator": {"kind": "force", "limit": 60}}})
+    u = np.array(result.trajectory.u)
+    assert np.max(np.abs(u)) == 60.0 and result.metrics.peak_force == 60.0
+    dense = simulate(
+        {
+            "preset": "hand-tuned",
+            "rig": {"actuator": {"kind": "force", "limit": 60}},
+            "output_period": 0.001,
+        }
+    )
+    at_limit = np.abs(np.array(dense.trajectory.u[:-1])) == 60.0
+    assert result.metrics.saturation == pytest.approx(at_limit.mean(), abs=1e-12)
+    assert 0 < result.metrics.saturation < 0.1
+
+
+def test_a_dc_motor_gives_the_force_asked_for_until_its_voltage_limit():
+    motor = {"kind": "dc_motor", "voltage_limit": 10.0, "force_per_volt": 1.72, "back_emf": 7.7}
+    base = {"preset": "lqr-baseline", "initial_state": {"x": 0.1, "theta": 0.02}, "duration": 3}
+    c = columns(simulate({**base, "output_period": 0.001, "rig": {"actuator": motor}}))
+    # With the true velocity measured the amplifier cancels the back-EMF: at every sample
+    # instant the cart gets the LQR's force for the state it is in (the force then falls
+    # within the period as the cart speeds up).
+    K = lqr_gain(2.0, 1.0, 0.5, 9.81, [1.0, 1.0, 10.0, 1.0], 0.01)
+    asked = -(np.column_stack([c["x"], c["x_dot"], c["theta"], c["theta_dot"]]) @ K)
+    np.testing.assert_allclose(c["u"], asked, rtol=1e-9, atol=1e-12)
+    assert np.max(np.abs(c["x_dot"])) > 0.05  # the back-EMF had something to cancel
+    stalled = simulate(
+        {**base, "initial_state": {"x": 0.1, "theta": 0.3}, "rig": {"actuator": motor}}
+    )
+    assert stalled.metrics.peak_force <= 17.2 + 1e-9 and stalled.metrics.saturation > 0
+
+
+def test_the_last_quarters_metrics_of_a_known_run():
+    # At rest 2 cm from the set-point: the force is constant, so it never jumps, and the
+    # error is 0.02 m and 0 rad throughout the last quarter.
+    m = simulate(
+        {
+            "controller": {"kind": "none"},
+            "initial_state": {"x": 0.02, "theta": 0.0},
+            "duration": 4.0,
+        }
+    ).metrics
+    assert m.chatter == 0.0 and m.saturation == 0.0
+    assert m.steady_rms.x == pytest.approx(0.02) and m.steady_rms.theta == 0.0
+
+
+def test_chatter_is_the_rms_of_the_forces_jumps_over_the_last_quarter():
+    result = simulate({"preset": "hand-tuned", "duration": 4.0, "output_period": 0.001})
+    c = columns(result)
+    last = c["t"][:-1] >= 3.0  # the applied forces of the last quarter's periods
+    jumps = np.diff(c["u"][:-1])[last[1:]]
+    assert result.metrics.chatter == pytest.approx(np.sqrt(np.mean(jumps**2)), rel=1e-9)
+    rms = np.sqrt(np.mean(c["theta"][c["t"] >= 3.0] ** 2))
+    assert result.metrics.steady_rms.theta == pytest.approx(rms, rel=1e-9)
+
+
+def test_a_run_that_stops_before_its_last_quarter_has_no_steady_metrics():
+    m = simulate({"preset": "paper-gains"}).metrics
+    assert m.chatter is None and m.steady_rms is None
+
+
+def test_the_settling_tolerance_is_the_requests():
+    loose = simulate({"preset": "hand-tuned", "settling_tolerance": 0.05}).metrics
+    tight = simulate({"preset": "hand-tuned"}).metrics
+    assert loose.settling_tolerance == 0.05 and tight.settling_tolerance == 1e-3
+    assert loose.settling_time < tight.settling_time

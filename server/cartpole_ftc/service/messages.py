@@ -28,7 +28,7 @@ from pydantic import Field, TypeAdapter, ValidationError
 from pydantic_core import to_json
 
 from cartpole_ftc.results import metrics_of, trajectory_of
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest, Strict
+from cartpole_ftc.schema import SimulationRequest, Strict
 from cartpole_ftc.service.errors import detail
 from cartpole_ftc.settings import get_settings
 from cartpole_ftc.simulator import Run
@@ -110,7 +110,7 @@ def meta(request: SimulationRequest, outcome: Run) -> dict[str, Any]:
     return {
         "type": "meta",
         "request": request,
-        "columns": list(TRAJECTORY_COLUMNS),
+        "columns": list(outcome.columns),
         "samples": len(outcome.samples),
         "t_end": float(outcome.samples[-1, 0]),
     }
@@ -118,7 +118,8 @@ def meta(request: SimulationRequest, outcome: Run) -> dict[str, Any]:
 
 def frames(rows: np.ndarray) -> dict[str, Any]:
     """Consecutive samples in column form."""
-    return {"type": "frames", **dict(trajectory_of(rows))}
+    columns = dict(trajectory_of(rows))
+    return {"type": "frames", **{name: v for name, v in columns.items() if v is not None}}
 
 
 def done(outcome: Run) -> dict[str, Any]:

@@ -15,8 +15,8 @@ def final_outcome(run: Run) -> str:
             f"**Outcome: converged** — settled at t = {run.settling_time:.3f} s: "
             f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g} from then on."
         )
-    if run.status == "diverged":
-        return f"**Outcome: diverged** at t = {run.stop_time:.4g} s — {run.reason}."
+    if run.status in ("diverged", "tripped"):
+        return f"**Outcome: {run.status}** at t = {run.stop_time:.4g} s — {run.reason}."
     return (
         "**Outcome: completed** — the run reached its end without settling to within "
         f"{run.settling_tolerance:g}."
@@ -39,10 +39,9 @@ READY = "**Outcome:** press **Run** to play these settings."
 
 def preview_line(run: Run) -> str:
     """One line under the preview chart: what the whole run will do."""
-    if run.status == "diverged":
-        return (
-            f"Preview: **diverges** at t = {run.stop_time:.4g} s; peak |u| {run.peak_force:.4g} N."
-        )
+    if run.status in ("diverged", "tripped"):
+        verb = "diverges" if run.status == "diverged" else "trips"
+        return f"Preview: **{verb}** at t = {run.stop_time:.4g} s; peak |u| {run.peak_force:.4g} N."
     verdict = (
         f"**converges**, settling at {run.settling_time:.2f} s"
         if run.status == "converged"

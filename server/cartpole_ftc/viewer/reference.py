@@ -58,8 +58,8 @@ def decades_text(run: Run, count: int = 6) -> str:
 def metric_rows(run: Run) -> list[tuple[str, str]]:
     """(metric, value) for the comparison table, in markdown (its bars escaped)."""
     settling = "never" if run.settling_time is None else f"{run.settling_time:.2f} s"
-    if run.status == "diverged":
-        settling = f"diverged at {run.stop_time:.3g} s"
+    if run.status in ("diverged", "tripped"):
+        settling = f"{run.status} at {run.stop_time:.3g} s"
     values = (
         settling,
         f"{run.peak_force:.4g} N",
