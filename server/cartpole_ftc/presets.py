@@ -7,6 +7,7 @@ gives overrides it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -29,6 +30,57 @@ HAND_TUNED_BETA = [0.65, 0.23, 1.26, 97.0]
 # tuner still ranked failing candidates by their summed excess. Ranked by how close they came,
 # the same command now finds β = (1.0879, 0.2857, 4.1104, 76.649): 3.89 s in the worst corner.
 TUNED_BETA = [1.0807, 0.2829, 4.0733, 73.751]
+
+# Quanser's IP02 linear servo with its extra weight and the long pole, from Quanser's public
+# lab files config_ip02.m, config_sp.m and setup_ip02_sip.m. The motor's rotor, reflected
+# to the cart through the gearbox and pinion, adds K_g²·J_m/r² = 3.71² · 3.9e-7 kg·m² /
+# (6.35 mm)² ≈ 0.133 kg to the cart's 0.94 kg, as Quanser's own model (its Jeq) does.
+IP02_PLANT = {
+    "cart_mass": 1.0731,  # kg: 0.57 cart + 0.37 weight + 0.133 rotor
+    "pole_mass": 0.230,  # kg, the long pole
+    "pole_length": 0.3302,  # m, pivot to its centre of mass
+    "pole_inertia": 7.88e-3,  # kg·m² about its centre, m·L²/12 with L = 0.6413 m
+    "cart_friction": 5.4,  # N·s/m, Beq with the weight
+    "pivot_friction": 0.0024,  # N·m·s/rad
+}
+IP02_SENSORS = {
+    "cart_resolution": 22.75e-6,  # m per count
+    "angle_resolution": 2 * math.pi / 4096,  # rad per count, 1.53 mrad
+    "velocity": {"kind": "filtered_difference", "cutoff": 10.0, "damping": 0.9},
+}
+IP02_RIG = {
+    "track": {"half_length": 0.35},  # m, the swing-up lab's watchdog on the 0.814 m rail
+    "angle_limit": math.radians(20),  # the balance lab's pole watchdog
+    # F = η_g K_g K_t (V r − K_g K_m ẋ)/(R_m r²): 1.72 N per volt at stall, 7.7 N·s/m back-EMF
+    "actuator": {
+        "kind": "dc_motor",
+        "voltage_limit": 10.0,
+        "force_per_volt": 1.72,
+        "back_emf": 7.7,
+    },
+    "sensors": IP02_SENSORS,
+}
+IP02_START = {"x": 0.0, "x_dot": 0.0, "theta": 0.1, "theta_dot": 0.0}
+# About three counts of the pole's encoder: the least band both controllers settle in.
+BENCH_TOLERANCE = 5e-3
+# Found by a seeded CMA-ES search (seed 0, 1,212 runs of 20 s) with the rig in the loop, from
+# TUNED_BETA: the least worst settling time over four starts near upright.
+IP02_BETA = [1.4097, 0.3607, 4.5144, 25.734]
+# The LQR's weights, found by the same search (R fixed at 1 N⁻²).
+IP02_LQR = {"kind": "lqr", "q": [8930.0, 37.9, 319.0, 31.4], "r": 1.0}
+IP02 = {
+    "plant": IP02_PLANT,
+    "rig": IP02_RIG,
+    "initial_state": IP02_START,
+    "control_period": 0.002,  # 500 Hz, as SimuRLacra runs the real rig
+    "duration": 40.0,
+    "settling_tolerance": BENCH_TOLERANCE,
+}
+CHAPTER_BENCH_RIG = {
+    "track": {"half_length": 0.5},
+    "actuator": {"kind": "force", "limit": 30.0},
+    "sensors": IP02_SENSORS,
+}
 
 PRESETS: dict[str, Preset] = {
     preset.name: preset
@@ -125,6 +177,81 @@ PRESETS: dict[str, Preset] = {
                 "while the hand-tuned law still converges."
             ),
             overrides={"duration": 40.0, "controller": {"kind": "lqr"}},
+        ),
+        Preset(
+            name="ip02",
+            title="Quanser IP02 bench: the finite-time law on a real rig",
+            description=(
+                "Quanser's IP02 cart with its extra weight and the long pole, with the numbers "
+                "of Quanser's public lab files (config_ip02.m, config_sp.m, setup_ip02_sip.m): "
+                "the cart's 0.94 kg plus the motor's rotor reflected through gearbox and pinion, "
+                "K_g²·J_m/r² ≈ 0.133 kg, as Quanser's own model counts it (M = 1.0731 kg); a "
+                "0.230 kg pole, its centre 0.3302 m from the pivot, J = 7.88e-3 kg·m² about it "
+                "(the normal form still assumes a point mass: J is an uncertainty the law must "
+                "absorb); viscous friction of 5.4 N·s/m on the cart and 0.0024 N·m·s/rad at the "
+                "pivot. A DC motor (10 V, 1.72 N/V at stall, so at most 17.2 N, and 7.7 N·s/m of "
+                "back-EMF) drives the cart on a ±0.35 m track; a watchdog trips the run at 20°; "
+                "encoders count 22.75 µm and 2π/4096 rad (1.53 mrad); the velocities are a "
+                "filtered difference (10 Hz, ζ = 0.9) and the loop runs at 500 Hz. From θ0 = "
+                "0.1 rad the finite-time law, with gains found for this rig, β = (1.4097, 0.3607, "
+                "4.5144, 25.734) (a seeded CMA-ES search with the rig in the loop, seed 0: the "
+                "least worst settling time over four starts near upright), settles within 5e-3 "
+                "(about three counts of the pole's encoder) at t ≈ 1.21 s without tripping, "
+                "reaching the motor's 17.2 N. Against the LQR tuned by the same search "
+                "(ip02-lqr) it loses on every count: the LQR settles first (0.98 s) with less "
+                "force (15.6 N) and never at the motor's limit (this law: 0.1 % of the periods "
+                "at 10 V); over the last quarter this law's force jumps 0.64 N RMS from one "
+                "period to the next against the LQR's 0.10 N, and the pole's RMS angle is "
+                "1.36 mrad, about one count, against 0.63 mrad (the cart's 0.63 mm against 0.36 "
+                "mm). Its fractional powers have a gain that grows without bound near zero, so "
+                "they amplify the encoders' counts where the LQR's constant gain does not. "
+                "Neither keeps the error below 1e-3: the encoders set that floor, and the time "
+                "per decade tells nothing below it."
+            ),
+            overrides={**IP02, "controller": {"kind": "api", "beta": IP02_BETA}},
+        ),
+        Preset(
+            name="ip02-lqr",
+            title="Quanser IP02 bench under LQR: the side-by-side",
+            description=(
+                "The IP02 bench of the ip02 preset (its numbers and their source are told there) "
+                "under the LQR baseline, designed on the point-mass model linearised about "
+                "upright (so it too ignores J, the friction and the motor), with weights found "
+                "by the same seeded search as ip02's gains: Q = diag(8930, 37.9, 319, 31.4), "
+                "R = 1. From θ0 = 0.1 rad it settles within 5e-3 at t ≈ 0.98 s with at most "
+                "15.6 N, never at the motor's limit; over the last quarter its force jumps 0.10 N "
+                "RMS from one period to the next and the pole's RMS angle is 0.63 mrad, less "
+                "than half a count. It settles within 3e-3 (two counts) at 1.02 s, where the "
+                "finite-time law leaves that band until t ≈ 38.2 s. With the lqr-baseline's own "
+                "weights, Q = diag(1, 1, 10, 1) and R = 0.01, it is slower (4.53 s) and gentler "
+                "(9.3 N)."
+            ),
+            overrides={**IP02, "controller": IP02_LQR},
+        ),
+        Preset(
+            name="chapter-bench",
+            title="The chapter's cart–pole on a bench: a short rail, 30 N, real sensors",
+            description=(
+                "The chapter's cart–pole (M = 2 kg, m = 1 kg, l = 0.5 m, no friction) on a "
+                "bench: a ±0.5 m rail, a 30 N force limit and the IP02's sensors (encoders of "
+                "22.75 µm and 1.53 mrad, velocities by a 10 Hz filtered difference), started "
+                "near upright, θ0 = 0.1 rad (the chapter's x0 = 1 m is off this rail). "
+                "Scenario 1's tuned gains, which settle here in 1.74 s on the ideal bench "
+                "(asking 52 N), never settle within 5e-3: the filter's lag, met by the law's "
+                "unbounded gain near zero, keeps the pole in a limit cycle of 6.13 mrad RMS "
+                "(four counts) and the cart of 3.1 mm, the force jumping 1.75 N RMS from one "
+                "period to the next and at its 30 N limit in 5.5 % of the periods. With exact "
+                "velocities (rig.sensors.velocity.kind = exact) the same gains settle at 1.78 s; "
+                "the LQR baseline (controller.kind = lqr) settles at 4.74 s with 13.2 N and "
+                "0.56 mrad RMS."
+            ),
+            overrides={
+                "rig": CHAPTER_BENCH_RIG,
+                "initial_state": IP02_START,
+                "duration": 40.0,
+                "settling_tolerance": BENCH_TOLERANCE,
+                "controller": {"beta": TUNED_BETA},
+            },
         ),
     )
 }

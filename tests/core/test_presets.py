@@ -8,16 +8,17 @@ import pytest
 from cartpole_ftc import simulate
 from cartpole_ftc.analysis.robust import Limits, case_overrides, score
 from cartpole_ftc.batch import apply_overrides
-from cartpole_ftc.presets import HAND_TUNED_BETA, PRESETS, TUNED_BETA
+from cartpole_ftc.presets import BENCH_TOLERANCE, HAND_TUNED_BETA, PRESETS, TUNED_BETA
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
 from cartpole_ftc.simulator import run
 
 NAMES = {"scenario-1", "scenario-2", "hand-tuned", "paper-gains", "lqr-baseline"}
+BENCHES = {"ip02", "ip02-lqr", "chapter-bench"}
 
 
-def test_the_five_presets_exist():
-    assert set(PRESETS) == NAMES
+def test_the_eight_presets_exist():
+    assert set(PRESETS) == NAMES | BENCHES
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -178,3 +179,109 @@ def test_lqr_baseline_quotes_its_decade_time_and_who_reaches_1e_3_first():
     assert "θ0 = 1.2 rad this LQR diverges while the hand-tuned law still converges" in text
     assert simulate({"preset": "lqr-baseline", **tilted}).status == "diverged"
     assert simulate({"preset": "hand-tuned", **tilted}).status == "converged"
+
+
+# --- the benches ----------------------------------------------------------------------------
+
+# Quanser's lab files: gearbox ratio, rotor inertia kg·m², pinion radius m, armature Ω, and
+# the torque and back-EMF constants.
+K_G, J_M, R_MP, R_M, K_T = 3.71, 3.9e-7, 6.35e-3, 2.6, 7.67e-3
+
+
+def test_ip02_is_quansers_rig_with_the_numbers_of_its_lab_files():
+    request = resolve({"preset": "ip02"})
+    p, rig = request.plant, request.rig
+    assert p.cart_mass == pytest.approx(0.94 + K_G**2 * J_M / R_MP**2, abs=5e-5)
+    assert (p.pole_mass, p.pole_length, p.pole_inertia) == (0.230, 0.3302, 7.88e-3)
+    assert p.pole_inertia == pytest.approx(0.230 * 0.6413**2 / 12, rel=1e-3)  # m L²/12
+    assert (p.cart_friction, p.pivot_friction, p.cart_coulomb) == (5.4, 0.0024, 0.0)
+    motor = rig.actuator
+    # F = K_g K_t (V r − K_g K_m ẋ)/(R_m r²), K_m = K_t, efficiencies 1: as rounded, 1.72 and 7.7
+    assert motor.force_per_volt == pytest.approx(K_G * K_T / (R_M * R_MP), rel=5e-3)
+    assert motor.back_emf == pytest.approx(K_G**2 * K_T**2 / (R_M * R_MP**2), rel=5e-3)
+    assert motor.voltage_limit == 10.0 and rig.track.half_length == 0.35
+    assert rig.angle_limit == pytest.approx(np.radians(20))
+    sensors = rig.sensors
+    assert sensors.cart_resolution == 22.75e-6 and sensors.angle_resolution == 2 * np.pi / 4096
+    assert (sensors.velocity.cutoff, sensors.velocity.damping) == (10.0, 0.9)
+    assert request.control_period == 0.002 and request.settling_tolerance == 5e-3
+    assert request.initial_state.theta == 0.1 and request.initial_state.x == 0.0
+    text = described("ip02")
+    assert all(name in text for name in ("config_ip02.m", "config_sp.m", "setup_ip02_sip.m"))
+    assert "0.133 kg" in text and "uncertainty" in text
+    assert resolve({"preset": "ip02-lqr"}).model_dump(exclude={"preset", "controller"}) == (
+        request.model_dump(exclude={"preset", "controller"})
+    )
+
+
+def bench_metrics(name: str):
+    m = simulate({"preset": name}).metrics
+    return m, m.steady_rms
+
+
+def test_ip02_settles_without_tripping_and_says_where_it_loses_to_the_lqr():
+    result = simulate({"preset": "ip02"})
+    (m, rms), (lqr, lqr_rms) = bench_metrics("ip02"), bench_metrics("ip02-lqr")
+    assert result.status == "converged" and result.request.controller.kind == "api"
+    text = described("ip02")
+    assert "β = (" + ", ".join(f"{b:g}" for b in result.request.controller.beta) + ")" in text
+    assert f"at t ≈ {m.settling_time:.2f} s without tripping" in text
+    assert f"reaching the motor's {m.peak_force:.1f} N" in text
+    # "it loses on every count": every one of them, measured
+    assert lqr.settling_time < m.settling_time and lqr.peak_force < m.peak_force
+    assert lqr.saturation == 0.0 < m.saturation
+    assert lqr.chatter < m.chatter and lqr_rms.theta < rms.theta and lqr_rms.x < rms.x
+    assert f"({lqr.settling_time:.2f} s) with less force ({lqr.peak_force:.1f} N)" in text
+    assert f"this law: {100 * m.saturation:.1f} % of the periods at 10 V" in text
+    assert f"jumps {m.chatter:.2f} N RMS" in text and f"the LQR's {lqr.chatter:.2f} N" in text
+    assert f"{rms.theta * 1e3:.2f} mrad, about one count, against {lqr_rms.theta * 1e3:.2f}" in text
+    assert f"the cart's {rms.x * 1e3:.2f} mm against {lqr_rms.x * 1e3:.2f}" in text
+    count = 2 * np.pi / 4096
+    assert 0.5 < rms.theta / count < 1.5 and BENCH_TOLERANCE / count == pytest.approx(3, abs=0.3)
+    # the error never stays below 1e-3: the encoders' floor
+    assert [d.time for d in m.error_decades][2:] == [None] * 6
+    assert lqr.error_decades[2].time > 0.9 * 40.0 and lqr.error_decades[3].time is None
+
+
+def test_ip02_lqr_quotes_its_run_its_weights_and_a_band_of_two_counts():
+    lqr, rms = bench_metrics("ip02-lqr")
+    text = described("ip02-lqr")
+    weights = resolve({"preset": "ip02-lqr"}).controller
+    assert f"Q = diag({', '.join(f'{w:g}' for w in weights.q)}), R = {weights.r:g}" in text
+    assert f"at t ≈ {lqr.settling_time:.2f} s with at most {lqr.peak_force:.1f} N" in text
+    assert lqr.saturation == 0.0 and "never at the motor's limit" in text
+    assert f"jumps {lqr.chatter:.2f} N" in text and f"angle is {rms.theta * 1e3:.2f} mrad" in text
+    narrow = {"settling_tolerance": 3e-3}
+    tight = simulate({"preset": "ip02-lqr", **narrow}).metrics.settling_time
+    loose = simulate({"preset": "ip02", **narrow}).metrics.settling_time
+    assert f"within 3e-3 (two counts) at {tight:.2f} s" in text
+    assert f"leaves that band until t ≈ {loose:.1f} s" in text and loose > 30.0
+    baseline = simulate({"preset": "ip02", "controller": {"kind": "lqr"}}).metrics
+    assert f"slower ({baseline.settling_time:.2f} s)" in text
+    assert f"gentler ({baseline.peak_force:.1f} N)" in text
+
+
+def test_chapter_bench_quotes_its_limit_cycle_and_what_ends_it():
+    result = simulate({"preset": "chapter-bench"})
+    m, rms = result.metrics, result.metrics.steady_rms
+    request = result.request
+    assert request.plant.cart_mass == 2.0 and request.rig.track.half_length == 0.5
+    assert (
+        request.rig.actuator.limit == 30.0
+        and request.rig.sensors == resolve({"preset": "ip02"}).rig.sensors
+    )
+    assert request.controller.beta == TUNED_BETA and result.status == "completed"
+    text = described("chapter-bench")
+    ideal = simulate({"preset": "chapter-bench", "rig": None}).metrics
+    assert f"settle here in {ideal.settling_time:.2f} s on the ideal bench" in text
+    assert f"(asking {ideal.peak_force:.0f} N)" in text
+    assert f"limit cycle of {rms.theta * 1e3:.2f} mrad RMS" in text
+    assert f"the cart of {rms.x * 1e3:.1f} mm" in text
+    assert f"jumping {m.chatter:.2f} N RMS" in text
+    assert f"30 N limit in {100 * m.saturation:.1f} % of the periods" in text
+    exact = {"rig": {"sensors": {"velocity": {"kind": "exact"}}}}
+    settled = simulate({"preset": "chapter-bench", **exact}).metrics.settling_time
+    assert f"the same gains settle at {settled:.2f} s" in text
+    lqr = simulate({"preset": "chapter-bench", "controller": {"kind": "lqr"}}).metrics
+    assert f"settles at {lqr.settling_time:.2f} s with {lqr.peak_force:.1f} N" in text
+    assert f"and {lqr.steady_rms.theta * 1e3:.2f} mrad RMS" in text

@@ -29,8 +29,9 @@ class Track(Strict):
 
 
 class Kinded(Strict):
-    """A part whose ``kind`` decides which of its optional fields it needs: each kind's
-    (``FIELDS``) must be given, another kind's must not (it would be ignored)."""
+    """A part whose ``kind`` decides which of its optional fields it needs (``FIELDS``).
+    Another kind's fields are ignored, as the controller's are, so that a preset's part
+    can change its kind by the kind alone."""
 
     FIELDS: ClassVar[dict[str, tuple[str, ...]]] = {}
 
@@ -42,18 +43,6 @@ class Kinded(Strict):
             field_error((name,), "missing_for_kind", f"{part.kind} needs {name}", None)
             for name in cls.FIELDS[part.kind]
             if getattr(part, name) is None
-        ]
-        errors += [
-            field_error(
-                (name,),
-                "not_of_this_kind",
-                f"{name} belongs to {kind}, not to {part.kind}",
-                getattr(part, name),
-            )
-            for kind, names in cls.FIELDS.items()
-            if kind != part.kind
-            for name in names
-            if getattr(part, name) is not None
         ]
         if errors:
             raise ValidationError.from_exception_data(cls.__name__, errors)

@@ -64,21 +64,11 @@ BAD_RIGS = [
         "missing_for_kind",
     ),
     (
-        {"sensors": {"velocity": {"kind": "exact", "cutoff": 10}}},
-        ("rig", "sensors", "velocity", "cutoff"),
-        "not_of_this_kind",
-    ),
-    (
         {"sensors": {"velocity": {**FILTER, "cutoff": 600.0}}},
         ("rig", "sensors", "velocity", "cutoff"),
         "above_nyquist",
     ),
     ({"actuator": {"kind": "force"}}, ("rig", "actuator", "limit"), "missing_for_kind"),
-    (
-        {"actuator": {"kind": "force", "limit": 17, "voltage_limit": 10}},
-        ("rig", "actuator", "voltage_limit"),
-        "not_of_this_kind",
-    ),
     (
         {"actuator": {**MOTOR, "voltage_limit": None}},
         ("rig", "actuator", "voltage_limit"),
@@ -102,6 +92,21 @@ BAD_RIGS = [
 @pytest.mark.parametrize(("rig", "loc", "kind"), BAD_RIGS)
 def test_a_bad_rig_is_refused_naming_the_field_and_rule(rig, loc, kind):
     assert (loc, kind) in refusal({"rig": rig})
+
+
+def test_a_part_changes_its_kind_by_its_kind_alone():
+    # Another kind's fields are ignored, as the controller's are: a preset's filter or motor
+    # is switched off by naming the other kind.
+    rig = resolve(
+        {
+            "preset": "ip02",
+            "rig": {
+                "sensors": {"velocity": {"kind": "exact"}},
+                "actuator": {"kind": "force", "limit": 17.0},
+            },
+        }
+    ).rig
+    assert rig.sensors.velocity.kind == "exact" and rig.actuator.back_emf_damping == 0.0
 
 
 @pytest.mark.parametrize(
