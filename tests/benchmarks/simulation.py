@@ -30,7 +30,7 @@ from cartpole_ftc.normal_form import to_normal_form
 from cartpole_ftc.plant import pole_input_gain
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
-from cartpole_ftc.simulator import _rk4_step, run
+from cartpole_ftc.simulator import _rk4_step, plant_parameters, run
 from tests.benchmarks.arguments import benchmark_parser
 
 FIRST_RUN = """
@@ -85,7 +85,7 @@ def python_control_seconds(request: SimulationRequest) -> tuple[float, float]:
     q, S = exponents(4, ctrl.ell)
     beta = np.asarray(ctrl.beta)
     roots = gain_roots(beta, q)
-    params = np.array([plant.cart_mass, plant.pole_mass, plant.pole_length, plant.gravity])
+    params = plant_parameters(plant)
     window = np.array(
         [dist.amplitude, dist.frequency, dist.phase, dist.t_start, dist.t_end or np.inf]
     )
