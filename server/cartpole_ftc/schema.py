@@ -11,7 +11,7 @@ that converges (the printed one does not: see the ``paper-gains`` preset).
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 import numpy as np
 from numpy.linalg import LinAlgError
@@ -542,10 +542,16 @@ class Trajectory(Strict):
         return TRAJECTORY_COLUMNS + (() if self.x_measured is None else MEASURED_COLUMNS)
 
 
+# How a run ended: settled; ran its course without settling; lost (the state, or the normal
+# form's domain); stopped by the rig's track end or watchdog.
+Status = Literal["converged", "completed", "diverged", "tripped"]
+STATUSES: tuple[str, ...] = get_args(Status)
+
+
 class SimulationResult(Strict):
     """The outcome of one run."""
 
-    status: Literal["converged", "completed", "diverged", "tripped"] = Field(
+    status: Status = Field(
         description="converged: settled within tolerance; diverged: stopped early, the state "
         "or the controller lost; tripped: stopped by the rig's track end or watchdog"
     )

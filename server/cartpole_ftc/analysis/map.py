@@ -31,11 +31,10 @@ from cartpole_ftc.batch import (
 )
 from cartpole_ftc.merge import get_path
 from cartpole_ftc.results import resolve
-from cartpole_ftc.schema import Strict, field_error
+from cartpole_ftc.schema import STATUSES, Status, Strict, field_error
 from cartpole_ftc.settings import Settings
 
 MAX_AXIS_STEPS = 500
-Status = Literal["converged", "completed", "diverged"]
 
 
 class MapAxis(Strict):
@@ -186,7 +185,7 @@ class MapWork(PlannedWork):
             axes=self.spec.axes,
             color_by=self.spec.color_by,
             stop_when_settled=self.spec.stop_when_settled,
-            counts={s: counts.get(s, 0) for s in ("converged", "completed", "diverged")},
+            counts={s: counts.get(s, 0) for s in STATUSES},
             cells=cells,
         )
 

@@ -44,7 +44,7 @@ from cartpole_ftc.settings import Settings
 Z_95 = 1.959963984540054  # two-sided 95 % quantile of the standard normal
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 MAX_VARIED = 32
-RANK = {"diverged": 0, "completed": 1, "converged": 2}
+RANK = {"diverged": 0, "tripped": 0, "completed": 1, "converged": 2}  # worst first
 
 
 class Distribution(Strict):

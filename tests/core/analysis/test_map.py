@@ -172,3 +172,15 @@ def test_cells_of_runs_ended_once_settled_are_those_of_full_runs(executor):
     assert quick.stop_when_settled and not full.stop_when_settled
     assert quick.cells == full.cells
     assert quick.counts["converged"] > 0 and quick.counts["diverged"] > 0
+
+
+def test_a_map_on_a_rig_counts_the_starts_that_trip(executor):
+    # On the IP02's ±0.35 m track, a start 0.3 m out trips; one at the centre settles.
+    axes = [
+        {"path": "initial_state.x", "from": 0.0, "to": 0.3, "steps": 2},
+        {"path": "initial_state.theta", "from": 0.05, "to": 0.1, "steps": 2},
+    ]
+    spec = small_spec(base={"preset": "ip02", "duration": 5.0}, axes=axes)
+    result = run_map(spec, executor, Settings())
+    assert [cell.status for cell in result.cells] == ["converged"] * 2 + ["tripped"] * 2
+    assert result.counts == {"converged": 2, "completed": 0, "diverged": 0, "tripped": 2}

@@ -110,3 +110,12 @@ def test_bad_distributions_are_refused_naming_the_field(vary, loc):
     with pytest.raises(ValidationError) as caught:
         spec(vary=vary).prepare(Settings())
     assert caught.value.errors()[0]["loc"] == loc
+
+
+def test_a_run_that_trips_counts_as_tripped_and_is_a_worst_case(executor):
+    # Starts up to 0.3 m out on the IP02's ±0.35 m track: some trip at its end.
+    near_the_end = {"initial_state.x": {"dist": "uniform", "low": 0.0, "high": 0.3}}
+    bench = spec(base={"preset": "ip02", "duration": 5.0}, vary=near_the_end, samples=12)
+    result = run_montecarlo(bench, executor, Settings())
+    assert set(result.counts) == {"converged", "completed", "diverged", "tripped"}
+    assert result.counts["tripped"] > 0 and result.worst_case.status == "tripped"
