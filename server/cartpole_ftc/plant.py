@@ -32,8 +32,9 @@ Solved for the accelerations, with λ = J/(m l²) and ``den = M + m sin²θ + λ
     ẍ = ( m l θ̇² sinθ − m g sinθ cosθ + F + λ(F + m l θ̇² sinθ) − cosθ·τ/l ) / den
     θ̈ = ( (M+m) g sinθ − m l θ̇² sinθ cosθ − cosθ·F + (M+m)·τ/(m l) ) / (l · den)
 
-With J = 0 and no friction these are (8.72) term for term, and the code adds the new terms
-only when they are not zero, so that it computes exactly the chapter's numbers there:
+With J = 0 and no friction these are (8.72) term for term; the code adds J's and the
+pivot's terms only when they are not zero, the Coulomb term likewise, and b·ẋ = 0 changes
+no bit, so that it computes exactly the chapter's numbers there:
 
     ẍ = ( m l θ̇² sinθ − m g sinθ cosθ + u ) / den                   = f2 + b2·u
     θ̈ = ( (M+m) g sinθ − m l θ̇² sinθ cosθ − cosθ · u ) / (l · den)  = f4 + b4·u

@@ -8,7 +8,7 @@ import json
 
 from cartpole_ftc import simulate
 from cartpole_ftc.export import result_to_csv
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS
+from cartpole_ftc.schema import MEASURED_COLUMNS, TRAJECTORY_COLUMNS
 
 
 def test_csv_has_metadata_a_header_and_every_sample():
@@ -54,3 +54,21 @@ def test_csv_metadata_holds_the_error_decades_and_the_kicks_and_rows_the_envelop
     rows = list(csv.DictReader(line for line in text.splitlines() if not line.startswith("#")))
     assert [float(row["u_min"]) for row in rows] == result.trajectory.u_min
     assert [float(row["u_max"]) for row in rows] == result.trajectory.u_max
+
+
+def test_a_run_on_a_rig_exports_what_its_controller_saw_and_its_steady_metrics():
+    result = simulate({"preset": "ip02", "duration": 2.0})
+    text = result_to_csv(result)
+    lines = [line for line in text.splitlines() if not line.startswith("#")]
+    rows = list(csv.reader(io.StringIO("\n".join(lines))))
+    assert tuple(rows[0]) == TRAJECTORY_COLUMNS + MEASURED_COLUMNS
+    assert [float(v) for v in rows[1][-4:]] == [
+        result.trajectory.x_measured[0],
+        result.trajectory.theta_measured[0],
+        result.trajectory.x_dot_estimated[0],
+        result.trajectory.theta_dot_estimated[0],
+    ]
+    steady = next(line for line in text.splitlines() if line.startswith("# steady_rms: "))
+    assert (
+        json.loads(steady.removeprefix("# steady_rms: ")) == result.metrics.steady_rms.model_dump()
+    )

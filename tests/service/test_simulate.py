@@ -14,7 +14,7 @@ import pytest
 import cartpole_ftc
 from cartpole_ftc.export import result_to_csv
 from cartpole_ftc.results import simulate
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS
+from cartpole_ftc.schema import MEASURED_COLUMNS, TRAJECTORY_COLUMNS
 from cartpole_ftc.service.routes import simulate as simulate_route
 
 from .support import ADDRESS, api_client, make_app, strict_json
@@ -50,6 +50,16 @@ async def test_the_trajectory_has_every_column_and_sample(client: httpx.AsyncCli
     assert list(trajectory) == list(TRAJECTORY_COLUMNS)
     assert {len(column) for column in trajectory.values()} == {41}
     assert trajectory["t"][:3] == pytest.approx([0.0, 0.05, 0.1])
+
+
+async def test_a_run_on_a_rig_can_trip_and_returns_what_its_controller_saw(
+    client: httpx.AsyncClient,
+) -> None:
+    body = {"preset": "ip02", "initial_state": {"x": 0.3, "theta": 0.15}, "duration": 2.0}
+    result = strict_json((await client.post("/api/simulate", json=body)).text)
+    assert result["status"] == "tripped" and "|x| = 0.35" in result["reason"]
+    assert list(result["trajectory"]) == list(TRAJECTORY_COLUMNS + MEASURED_COLUMNS)
+    assert result["metrics"]["saturation"] > 0 and result["metrics"]["steady_rms"] is None
 
 
 async def test_a_diverged_run_ends_early_with_its_reason_and_no_nan(

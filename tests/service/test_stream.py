@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from starlette.websockets import WebSocketDisconnect
 
 from cartpole_ftc.results import resolve, simulate
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS
+from cartpole_ftc.schema import MEASURED_COLUMNS, TRAJECTORY_COLUMNS
 from cartpole_ftc.service import streaming
 
 from .support import make_app, strict_json, wait_until
@@ -63,6 +63,26 @@ def test_a_run_is_meta_then_frames_then_done(test_client: TestClient) -> None:
         "metrics": expected.metrics.model_dump(),
     }
     assert [d["level"] for d in done["metrics"]["error_decades"]] == [10.0**-k for k in range(1, 9)]
+
+
+def test_a_run_on_a_rig_streams_what_its_controller_saw_and_how_it_tripped(
+    test_client: TestClient,
+) -> None:
+    tripping = {"preset": "ip02", "initial_state": {"x": 0.3, "theta": 0.15}, "duration": 2.0}
+    with test_client.websocket_connect("/api/stream") as ws:
+        meta, *frames, done = play(ws, tripping)
+    expected = simulate(tripping)
+    assert meta["columns"] == list(TRAJECTORY_COLUMNS + MEASURED_COLUMNS)
+    joined = {name: [v for frame in frames for v in frame[name]] for name in meta["columns"]}
+    assert joined == expected.trajectory.model_dump()
+    assert done["status"] == "tripped" == expected.status
+    assert done["reason"].startswith("the cart reached the end of the track")
+
+
+def test_a_run_without_a_rig_streams_no_measured_columns(test_client: TestClient) -> None:
+    with test_client.websocket_connect("/api/stream") as ws:
+        _, *frames, _ = play(ws, SHORT)
+    assert not any(name in frame for frame in frames for name in MEASURED_COLUMNS)
 
 
 def test_a_diverged_run_is_streamed_to_its_end(test_client: TestClient) -> None:
