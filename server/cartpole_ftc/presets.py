@@ -63,10 +63,12 @@ IP02_RIG = {
 IP02_START = {"x": 0.0, "x_dot": 0.0, "theta": 0.1, "theta_dot": 0.0}
 # About three counts of the pole's encoder: the least band both controllers settle in.
 BENCH_TOLERANCE = 5e-3
-# Found by a seeded CMA-ES search (seed 0, 1,212 runs of 20 s) with the rig in the loop, from
-# TUNED_BETA: the least worst settling time over four starts near upright.
+# Found by a seeded CMA-ES search over log β (seed 0, step 1, 12 a generation, 1,212
+# candidates) from TUNED_BETA with the rig in the loop: the least worst settling time (within
+# BENCH_TOLERANCE) of 20 s runs from (x0, θ0) = (0, ±0.1), (0.1, 0.05) and (−0.1, 0.08).
 IP02_BETA = [1.4097, 0.3607, 4.5144, 25.734]
-# The LQR's weights, found by the same search (R fixed at 1 N⁻²).
+# The LQR's weights, found by the same search over log Q from diag(100, 100, 1000, 100)
+# (R fixed at 1 N⁻²).
 IP02_LQR = {"kind": "lqr", "q": [8930.0, 37.9, 319.0, 31.4], "r": 1.0}
 IP02 = {
     "plant": IP02_PLANT,
@@ -198,15 +200,18 @@ PRESETS: dict[str, Preset] = {
                 "least worst settling time over four starts near upright), settles within 5e-3 "
                 "(about three counts of the pole's encoder) at t ≈ 1.21 s without tripping, "
                 "reaching the motor's 17.2 N. Against the LQR tuned by the same search "
-                "(ip02-lqr) it loses on every count: the LQR settles first (0.98 s) with less "
-                "force (15.6 N) and never at the motor's limit (this law: 0.1 % of the periods "
+                "(ip02-lqr) it loses on every count but one: the LQR settles first (0.98 s) "
+                "with less force (15.6 N) and never at the motor's limit (this law: 0.1 % of the "
+                "periods "
                 "at 10 V); over the last quarter this law's force jumps 0.64 N RMS from one "
                 "period to the next against the LQR's 0.10 N, and the pole's RMS angle is "
                 "1.36 mrad, about one count, against 0.63 mrad (the cart's 0.63 mm against 0.36 "
                 "mm). Its fractional powers have a gain that grows without bound near zero, so "
                 "they amplify the encoders' counts where the LQR's constant gain does not. "
                 "Neither keeps the error below 1e-3: the encoders set that floor, and the time "
-                "per decade tells nothing below it."
+                "per decade tells nothing below it. The one count it wins is the track: of 25 "
+                "starts, x0 in {−0.2, −0.1, 0, 0.1, 0.2} m by θ0 in {−0.2, −0.1, 0.05, 0.1, "
+                "0.2} rad, it trips from 2, the LQR from 6, and both settle from all the others."
             ),
             overrides={**IP02, "controller": {"kind": "api", "beta": IP02_BETA}},
         ),

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from collections import Counter
+
 import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
 from cartpole_ftc.analysis.robust import Limits, case_overrides, score
-from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.batch import BatchRequest, apply_overrides, evaluate
 from cartpole_ftc.presets import BENCH_TOLERANCE, HAND_TUNED_BETA, PRESETS, TUNED_BETA
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
@@ -227,7 +229,7 @@ def test_ip02_settles_without_tripping_and_says_where_it_loses_to_the_lqr():
     assert "β = (" + ", ".join(f"{b:g}" for b in result.request.controller.beta) + ")" in text
     assert f"at t ≈ {m.settling_time:.2f} s without tripping" in text
     assert f"reaching the motor's {m.peak_force:.1f} N" in text
-    # "it loses on every count": every one of them, measured
+    # "it loses on every count but one": every one of them, measured
     assert lqr.settling_time < m.settling_time and lqr.peak_force < m.peak_force
     assert lqr.saturation == 0.0 < m.saturation
     assert lqr.chatter < m.chatter and lqr_rms.theta < rms.theta and lqr_rms.x < rms.x
@@ -241,6 +243,26 @@ def test_ip02_settles_without_tripping_and_says_where_it_loses_to_the_lqr():
     # the error never stays below 1e-3: the encoders' floor
     assert [d.time for d in m.error_decades][2:] == [None] * 6
     assert lqr.error_decades[2].time > 0.9 * 40.0 and lqr.error_decades[3].time is None
+
+
+STARTS = {
+    "initial_state.x": [-0.2, -0.1, 0.0, 0.1, 0.2],
+    "initial_state.theta": [-0.2, -0.1, 0.05, 0.1, 0.2],
+}
+
+
+def test_ip02_quotes_how_often_each_controller_trips_from_25_starts():
+    outcomes = {
+        name: Counter(
+            run.status for run in evaluate(BatchRequest(base={"preset": name}, grid=STARTS)).runs
+        )
+        for name in ("ip02", "ip02-lqr")
+    }
+    api, lqr = outcomes["ip02"], outcomes["ip02-lqr"]
+    assert set(api) == set(lqr) == {"converged", "tripped"}
+    assert api["tripped"] < lqr["tripped"]
+    text = described("ip02")
+    assert f"it trips from {api['tripped']}, the LQR from {lqr['tripped']}, and both settle" in text
 
 
 def test_ip02_lqr_quotes_its_run_its_weights_and_a_band_of_two_counts():
