@@ -488,16 +488,19 @@ class Metrics(Strict):
         "levels are the times per decade (shrinking: finite time; constant: exponential)"
     )
     saturation: float = Field(
+        0.0,
         description="share of the control periods in which the force (controller.u_max, "
-        "rig.actuator's limit) or the motor's voltage was clipped at its limit, 0 … 1"
+        "rig.actuator's limit) or the motor's voltage was clipped at its limit, 0 … 1",
     )
     chatter: float | None = Field(
+        None,
         description="RMS of u_k − u_{k−1} over the control periods of the duration's last "
-        "quarter, N; null if the run ended before it"
+        "quarter, N; null if the run ended before it",
     )
     steady_rms: SteadyRMS | None = Field(
+        None,
         description="RMS of the true x − x_ref and θ over the duration's last quarter (the "
-        "floor that sensors and chattering leave); null if the run ended before it"
+        "floor that sensors and chattering leave); null if the run ended before it",
     )
 
 
