@@ -11,7 +11,7 @@ import pytest
 
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.executors import LocalExecutor
-from cartpole_ftc.jobs.runner import JobRunner, JobsFullError
+from cartpole_ftc.jobs.runner import BEAT, JobRunner, JobsFullError
 from cartpole_ftc.jobs.store import FINISHED, JobStore
 from cartpole_ftc.settings import Settings
 
@@ -116,18 +116,40 @@ def submit_heard(runner: JobRunner, spec: dict, *listeners: Heard) -> str:
     return job_id
 
 
-def test_a_listener_hears_the_start_the_progress_in_order_and_the_end_last(runner):
+class PacedExecutor(LocalExecutor):
+    """One worker that rests ``pause`` s after each chunk, so a heartbeat sees the progress
+    move however fast the machine is."""
+
+    def __init__(self, pause: float) -> None:
+        super().__init__(workers=1)
+        self.pause = pause
+
+    def map(self, fn, items, **options):
+        def paced(item):
+            result = fn(item)
+            time.sleep(self.pause)
+            return result
+
+        return super().map(paced, items, **options)
+
+
+def test_a_listener_hears_the_start_the_progress_in_order_and_the_end_last(tmp_path):
+    executor = PacedExecutor(pause=BEAT / 2)
+    runner = JobRunner(JobStore(tmp_path / "jobs.sqlite3"), lambda client: executor, queued=1)
     heard = Heard()
     several_chunks = {**LONG, "axes": [{**axis, "steps": 8} for axis in LONG["axes"]]}
-    job_id = submit_heard(runner, several_chunks, heard)
-    assert heard.ended.wait(60)
-    wait_for(runner, job_id, ("done",))
-    statuses = [record.status for record in heard.records]
-    assert statuses[0] == "running" and statuses[-1] == "done"
-    assert set(statuses[:-1]) == {"running"}  # one end, and nothing after it
-    done = [record.done for record in heard.records]
-    assert done == sorted(done) and len(set(done)) > 2  # several steps, never backwards
-    assert heard.records[-1] == runner.store.get(job_id)  # the end is the record as stored
+    try:  # 22 chunks, so at least 2.2 s of rests: about ten beats
+        job_id = submit_heard(runner, several_chunks, heard)
+        assert heard.ended.wait(60)
+        wait_for(runner, job_id, ("done",))
+        statuses = [record.status for record in heard.records]
+        assert statuses[0] == "running" and statuses[-1] == "done"
+        assert set(statuses[:-1]) == {"running"}  # one end, and nothing after it
+        done = [record.done for record in heard.records]
+        assert done == sorted(done) and len(set(done)) > 2  # several steps, never backwards
+        assert heard.records[-1] == runner.store.get(job_id)  # the end is the record as stored
+    finally:
+        runner.close()
 
 
 def test_a_listener_that_raises_is_dropped_and_the_job_and_the_others_carry_on(runner):
