@@ -48,10 +48,19 @@ class Player:
         self.time = gui.add_slider(
             "t [s]", min=0.0, max=1.0, step=0.01, initial_value=0.0, hint="scrub through the run"
         )
+        self.sought = 0.0  # s: where the user last moved the time slider
         self.run.on_click(from_user(lambda _: actions.run()))
         self.transport.on_click(from_user(lambda event: self._transport(event, actions)))
         self.speed.on_update(from_user(lambda _: actions.speed(SPEED_BY_LABEL[self.speed.value])))
-        self.time.on_update(from_user(lambda _: actions.seek(self.time.value)))
+        self.time.on_update(self._remember_sought)
+        self.time.on_update(from_user(lambda _: actions.seek(self.sought)))
+
+    async def _remember_sought(self, event: GuiEvent) -> None:
+        """Read the slider as the user left it, when the move arrives: playback moves the
+        same slider, so by the time the tab's lane handles the move it may show another
+        time, and the move would be lost."""
+        if event.client is not None:
+            self.sought = self.time.value
 
     @staticmethod
     def _transport(event: GuiEvent, actions: Actions) -> None:
