@@ -31,6 +31,9 @@ PHONE = {"width": 390, "height": 844}
 SCREENSHOTS = os.environ.get("CARTPOLE_FTC_SCREENSHOTS")
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="pip install playwright")
+# An expected state is given 15 s to show, not Playwright's 5 s: on a busy machine a
+# software-rendered page can take that long to draw a change (a passing test waits no longer).
+sync_api.expect.set_options(timeout=15_000)
 
 
 @dataclass

@@ -3,16 +3,34 @@
 from __future__ import annotations
 
 import re
+import time
+from collections.abc import Callable
 
 from tests.support.browser import CART_X
 
 READY_TIMEOUT = 30_000  # ms
 OUTCOME = re.compile(r"Outcome: (converged|completed|diverged)")
+PREVIEWED = re.compile(r"^Preview: (converges|diverges|completes)")
+SLIDER = "[role=slider]"  # the first is the time slider
 
 
 def wait_ready(page) -> None:
-    """Wait until the tab's GUI has arrived (its status line is shown)."""
+    """Wait until the tab has started: its GUI has arrived (the status line is shown) and
+    so has the preview of its settings, so the server has opened the tab's settings and the
+    page has drawn them (an edit made earlier can wait seconds for a busy page)."""
     page.get_by_text("Outcome:").first.wait_for(timeout=READY_TIMEOUT)
+    page.locator("p").filter(has_text=PREVIEWED).wait_for(timeout=READY_TIMEOUT)
+
+
+def until(condition: Callable[[], bool], timeout: float = 15.0) -> bool:
+    """Poll ``condition`` every 50 ms until it holds or ``timeout`` s have passed; whether
+    it held. For what the server or the page does in its own time (assert it afterwards)."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
 
 
 def choose(page, label: str, option: str) -> None:
@@ -43,6 +61,22 @@ def outcome(page, timeout: float = 60_000) -> str:
     line = page.locator("p").filter(has_text=OUTCOME)
     line.wait_for(timeout=timeout)
     return line.inner_text()
+
+
+def time_slider_to_end(page) -> None:
+    """Press End on the time slider, as a user drags it to the end of the run."""
+    thumb = page.locator(SLIDER).first
+    thumb.focus()
+    thumb.press("End")
+
+
+def skip_to_end(page, timeout: float = 60_000) -> str:
+    """Once the run just started plays, drag the time slider to its end: its final status
+    line, with the charts, tables and scene of its end. For tests of how a run ends rather
+    than of its playback, which ``test_runs`` and ``test_rates`` watch whole."""
+    page.locator("p").filter(has_text="Outcome: running").wait_for(timeout=timeout)
+    time_slider_to_end(page)
+    return outcome(page, timeout)
 
 
 def cart_x(page) -> float | None:

@@ -10,15 +10,14 @@ from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.ticks import LOG_FLOOR
 
 from .conftest import keep_screenshot
-from .support import chart, choose, open_tab, outcome, play_fast, present
+from .support import chart, choose, open_tab, present, skip_to_end
 
 
 def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(tab):
     page = tab.page
-    play_fast(page)
     open_tab(page, "Convergence")
     page.get_by_role("button", name="Run").click()
-    outcome(page)
+    skip_to_end(page)
     shown = chart(page, "Convergence")
     assert shown["labels"][1:] == ["max(|x − x_ref|, |θ|)", "‖z − z_ref‖", "tolerance", "settled"]
     assert shown["scales"]["e"]["distr"] == 3  # logarithmic
@@ -39,12 +38,11 @@ def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(t
 
 def test_compare_with_lqr_puts_the_exponential_decades_beside_the_finite_time_ones(tab):
     page = tab.page
-    play_fast(page)
     choose(page, "Preset", "scenario-1")
     page.get_by_role("button", name="Compare with LQR").click()
     open_tab(page, "Convergence")
     page.get_by_role("button", name="Run").click()
-    outcome(page)
+    skip_to_end(page)
     shown = chart(page, "Convergence")
     assert "reference max(|x − x_ref|, |θ|)" in shown["labels"]
     index = shown["labels"].index("reference max(|x − x_ref|, |θ|)")

@@ -8,7 +8,7 @@ from pathlib import Path
 from playwright.sync_api import expect
 
 from .conftest import SCREENSHOTS
-from .support import choose, number_input, open_folder, outcome, set_number
+from .support import choose, number_input, open_folder, set_number, skip_to_end
 
 SLOW = 120_000  # ms: a loaded machine draws viser's page slowly
 STABLE = "linear limit: stable, slowest mode −1.08 ± 2.69j (τ = 0.92 s)"  # scenario-1's gains
@@ -68,7 +68,7 @@ def test_tune_shows_progress_then_its_gains_load_into_the_inputs_and_converge(ta
     tuned = re.compile("^" + re.escape(beta1[:4]))
     expect(number_input(page, "β1")).to_have_value(tuned, timeout=SLOW)
     page.get_by_role("button", name="Run").click()
-    assert outcome(page, timeout=SLOW).startswith("Outcome: converged")
+    assert skip_to_end(page, timeout=SLOW).startswith("Outcome: converged")
     assert tab.errors == []
 
 

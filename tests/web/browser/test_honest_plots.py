@@ -8,15 +8,14 @@ from playwright.sync_api import expect
 
 from cartpole_ftc import simulate
 
-from .support import chart, choose, node, outcome, play_fast, present
+from .support import chart, choose, node, outcome, present, skip_to_end, until
 
 
 def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
     page = tab.page
     choose(page, "Preset", "scenario-2")
-    play_fast(page)
     page.get_by_role("button", name="Run").click()
-    outcome(page)
+    skip_to_end(page)
     u = chart(page, "Control force u")
     assert u["labels"][1:] == ["u max (N)", "u min (N)"]
     widest = max(
@@ -50,7 +49,7 @@ def test_a_run_that_diverges_within_a_second_plays_slowly_and_ends_with_a_red_ma
     expect(page.locator("p").filter(has_text="slow motion")).to_be_visible(timeout=2000)
     line = outcome(page)
     assert line.startswith("Outcome: diverged at t = 0.031 s")
-    page.wait_for_timeout(500)
+    until(lambda: node(page, "/track/failure")["visible"] is True)
     assert node(page, "/track/failure")["visible"] is True
     label = node(page, "/track/failure/label")
     assert "diverged at t = 0.031 s" in str(label["props"])

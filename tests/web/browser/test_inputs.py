@@ -16,7 +16,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
 from .conftest import PHONE, keep_screenshot, open_page
-from .support import choose, number_input, open_folder, set_number, wait_ready
+from .support import choose, number_input, open_folder, set_number, skip_to_end, wait_ready
 
 PREVIEW_X = """() => Object.values(window.__viserTestpoints?.uplots ?? {})
     .map((entry) => entry.chart)
@@ -151,6 +151,7 @@ def test_a_phone_gets_every_control_without_overlap_and_can_run(browser, server_
         assert all(box["x"] >= 0 and box["x"] + box["width"] <= PHONE["width"] for box in boxes)
         choose(page, "Preset", "paper-gains")
         page.get_by_role("button", name="Run").click()
+        skip_to_end(page)
         expect(page.locator("p").filter(has_text="Outcome: diverged")).to_be_visible()
         keep_screenshot(page, "phone.png")
         assert phone.errors == []

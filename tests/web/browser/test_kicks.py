@@ -11,7 +11,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
 from .conftest import keep_screenshot
-from .support import cart_x, chart, node, number_input, open_folder, outcome, play_fast, present
+from .support import cart_x, chart, node, number_input, open_folder, present, skip_to_end, until
 
 FRAME = 0.05  # s: the scene's time label may lag the playback clock by a frame or so
 
@@ -24,7 +24,7 @@ def shown_time(page) -> float:
 def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(tab):
     page = tab.page
     page.get_by_role("button", name="Run").click()
-    page.wait_for_timeout(1500)
+    until(lambda: shown_time(page) > 1.1)  # at 1×: the scene's label follows the clock closely
     before = shown_time(page)
     page.locator("body").press("ArrowRight")
     listing = page.locator("p").filter(has_text="1 kick in this run")
@@ -40,8 +40,7 @@ def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(ta
     expect(page.get_by_role("button", name="Clear kicks")).to_be_visible()
     d = chart(page, "Disturbance and kicks")
     assert max(v for v in d["data"][1] if present(v)) == pytest.approx(20.0)
-    play_fast(page)
-    line = outcome(page)
+    line = skip_to_end(page)
     request = json.loads(page.get_by_test_id("request").input_value())
     expected = run(resolve(request))  # the page's run is the request's run, exactly
     assert f"t = {expected.settling_time:.3f} s" in line
@@ -52,12 +51,13 @@ def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(ta
 def test_a_kick_while_paused_resimulates_at_that_instant_and_plays_on(tab):
     page = tab.page
     page.get_by_role("button", name="Run").click()
-    page.wait_for_timeout(1000)
+    until(lambda: shown_time(page) > 0.5)
     page.get_by_role("button", name="Pause").click()
+    expect(page.get_by_role("button", name="Resume")).to_be_visible()  # the cart stands still
     paused_at = cart_x(page)
     page.get_by_role("button", name="Kick →").click()
     expect(page.locator("p").filter(has_text="1 kick in this run")).to_be_visible()
-    page.wait_for_timeout(500)
+    until(lambda: cart_x(page) != paused_at)
     assert cart_x(page) != paused_at  # it plays on from the kick
     assert tab.errors == []
 

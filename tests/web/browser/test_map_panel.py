@@ -12,7 +12,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
 from .conftest import keep_screenshot
-from .support import cart_x, open_tab, outcome, play_fast, set_number
+from .support import cart_x, open_tab, set_number, skip_to_end
 
 CELL = re.compile(r"Cell: initial_state\.x = (\S+), initial_state\.theta = (\S+) — (\w+)")
 
@@ -43,7 +43,6 @@ def click_a_cell(page, panel, timeout: float = 20.0) -> int:
 
 def test_run_map_then_click_a_cell_plays_that_state(app, tab):
     page = tab.page
-    play_fast(page)
     open_tab(page, "Map")
     set_number(page, "Cells per axis", "7")
     page.keyboard.press("Escape")  # the next input, a dropdown, opens when it takes focus
@@ -64,7 +63,7 @@ def test_run_map_then_click_a_cell_plays_that_state(app, tab):
     resolved = session_of(app).resolved
     assert resolved.initial_state.x == cell.values[0]
     assert resolved.initial_state.theta == cell.values[1]
-    assert outcome(page).startswith(f"Outcome: {cell.status}")
+    assert skip_to_end(page).startswith(f"Outcome: {cell.status}")
     ran = run(resolve(panel.result.cell_request(index)))
     assert cart_x(page) == pytest.approx(ran.samples[-1, 1], abs=1e-3)  # where that run ends
     assert tab.errors == []
@@ -72,7 +71,6 @@ def test_run_map_then_click_a_cell_plays_that_state(app, tab):
 
 def test_robustness_shows_a_rate_a_histogram_and_replays_the_worst_case(app, tab):
     page = tab.page
-    play_fast(page)
     open_tab(page, "Robustness")
     set_number(page, "Samples", "30")
     page.keyboard.press("Escape")
@@ -85,6 +83,6 @@ def test_robustness_shows_a_rate_a_histogram_and_replays_the_worst_case(app, tab
     keep_screenshot(page, "robustness.png")
     page.get_by_role("button", name="Replay worst case").click()
     worst = result.worst_case
-    assert outcome(page).startswith(f"Outcome: {worst.status}")
+    assert skip_to_end(page).startswith(f"Outcome: {worst.status}")
     assert session_of(app).resolved.plant.cart_mass == worst.request["plant"]["cart_mass"]
     assert tab.errors == []

@@ -14,9 +14,19 @@ from cartpole_ftc.presets import TUNED_BETA
 from cartpole_ftc.viewer.scene import PHONE_CAMERA
 
 from .conftest import PHONE, open_page
-from .support import choose, number_input, open_folder, outcome, play_fast, set_number, wait_ready
-
-SLIDER = "[role=slider]"
+from .support import (
+    SLIDER,
+    choose,
+    node,
+    number_input,
+    open_folder,
+    play_fast,
+    set_number,
+    skip_to_end,
+    time_slider_to_end,
+    until,
+    wait_ready,
+)
 
 
 def status(page) -> str:
@@ -24,10 +34,12 @@ def status(page) -> str:
 
 
 def slider_to_end(page) -> float:
+    """Press End on the time slider; where it stands once the server has drawn that
+    instant (the scene's time label shows it), which is when it would have snapped back."""
+    time_slider_to_end(page)
     thumb = page.locator(SLIDER).first
-    thumb.focus()
-    thumb.press("End")
-    page.wait_for_timeout(600)
+    end = float(thumb.get_attribute("aria-valuemax"))
+    until(lambda: node(page, "/time")["props"]["text"] == f"t = {end:.2f} s")
     return float(thumb.get_attribute("aria-valuenow"))
 
 
@@ -37,8 +49,8 @@ def test_a_phone_at_device_pixel_ratio_3_gets_the_phone_camera(app, browser, ser
         page = context.new_page()
         page.goto(server_url + "/")
         wait_ready(page)
-        page.wait_for_timeout(500)
         newest = max(app.state.viewer_sessions.open.values(), key=lambda s: s.client.client_id)
+        until(lambda: tuple(newest.client.camera.position) == pytest.approx(PHONE_CAMERA[0]))
         assert newest.css_width == PHONE["width"]
         assert tuple(newest.client.camera.position) == pytest.approx(PHONE_CAMERA[0])
     finally:
@@ -49,7 +61,7 @@ def test_a_preset_change_or_reset_leaves_no_old_metrics_outcome_or_end_time(tab)
     page = tab.page
     choose(page, "Preset", "paper-gains")
     page.get_by_role("button", name="Run").click()
-    outcome(page)
+    skip_to_end(page)
     metrics = page.locator("p").filter(has_text="peak |u|").filter(has_text="∫u²")
     expect(metrics).to_be_visible()
     choose(page, "Preset", "scenario-1")
@@ -58,9 +70,9 @@ def test_a_preset_change_or_reset_leaves_no_old_metrics_outcome_or_end_time(tab)
     assert slider_to_end(page) == 40.0  # not the old run's 0.031 s
     assert "diverged" not in status(page)
     page.get_by_role("button", name="Run").click()
-    page.wait_for_timeout(300)
+    page.locator("p").filter(has_text="Outcome: running").wait_for()
     page.get_by_role("button", name="Reset").click()
-    page.wait_for_timeout(300)
+    page.locator("p").filter(has_text="press Run").wait_for()
     expect(metrics).to_have_count(0)
 
 
@@ -98,7 +110,8 @@ def test_the_address_holds_the_request_and_a_reload_or_link_restores_it(browser,
         page = watched.page
         wait_ready(page)
         set_number(page, "β1", "0.7")
-        page.wait_for_function("() => location.hash.length > 1")
+        # The address names the opened settings from the start; wait for it to name the edit.
+        page.wait_for_function("() => decodeURIComponent(location.hash).includes('controller')")
         request = json.loads(unquote(page.evaluate("location.hash"))[1:])
         assert request == {"preset": "scenario-1", "controller": {"beta": [0.7, *TUNED_BETA[1:]]}}
         open_folder(page, "Export, link and REST API")

@@ -6,7 +6,7 @@ from playwright.sync_api import expect
 
 from cartpole_ftc import simulate
 
-from .support import chart, choose, node, outcome, play_fast, wait_ready
+from .support import chart, choose, node, skip_to_end, until, wait_ready
 
 REFERENCE_X = "reference x (m)"
 
@@ -16,17 +16,22 @@ def overlaid(page) -> bool:
     return shown is not None and REFERENCE_X in shown["labels"]
 
 
+def charted(page) -> bool:
+    """Whether the x chart holds a run (so its labels say whether one is overlaid)."""
+    shown = chart(page, "Cart position x")
+    return shown is not None and shown["points"] > 0
+
+
 def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared(tab):
     page = tab.page
-    play_fast(page)
     page.get_by_role("button", name="Run").click()
-    outcome(page)
+    skip_to_end(page)
     page.get_by_role("button", name="Keep as reference").click()
     page.wait_for_function(
         "() => window.__viserSceneTree?.getState()?.['/track/ghost'] !== undefined"
     )
     expect(page.locator("table").filter(has_text="peak")).to_contain_text("reference")
-    page.wait_for_timeout(500)
+    until(lambda: overlaid(page))
     assert overlaid(page)
     for title in ("Normal form", "Control force u", "Disturbance", "Adaptive gain"):
         labels = chart(page, title)["labels"]
@@ -34,7 +39,7 @@ def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared(tab):
     # it survives a preset change and a Run of something else
     choose(page, "Preset", "lqr-baseline")
     page.get_by_role("button", name="Run").click()
-    outcome(page)
+    skip_to_end(page)
     assert overlaid(page)
     table = page.locator("table").filter(has_text="peak")
     expect(table).to_contain_text("this run")
@@ -44,7 +49,7 @@ def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared(tab):
     ghost = node(page, "/track/ghost")
     assert ghost["position"] is not None
     page.get_by_role("button", name="Clear reference").click()
-    page.wait_for_timeout(800)
+    until(lambda: charted(page) and not overlaid(page))
     assert not overlaid(page)
     expect(page.locator("table").filter(has_text="peak")).to_have_count(0)
     assert tab.errors == []
@@ -53,9 +58,9 @@ def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared(tab):
 def test_a_reload_forgets_the_reference(tab):
     page = tab.page
     page.get_by_role("button", name="Compare with LQR").click()
-    page.wait_for_timeout(800)
+    until(lambda: overlaid(page))
     assert overlaid(page)
     page.reload()
     wait_ready(page)
-    page.wait_for_timeout(800)
+    until(lambda: charted(page))  # the new page's charts hold its run, overlaid or not
     assert not overlaid(page)

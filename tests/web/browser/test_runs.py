@@ -9,12 +9,7 @@ from cartpole_ftc.simulator import run
 from tests.support.browser import first_motion_ms
 
 from .conftest import keep_screenshot, open_page
-from .support import choose, outcome, wait_ready
-
-
-def play_fast(page) -> None:
-    """Playback at 8×, so a 40 s run takes 5 s."""
-    choose(page, "Speed", "8×")
+from .support import choose, outcome, play_fast, skip_to_end, wait_ready
 
 
 def test_the_cart_moves_as_soon_as_run_is_pressed(tab):
@@ -40,7 +35,7 @@ def test_paper_gains_end_plainly_diverged_with_the_reason(tab):
     page = tab.page
     choose(page, "Preset", "paper-gains")
     page.get_by_role("button", name="Run").click()
-    line = outcome(page)
+    line = skip_to_end(page)  # test_honest_plots watches this run play in slow motion
     assert line.startswith("Outcome: diverged at t = 0.031 s")
     assert "normal form's domain" in line
     assert tab.errors == []

@@ -51,7 +51,7 @@ def test_the_3d_page_runs_under_the_policy(browser, server_url):
         watched.page.wait_for_function(
             "() => (window.__viserTestpoints?.rendererInfo?.render?.frame ?? 0) > 10"
         )
-        watched.page.wait_for_timeout(2000)
+        watched.page.wait_for_load_state("networkidle")
         assert cart_x(watched.page) == 1.0  # the scene is drawn from the server's state
         assert violations(watched) == []
         assert watched.errors == []
@@ -67,7 +67,7 @@ def test_the_docs_and_the_about_page_run_under_the_policy(browser, server_url, p
     context, watched = watched_page(browser, server_url, path)
     try:
         watched.page.get_by_text(shown).first.wait_for(timeout=20_000)
-        watched.page.wait_for_timeout(500)
+        watched.page.wait_for_load_state("networkidle")
         assert violations(watched) == []
     finally:
         context.close()
@@ -78,9 +78,9 @@ def test_a_foreign_site_cannot_frame_the_page(browser, server_url):
     context, watched = open_page(browser, server_url)
     try:
         frame = f'<iframe id="f" src="{server_url}/about"></iframe>'
-        watched.page.goto(f"data:text/html,{frame}")
-        watched.page.wait_for_timeout(1500)
+        watched.page.goto(f"data:text/html,{frame}")  # returns once the frame has loaded
         inner = watched.page.frames[-1]
+        inner.wait_for_load_state()
         assert "Finite-time stabilisation" not in inner.content()
     finally:
         context.close()
