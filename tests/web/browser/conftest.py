@@ -4,6 +4,12 @@ The browser tests need Chromium at /usr/bin/chromium (Playwright's own browser d
 needs the internet); without it they are skipped with a message saying how to enable
 them. Every page records its console errors and the URLs it requested, so that a test can
 check that nothing failed and that nothing was fetched from outside the server.
+
+Tabs are lit without viser's default environment map unless a test asks for the page as
+shipped (``shipped_lighting``): in software WebGL, prefiltering that map costs a tab about
+five seconds of both cores once it has opened, more than most tests take, and no test but
+those that check the page as it is drawn looks at the lighting. Screenshots
+($CARTPOLE_FTC_SCREENSHOTS) are always taken as shipped.
 """
 
 from __future__ import annotations
@@ -64,11 +70,37 @@ def app() -> FastAPI:
     return create_app()
 
 
+@dataclass
+class Lighting:
+    """Whether the tabs that connect now are lit as shipped (viser's environment map)."""
+
+    shipped: bool = bool(SCREENSHOTS)
+
+
+LIGHTING = Lighting()
+
+
+def light_plainly(client) -> None:
+    """On its connection, a tab's scene is told to go without the environment map, unless
+    the page is wanted as shipped; the message overtakes the map's prefiltering."""
+    if not LIGHTING.shipped:
+        client.scene.configure_environment_map(hdri=None)
+
+
 @pytest.fixture(scope="session")
 def server_url(app: FastAPI) -> Iterator[str]:
     """``app`` under uvicorn on 127.0.0.1, a free port, in this process."""
     with serving(app) as url:
+        app.state.viser.on_client_connect(light_plainly)
         yield url
+
+
+@pytest.fixture
+def shipped_lighting() -> Iterator[None]:
+    """Tabs opened by this test are lit as the product ships them."""
+    before, LIGHTING.shipped = LIGHTING.shipped, True
+    yield
+    LIGHTING.shipped = before
 
 
 @pytest.fixture(scope="session")

@@ -8,7 +8,7 @@ from .conftest import open_page
 from .support import cart_x
 
 
-def test_page_loads_without_console_errors_and_renders_the_3d_scene(tab):
+def test_page_loads_without_console_errors_and_renders_the_3d_scene(shipped_lighting, tab):
     page = tab.page
     canvas = page.locator("canvas").first
     box = canvas.bounding_box()

@@ -44,7 +44,7 @@ def test_the_policies_are_sent_with_the_pages(server_url):
     assert "unsafe-eval" not in CONTENT_SECURITY_POLICY
 
 
-def test_the_3d_page_runs_under_the_policy(browser, server_url):
+def test_the_3d_page_runs_under_the_policy(shipped_lighting, browser, server_url):
     context, watched = watched_page(browser, server_url, "/")
     try:
         wait_ready(watched.page)
