@@ -21,10 +21,9 @@ def test_the_cart_moves_as_soon_as_run_is_pressed(tab):
 def test_scenario_1_ends_converged_with_the_cores_settling_time(tab):
     page = tab.page
     choose(page, "Preset", "scenario-1")
-    play_fast(page)
     page.get_by_role("button", name="Run").click()
     expected = run(resolve({"preset": "scenario-1"}))
-    line = outcome(page)
+    line = skip_to_end(page)  # the two tabs below play their runs to the end
     assert line.startswith("Outcome: converged")
     assert f"t = {expected.settling_time:.3f} s" in line
     keep_screenshot(page, "finished-run.png")
