@@ -116,15 +116,19 @@ def browser() -> Iterator[object]:
         launched.close()
 
 
-def open_page(browser, url: str, viewport: dict[str, int] = DESKTOP) -> tuple[object, Watched]:
-    """A new browser context (its own tab and storage) with a watched page on ``url``."""
+def open_page(
+    browser, url: str, viewport: dict[str, int] = DESKTOP, path: str | None = "/"
+) -> tuple[object, Watched]:
+    """A new browser context (its own tab and storage) with a watched page on ``url`` +
+    ``path`` (left blank with ``path=None``)."""
     context = browser.new_context(viewport=viewport, accept_downloads=True)
     page = context.new_page()
     watched = Watched(page, url)
     page.on("console", lambda m: m.type == "error" and watched.errors.append(m.text))
     page.on("pageerror", lambda e: watched.errors.append(str(e)))
     page.on("request", lambda r: watched.requests.append(r.url))
-    page.goto(url + "/")
+    if path is not None:
+        page.goto(url + path)
     return context, watched
 
 

@@ -38,10 +38,8 @@ def test_about_page_is_served_and_links_the_api_docs(server_url):
 
 
 def test_the_api_docs_render_offline(browser, server_url):
-    context, watched = open_page(browser, server_url)
+    context, watched = open_page(browser, server_url, path="/docs")
     try:
-        watched.requests.clear()
-        watched.page.goto(server_url + "/docs")
         watched.page.get_by_text("/api/simulate").first.wait_for(timeout=20_000)
         assert watched.foreign_requests() == []
     finally:
@@ -51,10 +49,9 @@ def test_the_api_docs_render_offline(browser, server_url):
 def test_try_it_out_runs_the_first_example_of_simulate_and_batch(browser, server_url):
     """In /docs, Try it out then Execute, untouched, answers 200: the body is pre-filled with
     a real request, not a placeholder."""
-    context, watched = open_page(browser, server_url)
+    context, watched = open_page(browser, server_url, path="/docs")
     try:
         page = watched.page
-        page.goto(server_url + "/docs")
         for path in ("/api/simulate", "/api/batch"):
             block = page.locator(".opblock", has=page.locator(f'[data-path="{path}"]'))
             block.locator(".opblock-summary").first.click()
@@ -68,7 +65,7 @@ def test_try_it_out_runs_the_first_example_of_simulate_and_batch(browser, server
 
 
 def test_the_about_page_loads_with_no_failed_request_and_its_icon(browser, server_url):
-    context, watched = open_page(browser, server_url)
+    context, watched = open_page(browser, server_url, path=None)
     failed: list[str] = []
     watched.page.on("response", lambda r: r.status >= 400 and failed.append(r.url))
     try:

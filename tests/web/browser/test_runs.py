@@ -6,6 +6,7 @@ import time
 
 from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.address import fragment
 from tests.support.browser import first_motion_ms
 
 from .conftest import keep_screenshot, open_page
@@ -41,13 +42,16 @@ def test_paper_gains_end_plainly_diverged_with_the_reason(tab):
 
 
 def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(app, browser, server_url):
-    first, a = open_page(browser, server_url)
-    second, b = open_page(browser, server_url)
+    # Each tab opens its preset by link, for 12 s: both settle well within that (3.6 s and
+    # 7.1 s), and at 8× the two runs play at once for 1.5 s.
+    one_request = {"preset": "scenario-1", "duration": 12.0}
+    lqr_request = {"preset": "lqr-baseline", "duration": 12.0}
+    first, a = open_page(browser, server_url, path="/" + fragment(one_request))
+    second, b = open_page(browser, server_url, path="/" + fragment(lqr_request))
     try:
-        for tab, preset in ((a, "scenario-1"), (b, "lqr-baseline")):
+        for tab in (a, b):
             tab.page.bring_to_front()
             wait_ready(tab.page)
-            choose(tab.page, "Preset", preset)
             play_fast(tab.page)
         sessions = list(app.state.viewer_sessions.open.values())
         started = time.monotonic()
@@ -59,7 +63,7 @@ def test_two_tabs_run_different_presets_at_once_and_each_sees_its_own(app, brows
         b.page.bring_to_front()
         second_line = outcome(b.page)
         assert time.monotonic() - started < 30
-        one, lqr = (simulate({"preset": name}).metrics for name in ("scenario-1", "lqr-baseline"))
+        one, lqr = (simulate(request).metrics for request in (one_request, lqr_request))
         settled = "Outcome: converged — settled at t = {:.3f} s"
         assert first_line.startswith(settled.format(one.settling_time))
         assert second_line.startswith(settled.format(lqr.settling_time))

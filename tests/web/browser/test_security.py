@@ -28,9 +28,8 @@ def violations(watched) -> list[str]:
 
 
 def watched_page(browser, server_url: str, path: str):
-    context, watched = open_page(browser, server_url)
+    context, watched = open_page(browser, server_url, path=None)
     watched.page.add_init_script(WATCH_VIOLATIONS)
-    watched.errors.clear()
     watched.page.goto(server_url + path)
     return context, watched
 
@@ -75,7 +74,7 @@ def test_the_docs_and_the_about_page_run_under_the_policy(browser, server_url, p
 
 def test_a_foreign_site_cannot_frame_the_page(browser, server_url):
     # A page of another origin (here a data: URL) framing the app gets an empty frame.
-    context, watched = open_page(browser, server_url)
+    context, watched = open_page(browser, server_url, path=None)
     try:
         frame = f'<iframe id="f" src="{server_url}/about"></iframe>'
         watched.page.goto(f"data:text/html,{frame}")  # returns once the frame has loaded
