@@ -171,6 +171,9 @@ def _tune(args: argparse.Namespace) -> int:
         "objective": args.objective,
         "tune_ell": args.tune_ell or None,
         "tune_gamma": args.tune_gamma or None,
+        "peak_force_limit": args.peak_force_limit,
+        "excursion_limit": args.excursion_limit,
+        "max_saturation": args.max_saturation,
     }
     spec = _spec(TuneSpec, args, given)
     try:
@@ -466,6 +469,26 @@ def _parser() -> argparse.ArgumentParser:
     )
     tuner.add_argument("--tune-ell", action="store_true", help="search ℓ too")
     tuner.add_argument("--tune-gamma", action="store_true", help="search γ too")
+    tuner.add_argument(
+        "--peak-force-limit",
+        type=float,
+        metavar="N",
+        help="feasible: peak |u| ≤ N newtons (default: the rig actuator's force at its limit, "
+        "a DC motor's stall force; 300 without one)",
+    )
+    tuner.add_argument(
+        "--excursion-limit",
+        type=float,
+        metavar="M",
+        help="feasible: max |x| ≤ M metres (default: the rig track's half-length; 10 without one)",
+    )
+    tuner.add_argument(
+        "--max-saturation",
+        type=float,
+        metavar="SHARE",
+        help="feasible: the actuator at its limit in at most this share of the control periods "
+        "(default 0.2); a case that trips the rig is never feasible",
+    )
     tuner.add_argument("--out", metavar="FILE", help="write the result to FILE.json")
     tuner.set_defaults(command=_tune)
     return parser

@@ -161,6 +161,18 @@ def test_tune_from_failing_gains_says_so_first_and_how_many_cases_its_answer_hol
     assert "cases held: 0 of 8 (the start: 0)" in summary[2]
 
 
+def test_tune_takes_its_limits_from_the_rig_or_the_flags(capsys):
+    rig = ["tune", "--preset", "ip02", "--set", "duration=5", "--budget", "72"]
+    main(rig)
+    out = capsys.readouterr().out
+    assert "feasible: peak |u| ≤ 17.2 N, max |x| ≤ 0.35 m, at the actuator's limit ≤ 20 %" in out
+    flags = ["--peak-force-limit", "5", "--excursion-limit", "0.3", "--max-saturation", "0.05"]
+    assert main([*rig, *flags]) == 1  # the motor's first push is above 5 N: nothing feasible
+    out = capsys.readouterr().out
+    assert "feasible: peak |u| ≤ 5 N, max |x| ≤ 0.3 m, at the actuator's limit ≤ 5 %" in out
+    assert "the starting gains exceed the force limit on 8 of 8 cases" in out
+
+
 def test_tune_refuses_a_budget_too_small_on_one_line(capsys):
     assert main(["tune", "--budget", "10", *SHORT_TUNE]) == 2
     err = capsys.readouterr().err.strip()

@@ -28,9 +28,11 @@ INFEASIBLE = 1e9  # above any feasible worst case (settling ≤ 600 s, ∫u² �
 CLOSER = 1e-3  # of a violation's fraction: a smaller step toward feasibility is no progress
 VERBS = {  # what the gains do on a failing case, by its failure, in the order words give them
     "diverged": "diverge",
+    "tripped": "trip",
     "unsettled": "never settle",
     "force_limit": "exceed the force limit",
     "excursion_limit": "exceed the excursion limit",
+    "saturation": "saturate",  # followed by how often (see verb)
 }
 
 
@@ -78,11 +80,23 @@ class Candidate:
 
 
 def failing(cases: Sequence[CaseResult]) -> str:
-    """What gains do on the cases that fail, e.g. "diverge on 8 of 8 cases" or "fail on 3 of 8
-    cases (diverge on 2, never settle on 1)"."""
-    kinds = Counter(case.failure for case in cases if case.violation > 0)
-    count = f"{sum(kinds.values())} of {len(cases)} cases"
+    """What gains do on the cases that fail, e.g. "diverge on 8 of 8 cases", "saturate 34 % of
+    the time on 3 of 8 cases" or "fail on 3 of 8 cases (trip on 2, never settle on 1)"."""
+    failed = [case for case in cases if case.violation > 0]
+    kinds = Counter(case.failure for case in failed)
+    count = f"{len(failed)} of {len(cases)} cases"
     if len(kinds) == 1:
-        return f"{VERBS[next(iter(kinds))]} on {count}"
-    each = ", ".join(f"{verb} on {kinds[kind]}" for kind, verb in VERBS.items() if kinds[kind])
+        return f"{verb(next(iter(kinds)), failed)} on {count}"
+    each = ", ".join(f"{verb(kind, failed)} on {kinds[kind]}" for kind in VERBS if kinds[kind])
     return f"fail on {count} ({each})"
+
+
+def verb(failure: str, failed: Sequence[CaseResult]) -> str:
+    """What the gains do on the cases failing by ``failure``; for saturation, how often at
+    most: "saturate 34 % of the time", or "up to 34 %" over several cases (the share of
+    control periods at the actuator's limit)."""
+    if failure != "saturation":
+        return VERBS[failure]
+    shares = [case.metrics.saturation for case in failed if case.failure == failure]
+    most = "up to " if len(shares) > 1 else ""
+    return f"saturate {most}{max(shares) * 100:.0f} % of the time"

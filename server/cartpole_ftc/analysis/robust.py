@@ -5,21 +5,27 @@ the cart mass M, the pole mass m and the pole length l, while the controller's m
 at the nominal values — and an initial state (by default the request's), always with the
 request's disturbance, duration and control period. A controller is judged by its worst case.
 
-A run is *feasible* when it settles (max(|x − x_ref|, |θ|) stays below 1e-3 from some time
-on), its peak |u| stays within the force limit (N) and its max |x| within the excursion
-limit (m). Its *value* under an objective is then
+A run is *feasible* when it settles (max(|x − x_ref|, |θ|) stays below the request's
+settling tolerance, 1e-3 by default, from some time on), does not trip the rig (its track's
+end or its watchdog), keeps its actuator at the limit in no more than a share of the control
+periods (``saturation``, default 0.2), and its peak |u| stays within the force limit (N) and
+its max |x| within the excursion limit (m). On a rig these two default to the rig's own
+(:func:`limits_for`): the actuator's force at its limit and the track's half-length; without
+one, to 300 N and 10 m. Its *value* under an objective is then
 
 * ``settling_time`` — the settling time, s;
 * ``itae`` — ∫ t·max(|x − x_ref|, |θ|) dt over the run, from the samples (trapezoid rule at
   the output period), m·s² with radians counted as metres;
 * ``control_energy`` — ∫u² dt, N²·s.
 
-An infeasible run has no value but a *shortfall*: why it failed (``diverged``; ``force_limit``
-or ``excursion_limit``, the first limit it broke; ``unsettled``, bounded and within the limits
-but never settled), how long it *held* — the time before it diverged or first broke a limit
-(from the samples, to the output period), the whole duration if it did neither — and how
-*far* it went past the limits: (peak |u| / limit − 1)⁺ + (max |x| / limit − 1)⁺, plus the whole
-decades its error ended short of the tolerance (:func:`decades_short`). Its *violation* is
+An infeasible run has no value but a *shortfall*: why it failed (``diverged``; ``tripped``;
+``force_limit`` or ``excursion_limit``, the first limit it broke; ``saturation``, at the
+actuator's limit too often; ``unsettled``, bounded and within the limits but never settled),
+how long it *held* — the time before it diverged, tripped or first broke a limit (from the
+samples, to the output period), the whole duration if it did none of these (saturation is a
+share of the whole run, not an instant) — and how *far* it went past the limits: (peak |u| /
+limit − 1)⁺ + (max |x| / limit − 1)⁺ + (saturation / share − 1)⁺, plus the whole decades its
+error ended short of the tolerance (:func:`decades_short`). Its *violation* is
 
     1 + LASTING · (1 − held / duration) + (1 − LASTING) · far / (1 + far),
 
@@ -48,7 +54,13 @@ from cartpole_ftc.schema import TRAJECTORY_COLUMNS, Metrics, SimulationRequest, 
 from cartpole_ftc.simulator import Run, run
 
 Objective = Literal["settling_time", "itae", "control_energy"]
-Failure = Literal["diverged", "force_limit", "excursion_limit", "unsettled"]
+Failure = Literal[
+    "diverged", "tripped", "force_limit", "excursion_limit", "saturation", "unsettled"
+]
+# Of failures at the same instant, the one named: the run's own end before a limit it broke
+# there (a trip at the track's end is also past an excursion limit set to the track).
+FAILURE_RANK = {"diverged": 0, "tripped": 1, "force_limit": 2, "excursion_limit": 3}
+IDEAL_LIMITS = (300.0, 10.0)  # N, m: the limits of a bench with no actuator or track
 LASTING = 0.999  # of a violation's fraction: how soon it failed; the rest is how far
 MAX_VIOLATION = 2.0 - 1e-6  # below 2 however far a run went, even added to 1e9 (candidates)
 X, THETA, U_MIN, U_MAX = (TRAJECTORY_COLUMNS.index(c) for c in ("x", "theta", "u_min", "u_max"))
@@ -60,10 +72,30 @@ Scored = tuple[str, str | None, Metrics, float | None, float, Failure | None, fl
 
 @dataclass(frozen=True)
 class Limits:
-    """What a feasible run may not exceed: peak |u| in N and max |x| in m."""
+    """What a feasible run may not exceed: peak |u| in N, max |x| in m, and the share of its
+    control periods at the actuator's limit (a fraction in [0, 1])."""
 
-    peak_force: float = 300.0
-    excursion: float = 10.0
+    peak_force: float = IDEAL_LIMITS[0]
+    excursion: float = IDEAL_LIMITS[1]
+    saturation: float = 0.2
+
+
+def limits_for(
+    request: SimulationRequest,
+    peak_force: float | None = None,
+    excursion: float | None = None,
+    saturation: float = 0.2,
+) -> Limits:
+    """The limits a run of ``request`` is judged by: those given, else its rig's (the
+    actuator's force at its limit, N; the track's half-length, m), else 300 N and 10 m."""
+    rig = request.rig
+    actuator = None if rig is None else rig.actuator
+    track = None if rig is None else rig.track
+    if peak_force is None:
+        peak_force = IDEAL_LIMITS[0] if actuator is None else actuator.force_limit
+    if excursion is None:
+        excursion = IDEAL_LIMITS[1] if track is None else track.half_length
+    return Limits(peak_force, excursion, saturation)
 
 
 class CaseResult(Strict):
@@ -80,13 +112,15 @@ class CaseResult(Strict):
     )
     failure: Failure | None = Field(
         None,
-        description="why it is infeasible: diverged, force_limit or excursion_limit (the first "
-        "limit it broke) or unsettled (never settled); null when feasible",
+        description="why it is infeasible: diverged, tripped (the rig's track end or "
+        "watchdog), force_limit or excursion_limit (the first limit it broke), saturation (at "
+        "the actuator's limit in more than the allowed share of the periods) or unsettled "
+        "(never settled); null when feasible",
     )
     held_for: float | None = Field(
         None,
-        description="s it held before it diverged or first broke a limit (the whole duration "
-        "if it did neither); null when feasible",
+        description="s it held before it diverged, tripped or first broke a limit (the whole "
+        "duration if it did none of these); null when feasible",
     )
 
 
@@ -158,16 +192,31 @@ def judge(
 
 def shortfall(outcome: Run, request: SimulationRequest, limits: Limits) -> Shortfall | None:
     """How the run fell short of feasible; None when it did not."""
-    excess = max(0.0, outcome.peak_force / limits.peak_force - 1.0) + max(
-        0.0, outcome.max_cart_excursion / limits.excursion - 1.0
+    excess = (
+        max(0.0, outcome.peak_force / limits.peak_force - 1.0)
+        + max(0.0, outcome.max_cart_excursion / limits.excursion - 1.0)
+        + _oversaturation(outcome.saturation, limits.saturation)
     )
     failures = _breaches(outcome, limits)
-    if outcome.status == "diverged":
-        failures.append((outcome.stop_time, "diverged"))
+    if outcome.status in ("diverged", "tripped"):
+        failures.append((outcome.stop_time, outcome.status))
+    if outcome.saturation > limits.saturation:
+        failures.append((request.duration, "saturation"))
     if not failures and outcome.status == "converged":
         return None
-    held, failure = min(failures, default=(request.duration, "unsettled"))  # the first wrong
+    held, failure = min(  # the first wrong, the run's own end first at the same instant
+        failures,
+        key=lambda f: (f[0], FAILURE_RANK.get(f[1], len(FAILURE_RANK))),
+        default=(request.duration, "unsettled"),
+    )
     return Shortfall(failure, held, excess + decades_short(outcome), request.duration)
+
+
+def _oversaturation(share: float, allowed: float) -> float:
+    """(share / allowed − 1)⁺, or the share itself when none is allowed."""
+    if share <= allowed:
+        return 0.0
+    return share / allowed - 1.0 if allowed > 0 else share
 
 
 def _breaches(outcome: Run, limits: Limits) -> list[tuple[float, Failure]]:
@@ -192,7 +241,10 @@ def _first_time(samples: np.ndarray, over: np.ndarray) -> float:
 def decades_short(outcome: Run) -> int:
     """Whole decades between the tolerance and the smallest decade level (1e-1, 1e-2, …) the
     error ended below for good (``error_decades``); one more than the levels above the
-    tolerance when it did not end below any, as a run that diverged."""
+    tolerance when it did not end below any, as a run that diverged. 0 for a run that
+    settled: it ended below the tolerance, on the decades' grid or not."""
+    if outcome.settling_time is not None:
+        return 0
     above = [level for level, _ in outcome.error_decades if level > outcome.settling_tolerance]
     held = [level for level, time in outcome.error_decades if time is not None]
     low = min(held, default=math.inf)

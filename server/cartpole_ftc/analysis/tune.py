@@ -4,7 +4,9 @@ The search minimises the worst case, over the cases of :mod:`~cartpole_ftc.analy
 (by default the 8 corners of ±20 % on M, m, l with the controller's model nominal, from
 the request's initial state, under its disturbance), of an objective: the settling time by
 default, ITAE or ∫u² dt on request. A candidate is *infeasible* when any case diverges,
-never settles, or exceeds the peak-force or excursion limit.
+trips the rig, never settles, holds its actuator at the limit in more than ``max_saturation``
+of the control periods, or exceeds the peak-force or excursion limit — by default the rig's
+(the actuator's force at its limit, the track's half-length), else 300 N and 10 m.
 
 Infeasible candidates are ranked, not tied (:mod:`~cartpole_ftc.analysis.candidates`): after
 every feasible one, by the fraction of cases that held, then by how long the failing cases
@@ -68,6 +70,7 @@ from cartpole_ftc.analysis.robust import (
     Objective,
     case_overrides,
     evaluate,
+    limits_for,
 )
 from cartpole_ftc.batch import Planned, apply_overrides, chunks
 from cartpole_ftc.executors import Executor, LocalExecutor, Progress
@@ -115,8 +118,27 @@ class TuneSpec(Strict):
     initial_states: list[InitialState] | None = Field(
         None, min_length=1, max_length=8, description="cases: initial states; null: the request's"
     )
-    peak_force_limit: float = Field(300.0, gt=0, le=1e6, description="feasible: peak |u| ≤ this, N")
-    excursion_limit: float = Field(10.0, gt=0, le=1e4, description="feasible: max |x| ≤ this, m")
+    peak_force_limit: float | None = Field(
+        None,
+        gt=0,
+        le=1e6,
+        description="feasible: peak |u| ≤ this, N; null: the base's rig actuator's force at "
+        "its limit (a DC motor's stall force), else 300 N",
+    )
+    excursion_limit: float | None = Field(
+        None,
+        gt=0,
+        le=1e4,
+        description="feasible: max |x| ≤ this, m; null: the base's rig track's half-length, "
+        "else 10 m",
+    )
+    max_saturation: float = Field(
+        0.2,
+        ge=0,
+        le=1,
+        description="feasible: the actuator at its limit (the rig's, or controller.u_max) in "
+        "at most this share of the control periods, a fraction",
+    )
     sigma0: float = Field(
         0.5,
         gt=0,
@@ -147,6 +169,10 @@ class TuneSpec(Strict):
         except ValidationError as error:
             raise _located(error, ("base",)) from None
         return request
+
+    def limits(self, request: SimulationRequest) -> Limits:
+        """What a feasible case may not exceed: this spec's limits, the rig's where null."""
+        return limits_for(request, self.peak_force_limit, self.excursion_limit, self.max_saturation)
 
     def prepare(self, _: Settings | None = None) -> TuneWork:
         """Everything validated — the base, every case, the budget — before any run."""
@@ -205,6 +231,11 @@ class TuneResult(Strict):
     cases: list[CaseResult] = Field(description="the returned controller on every case")
     cases_held: int = Field(description="how many cases the returned controller holds")
     case_count: int = Field(description="how many cases every candidate was judged on")
+    peak_force_limit: float = Field(description="the peak |u| a feasible case keeps to, N")
+    excursion_limit: float = Field(description="the max |x| a feasible case keeps to, m")
+    max_saturation: float = Field(
+        description="the share of control periods a feasible case may spend at the limit"
+    )
     start_cases_held: int = Field(description="how many cases the request's own gains hold")
     start_verdict: str = Field(
         description="the request's own gains, in words, as the search said first"
@@ -313,7 +344,7 @@ class Search:
         self.base = self.request.model_dump(exclude={"preset"})
         states = [s.model_dump() for s in spec.initial_states] if spec.initial_states else None
         self.cases = case_overrides(self.request, spec.mismatch, states)
-        self.limits = Limits(spec.peak_force_limit, spec.excursion_limit)
+        self.limits = spec.limits(self.request)
         self.space = SearchSpace(spec, self.request.controller)
         self.rng = np.random.default_rng(spec.seed)  # every restart draws on it in turn
         self.executor = executor
@@ -608,6 +639,9 @@ def _result(search: Search, stopped: str) -> TuneResult:
         cases=best.cases,
         cases_held=best.held,
         case_count=len(best.cases),
+        peak_force_limit=search.limits.peak_force,
+        excursion_limit=search.limits.excursion,
+        max_saturation=search.limits.saturation,
         start_cases_held=start.held,
         start_verdict=start_verdict(start, search.unit),
         verdict=verdict,
@@ -705,6 +739,9 @@ def tune_summary(result: TuneResult) -> str:
         f"beta = [{beta}], ell = {result.controller.ell}, gamma = {result.controller.gamma:.6g}",
         f"{result.evaluations} runs, {result.generations} generations, "
         f"{result.seconds:.1f} s; stopped: {result.stopped}",
+        f"feasible: peak |u| ≤ {result.peak_force_limit:g} N, max |x| ≤ "
+        f"{result.excursion_limit:g} m, at the actuator's limit ≤ "
+        f"{result.max_saturation * 100:g} % of the time, no trip",
     ]
     for case in result.cases:
         plant = case.overrides["plant"]
@@ -713,6 +750,7 @@ def tune_summary(result: TuneResult) -> str:
         lines.append(
             f"  M = {plant['cart_mass']:.4g}, m = {plant['pole_mass']:.4g}, "
             f"l = {plant['pole_length']:.4g}: {case.status}, settling {settled}, "
-            f"peak |u| {m.peak_force:.4g} N, max |x| {m.max_cart_excursion:.3g} m"
+            f"peak |u| {m.peak_force:.4g} N, max |x| {m.max_cart_excursion:.3g} m, "
+            f"at the limit {m.saturation * 100:.1f} %"
         )
     return "\n".join(lines)

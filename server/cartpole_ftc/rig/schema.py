@@ -78,6 +78,15 @@ class Actuator(Kinded):
     )
 
     @property
+    def force_limit(self) -> float:
+        """The force at the actuator's limit, N: ``limit``, or a motor's stall force
+        force_per_volt·voltage_limit (braking against its back-EMF, a moving cart may get
+        more)."""
+        if self.kind == "force":
+            return float(self.limit)
+        return self.force_per_volt * self.voltage_limit
+
+    @property
     def back_emf_damping(self) -> float:
         """The motor's damping on the cart, N·s/m (0 for a pure force)."""
         return self.back_emf if self.kind == "dc_motor" and self.back_emf else 0.0

@@ -30,14 +30,15 @@ def held(value: float) -> CaseResult:
     )
 
 
-def failed(failure: str, held_for: float, far: float = 0.0) -> CaseResult:
-    """A case that failed as ``failure`` after ``held_for`` s, ``far`` past the limits."""
+def failed(failure: str, held_for: float, far: float = 0.0, saturation=0.0) -> CaseResult:
+    """A case that failed as ``failure`` after ``held_for`` s, ``far`` past the limits, at the
+    actuator's limit in a share ``saturation`` of the periods."""
     short = Shortfall(failure, held_for, far, DURATION)
     return CaseResult(
         overrides={},
-        status="diverged" if failure == "diverged" else "completed",
+        status=failure if failure in ("diverged", "tripped") else "completed",
         reason=None,
-        metrics=METRICS,
+        metrics=METRICS.model_copy(update={"saturation": saturation}),
         value=None,
         violation=short.violation,
         failure=failure,
@@ -101,6 +102,16 @@ def test_coming_closer_takes_a_case_more_or_a_real_step():
         (
             [failed("excursion_limit", 1.0), failed("force_limit", 0.0)],
             "fail on 2 of 2 cases (exceed the force limit on 1, exceed the excursion limit on 1)",
+        ),
+        ([failed("tripped", 1.0)] * 3 + [held(1.0)] * 5, "trip on 3 of 8 cases"),
+        (
+            [failed("saturation", DURATION, saturation=0.3412)],
+            "saturate 34 % of the time on 1 of 1 cases",
+        ),
+        (
+            [failed("saturation", DURATION, saturation=s) for s in (0.25, 0.6)]
+            + [failed("tripped", 2.0, saturation=0.9), held(1.0)],
+            "fail on 3 of 4 cases (trip on 1, saturate up to 60 % of the time on 2)",
         ),
     ],
 )

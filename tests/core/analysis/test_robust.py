@@ -13,6 +13,7 @@ from cartpole_ftc.analysis.robust import (
     decades_short,
     evaluate,
     itae,
+    limits_for,
     score,
     shortfall,
 )
@@ -120,3 +121,42 @@ def test_evaluating_a_chunk_scores_each_run_in_order():
     assert [s[4:] for s in scored] == [(0.0, None, None)] * 2  # no violation, failure, held_for
     (failing,) = evaluate([({}, requests[0])], "settling_time", Limits(peak_force=1.0))
     assert failing[3] is None and failing[4] >= 1 and failing[5:] == ("force_limit", 0.0)
+
+
+def test_a_run_that_trips_is_infeasible_held_until_the_trip_named_before_the_track_limit():
+    request = resolve({"preset": "ip02-lqr", "initial_state": {"x": 0.2, "theta": 0.2}})
+    outcome = run(request)
+    assert outcome.status == "tripped"
+    track = Limits(peak_force=1e6, excursion=request.rig.track.half_length)
+    short = shortfall(outcome, request, track)  # past the excursion limit at the same instant
+    assert short.failure == "tripped" and short.held_for == outcome.stop_time == 0.194
+    assert shortfall(outcome, request, Limits(peak_force=1e6, excursion=1e6)).failure == "tripped"
+
+
+def test_a_run_at_the_actuator_limit_too_often_is_infeasible_by_how_far_past_the_share():
+    request = resolve({"preset": "ip02"})  # settles, at 10 V in about 0.1 % of the periods
+    outcome = run(request)
+    assert outcome.status == "converged" and 0 < outcome.saturation < 0.01
+    wide = Limits(peak_force=1e6, excursion=1e6, saturation=0.2)
+    assert shortfall(outcome, request, wide) is None
+    strict = Limits(peak_force=1e6, excursion=1e6, saturation=outcome.saturation / 2)
+    short = shortfall(outcome, request, strict)
+    assert short.failure == "saturation" and short.held_for == request.duration
+    assert short.excess == pytest.approx(1.0)  # twice the share allowed
+    never = shortfall(outcome, request, Limits(peak_force=1e6, excursion=1e6, saturation=0.0))
+    assert never.failure == "saturation" and never.excess == pytest.approx(outcome.saturation)
+
+
+@pytest.mark.parametrize(
+    ("preset", "expected"),
+    [
+        ("ip02", (1.72 * 10.0, 0.35)),  # a DC motor's stall force, the track's half-length
+        ("chapter-bench", (30.0, 0.5)),  # a force limit
+        ("scenario-1", (300.0, 10.0)),  # no rig
+    ],
+)
+def test_the_limits_come_from_the_rig_unless_given(preset, expected):
+    request = resolve({"preset": preset})
+    assert limits_for(request) == Limits(*expected, saturation=0.2)
+    assert limits_for(request, 50.0, 2.0, 0.5) == Limits(50.0, 2.0, 0.5)
+    assert limits_for(request, excursion=2.0) == Limits(expected[0], 2.0, 0.2)

@@ -118,7 +118,10 @@ def test_from_failing_gains_it_says_so_first_and_finds_gains_as_good_as_a_random
     budget = 2400
     reports = []
     result = tune(TuneSpec(base=BENCH, budget=budget, seed=0), on_progress=reports.append)
-    said = "the starting gains fail on 8 of 8 cases (diverge on 4, never settle on 4)"
+    said = (
+        "the starting gains fail on 8 of 8 cases "
+        "(diverge on 4, saturate up to 100 % of the time on 4)"
+    )
     notes = [r.note for r in reports if r.note is not None]
     assert notes[0] == result.start_verdict == said + "; searching for feasible gains"
     assert result.start_cases_held == 0 and result.start_objective is None
@@ -274,3 +277,25 @@ def test_the_search_options_are_true_booleans_not_numbers():
     with pytest.raises(ValidationError) as raised:
         TuneSpec(tune_gamma=0)
     assert raised.value.errors()[0]["loc"] == ("tune_gamma",)
+
+
+def test_on_a_rig_the_limits_are_the_rigs_unless_the_spec_sets_them():
+    base = {"preset": "ip02", "duration": 5.0}
+    result = tune(TuneSpec(base=base, budget=20, popsize=4, mismatch=0.0))
+    limits = (result.peak_force_limit, result.excursion_limit, result.max_saturation)
+    assert limits == (1.72 * 10.0, 0.35, 0.2)  # the motor's stall force, the track
+    assert result.start_verdict.startswith("the starting gains hold on the one case")
+    strict = TuneSpec(base=base, budget=20, popsize=4, mismatch=0.0, peak_force_limit=5.0)
+    result = tune(strict.model_copy(update={"max_saturation": 0.05}))
+    assert (result.peak_force_limit, result.max_saturation) == (5.0, 0.05)
+    assert result.start_verdict == (
+        "the starting gains exceed the force limit on 1 of 1 cases; searching for feasible gains"
+    )
+
+
+def test_gains_that_trip_the_rig_are_infeasible_and_said_to_trip():
+    base = {"preset": "ip02", "duration": 5.0, "initial_state": {"x": 0.3, "theta": 0.2}}
+    result = tune(TuneSpec(base=base, budget=20, popsize=4, mismatch=0.0))
+    assert result.start_verdict.startswith("the starting gains trip on 1 of 1 cases")
+    assert [case.failure for case in result.cases] == ["tripped"]
+    assert not result.feasible
