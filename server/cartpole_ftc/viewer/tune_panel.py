@@ -9,7 +9,9 @@ control's. The panel adds its standing line, told with the job's progress: the b
 case and β found so far, and what the search said of the starting gains (that they fail on
 so many cases while it looks for feasible ones, and how close it has come). Then what the
 search found, and **Use these gains**, which loads the tuned β (and ℓ, γ) into the inputs
-and so re-runs the preview.
+and so re-runs the preview. Its inputs are the spec's: budget, seed, the force and excursion
+limits (0: the rig's, see :func:`~cartpole_ftc.analysis.robust.limits_for`) and the share of
+control periods a feasible case may spend at the actuator's limit.
 """
 
 from __future__ import annotations
@@ -31,7 +33,10 @@ from cartpole_ftc.viewer.tab_state import TabState
 DEFAULT_BUDGET = 1000  # runs: about 5 s of two idle cores for 40 s runs
 INTRO = (
     "<small>Searches β (CMA-ES) for the best worst-case settling time over the 8 corners of "
-    "±20 % on M, m, l, with peak |u| ≤ 300 N and max |x| ≤ 10 m, from these settings.</small>"
+    "±20 % on M, m, l, from these settings. A case is feasible when it settles, does not trip "
+    "the rig, spends at most the share below at the actuator's limit, and keeps to the force "
+    "and excursion limits: 0 takes the rig's (its actuator's force at the limit, its track's "
+    "half-length), or 300 N and 10 m without a rig.</small>"
 )
 
 
@@ -56,6 +61,15 @@ class TunePanel:
                 f"Budget [runs] [72, {limit}]", DEFAULT_BUDGET, min=72, max=limit, step=1
             )
             self.seed = gui.add_number("Seed [0, 1000]", 0, min=0, max=1000, step=1)
+            self.force_limit = gui.add_number(
+                "Force limit [N], 0: the rig's", 0.0, min=0.0, max=1e6, step=0.1
+            )
+            self.excursion_limit = gui.add_number(
+                "Excursion limit [m], 0: the rig's", 0.0, min=0.0, max=1e4, step=0.01
+            )
+            self.max_saturation = gui.add_number(
+                "At the limit at most [share] [0, 1]", 0.2, min=0.0, max=1.0, step=0.01
+            )
             self.job = JobControl(
                 gui,
                 jobs,
@@ -77,7 +91,14 @@ class TunePanel:
         if base is None:
             raise ValueError("the settings are invalid; fix the marked inputs first")
         return TuneSpec.model_validate(
-            {"base": base, "budget": int(self.budget.value), "seed": int(self.seed.value)}
+            {
+                "base": base,
+                "budget": int(self.budget.value),
+                "seed": int(self.seed.value),
+                "peak_force_limit": self.force_limit.value or None,  # 0: the rig's
+                "excursion_limit": self.excursion_limit.value or None,
+                "max_saturation": self.max_saturation.value,
+            }
         )
 
     def progress(self, info: JobInfo) -> None:

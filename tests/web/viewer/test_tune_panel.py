@@ -3,6 +3,7 @@ these gains loads, and that its Run, Cancel, progress bar and status line are a 
 
 from __future__ import annotations
 
+from cartpole_ftc.analysis.robust import Limits
 from cartpole_ftc.analysis.tune import TuneBest, TuneSpec, tune
 from cartpole_ftc.jobs.info import JobProgress
 from cartpole_ftc.results import resolve
@@ -102,3 +103,16 @@ def test_its_run_cancel_bar_and_status_are_a_job_control_s_and_it_keeps_its_best
     assert panel.use.disabled and panel.result is None
     panel.apply()
     assert used == []  # no gains to use from a cancelled search
+
+
+def test_its_limits_are_the_rigs_at_zero_and_the_share_at_the_limit_is_the_users(jobs_app):
+    app, _ = jobs_app
+    base = {"preset": "ip02"}
+    panel = TunePanel(app.state.viser.gui, app.state.background, 4, lambda: base, [].append)
+    spec = panel.spec()
+    assert (spec.peak_force_limit, spec.excursion_limit, spec.max_saturation) == (None, None, 0.2)
+    assert spec.limits(spec.request()) == Limits(17.2, 0.35, 0.2)  # the motor's, the track's
+    panel.force_limit.value, panel.excursion_limit.value = 12.0, 0.3
+    panel.max_saturation.value = 0.05
+    spec = panel.spec()
+    assert spec.limits(spec.request()) == Limits(12.0, 0.3, 0.05)
