@@ -11,22 +11,53 @@
 
 (b) **The cart–pole's linear limit.** The same linear law (u = sign(b4)·v = −v near upright)
     on the cart–pole linearised at the set-point. In the coordinates (8.73) with the model's
-    l̂, and a true plant (M, m, l, g), near upright
+    l̂, near upright z1 ≈ x + l̂θ, z2 ≈ ẋ + l̂θ̇, z3 = θ, z4 = θ̇, so the law is
 
-        ż1 = z2     ż2 = g·z3 + b(l − l̂)·u     ż3 = z4     ż4 = (M+m)g·b·z3 − b·u,
+        u = k1 e1 + k2 z2 + k3 z3 + k4 z4 = A(s)·(x − x_ref) + B(s)·θ,
+        A = k1 + k2 s,   B = (k1 l̂ + k3) + (k2 l̂ + k4) s,
 
-    b = 1/(M l), and u = k1 e1 + k2 z2 + k3 z3 + k4 z4 with k4 = β4, k3 = β3β4, k2 = β2β3β4,
-    k1 = β1β2β3β4 and e1 = z1 − x_ref. Eliminating u (the product terms cancel exactly):
+    with k4 = β4, k3 = β3β4, k2 = β2β3β4, k1 = β1β2β3β4. The true plant (M, m, l, g) has a
+    pole of inertia J about its centre (I = m l² + J about the pivot), viscous friction b on
+    the cart (N·s/m; a Coulomb friction F_c, smoothed as F_c·tanh(ẋ/v_s), adds its slope
+    F_c/v_s at ẋ = 0) and c at the pivot (N·m·s/rad). Linearised at upright, the Lagrange
+    equations of :mod:`~cartpole_ftc.plant` are
 
-        P(s) = s⁴ + b(k4 − (l − l̂)k2) s³ + b(k3 − (l − l̂)k1 − (M+m)g) s² + g b k2 s + g b k1.
+        (M+m) ẍ + m l θ̈ + b ẋ = u        m l ẍ + I θ̈ + c θ̇ − m g l θ = 0,
 
-    With the model equal to the plant (l̂ = l) this is method.md's polynomial. The law uses
-    only l̂ and sign(b4), never the model's masses, so the *nominal* loop is this with the
-    model's (M̂, m̂, l̂) as the plant, and the *true plant's* loop is this with the plant's.
-    Every root is checked against a numerical Jacobian of the closed-loop vector field built
-    from the one copy of the physics (:mod:`~cartpole_ftc.plant`, :mod:`~cartpole_ftc.
-    normal_form`, :mod:`~cartpole_ftc.controllers.api`). It is a guide for large ℓ: for
-    finite ℓ the law is not linear near the origin and may behave otherwise either way.
+    and the closed loop's characteristic polynomial is their determinant under the law,
+
+        D·P(s) = [(M+m)s² + b s − A(s)]·[I s² + c s − m g l] − m l s²·[m l s² − B(s)],
+        D = (M+m) I − m² l² = M m l² + (M+m) J,
+
+    which expands to
+
+        P(s) = s⁴ + [(b − k2) I + (M+m) c + m l (k4 + l̂ k2)]/D · s³
+                  + [(b − k2) c − k1 I − (M+m) m g l + m l (k3 + l̂ k1)]/D · s²
+                  + [(k2 − b) m g l − k1 c]/D · s  +  k1 m g l/D.
+
+    Without J and friction, with a = 1/(M l), it is
+
+        s⁴ + a(k4 − (l − l̂)k2) s³ + a(k3 − (l − l̂)k1 − (M+m)g) s² + g a k2 s + g a k1,
+
+    and with the model equal to the plant (l̂ = l) method.md's polynomial. The cart's
+    friction works against the law's velocity gain: from b = k2 on (with c = 0) the s
+    coefficient is no longer positive, and the loop cannot be stable. A DC motor
+    (rig.actuator ``dc_motor``) adds its back-EMF damping k_e·ẋ, but its amplifier asks
+    V = (F + k_e·ẋ_m)/k_f with the *measured* velocity ẋ_m, so the cart gets
+    F + k_e(ẋ_m − ẋ): the law's force plus k_e times the velocity estimate's error. Here, as
+    in continuous time with exact states, ẋ_m = ẋ: the back-EMF cancels and the loop sees
+    the law's force and the friction alone. (Estimated velocities lag, and their lag enters
+    both the law and that remainder: the probe's real loop has them, this polynomial does
+    not.)
+
+    The law uses only l̂ and sign(b4), never the model's masses, so the *nominal* loop is this
+    with the model's (M̂, m̂, l̂) as a point-mass plant without friction, and the *true plant's*
+    loop is this with the plant's own, its inertia and friction included. Every root is
+    checked against a numerical Jacobian of the closed-loop vector field built from the one
+    copy of the physics (:mod:`~cartpole_ftc.plant`, :mod:`~cartpole_ftc.normal_form`,
+    :mod:`~cartpole_ftc.controllers.api`, the rig's :mod:`~cartpole_ftc.rig.actuator`). It is
+    a guide for large ℓ: for finite ℓ the law is not linear near the origin and may behave
+    otherwise either way.
 
 (c) **A nonlinear probe.** The actual sampled-data loop at the requested ℓ, γ, Ĝ(0), Ts and
     duration, without disturbance, from the set-point perturbed by 0.01 (SI units) in each
@@ -40,7 +71,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 from pydantic import Field, ValidationError
@@ -50,9 +81,11 @@ import cartpole_ftc
 from cartpole_ftc.controllers.api import force, gain_roots, virtual_law
 from cartpole_ftc.executors import Executor
 from cartpole_ftc.normal_form import to_normal_form
-from cartpole_ftc.plant import accelerations, pole_input_gain
+from cartpole_ftc.plant import COULOMB_VELOCITY, accelerations, pole_input_gain
+from cartpole_ftc.rig.actuator import IDEAL, NO_PARAMS, command, drive
+from cartpole_ftc.rig.loop import actuator_arrays
 from cartpole_ftc.schema import InitialState, SimulationRequest, Strict, field_error
-from cartpole_ftc.simulator import run
+from cartpole_ftc.simulator import plant_parameters, run
 
 PROBE_STEP = 0.01  # m, m/s, rad, rad/s: the probe's perturbation of each state in turn
 PROBE_STATES = ("x", "x_dot", "theta", "theta_dot")
@@ -62,6 +95,28 @@ LINEAR_Q = np.ones(5)
 LINEAR_S = 1.0
 
 Eigenvalue = tuple[float, float]
+Actuator = tuple[int, np.ndarray]  # (kind, params) of cartpole_ftc.rig.actuator
+IDEAL_ACTUATOR: Actuator = (IDEAL, NO_PARAMS)
+
+
+class LoopPlant(NamedTuple):
+    """The plant a linear limit acts on: M, m in kg, l in m, g in m/s², the pole's J about its
+    centre in kg·m², the cart's viscous friction b in N·s/m and Coulomb friction F_c in N, the
+    pivot's friction c in N·m·s/rad (all 0: the chapter's point mass without friction)."""
+
+    M: float
+    m: float
+    l: float
+    g: float
+    J: float = 0.0
+    b: float = 0.0
+    F_c: float = 0.0
+    c: float = 0.0
+
+    @property
+    def cart_damping(self) -> float:
+        """The cart's friction's slope at ẋ = 0, N·s/m: b + F_c/v_s."""
+        return self.b + self.F_c / COULOMB_VELOCITY
 
 
 class Condition(Strict):
@@ -208,61 +263,83 @@ def _condition(text: str, left: float, right: float) -> Condition:
 
 
 def plant_differs(request: SimulationRequest) -> bool:
-    """Whether the controller's model differs from the true plant in M, m or l."""
-    plant, model = request.plant, request.nominal
-    return (plant.cart_mass, plant.pole_mass, plant.pole_length) != (
-        model.cart_mass,
-        model.pole_mass,
-        model.pole_length,
-    )
+    """Whether the true plant's loop differs from the model's: in M, m or l, or by a pole
+    inertia or friction the model does not have."""
+    return loop_plant(request, "true plant") != loop_plant(request, "nominal model")
 
 
-def loop_plant(request: SimulationRequest, which: str) -> tuple[float, float, float, float]:
-    """(M, m, l, g) of the plant the law acts on: the model's, or the true plant's."""
-    g = request.plant.gravity
-    source = request.nominal if which == "nominal model" else request.plant
-    return source.cart_mass, source.pole_mass, source.pole_length, g
+def loop_plant(request: SimulationRequest, which: str) -> LoopPlant:
+    """The plant the law acts on: the model's (a point mass without friction), or the true
+    plant's with its inertia and friction."""
+    model, plant = request.nominal, request.plant
+    if which == "nominal model":
+        return LoopPlant(model.cart_mass, model.pole_mass, model.pole_length, plant.gravity)
+    return LoopPlant(*(float(value) for value in plant_parameters(plant)))
+
+
+def loop_actuator(request: SimulationRequest, which: str) -> Actuator:
+    """What stands between the law and the cart: the rig's actuator for the true plant,
+    none for the model."""
+    if which == "nominal model" or request.rig is None:
+        return IDEAL_ACTUATOR
+    return actuator_arrays(request.rig.actuator)
 
 
 def characteristic_polynomial(
     beta: Sequence[float], plant: Sequence[float], l_hat: float
 ) -> np.ndarray:
     """Coefficients of s⁴ … s⁰ of the cart–pole's linear limit (closed form, see the module
-    docstring); ``plant`` is (M, m, l, g) in kg, kg, m, m/s², ``l_hat`` the law's l̂ in m."""
+    docstring), 1/s^k; ``plant`` is a :class:`LoopPlant` or its leading fields (M, m, l, g),
+    ``l_hat`` the law's l̂ in m."""
     b1, b2, b3, b4 = beta
-    M, m, l, g = plant
+    M, m, l, g, J, _, _, c = p = LoopPlant(*plant)
+    b = p.cart_damping
     k4, k3 = b4, b3 * b4
     k2 = b2 * k3
     k1 = b1 * k2
-    b = 1.0 / (M * l)
-    mismatch = l - l_hat
+    inertia = m * l * l + J  # about the pivot
+    gravity = m * g * l
+    d = M * m * l * l + (M + m) * J
     return np.array(
         [
             1.0,
-            b * (k4 - mismatch * k2),
-            b * (k3 - mismatch * k1 - (M + m) * g),
-            g * b * k2,
-            g * b * k1,
+            ((b - k2) * inertia + (M + m) * c + m * l * (k4 + l_hat * k2)) / d,
+            ((b - k2) * c - k1 * inertia - (M + m) * gravity + m * l * (k3 + l_hat * k1)) / d,
+            ((k2 - b) * gravity - k1 * c) / d,
+            k1 * gravity / d,
         ]
     )
 
 
 def closed_loop_rates(
-    state: np.ndarray, beta: Sequence[float], plant: Sequence[float], l_hat: float, x_ref: float
+    state: np.ndarray,
+    beta: Sequence[float],
+    plant: Sequence[float],
+    l_hat: float,
+    x_ref: float,
+    actuator: Actuator = IDEAL_ACTUATOR,
 ) -> np.ndarray:
-    """ṡ = (ẋ, ẍ, θ̇, θ̈) of the plant (8.72) under the law's linear limit (ℓ → ∞, Ĝ = 0),
+    """ṡ = (ẋ, ẍ, θ̇, θ̈) of the plant (8.72) with its inertia and friction under the law's
+    linear limit (ℓ → ∞, Ĝ = 0) through ``actuator`` (its amplifier measuring the true ẋ),
     evaluated with the core's own functions."""
-    M, m, l, g = plant
+    M, m, l, g, J, b, F_c, c = LoopPlant(*plant)
     z = np.array(to_normal_form(state[0], state[1], state[2], state[3], l_hat))
     roots = gain_roots(np.asarray(beta, dtype=float), LINEAR_Q)
     v, _ = virtual_law(z, x_ref, beta[3], roots, LINEAR_Q, LINEAR_S, 0.0)
     u = force(v, pole_input_gain(state[2], M, m, l_hat))
-    x_ddot, theta_ddot = accelerations(state[2], state[3], u, M, m, l, g)
+    held, _ = command(u, state[1], *actuator)
+    pushed, damping = drive(held, *actuator)
+    cart = pushed - damping * state[1]
+    x_ddot, theta_ddot = accelerations(state[2], state[3], cart, M, m, l, g, state[1], J, b, F_c, c)
     return np.array([state[1], x_ddot, state[3], theta_ddot])
 
 
 def jacobian(
-    beta: Sequence[float], plant: Sequence[float], l_hat: float, x_ref: float
+    beta: Sequence[float],
+    plant: Sequence[float],
+    l_hat: float,
+    x_ref: float,
+    actuator: Actuator = IDEAL_ACTUATOR,
 ) -> np.ndarray:
     """∂ṡ/∂s at the set-point (x_ref, 0, 0, 0) by central differences, 4×4 in SI units."""
     origin = np.array([x_ref, 0.0, 0.0, 0.0])
@@ -271,8 +348,8 @@ def jacobian(
         h = JACOBIAN_STEP * (max(1.0, abs(x_ref)) if i == 0 else 1.0)
         step = np.zeros(4)
         step[i] = h
-        ahead = closed_loop_rates(origin + step, beta, plant, l_hat, x_ref)
-        behind = closed_loop_rates(origin - step, beta, plant, l_hat, x_ref)
+        ahead = closed_loop_rates(origin + step, beta, plant, l_hat, x_ref, actuator)
+        behind = closed_loop_rates(origin - step, beta, plant, l_hat, x_ref, actuator)
         columns.append((ahead - behind) / (2 * h))
     return np.column_stack(columns)
 
@@ -284,7 +361,9 @@ def linear_limit(request: SimulationRequest, which: str) -> LinearLimit:
     l_hat = request.nominal.pole_length
     coefficients = characteristic_polynomial(beta, plant, l_hat)
     roots = ordered(np.roots(coefficients))
-    numeric = ordered(np.linalg.eigvals(jacobian(beta, plant, l_hat, request.controller.x_ref)))
+    actuator = loop_actuator(request, which)
+    x_ref = request.controller.x_ref
+    numeric = ordered(np.linalg.eigvals(jacobian(beta, plant, l_hat, x_ref, actuator)))
     stable = bool(np.all(roots.real < 0))
     slowest = mode(roots[np.argmax(roots.real)])
     return LinearLimit(
@@ -300,7 +379,12 @@ def linear_limit(request: SimulationRequest, which: str) -> LinearLimit:
 
 
 def _limit_meaning(which: str, stable: bool, slowest: Mode) -> str:
-    loop = "the controller's model" if which == "nominal model" else "the true plant"
+    loop = (
+        "the controller's model"
+        if which == "nominal model"
+        else "the true plant (its pole's inertia and friction included; a DC motor's "
+        "back-EMF cancelled by its amplifier)"
+    )
     if stable:
         behaviour = (
             f"stable: near the set-point the state shrinks at least like e^(−t/τ) with "

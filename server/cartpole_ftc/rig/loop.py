@@ -29,7 +29,7 @@ class LoopRig(NamedTuple):
 def loop_rig(rig: Rig | None, control_period: float, steps: int) -> LoopRig:
     """The arrays of a validated rig for a run of ``steps`` control periods."""
     rig = rig or Rig()
-    kind, params = _actuator(rig.actuator)
+    kind, params = actuator_arrays(rig.actuator)
     return LoopRig(
         _limits(rig),
         kind,
@@ -45,7 +45,9 @@ def _limits(rig: Rig) -> np.ndarray:
     return np.array([track, math.inf if rig.angle_limit is None else rig.angle_limit])
 
 
-def _actuator(a: Actuator | None) -> tuple[int, np.ndarray]:
+def actuator_arrays(a: Actuator | None) -> tuple[int, np.ndarray]:
+    """(kind, params) of a rig's actuator as the compiled functions of
+    :mod:`~cartpole_ftc.rig.actuator` take them; the ideal one for none."""
     if a is None:
         return actuator.IDEAL, actuator.NO_PARAMS
     if a.kind == "force":

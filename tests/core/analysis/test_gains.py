@@ -7,12 +7,14 @@ import pytest
 from pydantic import ValidationError
 
 from cartpole_ftc.analysis.gains import (
+    LoopPlant,
     characteristic_polynomial,
     check,
     deviation,
     ideal_chain,
     jacobian,
     linear_limit,
+    loop_plant,
     ordered,
     probe,
     verdict,
@@ -20,6 +22,7 @@ from cartpole_ftc.analysis.gains import (
 from cartpole_ftc.executors import LocalExecutor
 from cartpole_ftc.presets import PAPER_BETA
 from cartpole_ftc.results import resolve
+from cartpole_ftc.rig.actuator import DC_MOTOR
 from cartpole_ftc.schema import DEFAULT_BETA
 
 CHAPTER_PLANT = (2.0, 1.0, 0.5, 9.81)
@@ -155,3 +158,67 @@ def test_a_real_slowest_root_has_damping_one_and_no_imaginary_part_in_the_verdic
     assert limit.stable
     assert limit.slowest_mode.damping == 1.0
     assert verdict(limit) == "linear limit: stable, slowest mode −0.10 (τ = 9.9 s)"
+
+
+def random_rig_plant(rng):
+    """A plant with a pole of its own inertia, cart friction (viscous and Coulomb) and pivot
+    friction, as a LoopPlant."""
+    M, m, l = rng.uniform([0.5, 0.1, 0.2], [5.0, 3.0, 2.0])
+    J = m * l * l * rng.uniform(0.0, 1.0)
+    b, F_c, c = rng.uniform([0.0, 0.0, 0.0], [10.0, 0.2, 0.5])
+    return LoopPlant(M, m, l, rng.uniform(1.0, 20.0), J, b, F_c, c)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_with_inertia_and_friction_the_jacobian_agrees_with_the_closed_form(seed):
+    rng = np.random.default_rng(seed)
+    beta = np.exp(rng.uniform(np.log(0.1), np.log(100.0), 4))
+    plant = random_rig_plant(rng)
+    l_hat = plant.l * rng.uniform(0.7, 1.3)
+    x_ref = rng.uniform(-5.0, 5.0)
+    found = jacobian(beta, plant, l_hat, x_ref)
+    assert np.poly(found) == pytest.approx(
+        characteristic_polynomial(beta, plant, l_hat), rel=1e-6, abs=1e-6
+    )
+    assert deviation(roots(beta, plant, l_hat), ordered(np.linalg.eigvals(found))) < 1e-6
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_dc_motor_whose_amplifier_measures_the_true_velocity_cancels_its_back_emf(seed):
+    rng = np.random.default_rng(100 + seed)
+    beta = np.exp(rng.uniform(np.log(0.1), np.log(100.0), 4))
+    plant = random_rig_plant(rng)
+    motor = (DC_MOTOR, np.array([1e3, rng.uniform(0.5, 3.0), rng.uniform(1.0, 20.0)]))
+    with_motor = jacobian(beta, plant, plant.l, 0.0, motor)
+    assert with_motor == pytest.approx(jacobian(beta, plant, plant.l, 0.0), abs=1e-6)
+    assert np.poly(with_motor) == pytest.approx(
+        characteristic_polynomial(beta, plant, plant.l), rel=1e-6, abs=1e-6
+    )
+
+
+def test_cart_friction_beyond_the_law_s_velocity_gain_makes_the_loop_unstable():
+    beta = (0.7, 0.3, 2.0, 50.0)
+    k2 = beta[1] * beta[2] * beta[3]  # the law's gain on z2, N·s/m
+    for b, stable in ((0.0, True), (k2, False), (1.2 * k2, False)):
+        plant = LoopPlant(1.5, 0.4, 0.8, 9.81, J=0.02, b=b)
+        coefficients = characteristic_polynomial(beta, plant, 0.8)
+        assert coefficients[3] == pytest.approx(
+            (k2 - b) * 0.4 * 9.81 * 0.8 / (1.5 * 0.4 * 0.64 + 1.9 * 0.02)
+        )
+        numeric = np.linalg.eigvals(jacobian(beta, plant, 0.8, 0.0))
+        assert bool(np.all(roots(beta, plant, 0.8).real < -1e-9)) == stable
+        assert bool(np.all(numeric.real < -1e-6)) == stable
+
+
+def test_the_ip02_check_is_of_its_true_plant_with_inertia_friction_and_motor():
+    request = resolve({"preset": "ip02"})
+    result = check(request)
+    true = result.true_plant_linear_limit
+    assert true is not None and true.jacobian_deviation < 1e-6
+    ip02 = LoopPlant(1.0731, 0.230, 0.3302, 9.81, J=7.88e-3, b=5.4, F_c=0.0, c=0.0024)
+    assert loop_plant(request, "true plant") == ip02
+    frictionless = characteristic_polynomial(
+        request.controller.beta, loop_plant(request, "true plant")[:4], 0.3302
+    )
+    assert not np.allclose(true.coefficients, frictionless)  # the friction and J count
+    assert result.verdict.startswith("linear limit: ") and "; true plant: " in result.verdict
