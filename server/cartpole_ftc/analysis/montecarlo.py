@@ -7,6 +7,13 @@ field's value, or *relative*, the field's base value times 1 + the draw). All N 
 are made up front by numpy's PCG64 generator from the seed, field by field in the order
 given, so the same spec gives the same runs and the same result wherever they execute.
 
+The rig's fields are fields like any other, once the base has a rig: ``rig.track.half_length``,
+``rig.sensors.angle_resolution``, ``rig.actuator.voltage_limit``, … An integer field —
+``rig.sensors.seed`` for noise realisations, ``rig.delay`` — takes each draw rounded to the
+nearest integer (so uniform on [0, 1e6] gives as many noise realisations as samples, bar a
+rare repeat); a draw the field refuses (a negative seed or delay) is refused naming its
+distribution. A run that trips the rig counts as ``tripped``, not as a success.
+
 The result: the success rate (converged runs / N) with its 95 % Wilson score interval
 p̂ ± … = (p̂ + z²/2N ± z·√(p̂(1−p̂)/N + z²/4N²)) / (1 + z²/N), z = 1.96; quantiles and a
 histogram of the settling time (s, converged runs) and of the peak force (N, all runs);
@@ -103,13 +110,14 @@ class MonteCarloSpec(Strict):
     def draws(self, base: dict[str, Any]) -> list[Overrides]:
         """Each sample's field values, all drawn up front from the seed."""
         rng = np.random.default_rng(self.seed)
-        columns = {
-            path: dist.draw(rng, self.samples, float(get_path(base, path)))
-            for path, dist in self.vary.items()
-        }
+        columns = {}
+        for path, dist in self.vary.items():
+            current = get_path(base, path)
+            values = dist.draw(rng, self.samples, float(current))
+            kind = int if isinstance(current, int) else float
+            columns[path] = [kind(round(v) if kind is int else v) for v in values]
         return [
-            {path: float(values[i]) for path, values in columns.items()}
-            for i in range(self.samples)
+            {path: values[i] for path, values in columns.items()} for i in range(self.samples)
         ]
 
     def prepare(self, limits: Settings) -> MonteCarloWork:
@@ -136,12 +144,13 @@ class MonteCarloSpec(Strict):
                 current = get_path(base, path)
             except (ValueError, KeyError, IndexError, TypeError):
                 current = None
-            if isinstance(current, bool) or not isinstance(current, float):
+            if isinstance(current, bool) or not isinstance(current, float | int):
                 _refuse(
                     ("vary", path),
                     "not_a_number_field",
-                    f"{path!r} is not a real-valued field of the request "
-                    "(for example plant.cart_mass, disturbance.amplitude, controller.beta[3])",
+                    f"{path!r} is not a numeric field of the request (for example "
+                    "plant.cart_mass, disturbance.amplitude, controller.beta[3], "
+                    "rig.sensors.seed when the base has a rig with sensors)",
                 )
         return base
 

@@ -119,3 +119,65 @@ def test_a_run_that_trips_counts_as_tripped_and_is_a_worst_case(executor):
     result = run_montecarlo(bench, executor, Settings())
     assert set(result.counts) == {"converged", "completed", "diverged", "tripped"}
     assert result.counts["tripped"] > 0 and result.worst_case.status == "tripped"
+
+
+NOISY_IP02 = {  # the IP02 with noise on its encoders: a seed draws one realisation of it
+    "preset": "ip02",
+    "duration": 5.0,
+    "rig": {"sensors": {"noise": {"x": 1e-4, "theta": 1e-3}}},
+}
+
+
+def test_noise_realisations_are_drawn_as_whole_seeds_and_give_different_runs(executor):
+    seeds = {"rig.sensors.seed": {"dist": "uniform", "low": 0, "high": 1e6}}
+    bench = spec(base=NOISY_IP02, vary=seeds, samples=6)
+    result = run_montecarlo(bench, executor, Settings())
+    drawn = [values["rig.sensors.seed"] for values in result.values]
+    assert all(type(seed) is int and 0 <= seed <= 1e6 for seed in drawn)
+    assert len(set(drawn)) == 6
+    runs = [
+        simulate({**NOISY_IP02, "rig": {"sensors": {**NOISY_IP02["rig"]["sensors"], "seed": s}}})
+        for s in drawn[:2]
+    ]
+    assert runs[0].metrics != runs[1].metrics  # another seed, another run
+    again = simulate(result.worst_case.request)
+    assert again.metrics == result.worst_case.metrics  # the worst case replays as it ran
+    assert run_montecarlo(bench, executor, Settings()).model_dump_json() == result.model_dump_json()
+
+
+def test_any_rig_field_may_be_varied_and_its_trips_are_counted(executor):
+    tracks = {
+        "rig.track.half_length": {"dist": "uniform", "low": 0.02, "high": 0.4},
+        "rig.sensors.angle_resolution": {
+            "dist": "uniform",
+            "low": 0.5,
+            "high": 2,
+            "relative": True,
+        },
+    }
+    base = {"preset": "ip02", "duration": 5.0}
+    result = run_montecarlo(spec(base=base, vary=tracks, samples=16), executor, Settings())
+    for values, status in zip(result.values, result.statuses, strict=True):
+        rig = {
+            "track": {"half_length": values["rig.track.half_length"]},
+            "sensors": {"angle_resolution": values["rig.sensors.angle_resolution"]},
+        }
+        assert simulate({**base, "rig": rig}).status == status  # each sample is its run
+    assert 0 < result.counts["tripped"] == result.statuses.count("tripped") < 16
+    assert result.success_rate == result.counts["converged"] / 16
+    assert result.worst_case.status == "tripped"
+
+
+def test_a_negative_seed_drawn_is_refused_naming_its_distribution():
+    seeds = {"rig.sensors.seed": {"dist": "normal", "mean": 0, "std": 10}}
+    with pytest.raises(ValidationError) as caught:
+        spec(base=NOISY_IP02, vary=seeds).prepare(Settings())
+    assert caught.value.errors()[0]["loc"] == ("vary", "rig.sensors.seed")
+
+
+def test_a_rig_field_of_a_base_without_a_rig_is_refused_naming_it():
+    seeds = {"rig.sensors.seed": {"dist": "uniform", "low": 0, "high": 9}}
+    with pytest.raises(ValidationError) as caught:
+        spec(vary=seeds).prepare(Settings())
+    error = caught.value.errors()[0]
+    assert error["loc"] == ("vary", "rig.sensors.seed") and "numeric field" in error["msg"]

@@ -28,6 +28,14 @@ def run_analyses(block: Block, ctx: Context) -> None:
     assert json.loads((ctx.folder / "mc.json").read_text())["samples"] == 200
 
 
+def run_rig_montecarlo(block: Block, ctx: Context) -> None:
+    """The Monte Carlo over noise realisations and starts on the IP02: some trip."""
+    out = ctx.sh(block.text).stdout
+    tripped = int(re.search(r"tripped: (\d+)", out).group(1))
+    assert "20 runs in" in out and 0 < tripped < 20
+    assert re.search(r"worst case: sample \d+, tripped, values \{'rig.sensors.seed': \d+, ", out)
+
+
 def run_job_curl(block: Block, ctx: Context) -> None:
     """POST /api/jobs answers with the job's id and where to follow it."""
     (job,) = json_values(ctx.sh(block.text).stdout)
@@ -40,12 +48,17 @@ JOB_CURL = (
     "curl -s -X POST http://127.0.0.1:8000/api/jobs -H 'Content-Type: application/json' "
     """-d '{"kind": "montecarlo","""
 )
+RIG_MONTECARLO = (
+    "cartpole-ftc montecarlo --preset ip02 --set duration=5 "
+    """--set 'rig.sensors.noise={"x": 1e-4, "theta": 1e-3}' \\"""
+)
 EXAMPLES = Examples(
     ROOT / "web" / "docs" / "jobs.md",
     runners={
         "cartpole-ftc check --preset paper-gains": run_check,
         "cartpole-ftc map --preset scenario-1 --set duration=20 \\": run_analyses,
         JOB_CURL: run_job_curl,
+        RIG_MONTECARLO: run_rig_montecarlo,
     },
     not_runnable={
         TUNE: (
