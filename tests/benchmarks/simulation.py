@@ -5,7 +5,8 @@ Measures, on this machine:
 1. a fresh process's first run (import, loading the compiled loop from numba's cache, one
    ``scenario-2`` run), in a subprocess (goal ≤ 3 s);
 2. one ``scenario-2`` run (40 s at 1 ms: 40,000 control steps), median after warm-up
-   (goal ≤ 10 ms);
+   (goal ≤ 10 ms), and one ``ip02`` run (40 s at 2 ms, 20,000 control steps, with the rig in
+   the loop: encoders, the filtered difference, the DC motor, the track), in the same order;
 3. 1,000 ``scenario-1`` runs with different gains, as one batch on every core (goal
    ≤ 10 s);
 4. the same sampled-data closed loop driven by python-control's ``input_output_response``
@@ -51,9 +52,9 @@ def first_run_seconds() -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def single_run_ms(repeats: int) -> tuple[float, float]:
-    """(median, minimum) wall time in ms of one scenario-2 run of the compiled loop."""
-    request = resolve({"preset": "scenario-2"})
+def single_run_ms(repeats: int, preset: str = "scenario-2") -> tuple[float, float]:
+    """(median, minimum) wall time in ms of one run of ``preset`` in the compiled loop."""
+    request = resolve({"preset": preset})
     run(request)  # warm-up
     times = []
     for _ in range(repeats):
@@ -141,6 +142,11 @@ def main(argv: list[str] | None = None) -> None:
     print(
         f"scenario-2, 40,000 control steps: median {median:.2f} ms, min {best:.2f} ms "
         f"over {args.repeats} runs   [goal <= 10 ms]"
+    )
+    rig_median, rig_best = single_run_ms(args.repeats, "ip02")
+    print(
+        f"ip02, 20,000 control steps with sensors, filter, motor and track: median "
+        f"{rig_median:.2f} ms, min {rig_best:.2f} ms over {args.repeats} runs   [same order]"
     )
     elapsed, converged = batch_seconds(args.batch, args.workers)
     print(

@@ -73,8 +73,8 @@ def report(result: TuneResult, spec: TuneSpec, wall: float, cpu: float, workers:
         f"start (hand-tuned gains): worst-case settling {result.start_objective} s",
         f"tuned: beta = {[round(b, 4) for b in result.controller.beta]}",
         f"tuned: worst-case settling {objective} s over {len(result.cases)} cases, "
-        f"peak |u| {worst_u:.1f} N (limit {spec.peak_force_limit:g} N), "
-        f"max |x| {worst_x:.2f} m (limit {spec.excursion_limit:g} m)",
+        f"peak |u| {worst_u:.1f} N (limit {result.peak_force_limit:g} N), "
+        f"max |x| {worst_x:.2f} m (limit {result.excursion_limit:g} m)",
         f"runs: {result.evaluations} of {result.budget}, {result.generations} generations; "
         f"stopped: {result.stopped}",
         f"wall: {wall:.1f} s on {workers} workers; CPU (all threads): {cpu:.1f} s, "

@@ -116,9 +116,7 @@ class MonteCarloSpec(Strict):
             values = dist.draw(rng, self.samples, float(current))
             kind = int if isinstance(current, int) else float
             columns[path] = [kind(round(v) if kind is int else v) for v in values]
-        return [
-            {path: values[i] for path, values in columns.items()} for i in range(self.samples)
-        ]
+        return [{path: values[i] for path, values in columns.items()} for i in range(self.samples)]
 
     def prepare(self, limits: Settings) -> MonteCarloWork:
         """Every sample drawn and validated, the cost checked (ValidationError naming the field)."""
