@@ -62,13 +62,13 @@ class TunePanel:
             )
             self.seed = gui.add_number("Seed [0, 1000]", 0, min=0, max=1000, step=1)
             self.force_limit = gui.add_number(
-                "Force limit [N], 0: the rig's", 0.0, min=0.0, max=1e6, step=0.1
+                "Feasible peak |u| [N], 0: the rig's", 0.0, min=0.0, max=1e6, step=0.1
             )
             self.excursion_limit = gui.add_number(
-                "Excursion limit [m], 0: the rig's", 0.0, min=0.0, max=1e4, step=0.01
+                "Feasible max |x| [m], 0: the rig's", 0.0, min=0.0, max=1e4, step=0.01
             )
             self.max_saturation = gui.add_number(
-                "At the limit at most [share] [0, 1]", 0.2, min=0.0, max=1.0, step=0.01
+                "Feasible share at the limit [0, 1]", 0.2, min=0.0, max=1.0, step=0.01
             )
             self.job = JobControl(
                 gui,

@@ -89,3 +89,15 @@ def test_a_running_tune_can_be_cancelled_from_the_page(tab):
     cancel.click()
     expect(page.locator("p").filter(has_text="Search cancelled")).to_be_visible(timeout=SLOW)
     expect(page.get_by_role("button", name="Tune")).to_be_enabled(timeout=SLOW)
+
+
+def test_the_tune_panel_s_limits_reach_the_search(tab):
+    page = tab.page
+    page.set_default_timeout(SLOW)
+    open_folder(page, "Tune the gains")
+    set_number(page, "Budget", "72")
+    set_number(page, "Feasible peak |u|", "1")  # no gains keep scenario-1 to 1 N
+    page.get_by_role("button", name="Tune").click()
+    found = page.locator("p").filter(has_text="No gains found hold on all 8 cases")
+    expect(found).to_contain_text("exceed the force limit on 8 of 8 cases", timeout=SLOW)
+    assert tab.errors == []
