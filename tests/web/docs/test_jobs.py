@@ -7,6 +7,10 @@ import re
 
 import pytest
 
+from cartpole_ftc.analysis.robust import case_overrides, limits_for, shortfall
+from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
 from tests.doc_examples import ROOT, Block, Context, Examples, json_values
 
 
@@ -80,3 +84,26 @@ def test_every_block_is_run_or_listed_as_not_runnable():
 @pytest.mark.timeout(240)
 def test_every_runnable_block_runs_as_written_and_its_claims_hold(docs_server, tmp_path):
     EXAMPLES.assert_run(docs_server, tmp_path)
+
+
+def test_the_gains_quoted_for_the_ip02_bench_hold_on_every_corner_as_said():
+    """What jobs.md says `tune --preset ip02 --budget 4000 --seed 0` found, checked on the
+    corners (the search itself takes a minute: run by hand)."""
+    text = (ROOT / "web" / "docs" / "jobs.md").read_text()
+    quoted = "β = (1.06794, 0.198975, 4.74208, 15.5951)"
+    assert quoted in text and "all 8 corners settle by 2.14 s without tripping" in text
+    beta = [1.06794, 0.198975, 4.74208, 15.5951]
+    preset = resolve({"preset": "ip02"})
+    base = preset.model_dump(exclude={"preset"})
+    limits = limits_for(preset)
+    runs = []
+    for case in case_overrides(preset, 0.2):
+        request = resolve(apply_overrides(base, {**case, "controller": {"beta": beta}}))
+        outcome = run(request)
+        assert shortfall(outcome, request, limits) is None  # settles, no trip, within limits
+        runs.append(outcome)
+    assert round(max(r.settling_time for r in runs), 2) == 2.14  # the search: 2.128 s, unrounded
+    assert round(max(r.peak_force for r in runs), 1) == 11.8 and limits.peak_force == 17.2
+    assert max(r.saturation for r in runs) == 0.0  # never at the limit
+    start = [run(resolve(apply_overrides(base, c))) for c in case_overrides(preset, 0.2)]
+    assert sum(r.status != "converged" for r in start) == 2  # the preset's: 2 never settle
