@@ -118,16 +118,18 @@ class TuneSpec(Strict):
     initial_states: list[InitialState] | None = Field(
         None, min_length=1, max_length=8, description="cases: initial states; null: the request's"
     )
+    # The least limits are a millinewton and a tenth of a millimetre: below those the excess
+    # over the limit (a ratio) could overflow and no rig measures them anyway.
     peak_force_limit: float | None = Field(
         None,
-        gt=0,
+        ge=1e-3,
         le=1e6,
         description="feasible: peak |u| ≤ this, N; null: the base's rig actuator's force at "
         "its limit (a DC motor's stall force), else 300 N",
     )
     excursion_limit: float | None = Field(
         None,
-        gt=0,
+        ge=1e-4,
         le=1e4,
         description="feasible: max |x| ≤ this, m; null: the base's rig track's half-length, "
         "else 10 m",

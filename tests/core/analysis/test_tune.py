@@ -194,6 +194,14 @@ def test_the_budget_is_bounded_by_the_setting():
     assert raised.value.errors()[0]["loc"] == ("budget",)
 
 
+@pytest.mark.parametrize("field", ["peak_force_limit", "excursion_limit"])
+def test_a_limit_too_small_to_measure_is_refused_naming_it(field):
+    # A limit of 5e-324 made the excess over it overflow and the violation NaN.
+    with pytest.raises(ValidationError) as raised:
+        TuneSpec(**{field: 5e-324})
+    assert raised.value.errors()[0]["loc"] == (field,)
+
+
 def test_a_base_request_that_is_not_the_api_law_is_refused_under_base():
     with pytest.raises(ValidationError) as raised:
         TuneSpec(base={"preset": "lqr-baseline"}).prepare()
