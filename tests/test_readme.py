@@ -22,7 +22,7 @@ RUN_COMMAND = (
     "python3 -m venv .venv && . .venv/bin/activate && python -m pip install . && cartpole-ftc serve"
 )
 TEST_COMMAND = 'python -m pip install -e ".[test]" && python -m pytest'
-SLOW_COMMAND = "python -m pytest -m slow"
+SLOW_COMMAND = "python -m pytest -m slow -n 0"
 SIMULATE_CURL = (
     "curl -s -X POST http://127.0.0.1:8000/api/simulate -H 'Content-Type: application/json' \\"
 )
