@@ -46,6 +46,29 @@ async def closed(tabs: list[Tab]) -> None:
     await asyncio.gather(*(tab.close() for tab in tabs))
 
 
+async def until(condition, timeout: float = 15.0) -> bool:
+    """Poll ``condition`` every 20 ms until it holds or ``timeout`` s have passed."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        await asyncio.sleep(0.02)
+    return True
+
+
+def newest_session(app):
+    """The session of the tab opened last."""
+    return list(app.state.viewer_sessions.open.values())[-1]
+
+
+def previewed(session, beta1: float | None = None) -> bool:
+    """No preview is being simulated and the one shown has β1 = ``beta1`` (any if None)."""
+    shown = session.preview
+    if session.state.previewing is not None or shown is None:
+        return False
+    return beta1 is None or shown.request.controller.beta[0] == beta1
+
+
 def simulations(monkeypatch, delay: float = 0.0) -> list[tuple[str, float]]:
     """Record (thread name, β1) of every simulation the page asks for from now on."""
     done: list[tuple[str, float]] = []
@@ -61,17 +84,18 @@ def simulations(monkeypatch, delay: float = 0.0) -> list[tuple[str, float]]:
 
 
 def test_a_tab_s_previews_and_runs_are_simulated_on_the_shared_workers(served, monkeypatch):
-    _, url = served
+    app, url = served
 
     async def scenario() -> None:
         (tab,) = await opened(url)
-        await asyncio.sleep(1.0)  # the preview of the tab's first settings may still be running
+        session = newest_session(app)
+        assert await until(lambda: previewed(session))  # its first settings' preview is done
         done = simulations(monkeypatch)
         await tab.edit(BETA1, 0.6)
-        await asyncio.sleep(1.0)
+        assert await until(lambda: previewed(session, 0.6))
         await tab.edit(BETA1, 0.61)
         await tab.press()  # its settings' preview may not be ready: Run simulates them
-        await asyncio.sleep(1.0)
+        assert await until(lambda: len(tab.poses) > 2 and previewed(session, 0.61))
         await closed([tab])
         assert {beta for _, beta in done} == {0.6, 0.61}
         assert all(name.startswith("cartpole-ftc-worker") for name, _ in done), done
@@ -86,10 +110,10 @@ def test_a_tab_s_queued_edits_collapse_into_one_simulation_of_the_latest(served,
         (tab,) = await opened(url)
         done = simulations(monkeypatch, delay=0.3)
         values = [0.5 + i / 1000 for i in range(40)]
+        session = newest_session(app)
         for value in values:
             await tab.edit(BETA1, value)
-        await asyncio.sleep(2.0)
-        session = next(s for s in app.state.viewer_sessions.open.values())
+        assert await until(lambda: previewed(session, values[-1]))
         await closed([tab])
         assert 1 <= len(done) <= 3  # the first edit's, then one of the latest
         assert done[-1][1] == values[-1]
@@ -103,15 +127,18 @@ def test_the_server_s_threads_do_not_grow_with_its_tabs(served):
 
     async def scenario() -> None:
         first = await opened(url)
+        poses = len(first[0].poses)
         await first[0].press()
-        await asyncio.sleep(0.5)
+        assert await until(lambda: len(first[0].poses) > poses + 5)  # it plays
         one = threading.active_count()
         many = await opened(url, 20)
+        before = [len(tab.poses) for tab in many]
         for tab in many:
             await tab.press()
-        await asyncio.sleep(1.0)
+        assert await until(
+            lambda: all(len(t.poses) > n + 5 for t, n in zip(many, before, strict=True))
+        )
         twenty_one = threading.active_count()
-        assert all(tab.poses for tab in many)  # they all play
         await closed(first + many)
         assert twenty_one - one <= 4, (one, twenty_one)
 
