@@ -4,8 +4,10 @@ A base request and two axes, each a numeric field path with a range and a number
 (by default the initial cart position x ∈ [−3, 3] m against the initial pole angle
 θ ∈ [−1.4, 1.4] rad). Every grid point is one run; its cell records the run's status
 (converged, completed without settling, diverged), its settling time (s) and its peak force
-(N). The grid is a batch (:mod:`cartpole_ftc.batch`) with a two-path grid, so it is planned,
-validated, costed and chunked exactly like one; the first axis varies slowest.
+(N). An axis on the plant (``plant.*``) pins the controller's model to the base's nominal
+plant (:mod:`~cartpole_ftc.analysis.pinning`). The grid is a batch
+(:mod:`cartpole_ftc.batch`) with a two-path grid, so it is planned, validated, costed and
+chunked exactly like one; the first axis varies slowest.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import numpy as np
 from pydantic import ConfigDict, Field, ValidationError, model_validator
 
 from cartpole_ftc import executors
+from cartpole_ftc.analysis.pinning import NOTE_FIELD, PINNED_FIELD, Pinning, pin_model
 from cartpole_ftc.batch import (
     MAX_BATCH_RUNS,
     BatchRequest,
@@ -103,20 +106,25 @@ class MapSpec(Strict):
         """How many grid points (runs) the map has."""
         return self.axes[0].steps * self.axes[1].steps
 
-    def batch(self) -> BatchRequest:
-        """The map as a batch over the two axes' grid."""
+    def batch(self, base: dict[str, Any] | None = None) -> BatchRequest:
+        """The map as a batch over the two axes' grid, from ``base`` (default: the spec's)."""
         grid = {axis.path: axis.values() for axis in self.axes}
-        return BatchRequest(base=self.base, grid=grid, stop_when_settled=self.stop_when_settled)
+        return BatchRequest(
+            base=self.base if base is None else base,
+            grid=grid,
+            stop_when_settled=self.stop_when_settled,
+        )
 
     def prepare(self, limits: Settings) -> MapWork:
-        """Every cell validated and the map's cost checked (ValidationError naming the field)."""
-        base = _checked_axes(self)
-        batch = self.batch()
+        """Every cell validated and the map's cost checked (ValidationError naming the field);
+        the controller's model pinned when an axis is a field of the plant."""
+        pinning = pin_model(_checked_axes(self), [axis.path for axis in self.axes])
+        batch = self.batch(pinning.base)
         try:
             planned = batch.plan_within(limits)
         except ValidationError as error:  # located under grid: say cells instead
             raise _relocated(error, ("cells",), drop=1) from None
-        return MapWork(planned=planned, batch=batch, spec=self, base=base)
+        return MapWork(planned=planned, batch=batch, spec=self, pinning=pinning)
 
 
 class MapCell(Strict):
@@ -137,6 +145,8 @@ class MapResult(Strict):
     axes: list[MapAxis]
     color_by: str
     stop_when_settled: bool = Field(description="whether a cell's run ended once settled")
+    model_pinned: bool = Field(False, description=PINNED_FIELD)
+    model_note: str | None = Field(None, description=NOTE_FIELD)
     counts: dict[str, int] = Field(description="cells per status")
     cells: list[MapCell]
 
@@ -164,7 +174,7 @@ class MapWork(PlannedWork):
     """A validated map, ready to run."""
 
     spec: MapSpec
-    base: dict[str, Any]
+    pinning: Pinning
 
     def result(self, runs: list[RunSummary]) -> MapResult:
         """The cells, one per run."""
@@ -181,10 +191,12 @@ class MapWork(PlannedWork):
         counts = Counter(cell.status for cell in cells)
         return MapResult.model_construct(
             kind="map",
-            base=self.base,
+            base=self.pinning.base,
             axes=self.spec.axes,
             color_by=self.spec.color_by,
             stop_when_settled=self.spec.stop_when_settled,
+            model_pinned=self.pinning.pinned,
+            model_note=self.pinning.note,
             counts={s: counts.get(s, 0) for s in STATUSES},
             cells=cells,
         )

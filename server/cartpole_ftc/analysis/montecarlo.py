@@ -5,7 +5,9 @@ A base request, a number of samples N, a seed, and a distribution for any numeri
 (uniform on [low, high] or normal with mean and std; *absolute*, the drawn value is the
 field's value, or *relative*, the field's base value times 1 + the draw). All N × k draws
 are made up front by numpy's PCG64 generator from the seed, field by field in the order
-given, so the same spec gives the same runs and the same result wherever they execute.
+given, so the same spec gives the same runs and the same result wherever they execute. A
+field of the plant drawn (``plant.*``) pins the controller's model to the base's nominal
+plant unless a ``model.*`` field is drawn too (:mod:`~cartpole_ftc.analysis.pinning`).
 
 The rig's fields are fields like any other, once the base has a rig: ``rig.track.half_length``,
 ``rig.sensors.angle_resolution``, ``rig.actuator.voltage_limit``, … An integer field —
@@ -35,6 +37,7 @@ import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
 from cartpole_ftc import executors
+from cartpole_ftc.analysis.pinning import NOTE_FIELD, PINNED_FIELD, Pinning, pin_model
 from cartpole_ftc.batch import (
     MAX_BATCH_RUNS,
     BatchRequest,
@@ -120,13 +123,13 @@ class MonteCarloSpec(Strict):
 
     def prepare(self, limits: Settings) -> MonteCarloWork:
         """Every sample drawn and validated, the cost checked (ValidationError naming the field)."""
-        base = self._checked_base()
-        batch = BatchRequest(base=base, runs=self.draws(base))
+        pinning = pin_model(self._checked_base(), self.vary)
+        batch = BatchRequest(base=pinning.base, runs=self.draws(pinning.base))
         try:
             planned = batch.plan_within(limits)
         except ValidationError as error:
             raise self._relocated(error) from None
-        return MonteCarloWork(planned=planned, batch=batch, spec=self)
+        return MonteCarloWork(planned=planned, batch=batch, spec=self, pinning=pinning)
 
     def _checked_base(self) -> dict[str, Any]:
         try:
@@ -194,6 +197,8 @@ class MonteCarloResult(Strict):
     kind: Literal["montecarlo"] = "montecarlo"
     samples: int
     seed: int
+    model_pinned: bool = Field(False, description=PINNED_FIELD)
+    model_note: str | None = Field(None, description=NOTE_FIELD)
     counts: dict[str, int] = Field(description="runs per status")
     success_rate: float = Field(description="converged runs / samples")
     success_interval: list[float] = Field(description="95 % Wilson score interval [low, high]")
@@ -209,13 +214,16 @@ class MonteCarloWork(PlannedWork):
     """A drawn and validated Monte Carlo, ready to run."""
 
     spec: MonteCarloSpec
+    pinning: Pinning
 
     def result(self, runs: list[RunSummary]) -> MonteCarloResult:
         """The statistics of the samples' runs."""
-        return summarise(self.spec, self.planned, runs)
+        return summarise(self.spec, self.planned, runs, self.pinning)
 
 
-def summarise(spec: MonteCarloSpec, planned: Planned, runs: list[RunSummary]) -> MonteCarloResult:
+def summarise(
+    spec: MonteCarloSpec, planned: Planned, runs: list[RunSummary], pinning: Pinning
+) -> MonteCarloResult:
     """The statistics of finished runs."""
     counts = Counter(run.status for run in runs)
     successes = counts.get("converged", 0)
@@ -225,6 +233,8 @@ def summarise(spec: MonteCarloSpec, planned: Planned, runs: list[RunSummary]) ->
         kind="montecarlo",
         samples=len(runs),
         seed=spec.seed,
+        model_pinned=pinning.pinned,
+        model_note=pinning.note,
         counts={s: counts.get(s, 0) for s in RANK},
         success_rate=successes / len(runs),
         success_interval=list(wilson_interval(successes, len(runs))),

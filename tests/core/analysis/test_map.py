@@ -184,3 +184,22 @@ def test_a_map_on_a_rig_counts_the_starts_that_trip(executor):
     result = run_map(spec, executor, Settings())
     assert [cell.status for cell in result.cells] == ["converged"] * 2 + ["tripped"] * 2
     assert result.counts == {"converged": 2, "completed": 0, "diverged": 0, "tripped": 2}
+
+
+def test_an_axis_on_the_plant_keeps_the_controllers_model_at_the_bases_nominal(executor):
+    """The normal form uses l̂: a controller told each cell's true l would measure nothing."""
+    lengths = {"path": "plant.pole_length", "from": 0.4, "to": 0.7, "steps": 2}
+    spec = small_spec(axes=[lengths, {"path": "initial_state.x", "from": 0, "to": 1, "steps": 2}])
+    result = run_map(spec, executor, Settings())
+    assert result.model_pinned and "l = 0.5 m" in result.model_note
+    request = result.cell_request(3)  # l = 0.7 m, x0 = 1 m
+    assert request["plant"]["pole_length"] == 0.7 and request["model"]["pole_length"] == 0.5
+    pinned = simulate(request)
+    knowing = simulate({**request, "model": None})
+    assert result.cells[3].peak_force == pinned.metrics.peak_force
+    assert pinned.metrics.peak_force != knowing.metrics.peak_force
+
+
+def test_a_map_of_the_initial_state_pins_nothing(executor):
+    result = run_map(small_spec(), executor, Settings())
+    assert not result.model_pinned and result.base["model"] is None

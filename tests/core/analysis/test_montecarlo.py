@@ -181,3 +181,27 @@ def test_a_rig_field_of_a_base_without_a_rig_is_refused_naming_it():
         spec(vary=seeds).prepare(Settings())
     error = caught.value.errors()[0]
     assert error["loc"] == ("vary", "rig.sensors.seed") and "numeric field" in error["msg"]
+
+
+def test_drawing_the_plant_keeps_the_controllers_model_at_the_bases_nominal(result):
+    assert result.model_pinned and "M = 2 kg, m = 1 kg, l = 0.5 m" in result.model_note
+    worst = result.worst_case.request
+    assert worst["model"] == {"cart_mass": 2.0, "pole_mass": 1.0, "pole_length": 0.5}
+    assert worst["plant"]["pole_length"] != 0.5
+
+
+def test_every_sample_meets_a_plant_its_controller_does_not_know():
+    planned = spec().prepare(Settings()).planned
+    assert all(request.nominal.pole_length == 0.5 for _, request in planned)
+    assert len({request.plant.pole_length for _, request in planned}) == 24
+
+
+def test_drawing_the_model_too_leaves_it_to_the_draws():
+    model = {"cart_mass": 2.0, "pole_mass": 1.0, "pole_length": 0.5}
+    both = {
+        "plant.pole_length": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True},
+        "model.pole_length": {"dist": "uniform", "low": -0.2, "high": 0.2, "relative": True},
+    }
+    work = spec(base={**BASE, "model": model}, vary=both).prepare(Settings())
+    assert not work.pinning.pinned
+    assert len({request.nominal.pole_length for _, request in work.planned}) == 24
