@@ -7,6 +7,8 @@ play a class against it.
     cartpole-ftc map --preset scenario-1 --set duration=20 --out map.csv
     cartpole-ftc montecarlo --preset scenario-1 --vary plant.cart_mass=uniform:-0.2:0.2:relative
     cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0 --out tuned.json
+    cartpole-ftc sweep --preset scenario-1 --axis control_period 0.0001 0.01 9 --scale log
+    cartpole-ftc study decade-ratio --set controller.gamma=1
     cartpole-ftc serve --host 127.0.0.1 --port 8000
     cartpole-ftc classroom --tabs 50 --users 10 --seconds 30
 
@@ -30,6 +32,8 @@ from pydantic import ValidationError
 
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
+from cartpole_ftc.analysis.studies import STUDIES
+from cartpole_ftc.analysis.sweep import SweepResult, SweepSpec, point_value
 from cartpole_ftc.analysis.tune import TuneSpec, tune_summary
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.bounds import capped, more_errors_message
@@ -185,6 +189,70 @@ def _tune(args: argparse.Namespace) -> int:
         _write_text(Path(args.out), {".json": _json(result)})
     print(tune_summary(result))
     return 0 if result.feasible else 1
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    axis = _axis(args.axis) if args.axis else None
+    if axis is not None and args.scale:
+        axis["scale"] = args.scale
+    series = dict(_series(text) for text in args.series) or None
+    spec = _spec(SweepSpec, args, {"axis": axis, "series": series})
+    _report_sweep(_run(spec, args, "sweep"), ("metrics.settling_time", "metrics.peak_force"), args)
+    return 0
+
+
+def _study(args: argparse.Namespace) -> int:
+    study = STUDIES[args.name]
+    overrides = dict(_parse_assignment(text) for text in args.set)
+    try:
+        spec = study.spec(overrides)
+    except ValidationError as error:
+        raise UsageError(_one_line(error)) from None
+    print(f"{study.title}\n{study.sentence}")
+    if study.theory:
+        print(f"theory: {study.theory}")
+    _report_sweep(_run(spec, args, "sweep"), study.shows, args)
+    return 0
+
+
+def _studies(_: argparse.Namespace) -> int:
+    for study in STUDIES.values():
+        print(f"{study.name:20} {study.title}")
+    return 0
+
+
+def _report_sweep(result: SweepResult, shows: Any, args: argparse.Namespace) -> None:
+    """One line per point: value, series, status, the quantities shown, the theory's value."""
+    print(f"{result.axis.path} swept, {len(result.points)} points; {result.model_note}")
+    theory = result.theory.values if result.theory else None
+    names = [name.removeprefix("metrics.") for name in shows]
+    print(
+        "  ".join([result.axis.path, "series", "status", *names] + (["theory"] if theory else []))
+    )
+    for index, point in enumerate(result.points):
+        cells = [f"{point.value:.4g}", point.series, point.status]
+        cells += [_number(point_value(point, name)) for name in shows]
+        if theory:
+            cells.append(_number(theory[index % len(theory)]))
+        print("  ".join(cells))
+    if args.out:
+        _write_text(Path(args.out), {".csv": result.to_csv, ".json": _json(result)})
+
+
+def _number(value: float | None) -> str:
+    return "-" if value is None else f"{value:.4g}"
+
+
+def _series(text: str) -> tuple[str, Any]:
+    """NAME=JSON: a named series, the base's overrides as a JSON object."""
+    name, sep, value = text.partition("=")
+    parsed = parse_value(value) if sep else None
+    if not name or not isinstance(parsed, dict):
+        raise UsageError(
+            f'--series {text!r}: expected NAME=JSON, e.g. \'LQR={{"controller": '
+            '{"kind": "lqr"}}\''
+        )
+    return name, parsed
 
 
 def _tune_note(report: Any) -> str:
@@ -491,6 +559,43 @@ def _parser() -> argparse.ArgumentParser:
     )
     tuner.add_argument("--out", metavar="FILE", help="write the result to FILE.json")
     tuner.set_defaults(command=_tune)
+
+    sweep = commands.add_parser("sweep", help="sweep one field and print the metrics per point")
+    _job_options(sweep)
+    sweep.add_argument(
+        "--axis",
+        nargs=4,
+        metavar=("PATH", "FROM", "TO", "STEPS"),
+        help="the swept field (or mismatch: ±fraction on M, m, l, the worst of 8 corners)",
+    )
+    sweep.add_argument("--scale", choices=("linear", "log"), help="spacing of the points")
+    sweep.add_argument(
+        "--series",
+        action="append",
+        default=[],
+        metavar="NAME=JSON",
+        help='a named variant of the base swept too, e.g. \'LQR={"controller": {"kind": '
+        '"lqr"}}\' (repeatable)',
+    )
+    sweep.add_argument("--out", metavar="FILE", help="write the points to FILE.csv or FILE.json")
+    sweep.set_defaults(command=_sweep)
+
+    study = commands.add_parser("study", help="run a named study (see: cartpole-ftc studies)")
+    study.add_argument("name", choices=sorted(STUDIES), help="the study")
+    study.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="change the study's base, e.g. controller.gamma=1 (repeatable; VALUE is JSON)",
+    )
+    study.add_argument("--workers", type=int, default=get_settings().workers, help="threads")
+    study.add_argument("--dask", metavar="ADDRESS", help="run on this Dask scheduler")
+    study.add_argument("--out", metavar="FILE", help="write the points to FILE.csv or FILE.json")
+    study.set_defaults(command=_study)
+
+    listing = commands.add_parser("studies", help="list the named studies")
+    listing.set_defaults(command=_studies)
     return parser
 
 

@@ -295,3 +295,42 @@ def test_classroom_refuses_a_bad_option_on_one_line_naming_it_before_starting_an
         assert main(["classroom", *argv]) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and err.startswith(f"cartpole-ftc: error: {named}")
+
+
+def test_sweep_prints_a_line_per_point_and_writes_csv(tmp_path, capsys):
+    out = tmp_path / "sweep.csv"
+    axis = ["--axis", "initial_state.theta", "0.2", "0.8", "3"]
+    lqr = ["--series", "FT={}", "--series", 'LQR={"controller": {"kind": "lqr"}}']
+    code = main(
+        ["sweep", "--preset", "scenario-1", "--set", "duration=3", *axis, *lqr, "--out", str(out)]
+    )
+    assert code == 0
+    printed = capsys.readouterr().out
+    assert "initial_state.theta swept, 6 points" in printed
+    lines = [line for line in printed.splitlines() if line.startswith(("0.2  ", "0.8  "))]
+    assert len(lines) == 4 and any("LQR" in line for line in lines)
+    assert out.read_text().splitlines()[0].startswith("initial_state.theta,series,status")
+
+
+def test_sweep_refuses_a_log_axis_through_zero_on_one_line(capsys):
+    args = ["sweep", "--axis", "control_period", "0", "0.01", "3", "--scale", "log"]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert "axis.from: " in err and "needs from > 0" in err and "\n" not in err
+
+
+def test_study_prints_its_sentence_theory_and_the_prediction_beside_each_point(capsys):
+    code = main(["study", "decade-ratio", "--set", "duration=40", "--set", "controller.ell=1"])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "theory: homogeneity" in out and "decade_ratio  theory" in out
+    first = next(line for line in out.splitlines() if line.startswith("1  base"))
+    measured, predicted = (float(word) for word in first.split()[-2:])
+    assert abs(measured - predicted) < 0.03 and predicted == round(10 ** (-2 / 13), 4)
+
+
+def test_studies_lists_them(capsys):
+    assert main(["studies"]) == 0
+    out = capsys.readouterr().out
+    for name in ("decade-ratio", "floor-vs-ts", "margin", "rejection", "noise-vs-resolution"):
+        assert name in out

@@ -215,26 +215,44 @@ def run_map(
 
 def _checked_axes(spec: MapSpec) -> dict[str, Any]:
     """The resolved base; each axis's field must be numeric and both its ends valid."""
-    try:
-        base = resolve(spec.base).model_dump()
-    except ValidationError as error:
-        raise _relocated(error, ("base",)) from None
+    base = resolved_base(spec.base)
     for k, axis in enumerate(spec.axes):
-        current = get_path(base, axis.path) if _is_valid_path(axis.path) else None
-        if isinstance(current, bool) or not isinstance(current, float):
-            _refuse(
-                ("axes", k, "path"),
-                "not_a_number_field",
-                f"{axis.path!r} is not a real-valued field of the request "
-                "(for example initial_state.x, plant.pole_length, controller.beta[3])",
-            )
-        for end, value in (("from", axis.start), ("to", axis.stop)):
-            try:
-                resolve(apply_overrides(base, {axis.path: value}))
-            except ValidationError as error:
-                message = "; ".join(e["msg"] for e in error.errors())
-                _refuse(("axes", k, end), "invalid_value", f"{axis.path} = {value}: {message}")
+        check_axis(base, axis, ("axes", k))
     return base
+
+
+def resolved_base(data: dict[str, Any], title: str = "MapSpec") -> dict[str, Any]:
+    """A spec's base request resolved, its errors located under ``base``."""
+    try:
+        return resolve(data).model_dump()
+    except ValidationError as error:
+        raise _relocated(error, ("base",), title=title) from None
+
+
+def check_axis(
+    base: dict[str, Any],
+    axis: MapAxis,
+    where: tuple[str | int, ...],
+    title: str = "MapSpec",
+    ends: bool = True,
+) -> None:
+    """Refuse, located at ``where``, an axis whose field is not a real number of the request
+    or (with ``ends``) whose either end is not a valid value of it set alone."""
+    current = get_path(base, axis.path) if _is_valid_path(axis.path) else None
+    if isinstance(current, bool) or not isinstance(current, float):
+        _refuse(
+            (*where, "path"),
+            "not_a_number_field",
+            f"{axis.path!r} is not a real-valued field of the request "
+            "(for example initial_state.x, plant.pole_length, controller.beta[3])",
+            title,
+        )
+    for end, value in (("from", axis.start), ("to", axis.stop)) if ends else ():
+        try:
+            resolve(apply_overrides(base, {axis.path: value}))
+        except ValidationError as error:
+            message = "; ".join(e["msg"] for e in error.errors())
+            _refuse((*where, end), "invalid_value", f"{axis.path} = {value}: {message}", title)
 
 
 def _is_valid_path(path: str) -> bool:
@@ -246,14 +264,14 @@ def _is_valid_path(path: str) -> bool:
 
 
 def _relocated(
-    error: ValidationError, prefix: tuple[str | int, ...], drop: int = 0
+    error: ValidationError, prefix: tuple[str | int, ...], drop: int = 0, title: str = "MapSpec"
 ) -> ValidationError:
     errors = [
         field_error(prefix + tuple(e["loc"])[drop:], e["type"], e["msg"], e.get("input"))
         for e in error.errors()
     ]
-    return ValidationError.from_exception_data("MapSpec", errors)
+    return ValidationError.from_exception_data(title, errors)
 
 
-def _refuse(loc: tuple[str | int, ...], kind: str, message: str) -> None:
-    raise ValidationError.from_exception_data("MapSpec", [field_error(loc, kind, message, None)])
+def _refuse(loc: tuple[str | int, ...], kind: str, message: str, title: str = "MapSpec") -> None:
+    raise ValidationError.from_exception_data(title, [field_error(loc, kind, message, None)])

@@ -228,7 +228,7 @@ def summarise(
     counts = Counter(run.status for run in runs)
     successes = counts.get("converged", 0)
     settling = [r.metrics.settling_time for r in runs if r.metrics.settling_time is not None]
-    worst = min(range(len(runs)), key=lambda i: (_badness(runs[i]), i))
+    worst = min(range(len(runs)), key=lambda i: (badness(runs[i]), i))
     return MonteCarloResult.model_construct(
         kind="montecarlo",
         samples=len(runs),
@@ -295,7 +295,9 @@ def run_montecarlo(
     return spec.prepare(limits).execute(executor, on_runs, cancel)
 
 
-def _badness(run: RunSummary) -> tuple[int, float]:
+def badness(run: RunSummary) -> tuple[int, float]:
+    """A run's sort key, worst first: diverged or tripped (the largest peak force first), then
+    never settled (the same), then converged (the slowest first)."""
     if run.status == "converged":
         return RANK["converged"], -(run.metrics.settling_time or 0.0)
     return RANK[run.status], -run.metrics.peak_force

@@ -43,7 +43,7 @@ class JobInfo(BaseModel):
     """One job, without its result."""
 
     id: str = Field(description="the job's id, as in /api/jobs/{id}")
-    kind: str = Field(description="batch, map, montecarlo or tune")
+    kind: str = Field(description="batch, map, montecarlo, tune or sweep")
     status: Status = Field(description="queued, running, done, failed, cancelled or interrupted")
     progress: JobProgress = Field(
         description="runs done of the total, elapsed time, ETA and a search's best so far"

@@ -22,6 +22,7 @@ from pydantic import BaseModel, Field, TypeAdapter
 from cartpole_ftc import executors
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec
+from cartpole_ftc.analysis.sweep import SweepSpec
 from cartpole_ftc.analysis.tune import TuneSpec
 from cartpole_ftc.batch import (
     BatchRequest,
@@ -67,6 +68,8 @@ class BatchWork(PlannedWork):
         return BatchResult.model_construct(count=len(runs), runs=runs)
 
 
-JobSpec = Annotated[BatchJob | MapSpec | MonteCarloSpec | TuneSpec, Field(discriminator="kind")]
+JobSpec = Annotated[
+    BatchJob | MapSpec | MonteCarloSpec | TuneSpec | SweepSpec, Field(discriminator="kind")
+]
 
 job_spec = TypeAdapter(JobSpec)  # validates a spec of any kind from a dictionary

@@ -21,7 +21,16 @@ from cartpole_ftc.service.background import JobService
 from cartpole_ftc.service.bulk_process import BulkProcess
 from cartpole_ftc.service.headers import SecurityHeaders
 from cartpole_ftc.service.pool import FairPool
-from cartpole_ftc.service.routes import analyze, batch, health, jobs, presets, simulate, stream
+from cartpole_ftc.service.routes import (
+    analyze,
+    batch,
+    health,
+    jobs,
+    presets,
+    simulate,
+    stream,
+    studies,
+)
 from cartpole_ftc.service.streaming import StreamRegistry
 from cartpole_ftc.settings import Settings, get_settings
 
@@ -57,6 +66,7 @@ def create_app(
         batch.router,
         analyze.router,
         jobs.router,
+        studies.router,
         stream.router,
     ]
     viewer_lifespan = None

@@ -116,6 +116,34 @@ JOBS: dict[str, Example] = {
             },
         },
     },
+    "sweep": {
+        "summary": "a sweep: the control period from 0.1 ms to 10 ms, the finite-time law's floor",
+        "value": {
+            "kind": "sweep",
+            "base": {"preset": "hand-tuned", "duration": 20},
+            "axis": {
+                "path": "control_period",
+                "from": 0.0001,
+                "to": 0.01,
+                "steps": 5,
+                "scale": "log",
+            },
+        },
+    },
+}
+
+STUDY_NAME: dict[str, Example] = {
+    "floor-vs-ts": {
+        "summary": "the error's floor against the control period",
+        "value": "floor-vs-ts",
+    },
+}
+
+STUDY_CHANGES: dict[str, Example] = {
+    "shorter": {
+        "summary": "the study with 5 s runs (its base's duration changed)",
+        "value": {"base": {"duration": 5}},
+    },
 }
 
 JOB_ID: dict[str, Example] = {

@@ -1,4 +1,4 @@
-"""``/api/jobs``: long work (batches, maps, Monte Carlo, tuning) in the background."""
+"""``/api/jobs``: long work (batches, maps, Monte Carlo, tuning, sweeps) in the background."""
 
 from __future__ import annotations
 
@@ -31,11 +31,11 @@ JobId = Annotated[str, Path(description="the job's id", openapi_examples=example
 
 class JobAnswer(JobInfo):
     """A job's report and, once it is done, its result (a BatchResult, MapResult,
-    MonteCarloResult or TuneResult, by kind)."""
+    MonteCarloResult, TuneResult or SweepResult, by kind)."""
 
     result: dict[str, Any] | None = Field(
         description="once done: the result of its kind (BatchResult, MapResult, "
-        "MonteCarloResult, TuneResult); null before"
+        "MonteCarloResult, TuneResult, SweepResult); null before"
     )
 
 
