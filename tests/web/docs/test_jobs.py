@@ -8,8 +8,11 @@ import re
 import pytest
 
 from cartpole_ftc.analysis.robust import case_overrides, limits_for, shortfall
+from cartpole_ftc.analysis.studies import STUDIES
 from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.executors import LocalExecutor
 from cartpole_ftc.results import resolve
+from cartpole_ftc.settings import Settings
 from cartpole_ftc.simulator import run
 from tests.doc_examples import ROOT, Block, Context, Examples, json_values
 
@@ -47,6 +50,17 @@ def run_job_curl(block: Block, ctx: Context) -> None:
     assert job["urls"]["self"] == f"/api/jobs/{job['id']}"
 
 
+def run_sweeps(block: Block, ctx: Context) -> None:
+    """The sweep, the list of studies and the decade ratio of the law as shipped."""
+    out = ctx.sh(block.text).stdout
+    assert "control_period swept, 9 points" in out
+    assert len((ctx.folder / "floor.csv").read_text().splitlines()) == 10
+    for name in ("decade-ratio", "floor-vs-ts", "margin", "rejection", "noise-vs-resolution"):
+        assert name in out
+    rows = [line.split() for line in out.splitlines() if re.match(r"^[1-5]  base  ", line)]
+    assert len(rows) == 5 and all(float(row[-2]) > 1 for row in rows)  # the decades grow
+
+
 TUNE = "cartpole-ftc tune --preset hand-tuned --budget 3000 --seed 0 --out tuned.json"
 JOB_CURL = (
     "curl -s -X POST http://127.0.0.1:8000/api/jobs -H 'Content-Type: application/json' "
@@ -63,6 +77,7 @@ EXAMPLES = Examples(
         "cartpole-ftc map --preset scenario-1 --set duration=20 \\": run_analyses,
         JOB_CURL: run_job_curl,
         RIG_MONTECARLO: run_rig_montecarlo,
+        "cartpole-ftc sweep --preset scenario-1 --set duration=20 \\": run_sweeps,
     },
     not_runnable={
         TUNE: (
@@ -107,3 +122,17 @@ def test_the_gains_quoted_for_the_ip02_bench_hold_on_every_corner_as_said():
     assert max(r.saturation for r in runs) == 0.0  # never at the limit
     start = [run(resolve(apply_overrides(base, c))) for c in case_overrides(preset, 0.2)]
     assert sum(r.status != "converged" for r in start) == 2  # the preset's: 2 never settle
+
+
+def test_the_decade_ratios_the_studies_table_quotes_are_the_studys():
+    """'… 0.70, 0.85, 0.94 for ℓ = 1, 2, 5 (measured 0.72, 0.87, 0.91)'."""
+    text = " ".join(EXAMPLES.path.read_text().split())
+    executor = LocalExecutor(workers=2)
+    try:
+        result = STUDIES["decade-ratio"].spec().prepare(Settings()).execute(executor)
+    finally:
+        executor.close()
+    ratios = {round(p.value): p.decade_ratio for p in result.points}
+    predicted = ", ".join(f"{result.theory.values[ell - 1]:.2f}" for ell in (1, 2, 5))
+    measured = ", ".join(f"{ratios[ell]:.2f}" for ell in (1, 2, 5))
+    assert f"= {predicted} for ℓ = 1, 2, 5 (measured {measured})" in text
