@@ -7,10 +7,12 @@ guides' are in tests/web/docs/, against the one live server they share.
 
 from __future__ import annotations
 
+import itertools
 import json
 import re
 import tomllib
 
+import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
@@ -125,3 +127,37 @@ def test_the_printed_gains_first_force_is_the_presets_tables():
     run = simulate({"preset": "paper-gains"})
     assert round(run.trajectory.u[0], -2) == float(stated.group(1).replace(",", ""))
     assert run.status == "diverged" and round(run.t_end, 2) == 0.03
+
+
+def test_the_decades_shrink_with_the_sign_term_off_and_stop_with_it_on():
+    """'with the sign term off (γ = 0) each decade of the error takes less time than the one
+    before … with γ = 1 … the sign term holds the error above 1e-6 and its decades stop
+    shrinking. The LQR is ahead at every level all the same'."""
+    text = " ".join(README.read_text().split())
+    assert "falls faster with every decade" not in text
+    pure = simulate({"preset": "hand-tuned", "controller": {"gamma": 0.0}}).metrics
+    times = [d.time for d in pure.error_decades]
+    decades = [later - earlier for earlier, later in itertools.pairwise(times[1:])]
+    assert all(b < a for a, b in itertools.pairwise(decades))  # from 1e-2 down
+    shipped = simulate({"preset": "hand-tuned"}).metrics
+    held = [d.time for d in shipped.error_decades]
+    assert held[5] is None and held[4] - held[3] > held[3] - held[2]  # 1e-6 never; one grows
+    assert "holds the error above 1e-6 and its decades stop shrinking" in text
+    lqr = simulate({"preset": "lqr-baseline"}).metrics
+    assert all(a.time < b.time for a, b in zip(lqr.error_decades, pure.error_decades, strict=True))
+    assert "The LQR is ahead at every level all the same" in text
+
+
+def test_scenario_2_is_attenuated_and_g_hat_is_above_the_disturbance():
+    """'a 2 rad/s response persists (max(|x|, |θ|) 1.8e-5 in 30–35 s against 4.7e-6 before);
+    … Ĝ being already 1.25 N, above the disturbance's 1 N'."""
+    text = " ".join(README.read_text().split())
+    result = simulate({"preset": "scenario-2", "output_period": 0.001})
+    t = np.array(result.trajectory.t)
+    error = np.maximum(np.abs(result.trajectory.x), np.abs(result.trajectory.theta))
+    during = error[(t >= 30.0) & (t < 35.0)].max()
+    before = error[(t >= 15.0) & (t < 20.0)].max()
+    assert f"{during:.1e}".replace("e-0", "e-") + " in 30–35 s against " in text
+    assert f"against {before:.1e}".replace("e-0", "e-") + " before" in text
+    g_hat = np.array(result.trajectory.g_hat)[t <= 20.0][-1]
+    assert g_hat > 1.0 and f"Ĝ being already {g_hat:.2f} N, above the disturbance's 1 N" in text

@@ -114,10 +114,16 @@ PRESETS: dict[str, Preset] = {
             title="Scenario 2: the same, with a sinusoidal disturbance",
             description=(
                 "Scenario 1 plus the chapter's external force d(t) = sin(2t) N on the cart for "
-                "20 s ≤ t < 35 s. The continuous part of the law rejects it: max(|x|, |θ|) "
-                "stays within 2.7e-5 throughout 20–40 s (within 9.4e-4 with the hand-tuned "
-                "gains). The adaptive gain barely moves: Ĝ goes from 1.24707 to 1.24710 N "
-                "(about 2.4e-5 N) while the disturbance acts, because σ stays tiny."
+                "20 s ≤ t < 35 s. The law attenuates it; it does not reject it: a 2 rad/s "
+                "response persists while it acts, max(|x|, |θ|) reaching 1.8e-5 in 30–35 s "
+                "against 4.7e-6 in 15–20 s before it (the cart's motion at 2 rad/s: 1.1e-5 m "
+                "against 1.0e-7 m). Most of the attenuation is the sign term's: Ĝ is already "
+                "1.25 N when the disturbance starts, above its 1 N, and barely moves while it "
+                "acts, from 1.24707 to 1.24710 N (about 2.4e-5 N), because σ stays tiny. With "
+                "the sign term off (γ = 0, Ĝ = 0) the error in 30–35 s is 11 times larger; with "
+                "Ĝ frozen at its value (γ = 0, g_hat0 = 1.24707 N) it is the preset's, within "
+                "2 %. With "
+                "the hand-tuned gains the state stays within 9.4e-4 throughout 20–40 s."
             ),
             overrides={
                 "duration": 40.0,
@@ -173,9 +179,11 @@ PRESETS: dict[str, Preset] = {
                 "the upright position, Q = diag(1, 1, 10, 1), R = 0.01, started from the "
                 "chapter's initial state. It converges exponentially, not in finite time: the "
                 "error takes the same ≈ 1.9 s to fall each decade. It reaches 1e-3 before the "
-                "hand-tuned gains (t ≈ 7.1 s against 15.1 s), whose decades shrink, so they "
-                "win in the tail, not at the start; scenario 1's tuned gains reach it first "
-                "(3.6 s) with twice the LQR's peak force. From θ0 = 1.2 rad this LQR diverges "
+                "hand-tuned gains (t ≈ 7.1 s against 15.1 s), and their shrinking decades never "
+                "catch up: even with the sign term off (γ = 0) it is ahead at every level down "
+                "to 1e-8 (16.9 s against 21.2 s), and with γ = 1, as the presets ship, the "
+                "finite-time law never stays below 1e-6. Scenario 1's tuned gains reach 1e-3 "
+                "first (3.6 s) with twice the LQR's peak force. From θ0 = 1.2 rad this LQR diverges "
                 "while the hand-tuned law still converges."
             ),
             overrides={"duration": 40.0, "controller": {"kind": "lqr"}},

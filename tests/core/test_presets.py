@@ -136,17 +136,51 @@ def test_hand_tuned_quotes_its_settling_time_peak_force_and_excursion():
     assert f"({worst:.1f} s in the worst ±20 % corner)" in text
 
 
-@pytest.mark.parametrize("beta", [TUNED_BETA, HAND_TUNED_BETA], ids=["tuned", "hand-tuned"])
-def test_scenario_2_quotes_how_little_g_hat_moves_and_how_close_the_state_stays(beta):
-    disturbed = {"preset": "scenario-2", "controller": {"beta": beta}, "output_period": 0.001}
-    result = simulate(disturbed)
-    t, g_hat = column(result, "t"), column(result, "g_hat")
+def band_max(result, start: float, stop: float) -> float:
+    """The largest max(|x|, |θ|) of the samples in start ≤ t < stop (s)."""
+    t = column(result, "t")
     error = np.maximum(np.abs(column(result, "x")), np.abs(column(result, "theta")))
+    return float(error[(t >= start) & (t < stop)].max())
+
+
+def amplitude_at(result, frequency: float, start: float, stop: float) -> float:
+    """The amplitude (m) of the cart's motion at ``frequency`` (rad/s) in start ≤ t < stop."""
+    t, x = column(result, "t"), column(result, "x")
+    window = (t >= start) & (t < stop)
+    t, x = t[window], x[window] - x[window].mean()
+    return float(2 * abs(np.trapezoid(x * np.exp(-1j * frequency * t), t)) / (t[-1] - t[0]))
+
+
+def test_scenario_2_attenuates_the_disturbance_and_does_not_reject_it():
+    """A 2 rad/s response persists while the disturbance acts, most of it held down by Ĝ."""
+    fine = {"preset": "scenario-2", "output_period": 0.001}
+    result = simulate(fine)
     text = described("scenario-2")
-    assert f"within {short(error[t >= 20.0].max(), 1)}" in text
-    if beta == TUNED_BETA:
-        start, end = g_hat[t <= 20.0][-1], g_hat[t <= 35.0][-1]
-        assert f"from {start:.5f} to {end:.5f} N (about {short(end - start, 1)} N)" in text
+    assert "rejects" not in text and "attenuates it; it does not reject it" in text
+    before, during = band_max(result, 15.0, 20.0), band_max(result, 30.0, 35.0)
+    assert during > 3 * before
+    assert f"reaching {short(during, 1)} in 30–35 s against {short(before, 1)} in 15–20 s" in text
+    moving, still = amplitude_at(result, 2.0, 30.0, 35.0), amplitude_at(result, 2.0, 15.0, 20.0)
+    assert moving > 30 * still
+    assert f"at 2 rad/s: {short(moving, 1)} m against {short(still, 1)} m" in text
+    t, g_hat = column(result, "t"), column(result, "g_hat")
+    start, end = g_hat[t <= 20.0][-1], g_hat[t <= 35.0][-1]
+    assert start > 1.0  # above the disturbance's amplitude before it starts
+    assert f"Ĝ is already {start:.2f} N when the disturbance starts, above its 1 N" in text
+    assert f"from {start:.5f} to {end:.5f} N (about {short(end - start, 1)} N)" in text
+    bare = simulate({**fine, "controller": {"gamma": 0.0}})
+    assert f"is {band_max(bare, 30.0, 35.0) / during:.0f} times larger" in text
+    frozen = simulate({**fine, "controller": {"gamma": 0.0, "g_hat0": round(start, 5)}})
+    assert band_max(frozen, 30.0, 35.0) == pytest.approx(during, rel=0.02)
+    assert f"g_hat0 = {start:.5f} N) it is the preset's, within 2 %" in text
+
+
+def test_scenario_2_with_the_hand_tuned_gains_stays_within_what_it_says():
+    hand = {"preset": "scenario-2", "controller": {"beta": HAND_TUNED_BETA}, "output_period": 0.001}
+    result = simulate(hand)
+    assert f"stays within {short(band_max(result, 20.0, 40.01), 1)} throughout 20–40 s" in (
+        described("scenario-2")
+    )
 
 
 def test_paper_gains_quote_the_first_force_the_failure_time_and_the_unstable_roots():
@@ -175,7 +209,16 @@ def test_lqr_baseline_quotes_its_decade_time_and_who_reaches_1e_3_first():
     assert f"≈ {np.mean(np.diff(times)):.1f} s to fall each decade" in text
     lqr_time = lqr.metrics.settling_time
     assert f"(t ≈ {lqr_time:.1f} s against {hand.settling_time:.1f} s)" in text
-    assert f"reach it first ({tuned.settling_time:.1f} s)" in text
+    assert "win in the tail" not in text
+    pure = simulate({"preset": "hand-tuned", "controller": {"gamma": 0.0}}).metrics
+    assert all(
+        ahead.time < behind.time
+        for ahead, behind in zip(lqr.metrics.error_decades, pure.error_decades, strict=True)
+    )
+    last = f"{lqr.metrics.error_decades[-1].time:.1f} s against {pure.error_decades[-1].time:.1f} s"
+    assert f"every level down to 1e-8 ({last})" in text
+    assert hand.error_decades[5].time is None and "never stays below 1e-6" in text
+    assert f"reach 1e-3 first ({tuned.settling_time:.1f} s)" in text
     assert tuned.peak_force > 1.8 * lqr.metrics.peak_force and "twice the LQR's peak" in text
     tilted = {"initial_state": {"theta": 1.2}}
     assert "θ0 = 1.2 rad this LQR diverges while the hand-tuned law still converges" in text

@@ -124,7 +124,7 @@ def test_scenario_1_settles_within_1e_3_after_20_s_with_bounded_force():
     assert result.metrics.settling_time < 20.0
 
 
-def test_scenario_2_rejects_the_sine_disturbance():
+def test_scenario_2_attenuates_the_sine_disturbance_below_the_tolerance():
     result = simulate({"preset": "scenario-2"})
     t, e = error(result)
     assert result.status == "converged"
