@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
+from cartpole_ftc.analysis.decades import measured_ratio, predicted_ratio
 from cartpole_ftc.presets import TUNED_BETA
 from cartpole_ftc.schema import MAX_KICK_DURATION, MAX_KICK_FORCE
 from cartpole_ftc.viewer import kicks, reference
@@ -109,12 +110,17 @@ def test_the_floors_and_who_reaches_1e_3_first(text):
 
 
 def test_what_ell_trades(text):
+    """Later settling and a larger peak force; only the period-to-period jump falls."""
+    long_runs = {**CHAPTER, "duration": 80.0}
     times = [
-        simulate({**CHAPTER, "controller": {"beta": DEFAULT_BETA, "ell": ell}}).metrics
+        simulate({**long_runs, "controller": {"beta": DEFAULT_BETA, "ell": ell}}).metrics
         for ell in (1, 2, 5)
     ]
     s1, s2, s5 = (f"{m.settling_time:.1f}" for m in times)
+    assert "in runs of 80 s" in text and "not for a softer force" in text
     assert f"from {s1} s, {s2} s and {s5} s for ℓ = 1, 2 and 5" in text
+    p1, p2, p5 = (m.peak_force for m in times)
+    assert p1 < p2 < p5 and f"rises, {p1:.0f} N, {p2:.0f} N and {p5:.0f} N" in text
     one, two = biggest_jump({}), biggest_jump({"controller": {"beta": DEFAULT_BETA, "ell": 2}})
     assert f"falls from {one:.1f} N (ℓ = 1) to {two:.1f} N (ℓ = 2)" in text
 
@@ -139,15 +145,67 @@ def test_the_settling_order_of_the_z(text):
     assert f"{quoted} and z{order[-1]} {last[order[-1]]:.2f} s" in text
 
 
+def times_ten(value: float) -> str:
+    """1.8 × 10−5, as the page writes 1.8e-5 (tags removed)."""
+    mantissa, exponent = f"{value:.1e}".split("e")
+    return f"{mantissa} × 10−{int(exponent[1:])}"
+
+
 @pytest.mark.parametrize("beta", [TUNED_BETA, DEFAULT_BETA], ids=["scenario-2", "hand-tuned"])
 def test_g_hat_barely_moves_under_the_disturbance(text, beta):
     disturbed = {"controller": {"beta": beta}, "disturbance": SCENARIO_2_WINDOW}
     result = simulate({**CHAPTER, **disturbed, "output_period": 0.001})
     t, g_hat = column(result, "t"), column(result, "g_hat")
     assert f"from {g_hat[t <= 20][-1]:.5f} to {g_hat[t <= 35][-1]:.5f} N" in text
-    peak = error(result)[t >= 20.0].max()
-    mantissa, exponent = f"{peak:.1e}".split("e")
-    assert f"within {mantissa} × 10−{int(exponent[1:])}" in text
+    if beta == DEFAULT_BETA:
+        assert f"stays within {times_ten(error(result)[t >= 20.0].max())}" in text
+
+
+def test_the_disturbance_is_attenuated_not_rejected_mostly_by_the_sign_term(text):
+    assert "rejects" not in text
+    disturbed = {"controller": {"beta": TUNED_BETA}, "disturbance": SCENARIO_2_WINDOW}
+    result = simulate({**CHAPTER, **disturbed, "output_period": 0.001})
+    t, e = column(result, "t"), error(result)
+    during, before = e[(t >= 30) & (t < 35)].max(), e[(t >= 15) & (t < 20)].max()
+    assert during > 3 * before
+    assert f"reaching {times_ten(during)} in 30–35 s against {times_ten(before)} before" in text
+    assert column(result, "g_hat")[t <= 20][-1] > SCENARIO_2_WINDOW["amplitude"]
+    bare = {"controller": {"beta": TUNED_BETA, "gamma": 0.0}, "disturbance": SCENARIO_2_WINDOW}
+    bare_run = simulate({**CHAPTER, **bare, "output_period": 0.001})
+    larger = error(bare_run)[(t >= 30) & (t < 35)].max() / during
+    assert f"the error is {larger:.0f} times larger" in text
+
+
+def test_g_hat_all_but_stops_at_sigmas_floor_instead_of_dominating(text):
+    assert "dominates" not in text
+    finals = [
+        simulate(
+            {**CHAPTER, "duration": 80.0, "controller": {"beta": DEFAULT_BETA, "ell": ell}}
+        ).metrics.final_g_hat
+        for ell in (1, 2, 5)
+    ]
+    tuned = simulate({"preset": "scenario-1"}).metrics.final_g_hat
+    quoted = f"at {finals[0]:.2f} N, {finals[1]:.2f} N and {finals[2]:.2f} N"
+    assert f"{quoted} for the hand-tuned gains with ℓ = 1, 2 and 5, and {tuned:.2f} N" in text
+
+
+def test_the_lqr_is_ahead_at_every_level_and_the_decade_ratio_marks_finite_time(text):
+    assert "wins in the tail" not in text and "overtakes" not in text
+    lqr = simulate({"controller": {"kind": "lqr"}}).metrics.error_decades
+    pure = simulate({**CHAPTER, "controller": {"beta": DEFAULT_BETA, "gamma": 0.0}})
+    pure_decades = pure.metrics.error_decades
+    assert all(a.time < b.time for a, b in zip(lqr, pure_decades, strict=True))
+    assert f"10−8 at {lqr[-1].time:.1f} s against {pure_decades[-1].time:.1f} s" in text
+    predicted = ", ".join(f"{predicted_ratio(ell):.2f}" for ell in (1, 2)) + " and "
+    assert f"predicts 10−2/(4ℓn − 3), {predicted}{predicted_ratio(5):.2f}" in text
+    pure_law = {"beta": DEFAULT_BETA, "gamma": 0.0}
+    measured = [
+        measured_ratio(
+            simulate({**CHAPTER, "duration": 120.0, "controller": {**pure_law, "ell": ell}}).metrics
+        )
+        for ell in (1, 2, 5)
+    ]
+    assert f"measure {measured[0]:.2f}, {measured[1]:.2f} and {measured[2]:.2f}" in text
 
 
 def test_the_tuned_gains_settle_first(text):
