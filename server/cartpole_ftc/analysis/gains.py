@@ -39,7 +39,9 @@
 
         s⁴ + a(k4 − (l − l̂)k2) s³ + a(k3 − (l − l̂)k1 − (M+m)g) s² + g a k2 s + g a k1,
 
-    and with the model equal to the plant (l̂ = l) method.md's polynomial. The cart's
+    and with the model equal to the plant (l̂ = l) method.md's polynomial. (In the
+    z-coordinates, ż2 = a_z·z3 + (l − l̂)/(M l)·u near upright, with a_z = g(l̂(M+m) − l m)/(M l),
+    which is g only when l̂ = l; its departure from g cancels in P(s).) The cart's
     friction works against the law's velocity gain: from b = k2 on (with c = 0) the s
     coefficient is no longer positive, and the loop cannot be stable. A DC motor
     (rig.actuator ``dc_motor``) adds its back-EMF damping k_e·ẋ, but its amplifier asks

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
+from cartpole_ftc.analysis import gains
 from cartpole_ftc.analysis.gains import (
     LoopPlant,
     characteristic_polynomial,
@@ -20,6 +21,7 @@ from cartpole_ftc.analysis.gains import (
     verdict,
 )
 from cartpole_ftc.executors import LocalExecutor
+from cartpole_ftc.plant import accelerations
 from cartpole_ftc.presets import PAPER_BETA
 from cartpole_ftc.results import resolve
 from cartpole_ftc.rig.actuator import DC_MOTOR
@@ -222,3 +224,24 @@ def test_the_ip02_check_is_of_its_true_plant_with_inertia_friction_and_motor():
     )
     assert not np.allclose(true.coefficients, frictionless)  # the friction and J count
     assert result.verdict.startswith("linear limit: ") and "; true plant: " in result.verdict
+
+
+@pytest.mark.parametrize("l_hat", [0.4, 0.5, 0.65])
+def test_the_z3_coefficient_of_z2_dot_is_the_docstrings_a_against_a_numerical_derivative(l_hat):
+    """ż2 = a·z3 + b(l − l̂)·u near upright, a = g(l̂(M+m) − l m)/(M l): g only if l̂ = l."""
+    M, m, l, g = CHAPTER_PLANT
+
+    def z2_dot(theta: float, u: float) -> float:
+        """d/dt of z2 = ẋ + l̂·θ̇·sec θ (8.73) at rest with the pole at θ, along the plant."""
+        x_ddot, theta_ddot = accelerations(theta, 0.0, u, M, m, l, g)
+        return x_ddot + l_hat * theta_ddot / np.cos(theta)  # θ̇ = 0: no θ̇² term
+
+    step = 1e-6
+    a = (z2_dot(step, 0.0) - z2_dot(-step, 0.0)) / (2 * step)
+    assert a == pytest.approx(g * (l_hat * (M + m) - l * m) / (M * l), rel=1e-6)
+    assert (a == pytest.approx(g, rel=1e-6)) == (l_hat == l)
+    force_gain = (z2_dot(0.0, step) - z2_dot(0.0, -step)) / (2 * step)
+    assert force_gain == pytest.approx((l - l_hat) / (M * l), abs=1e-6)
+    assert "a_z = g(l̂(M+m) − l m)/(M l), which is g only when l̂ = l" in " ".join(
+        gains.__doc__.split()
+    )
