@@ -7,10 +7,12 @@ import re
 
 import pytest
 
+from cartpole_ftc import simulate
 from cartpole_ftc.analysis.robust import case_overrides, limits_for, shortfall
 from cartpole_ftc.analysis.studies import STUDIES
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.executors import LocalExecutor
+from cartpole_ftc.presets import HAND_TUNED_BETA, TUNED_BETA
 from cartpole_ftc.results import resolve
 from cartpole_ftc.settings import Settings
 from cartpole_ftc.simulator import run
@@ -136,3 +138,26 @@ def test_the_decade_ratios_the_studies_table_quotes_are_the_studys():
     predicted = ", ".join(f"{result.theory.values[ell - 1]:.2f}" for ell in (1, 2, 5))
     measured = ", ".join(f"{ratios[ell]:.2f}" for ell in (1, 2, 5))
     assert f"= {predicted} for ℓ = 1, 2, 5 (measured {measured})" in text
+
+
+def corners(beta: list[float], mismatch: float) -> list:
+    """The runs of the 8 corners of ±mismatch on M, m, l (model nominal), scenario 1's start."""
+    base = resolve({"preset": "scenario-1", "controller": {"beta": beta}})
+    return [
+        simulate(apply_overrides(base.model_dump(), case))
+        for case in case_overrides(base, mismatch)
+    ]
+
+
+def test_the_tuner_paragraph_tells_the_price_and_the_cliff_outside_the_box():
+    """'scenario 1's (279 N and 3.7 m of rail) take 4.96 s in the worst corner of ±25 % and
+    diverge in the all-+30 % corner, while the gentle hand-tuned gains still converge in
+    every corner of ±40 %'."""
+    text = " ".join(EXAMPLES.path.read_text().split())
+    assert "⚠" not in text
+    tuned = simulate({"preset": "scenario-1"}).metrics
+    assert f"({tuned.peak_force:.0f} N and {tuned.max_cart_excursion:.1f} m of rail)" in text
+    worst = max(run.metrics.settling_time for run in corners(TUNED_BETA, 0.25))
+    assert f"take {worst:.2f} s in the worst corner of ±25 %" in text
+    assert corners(TUNED_BETA, 0.3)[-1].status == "diverged"  # M, m and l all +30 %
+    assert all(run.status == "converged" for run in corners(HAND_TUNED_BETA, 0.4))
