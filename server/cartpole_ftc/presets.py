@@ -183,8 +183,8 @@ PRESETS: dict[str, Preset] = {
                 "catch up: even with the sign term off (γ = 0) it is ahead at every level down "
                 "to 1e-8 (16.9 s against 21.2 s), and with γ = 1, as the presets ship, the "
                 "finite-time law never stays below 1e-6. Scenario 1's tuned gains reach 1e-3 "
-                "first (3.6 s) with twice the LQR's peak force. From θ0 = 1.2 rad this LQR diverges "
-                "while the hand-tuned law still converges."
+                "first (3.6 s) with twice the LQR's peak force. From θ0 = 1.2 rad this LQR "
+                "diverges while the hand-tuned law still converges."
             ),
             overrides={"duration": 40.0, "controller": {"kind": "lqr"}},
         ),

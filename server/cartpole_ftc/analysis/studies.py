@@ -138,9 +138,10 @@ STUDIES: dict[str, Study] = {
             ),
             theory=(
                 "the sign term Ĝ·sign(σ) can cancel a bounded disturbance only while Ĝ exceeds "
-                "its bound: for |d| below Ĝ the state stays near the sampled loop's floor "
-                "(rejected), above it the continuous law only attenuates it, and the error "
-                "grows with |d|"
+                "its bound: for |d| below Ĝ the error stays at the sign term's own floor "
+                "(about 1e-5, whatever |d|), above it the law only attenuates the disturbance "
+                "and the error grows with |d|; without the sign term it grows with |d| from "
+                "the start, but below Ĝ its force chatters a thousand times less"
             ),
             base={
                 "preset": "scenario-2",

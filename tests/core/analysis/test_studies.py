@@ -78,11 +78,12 @@ def test_rejection_below_g_hat_the_error_is_the_sign_terms_floor_above_it_grows(
     series = by_series(narrowed("rejection", axis).prepare(Settings()).execute(executor))
     frozen, bare = series["Ĝ frozen at 1.25 N"], series["no sign term (Ĝ = 0)"]
     rms = [point_value(p, "metrics.steady_rms.x") for p in frozen]  # |d| = 0.25, 1, 4 N
-    assert rms[0] < 3e-5 and rms[1] < 3e-5 < 10 * rms[1] < rms[2]
+    assert all(3e-6 < r < 3e-5 for r in rms[:2]) and 10 * rms[1] < rms[2]  # floor ≈ 1e-5
     bare_rms = [point_value(p, "metrics.steady_rms.x") for p in bare]
     assert bare_rms[0] < bare_rms[1] / 4 < bare_rms[2] / 16  # attenuated: grows with |d|
     assert bare_rms[1] > 5 * rms[1]  # at 1 N the sign term does most of the work
-    assert frozen[1].metrics.chatter > 100 * bare[1].metrics.chatter  # and costs chattering
+    for with_sign, without in zip(frozen[:2], bare[:2], strict=True):  # |d| below Ĝ
+        assert with_sign.metrics.chatter > 1000 * without.metrics.chatter  # the cost
 
 
 def test_floor_vs_ts_the_chattering_grows_with_the_control_period(executor):
