@@ -121,7 +121,7 @@ class RobustnessPanel:
             f"{100 * low:.1f}–{100 * high:.1f} %) of {result.samples} runs: "
             f"{counts['converged']} converged, {counts['completed']} completed, "
             f"{counts['diverged']} diverged. {settling} Worst case: sample {worst.index}, "
-            f"{worst.status}."
+            f"{worst.status}. {_capitalised(result.model_note)}."
         )
         x, y = stairs(result.settling_time)
         self.histogram.data = (x, y)
@@ -138,3 +138,8 @@ class RobustnessPanel:
     def close(self) -> None:
         """The tab has gone: stop its job."""
         self.job.close()
+
+
+def _capitalised(sentence: str | None) -> str:
+    """A sentence of the result's, begun with a capital for the summary."""
+    return "" if not sentence else sentence[0].upper() + sentence[1:]

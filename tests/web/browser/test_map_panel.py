@@ -80,6 +80,13 @@ def test_robustness_shows_a_rate_a_histogram_and_replays_the_worst_case(app, tab
     result = panel.result
     assert result is not None and result.samples == 30
     page.get_by_text(f"Success rate {100 * result.success_rate:.1f} %").wait_for()
+    assert result.model_pinned  # the preset's model is null: each run's controller is the base's
+    page.get_by_text("The controller's model is pinned to the base's nominal plant").wait_for()
+    assert result.worst_case.request["model"] == {
+        "cart_mass": 2.0,
+        "pole_mass": 1.0,
+        "pole_length": 0.5,
+    }
     keep_screenshot(page, "robustness.png")
     page.get_by_role("button", name="Replay worst case").click()
     worst = result.worst_case
