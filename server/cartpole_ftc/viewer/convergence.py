@@ -19,6 +19,9 @@ import math
 import numpy as np
 from viser import GuiApi
 
+from cartpole_ftc.analysis.decades import measured_ratio, predicted_ratio
+from cartpole_ftc.results import metrics_of
+from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import ticks
 from cartpole_ftc.viewer.plots import LOG, Chart, ChartSet, Line
@@ -114,6 +117,21 @@ def decade_table(run: Run, reference: Run | None = None) -> str:
     return "\n".join(lines)
 
 
+def ratio_line(run: Run, request: SimulationRequest) -> str:
+    """The measured ratio of consecutive decade times beside the one the law's homogeneity
+    predicts for its ℓ (:mod:`~cartpole_ftc.analysis.decades`)."""
+    measured = measured_ratio(metrics_of(run))
+    said = "not measured (fewer than two decades)" if measured is None else f"{measured:.2f}"
+    line = f"Ratio of consecutive decades, 1e-2 → 1e-7: **{said}**"
+    if request.controller.kind != "api":
+        return line + " (1 for an exponential law)."
+    ell = request.controller.ell
+    return (
+        f"{line}; the law's homogeneity predicts {predicted_ratio(ell):.2f} for ℓ = {ell} "
+        "with γ = 0 (with γ > 0 the sign term holds a floor and the decades grow)."
+    )
+
+
 class ConvergenceView:
     """The chart, the sentence that says how to read it, and the table per decade."""
 
@@ -125,7 +143,8 @@ class ConvergenceView:
     def load(self, recording: Recording, reference: Recording | None) -> None:
         """Fit to a run and its reference; the table shows the whole run at once."""
         self.charts.load(recording, reference)
-        self.table.content = decade_table(recording.run, reference.run if reference else None)
+        table = decade_table(recording.run, reference.run if reference else None)
+        self.table.content = f"{table}\n\n{ratio_line(recording.run, recording.request)}"
 
     def show(self, recording: Recording, t: float) -> int:
         """Draw up to ``t`` s; the bytes of data sent."""

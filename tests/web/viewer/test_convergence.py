@@ -10,6 +10,7 @@ from cartpole_ftc.viewer.convergence import (
     decade_table,
     decade_times,
     normal_form_error,
+    ratio_line,
     settling_stroke,
     state_error,
 )
@@ -66,3 +67,12 @@ def test_the_table_has_a_reference_column_only_with_a_reference(finite_time, lqr
     both = decade_table(finite_time.run, lqr.run)
     assert "| error falls | this run | reference |" in both
     assert "| 1e-1 → 1e-2 | 2.73 s | 1.85 s |" in both
+
+
+def test_the_ratio_of_decades_is_shown_beside_the_prediction_for_the_ell_in_use(finite_time, lqr):
+    line = ratio_line(finite_time.run, finite_time.request)
+    assert "**0.72**" in line and "predicts 0.70 for ℓ = 1 with γ = 0" in line
+    ell_2 = Recording.of(resolve({"preset": "hand-tuned", "controller": {"gamma": 0.0, "ell": 2}}))
+    assert "predicts 0.85 for ℓ = 2" in ratio_line(ell_2.run, ell_2.request)
+    exponential = ratio_line(lqr.run, lqr.request)
+    assert "**1.0" in exponential and "(1 for an exponential law)" in exponential
