@@ -33,6 +33,8 @@ def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(t
         expect(table).to_contain_text(f"{span}")
         expect(table).to_contain_text(f"{seconds:.2f} s")
     expect(page.get_by_text("times per decade mean finite-time")).to_be_visible()
+    ratio = page.get_by_text("Ratio of consecutive decades")
+    expect(ratio).to_contain_text("the law's homogeneity predicts 0.70 for ℓ = 1 with γ = 0")
     assert tab.errors == []
 
 
