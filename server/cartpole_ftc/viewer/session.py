@@ -50,6 +50,7 @@ from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.reference import ReferencePanel, lqr_request
 from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
 from cartpole_ftc.viewer.scene import DESKTOP_CAMERA, camera_pose
+from cartpole_ftc.viewer.studies_panel import StudiesPanel
 from cartpole_ftc.viewer.tab_state import Problems, Stats, TabState
 from cartpole_ftc.viewer.tab_view import TabView
 from cartpole_ftc.viewer.tune_panel import TunePanel, tuned_request
@@ -165,7 +166,9 @@ class Session:
             self.map_panel = MapPanel(gui, self.client.scene, jobs, tab, current, self.play)
         with panel.add_tab("Robustness"):
             self.robustness = RobustnessPanel(gui, jobs, tab, current, self.play)
-        self.panels += [self.map_panel, self.robustness]
+        with panel.add_tab("Studies"):
+            self.studies = StudiesPanel(gui, jobs, tab)
+        self.panels += [self.map_panel, self.robustness, self.studies]
 
     def _preset_title(self, modified: bool = False) -> str:
         preset = self.state.preset
