@@ -211,7 +211,7 @@ class SweepSpec(Strict):
 
     def _point(self, start: dict[str, Any], value: float | int) -> Overrides:
         """The overrides that set the axis to ``value``."""
-        if self.axis.path != "control_period":
+        if self.axis.path != "control_period" or value <= 0:  # validation refuses a period ≤ 0
             return {self.axis.path: value}
         periods = max(1, round(start["output_period"] / value))
         return {"control_period": value, "output_period": periods * value}

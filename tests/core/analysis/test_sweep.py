@@ -170,3 +170,10 @@ def test_point_values_and_the_csv_read_the_points(executor):
     rows = list(csv.DictReader(io.StringIO(result.to_csv())))
     assert [float(row["initial_state.x"]) for row in rows] == [0.5, 1.0]
     assert float(rows[1]["peak_force"]) == point.metrics.peak_force
+
+
+def test_a_control_period_of_zero_is_refused_at_the_axis_not_divided_by():
+    error = refusal(
+        lambda: spec({"path": "control_period", "from": 0, "to": 1e-3}).prepare(Settings())
+    )
+    assert error["loc"] == ("axis",) and "control_period = 0" in error["msg"]
