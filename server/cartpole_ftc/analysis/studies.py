@@ -104,9 +104,10 @@ STUDIES: dict[str, Study] = {
             title="The error's floor and the chattering against the control period Ts",
             sentence=(
                 "Scenario 1 (tuned gains, γ = 1) with Ts from 0.1 ms to 10 ms: the sampled loop "
-                "holds its force for Ts, so the error cannot reach zero; its floor (the RMS of "
-                "x and θ over the last quarter) and the period-to-period jump of u (chatter) "
-                "grow with Ts, until the loop no longer settles."
+                "holds its force for Ts, so the error cannot reach zero, and its floor (the RMS "
+                "of x and θ over the last quarter) and the period-to-period jump of u "
+                "(chatter) grow with Ts: θ's floor is 1.8e-7 rad at 0.1 ms, 3.4e-6 rad at 1 ms "
+                "and 3.4e-4 rad at 10 ms, the chatter 2.5 N, 2.9 N and 12.6 N."
             ),
             base={"preset": "scenario-1", "duration": 20.0},
             axis={"path": "control_period", "from": 1e-4, "to": 1e-2, "steps": 9, "scale": "log"},
@@ -171,9 +172,11 @@ STUDIES: dict[str, Study] = {
                 "The chapter-bench (30 N, a ±0.5 m rail, the IP02's sensors and filtered "
                 "velocities) with the pole's encoder from 0.1 mrad to 10 mrad a count, under "
                 "the finite-time law (scenario 1's tuned gains) and the LQR baseline: the "
-                "steady RMS of θ and x and the chatter of u. The law's fractional powers have "
-                "a gain that grows without bound near zero, so they amplify the counts where "
-                "the LQR's constant gain does not."
+                "steady RMS of θ and x and the chatter of u. The LQR's θ follows the count, "
+                "0.36 of one RMS (3.6e-5 rad at 0.1 mrad, 3.6e-4 rad at 1 mrad); the "
+                "finite-time law's does not: the filter's lag, met by the law's gain that grows "
+                "without bound near zero, keeps the pole in a limit cycle of 6.2e-3 rad RMS "
+                "whatever the count, up to 1 mrad."
             ),
             base={"preset": "chapter-bench"},
             axis={

@@ -92,7 +92,11 @@ def test_floor_vs_ts_the_chattering_grows_with_the_control_period(executor):
     chatter = [p.metrics.chatter for p in points]
     assert chatter[0] < chatter[1] < chatter[2] and chatter[2] > 4 * chatter[1]
     floors = [p.metrics.steady_rms.theta for p in points]
-    assert floors[2] > 10 * floors[1]
+    assert floors[0] < floors[1] < floors[2] / 10
+    sentence = STUDIES["floor-vs-ts"].sentence
+    quoted = f"{short(floors[0])} rad at 0.1 ms, {short(floors[1])} rad at 1 ms and "
+    assert quoted + f"{short(floors[2])} rad at 10 ms" in sentence
+    assert f"chatter {chatter[0]:.1f} N, {chatter[1]:.1f} N and {chatter[2]:.1f} N" in sentence
 
 
 def test_noise_vs_resolution_the_lqr_follows_the_count_the_finite_time_law_its_limit_cycle(
@@ -101,6 +105,16 @@ def test_noise_vs_resolution_the_lqr_follows_the_count_the_finite_time_law_its_l
     axis = {"path": "rig.sensors.angle_resolution", "from": 1e-4, "to": 1e-3, "steps": 2}
     series = by_series(narrowed("noise-vs-resolution", axis).prepare(Settings()).execute(executor))
     lqr = [p.metrics.steady_rms.theta for p in series["LQR"]]
-    assert lqr[1] / lqr[0] == pytest.approx(10, rel=0.2)  # ∝ the count
+    counts = [p.value for p in series["LQR"]]
+    shares = [rms / count for rms, count in zip(lqr, counts, strict=True)]
+    assert shares == pytest.approx([0.36, 0.36], abs=0.01)  # ∝ the count
+    sentence = STUDIES["noise-vs-resolution"].sentence
+    assert f"({short(lqr[0])} rad at 0.1 mrad, {short(lqr[1])} rad at 1 mrad)" in sentence
     finite = [p.metrics.steady_rms.theta for p in series["finite time"]]
-    assert finite[1] == pytest.approx(finite[0], rel=0.1) and min(finite) > 10 * max(lqr)
+    assert finite[1] == pytest.approx(finite[0], rel=0.02) and min(finite) > 10 * max(lqr)
+    assert f"limit cycle of {short(finite[0])} rad RMS whatever the count" in sentence
+
+
+def short(value: float) -> str:
+    """A number as the sentences write it: 3.6e-5, not 3.6e-05."""
+    return f"{value:.1e}".replace("e-0", "e-")
