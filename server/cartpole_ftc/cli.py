@@ -13,7 +13,9 @@ play a class against it.
     cartpole-ftc classroom --tabs 50 --users 10 --seconds 30
 
 A bad ``--set`` or request is reported on one line and the exit code is 2; with
-``simulate --check`` the exit code is 1 when the run did not converge.
+``simulate --check`` the exit code is 1 when the run did not converge, and with
+``simulate --check settling_time<5 --check peak_force<=17`` when a threshold (or a goal of
+the preset's) fails, each failed one named.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.bounds import capped, more_errors_message
 from cartpole_ftc.executors.choice import open_executor
 from cartpole_ftc.export import result_to_csv
+from cartpole_ftc.goals import Goal, GoalError, GoalResult, assess, parse_goal, verdict
 from cartpole_ftc.merge import parse_value
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.progress import progress_bar
@@ -47,7 +50,8 @@ from cartpole_ftc.schema import SimulationResult
 from cartpole_ftc.settings import get_settings
 
 USAGE_ERROR = 2
-CHECK_FAILED = 1  # simulate --check: the run did not converge
+CHECK_FAILED = 1  # simulate --check: the run did not converge, or a goal failed
+CONVERGED = "converged"  # what a bare --check asks
 OUTPUT_FORMATS = (".json", ".csv")
 
 
@@ -67,17 +71,38 @@ def main(argv: list[str] | None = None) -> int:
 
 def _simulate(args: argparse.Namespace) -> int:
     out = _output_path(args.out) if args.out else None  # refused before a long run, not after
+    thresholds = [_goal(text) for text in args.check if text != CONVERGED]
     request = _build_request(args)
     result = simulate(request)
     print(_summary(result))
+    checked = assess(thresholds, result.metrics)
+    for line in (result.goals or []) + checked:
+        print(f"goal {verdict(line)}")
     if out:
         _write(result, out)
-    if args.check and result.status != "converged":
-        print(
-            f"cartpole-ftc: check failed: the run {result.status}, not converged", file=sys.stderr
-        )
-        return CHECK_FAILED
-    return 0
+    if not args.check:
+        return 0
+    failures = _failures(result, checked, converge=CONVERGED in args.check)
+    for failure in failures:
+        print(f"cartpole-ftc: check failed: {failure}", file=sys.stderr)
+    return CHECK_FAILED if failures else 0
+
+
+def _goal(text: str) -> Goal:
+    """A --check threshold, or a usage error naming its metric, operator or number."""
+    try:
+        return Goal.model_validate(parse_goal(text))
+    except GoalError as error:
+        raise UsageError(f"--check {text!r}: {error}") from None
+
+
+def _failures(result: SimulationResult, checked: list[GoalResult], converge: bool) -> list[str]:
+    """What a --check found wrong: the run did not converge (a bare --check asks it), a goal
+    of the request or a threshold of the command line failed."""
+    failed = []
+    if converge and result.status != CONVERGED:
+        failed.append(f"the run {result.status}, not converged")
+    return failed + [verdict(g) for g in (result.goals or []) + checked if not g.passed]
 
 
 def _check(args: argparse.Namespace) -> int:
@@ -454,8 +479,15 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", metavar="FILE", help="write the run to FILE.json or FILE.csv")
     sim.add_argument(
         "--check",
-        action="store_true",
-        help=f"exit with {CHECK_FAILED} unless the run converged (for scripts and grading)",
+        nargs="?",
+        action="append",
+        const=CONVERGED,
+        default=[],
+        metavar="METRIC<VALUE",
+        help=f"exit with {CHECK_FAILED} unless the goals hold (for scripts and grading): alone, "
+        "that the run converged and met the preset's goals; with a threshold such as "
+        "settling_time<5, peak_force<=17 or steady_rms.theta<0.002 (operators < <= > >= ==), "
+        "that it holds too (repeatable; quote it in the shell)",
     )
     sim.set_defaults(command=_simulate)
 

@@ -70,7 +70,12 @@ IP02_BETA = [1.4097, 0.3607, 4.5144, 25.734]
 # The LQR's weights, found by the same search over log Q from diag(100, 100, 1000, 100)
 # (R fixed at 1 N⁻²).
 IP02_LQR = {"kind": "lqr", "q": [8930.0, 37.9, 319.0, 31.4], "r": 1.0}
+# The assignment a teacher hands out with the rig: balance it from θ0 = 0.1 rad within 2 s,
+# the motor at its limit in less than 10 % of the periods, the cart within ±0.3 m (short of
+# the track's ±0.35 m stops). Both ip02 presets pass it; scenario-1's gains do not.
+IP02_GOALS = ["settling_time<2", "saturation<0.1", "max_cart_excursion<=0.3"]
 IP02 = {
+    "goals": IP02_GOALS,
     "plant": IP02_PLANT,
     "rig": IP02_RIG,
     "initial_state": IP02_START,
@@ -219,7 +224,12 @@ PRESETS: dict[str, Preset] = {
                 "Neither keeps the error below 1e-3: the encoders set that floor, and the time "
                 "per decade tells nothing below it. The one count it wins is the track: of 25 "
                 "starts, x0 in {−0.2, −0.1, 0, 0.1, 0.2} m by θ0 in {−0.2, −0.1, 0.05, 0.1, "
-                "0.2} rad, it trips from 2, the LQR from 6, and both settle from all the others."
+                "0.2} rad, it trips from 2, the LQR from 6, and both settle from all the others. "
+                "The preset carries a teacher's assignment (its goals, judged after every run): "
+                "balance the pole within 2 s, the motor at its limit in less than 10 % of the "
+                "periods, the cart within ±0.3 m. These gains pass it (0.1 %, 0.093 m); "
+                "scenario-1's gains fail it, at the limit in 57.6 % of the periods and settled "
+                "only at 39.99 s."
             ),
             overrides={**IP02, "controller": {"kind": "api", "beta": IP02_BETA}},
         ),

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 import cartpole_ftc
+from cartpole_ftc.goals import assess
 from cartpole_ftc.schema import (
     ErrorDecade,
     Metrics,
@@ -42,14 +43,16 @@ def simulate(request: SimulationRequest | dict[str, Any]) -> SimulationResult:
     """Run one simulation and return its result, trajectory included."""
     resolved = resolve(request)
     outcome = run(resolved)
+    metrics = metrics_of(outcome)
     return SimulationResult.model_construct(
         status=outcome.status,
         reason=outcome.reason,
         t_end=float(outcome.samples[-1, 0]),
-        metrics=metrics_of(outcome),
+        metrics=metrics,
         trajectory=trajectory_of(outcome.samples),
         request=resolved,
         version=cartpole_ftc.__version__,
+        goals=assess(resolved.goals, metrics) if resolved.goals else None,
     )
 
 

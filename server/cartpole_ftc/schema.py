@@ -21,6 +21,7 @@ from pydantic_core import InitErrorDetails
 from cartpole_ftc import presets
 from cartpole_ftc.bounds import exactly
 from cartpole_ftc.controllers.lqr import lqr_gain
+from cartpole_ftc.goals import MAX_GOALS, Goal, GoalResult
 from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.plant import COULOMB_VELOCITY, damping_time
 from cartpole_ftc.rig.schema import Rig
@@ -256,6 +257,13 @@ class SimulationRequest(Strict):
         le=10,
         description="the band of settling_time: max(|x − x_ref|, |θ|) below it, m and rad "
         "(a rig's encoders cannot resolve much less than their counts)",
+    )
+    goals: list[Goal] = Field(
+        default_factory=list,
+        max_length=MAX_GOALS,
+        description=f"an assignment: at most {MAX_GOALS} thresholds on the run's metrics, each "
+        'as text ("saturation<0.1") or {metric, op, value}; the answer says how each fared',
+        exclude_if=lambda goals: not goals,  # a request without goals reads as it always did
     )
 
     @model_validator(mode="wrap")
@@ -564,3 +572,8 @@ class SimulationResult(Strict):
     trajectory: Trajectory = Field(description="the samples, column-wise")
     request: SimulationRequest = Field(description="the fully resolved request")
     version: str = Field(description="version of cartpole-ftc that computed this")
+    goals: list[GoalResult] | None = Field(
+        None,
+        description="how each of the request's goals fared, in order; left out without goals",
+        exclude_if=lambda v: v is None,
+    )

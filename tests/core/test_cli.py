@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from cartpole_ftc.cli import main
 from cartpole_ftc.results import simulate
 
@@ -225,6 +227,54 @@ def test_check_exits_1_unless_the_run_converged(capsys):
     assert "the run completed, not converged" in capsys.readouterr().err
     assert main(["simulate", "--preset", "lqr-baseline", "--set", "duration=12", "--check"]) == 0
     assert capsys.readouterr().out.startswith("status: converged")
+
+
+def test_check_takes_thresholds_and_names_each_failed_one(capsys):
+    argv = ["simulate", "--preset", "scenario-1", "--set", "duration=10"]
+    passing = ["--check", "settling_time<5", "--check", "max_cart_excursion<=4"]
+    assert main([*argv, *passing]) == 0
+    out = capsys.readouterr().out
+    assert "goal settling_time < 5: passed (3.573)" in out
+    assert "goal max_cart_excursion <= 4: passed (3.67)" in out
+    failing = ["--check", "peak_force<=17", "--check", "settling_time<5", "--check", "iae_x>1e3"]
+    assert main([*argv, *failing]) == 1
+    err = capsys.readouterr().err.splitlines()
+    peak = simulate({"preset": "scenario-1", "duration": 10}).metrics.peak_force
+    assert len(err) == 2  # settling_time < 5 passed
+    assert err[0] == f"cartpole-ftc: check failed: peak_force <= 17: failed ({peak:.4g})"
+    assert err[1].startswith("cartpole-ftc: check failed: iae_x > 1000: failed (")
+
+
+def test_a_preset_s_goals_are_printed_and_a_check_grades_them(capsys):
+    argv = ["simulate", "--preset", "ip02", "--set", "duration=8"]
+    assert main(argv) == 0  # printed, not graded, without --check
+    out = capsys.readouterr().out
+    assert "goal settling_time < 2: passed (1.206)" in out
+    assert "goal saturation < 0.1: passed" in out
+    assert main([*argv, "--check"]) == 0
+    capsys.readouterr()
+    hand_tuned = ["--set", "controller.beta=[0.65,0.23,1.26,97]"]
+    assert main([*argv, *hand_tuned, "--check", "peak_force<30"]) == 1
+    err = capsys.readouterr().err
+    assert "check failed: the run tripped, not converged" not in err  # no bare --check given
+    assert "check failed: settling_time < 2: failed (not measured)" in err
+    assert "check failed: max_cart_excursion <= 0.3: failed (0.35" in err
+    assert "peak_force < 30" not in err  # it passed
+
+
+@pytest.mark.parametrize(
+    ("check", "named"),
+    [
+        ("setling_time<5", "--check 'setling_time<5': unknown metric 'setling_time'; did you mean"),
+        ("settling_time=<5", "--check 'settling_time=<5': unknown operator '=<'; use one of <"),
+        ("settling_time<five", "'five' is not a number"),
+    ],
+)
+def test_a_bad_threshold_is_a_usage_error_before_the_run(check, named, capsys, monkeypatch):
+    ran = []
+    monkeypatch.setattr("cartpole_ftc.cli.simulate", lambda request: ran.append(request))
+    assert main(["simulate", "--check", check]) == 2
+    assert named in capsys.readouterr().err and ran == []
 
 
 MAP_AXES = ["--axis", "initial_state.x", "-2", "2", "3", "--axis", "initial_state.theta"]

@@ -308,6 +308,28 @@ def test_ip02_quotes_how_often_each_controller_trips_from_25_starts():
     assert f"it trips from {api['tripped']}, the LQR from {lqr['tripped']}, and both settle" in text
 
 
+def test_ip02_carries_an_assignment_its_gains_pass_and_scenario_1_s_fail_as_quoted():
+    request = resolve({"preset": "ip02"})
+    assert [g.text() for g in request.goals] == [
+        "settling_time < 2",
+        "saturation < 0.1",
+        "max_cart_excursion <= 0.3",
+    ]
+    assert resolve({"preset": "ip02-lqr"}).goals == request.goals
+    for name in ("ip02", "ip02-lqr"):
+        assert all(goal.passed for goal in simulate({"preset": name}).goals)
+    mine = simulate({"preset": "ip02"}).metrics
+    text = described("ip02")
+    assert "less than 10 % of the periods" in text
+    passed = f"({100 * mine.saturation:.1f} %, {mine.max_cart_excursion:.3f} m)"
+    assert f"These gains pass it {passed}" in text
+    theirs = simulate({"preset": "ip02", "controller": {"beta": TUNED_BETA}})
+    assert [goal.passed for goal in theirs.goals] == [False, False, True]
+    m = theirs.metrics
+    assert f"at the limit in {100 * m.saturation:.1f} % of the periods" in text
+    assert f"settled only at {m.settling_time:.2f} s" in text
+
+
 def test_ip02_lqr_quotes_its_run_its_weights_and_a_band_of_two_counts():
     lqr, rms = bench_metrics("ip02-lqr")
     text = described("ip02-lqr")

@@ -62,6 +62,29 @@ async def test_a_run_on_a_rig_can_trip_and_returns_what_its_controller_saw(
     assert result["metrics"]["saturation"] > 0 and result["metrics"]["steady_rms"] is None
 
 
+async def test_goals_are_judged_in_the_answer_and_a_bad_one_is_named(
+    client: httpx.AsyncClient,
+) -> None:
+    body = {"preset": "ip02", "duration": 8.0, "goals": ["settling_time<1", "saturation<0.1"]}
+    result = strict_json((await client.post("/api/simulate", json=body)).text)
+    metrics = result["metrics"]
+    assert result["goals"] == [
+        {"goal": "settling_time < 1", "measured": metrics["settling_time"], "passed": False},
+        {"goal": "saturation < 0.1", "measured": metrics["saturation"], "passed": True},
+    ]
+    assert result["request"]["goals"] == [
+        {"metric": "settling_time", "op": "<", "value": 1.0},
+        {"metric": "saturation", "op": "<", "value": 0.1},
+    ]
+    plain = strict_json((await client.post("/api/simulate", json={"duration": 1.0})).text)
+    assert "goals" not in plain and "goals" not in plain["request"]
+    bad = await client.post("/api/simulate", json={"goals": ["peak_force<=17", "speed<3"]})
+    assert bad.status_code == 422
+    (error,) = bad.json()["detail"]
+    assert error["loc"] == ["body", "goals", 1]
+    assert error["msg"].startswith("unknown metric 'speed'; a goal names one of settling_time")
+
+
 async def test_a_diverged_run_ends_early_with_its_reason_and_no_nan(
     client: httpx.AsyncClient,
 ) -> None:

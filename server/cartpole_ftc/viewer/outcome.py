@@ -1,10 +1,14 @@
-"""The words the page shows about a run: its outcome, its metrics, the preview line.
+"""The words the page shows about a run: its outcome, its metrics, its goals, the preview line.
 
 Pure functions from a :class:`~cartpole_ftc.simulator.Run` (SI units) to markdown.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
+from cartpole_ftc.goals import Goal, assess, verdict
+from cartpole_ftc.results import metrics_of
 from cartpole_ftc.simulator import Run
 
 
@@ -72,6 +76,19 @@ def metrics_line(run: Run) -> str:
     return (
         "<small>" + " · ".join(f"{name} **{value}**" for name, value in metrics(run)) + "</small>"
     )
+
+
+def goals_line(run: Run, goals: Sequence[Goal]) -> str:
+    """The verdict on the request's goals (a preset's assignment) once a run has played:
+    ``**Goals: failed** (2 of 3 passed) — ✓ settling_time < 2: passed (1.206) · ✗ …``;
+    empty without goals."""
+    if not goals:
+        return ""
+    results = assess(goals, metrics_of(run))
+    passed = sum(result.passed for result in results)
+    word = "passed" if passed == len(results) else "failed"
+    listed = " · ".join(("✓ " if r.passed else "✗ ") + verdict(r) for r in results)
+    return f"**Goals: {word}** ({passed} of {len(results)} passed) — {listed}"
 
 
 def invalid(problems: list[str]) -> str:

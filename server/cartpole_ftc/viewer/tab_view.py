@@ -164,7 +164,10 @@ class TabView:
         self.player.time.value = round(t, 6)
         if clock.finished:
             self.status.content = outcome.final_outcome(recording.run)
-            self.metrics.content = outcome.metrics_line(recording.run)
+            goals = outcome.goals_line(recording.run, recording.request.goals)
+            self.metrics.content = "\n\n".join(
+                line for line in (goals, outcome.metrics_line(recording.run)) if line
+            )
             self.player.show_paused(False)
             self.compare(recording.run)
         elif clock.playing or clock.t > 0:

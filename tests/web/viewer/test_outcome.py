@@ -38,3 +38,13 @@ def test_every_metric_has_a_unit():
 def test_the_invalid_line_says_nothing_was_sent_and_lists_each_problem():
     line = outcome.invalid(["M (plant.cart_mass): too small", "β1 (controller.beta[0]): bad"])
     assert "nothing sent" in line and "plant.cart_mass" in line and "controller.beta[0]" in line
+
+
+def test_a_preset_s_goals_get_one_line_of_verdicts_and_none_without_goals():
+    request = resolve({"preset": "ip02"})
+    line = outcome.goals_line(run(request), request.goals)
+    assert line.startswith("**Goals: passed** (3 of 3 passed) — ✓ settling_time < 2: passed")
+    failing = resolve({"preset": "ip02", "controller": {"beta": [0.65, 0.23, 1.26, 97.0]}})
+    line = outcome.goals_line(run(failing), failing.goals)
+    assert line.startswith("**Goals: failed** (0 of 3 passed) — ✗ settling_time < 2: failed")
+    assert outcome.goals_line(run(resolve({"duration": 1.0})), []) == ""
