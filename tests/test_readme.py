@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
+from tests.benchmarks.rig_table import bench_rows, floor_rows
 from tests.doc_examples import ROOT, Block, Context, Examples
 
 README = ROOT / "README.md"
@@ -46,6 +47,15 @@ def run_cli(block: Block, ctx: Context) -> None:
     assert typo.returncode == 2 and "did you mean controller.beta?" in typo.stderr
     # "`cartpole-ftc simulate --preset paper-gains --check` exits 1"
     assert ctx.sh("cartpole-ftc simulate --preset paper-gains --check", check=False).returncode == 1
+    # "`--check 'settling_time<5' --check 'peak_force<=17'` adds thresholds …, each failed
+    # one named"; ip02 passes its own goals but its motor gives 17.2 N
+    assert ctx.sh("cartpole-ftc simulate --preset ip02 --check", check=False).returncode == 0
+    graded = ctx.sh(
+        "cartpole-ftc simulate --preset ip02 --check 'settling_time<5' --check 'peak_force<=17'",
+        check=False,
+    )
+    assert graded.returncode == 1
+    assert graded.stderr == "cartpole-ftc: check failed: peak_force <= 17: failed (17.2)\n"
 
 
 def run_curl(block: Block, ctx: Context) -> None:
@@ -161,3 +171,23 @@ def test_scenario_2_is_attenuated_and_g_hat_is_above_the_disturbance():
     assert f"against {before:.1e}".replace("e-0", "e-") + " before" in text
     g_hat = np.array(result.trajectory.g_hat)[t <= 20.0][-1]
     assert g_hat > 1.0 and f"Ĝ being already {g_hat:.2f} N, above the disturbance's 1 N" in text
+
+
+def test_the_rig_tables_are_the_benchmarks_and_the_words_beside_them_hold():
+    """The two tables of '## On a real rig' as tests/benchmarks/rig_table.py prints them, and
+    the sentences that read them."""
+    text = README.read_text()
+    assert "\n".join(bench_rows()) in text and "\n".join(floor_rows()) in text
+    ftc, lqr = (simulate({"preset": name}).metrics for name in ("ip02", "ip02-lqr"))
+    # "its force jumping six times as much …, and the pole's steady RMS twice the LQR's"
+    assert (
+        round(ftc.chatter / lqr.chatter) == 6
+        and round(ftc.steady_rms.theta / lqr.steady_rms.theta) == 2
+    )
+    # "a limit cycle of about 5 Hz even on the true state"
+    cycle = simulate({"preset": "ip02", "rig": {"sensors": None}})
+    t, theta = np.array(cycle.trajectory.t), np.array(cycle.trajectory.theta)
+    tail = theta[t >= 30.0]
+    crossings = np.count_nonzero(np.diff(np.sign(tail - tail.mean())))
+    assert round(crossings / 2 / 10.0) == 5  # periods per second over the last 10 s
+    assert "a limit cycle of about 5 Hz even\non the true state" in text

@@ -8,6 +8,7 @@ Run from the repository's root, in the virtual environment with the test extra:
     python -m tests.benchmarks.tabs --tabs 1,25,50 [--idle N]   # a class of browserless tabs
     python -m tests.benchmarks.maps         # 100 × 100 map, Monte Carlo, cancel, LocalCluster
     python -m tests.benchmarks.tuner        # the tuner: 3,000 runs from the hand-tuned gains
+    python -m tests.benchmarks.rig_table    # ip02: the finite-time law against LQR, the floor
 
 Each module's docstring says what it measures and against what goal; ``--help`` lists its
 options (``arguments`` builds that command line for each). Their names do not start with

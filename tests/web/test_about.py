@@ -296,3 +296,28 @@ def test_the_kicks_are_described_with_the_pages_own_labels_keys_and_defaults(rea
         assert f'{key}: () => button("{label}")' in script  # the keys press those buttons
     assert "the ← and → keys" in text
     assert "its kicks field" in text and "an exported run replays exactly" in text
+
+
+def table_rows(html: str, section: str) -> list[list[str]]:
+    """The cells of every row of the tables in ``<section id=section>``, as text."""
+    body = html.split(f'<section id="{section}">')[1].split("</section>")[0]
+    rows = re.findall(r"<tr>(.*?)</tr>", body, flags=re.DOTALL)
+    return [[plain(c) for c in re.findall(r"<t[hd]>(.*?)</t[hd]>", row)] for row in rows]
+
+
+def markdown_rows(lines: list[str]) -> list[list[str]]:
+    """The cells of a markdown table's rows, its rule left out and code marks removed."""
+    return [
+        [cell.strip().replace("`", "") for cell in line.strip("|").split("|")]
+        for line in lines
+        if not line.startswith("|---")
+    ]
+
+
+def test_the_rig_section_shows_the_benchmark_s_tables_and_says_where_the_law_loses(text):
+    from tests.benchmarks.rig_table import bench_rows, floor_rows
+
+    html = files("cartpole_ftc.web").joinpath("about.html").read_text(encoding="utf-8")
+    assert table_rows(html, "rig") == markdown_rows(bench_rows()) + markdown_rows(floor_rows())
+    assert "The finite-time law loses on every count but the track" in text
+    assert "a limit cycle of about 5 Hz even on the true state" in text  # measured in test_readme
