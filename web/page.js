@@ -13,6 +13,11 @@
 // 3. A number input left empty or holding no number (letters are dropped as they are
 //    typed, and viser then keeps the last number without a word) is marked invalid, in
 //    Mantine's own error style, until it holds a number again.
+// 4. A chart that received its data while its tab was hidden had its axes laid out on a
+//    width of 0, and uPlot lays them out again only when a scale or the size changes: its
+//    time axis kept no ticks, labels or grid once shown. When a tab is shown, its charts'
+//    axes are laid out again (viser's pinned client lists its uPlot charts under
+//    window.__viserTestpoints.uplots).
 (() => {
   "use strict";
   const COOKIE = "; path=/; SameSite=Strict";
@@ -84,6 +89,21 @@
   document.addEventListener("input", (event) => {
     if (numberInput(event.target) && event.target.getAttribute("aria-invalid")) check(event.target);
   });
+
+  const relayCharts = () => {
+    for (const entry of Object.values(window.__viserTestpoints?.uplots ?? {})) {
+      const chart = entry.chart;
+      if (chart.root.isConnected && chart.root.offsetParent !== null) chart.redraw(false, true);
+    }
+  };
+  const tabShown = (event) => {
+    if (!(event.target instanceof Element) || !event.target.closest("[role=tab]")) return;
+    // once the tab's panel is displayed and its charts have taken their width (viser
+    // resizes them from a ResizeObserver, a few frames later)
+    for (const delay of [50, 250, 600]) setTimeout(relayCharts, delay);
+  };
+  document.addEventListener("click", tabShown);
+  document.addEventListener("keyup", tabShown); // the arrow keys move between tabs too
 
   window.addEventListener("keydown", (event) => {
     if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return;
