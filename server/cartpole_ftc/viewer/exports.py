@@ -23,12 +23,22 @@ from cartpole_ftc.viewer.tab_state import TabState
 
 SIMULATE_PATH = "/api/simulate"
 
+COPIED = "Copied"  # what a Copy button says once it has copied, for COPIED_FOR ms
+NOT_COPIED = "Selected: press Ctrl+C"  # when the browser refuses to copy
+COPIED_FOR = 2000  # ms
+
 # Select the text area before the button and copy it: the clipboard API where the page is
-# allowed to use it (https or localhost), else the selection stays for Ctrl+C.
+# allowed to use it (https or localhost), else the selection stays for Ctrl+C. The button
+# says which happened, then takes its label back: a click must be seen to have done something.
 _COPY = (
-    "const area=this.previousElementSibling;area.select();"
-    "if(navigator.clipboard&&window.isSecureContext){navigator.clipboard.writeText(area.value)}"
-    "else{document.execCommand('copy')}"
+    "const button=this,label=button.dataset.label||button.textContent,"
+    "area=button.previousElementSibling;button.dataset.label=label;area.select();"
+    "const say=(ok)=>{button.textContent=ok?'" + COPIED + "':'" + NOT_COPIED + "';"
+    "clearTimeout(button.copyTimer);"
+    "button.copyTimer=setTimeout(()=>{button.textContent=label}," + str(COPIED_FOR) + ")};"
+    "if(navigator.clipboard&&window.isSecureContext){"
+    "navigator.clipboard.writeText(area.value).then(()=>say(true),()=>say(false))}"
+    "else{say(document.execCommand('copy'))}"
 )
 
 
