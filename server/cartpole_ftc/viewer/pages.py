@@ -2,7 +2,8 @@
 
 ``/`` is viser's own single-file client from the installed package (its version must match
 the server's exactly), sent with ``Cache-Control: no-cache`` so that an upgrade is never
-mixed with a cached page; only its title and one script (``web/page.js``) are ours. Once
+mixed with a cached page; only its title, one script (``web/page.js``) and one style sheet
+(``web/page.css``) are ours. Once
 the class is full it is the page that says so instead. The files of ``web/`` ship inside the
 package as ``cartpole_ftc.web``: ``/about`` is the method page and ``/web/<name>`` any
 other file there (styles, images). Nothing here links outside the server.
@@ -30,11 +31,14 @@ router = APIRouter(include_in_schema=False)
 
 @lru_cache
 def viewer_index() -> bytes:
-    """viser's client page with our title and ``web/page.js`` (the address and the keys),
-    which must run before viser's client reads the page's address."""
+    """viser's client page with our title, ``web/page.js`` (the address and the keys),
+    which must run before viser's client reads the page's address, and ``web/page.css``
+    (folders, the phone's sheet), after viser's styles so that it wins."""
     text = VISER_INDEX.read_text(encoding="utf-8")
     ours = f'<title>{TITLE}</title><script src="/web/page.js"></script>'
-    return text.replace("<title>Viser</title>", ours, 1).encode()
+    text = text.replace("<title>Viser</title>", ours, 1)
+    style = '<link rel="stylesheet" href="/web/page.css">'
+    return text.replace("</head>", style + "</head>", 1).encode()
 
 
 def web_files() -> dict[str, Traversable]:

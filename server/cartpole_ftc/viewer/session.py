@@ -44,6 +44,7 @@ from cartpole_ftc.viewer.frames import FrameScheduler
 from cartpole_ftc.viewer.kicks import KickPanel
 from cartpole_ftc.viewer.map_panel import MapPanel
 from cartpole_ftc.viewer.panel import Panel
+from cartpole_ftc.viewer.phone import add_plots_button, on_phone
 from cartpole_ftc.viewer.player import Actions, Player
 from cartpole_ftc.viewer.plots import PREVIEW, ChartSet
 from cartpole_ftc.viewer.recording import Recording
@@ -118,6 +119,8 @@ class Session:
         )
         self.preset_menu.on_update(from_user(lambda _: self.pick(self.preset_menu.value)))
         self.title = gui.add_markdown(self._preset_title())
+        if on_phone(self.css_width):
+            add_plots_button(gui)
         with gui.add_folder("About this preset", expand_by_default=False):
             self.description = gui.add_markdown(PRESETS[preset].description)
         self.player = Player(

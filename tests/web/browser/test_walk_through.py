@@ -6,8 +6,10 @@ from __future__ import annotations
 from playwright.sync_api import expect
 
 from cartpole_ftc.viewer.exports import COPIED, COPIED_FOR
+from cartpole_ftc.viewer.phone import PLOTS
 
-from .support import open_folder, open_tab, outcome, play_fast
+from .conftest import PHONE, open_page
+from .support import chart, open_folder, open_tab, outcome, play_fast, wait_ready
 
 # The time axis of a chart as uPlot last laid it out: the space between its ticks (0 when
 # laid out on no width: nothing is drawn), the ticks, their labels, and whether its grid shows.
@@ -57,3 +59,58 @@ def test_copy_link_says_copied_puts_the_link_on_the_clipboard_and_takes_its_labe
     assert page.evaluate("navigator.clipboard.readText()") == link
     expect(button).to_be_visible(timeout=COPIED_FOR + 2000)  # "Copy link" again
     assert tab.errors == []
+
+
+# The bounding box of the element (or its nearest ancestor) with a fixed position: the sheet.
+SHEET = """(element) => {
+    for (let e = element; e; e = e.parentElement) {
+        if (getComputedStyle(e).position === "fixed") {
+            const box = e.getBoundingClientRect();
+            return {x: box.x, width: box.width};
+        }
+    }
+    return null;
+}"""
+
+
+def test_on_a_phone_the_sheet_spans_the_width_and_a_button_brings_the_plots(browser, server_url):
+    context, watched = open_page(browser, server_url, viewport=PHONE)
+    try:
+        page = watched.page
+        wait_ready(page)
+        sheet = page.get_by_label("Preset", exact=True).evaluate(SHEET)
+        assert sheet == {"x": 0, "width": PHONE["width"]}
+        page.get_by_role("button", name=PLOTS).click()
+        live = page.get_by_role("tab", name="Live plots")
+        expect(live).to_be_in_viewport()
+        expect(live).to_have_attribute("aria-selected", "true")
+        box = page.locator(".uplot").filter(has_text="Cart position x").bounding_box()
+        assert box["width"] > 0.9 * PHONE["width"] and 0 <= box["y"] < PHONE["height"]
+        assert chart(page, "Cart position x")["points"] >= 1
+        assert watched.errors == []
+    finally:
+        context.close()
+
+
+def test_a_desktop_tab_has_no_plots_button(tab):
+    expect(tab.page.get_by_role("button", name=PLOTS)).to_have_count(0)
+
+
+def test_a_collapsed_folder_is_a_shaded_title_bar_not_an_empty_box(tab):
+    page = tab.page
+    title = page.get_by_text("About this preset", exact=True)
+    box = title.locator("xpath=..")
+    style = box.evaluate(
+        "e => { const s = getComputedStyle(e); return [s.borderTopColor, s.backgroundColor]; }"
+    )
+    assert style[0] == "rgba(0, 0, 0, 0)" and style[1] != "rgba(0, 0, 0, 0)"
+    assert title.evaluate("e => getComputedStyle(e).position") == "static"  # not on a border
+    inside = title.bounding_box()
+    outside = box.bounding_box()
+    assert (
+        outside["y"] <= inside["y"]
+        and inside["y"] + inside["height"] <= outside["y"] + outside["height"]
+    )
+    open_folder(page, "About this preset")  # opened, it is a bordered box again
+    expect(page.get_by_text("The chapter's cart–pole").first).to_be_visible()
+    assert box.evaluate("e => getComputedStyle(e).borderTopColor") != "rgba(0, 0, 0, 0)"
