@@ -5,7 +5,8 @@ D}`` to the request's ``kicks`` at the current playback time t (:func:`~cartpole
 tab_state.with_kick`); the session re-simulates the run with it at once and playback goes on
 from t, so the student sees the controller recover. The kicked request is the tab's request
 from then on: export, Copy link and the REST API all reproduce it exactly. F (N) and D (s)
-are inputs, 20 N for 0.1 s at first.
+are inputs, 100 N for 0.1 s at first: on scenario 1, settled, that tilts the pole by about
+0.12 rad and adds about 0.19 N to Ĝ, which shows on its chart (20 N added 0.004 N).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from cartpole_ftc.schema import MAX_KICK_DURATION, MAX_KICK_FORCE
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.tab_state import TabState
 
-DEFAULT_FORCE = 20.0  # N
+DEFAULT_FORCE = 100.0  # N
 DEFAULT_DURATION = 0.1  # s
 LEFT, RIGHT = "Kick ←", "Kick →"
 GROUP = "Kick the cart (← →)"  # the buttons' group; the keys are page.js's

@@ -7,15 +7,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 from cartpole_ftc.goals import Goal, assess, verdict
 from cartpole_ftc.results import metrics_of
+from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
 
 
-def final_outcome(run: Run) -> str:
-    """The status line once a run has been played to its end."""
+def final_outcome(run: Run, request: SimulationRequest | None = None) -> str:
+    """The status line once a run has been played to its end; a kicked run that converged
+    says how it recovered from the kick it settled after (``request``: the run's own)."""
     if run.status == "converged":
-        return (
+        kicked = _recovered(run, request) if request is not None else None
+        return kicked or (
             f"**Outcome: converged** — settled at t = {run.settling_time:.3f} s: "
             f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g} from then on."
         )
@@ -24,6 +29,41 @@ def final_outcome(run: Run) -> str:
     return (
         "**Outcome: completed** — the run reached its end without settling to within "
         f"{run.settling_tolerance:g}."
+    )
+
+
+def settled_before(run: Run, request: SimulationRequest, t: float) -> float | None:
+    """The sample time (s) from which the error stayed within the tolerance up to ``t``
+    s, or None if it was outside it just before ``t``."""
+    samples = run.samples
+    times = samples[:, 0]
+    error = np.maximum(np.abs(samples[:, 1] - request.controller.x_ref), np.abs(samples[:, 3]))
+    before = times < t
+    outside = np.flatnonzero(before & (error >= run.settling_tolerance))
+    first_inside = 0 if outside.size == 0 else outside[-1] + 1
+    if first_inside >= np.count_nonzero(before):
+        return None
+    return float(times[first_inside])
+
+
+def _recovered(run: Run, request: SimulationRequest) -> str | None:
+    """The converged line of a run that a kick took out of the band it had settled in."""
+    settled = run.settling_time
+    kicks = [k for k in request.kicks if settled is not None and k.time < settled]
+    if not kicks:
+        return None
+    kick = kicks[-1]  # the one it had to recover from last
+    band = f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g}"
+    earlier = settled_before(run, request, kick.time)
+    if earlier is None:
+        return (
+            f"**Outcome: converged** — settled at t = {settled:.3f} s, after the kick at "
+            f"{kick.time:.2f} s (it had not settled before it): {band} from then on."
+        )
+    return (
+        f"**Outcome: converged** — recovered in {settled - kick.time:.2f} s from the kick at "
+        f"{kick.time:.2f} s: settled by {earlier:.2f} s, kicked out, and {band} again from "
+        f"t = {settled:.3f} s on."
     )
 
 

@@ -163,7 +163,7 @@ class TabView:
         stats.charts.append(now)
         self.player.time.value = round(t, 6)
         if clock.finished:
-            self.status.content = outcome.final_outcome(recording.run)
+            self.status.content = outcome.final_outcome(recording.run, recording.request)
             goals = outcome.goals_line(recording.run, recording.request.goals)
             self.metrics.content = "\n\n".join(
                 line for line in (goals, outcome.metrics_line(recording.run)) if line

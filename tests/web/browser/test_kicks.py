@@ -28,18 +28,18 @@ def test_the_right_arrow_kicks_during_playback_and_the_request_keeps_the_kick(ta
     before = shown_time(page)
     page.locator("body").press("ArrowRight")
     listing = page.locator("p").filter(has_text="1 kick in this run")
-    expect(listing).to_contain_text("+20 N at")
+    expect(listing).to_contain_text("+100 N at")
     after = shown_time(page)
     open_folder(page, "Export, link and REST API")
     request = json.loads(page.get_by_test_id("request").input_value())
     (kicked,) = request["kicks"]
-    assert kicked["force"] == 20 and kicked["duration"] == 0.1 and kicked["time"] > 1.0
+    assert kicked["force"] == 100 and kicked["duration"] == 0.1 and kicked["time"] > 1.0
     assert before - FRAME <= kicked["time"] <= after + FRAME  # the playback time of the key
     page.get_by_role("button", name="Kick ←").click()
     expect(page.locator("p").filter(has_text="2 kicks in this run")).to_be_visible()
     expect(page.get_by_role("button", name="Clear kicks")).to_be_visible()
     d = chart(page, "Disturbance and kicks")
-    assert max(v for v in d["data"][1] if present(v)) == pytest.approx(20.0)
+    assert max(v for v in d["data"][1] if present(v)) == pytest.approx(100.0)
     line = skip_to_end(page)
     request = json.loads(page.get_by_test_id("request").input_value())
     expected = run(resolve(request))  # the page's run is the request's run, exactly

@@ -3,9 +3,14 @@ recovery, a phone, the live plots after a change of tab, folders, Copy link."""
 
 from __future__ import annotations
 
+import json
+
 from playwright.sync_api import expect
 
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.exports import COPIED, COPIED_FOR
+from cartpole_ftc.viewer.kicks import DEFAULT_FORCE
 from cartpole_ftc.viewer.phone import PLOTS
 
 from .conftest import PHONE, open_page
@@ -114,3 +119,27 @@ def test_a_collapsed_folder_is_a_shaded_title_bar_not_an_empty_box(tab):
     open_folder(page, "About this preset")  # opened, it is a bordered box again
     expect(page.get_by_text("The chapter's cart–pole").first).to_be_visible()
     assert box.evaluate("e => getComputedStyle(e).borderTopColor") != "rgba(0, 0, 0, 0)"
+
+
+def test_a_kick_after_settling_is_reported_as_its_recovery_and_g_hat_shows_it(tab):
+    page = tab.page
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    page.wait_for_function(
+        "() => parseFloat(document.querySelector('[role=slider]')"
+        "?.getAttribute('aria-valuenow') ?? '0') > 5"
+    )  # settled at 3.57 s
+    page.get_by_role("button", name="Kick →").click()
+    expect(page.locator("p").filter(has_text="1 kick in this run")).to_be_visible()
+    line = outcome(page)
+    open_folder(page, "Export, link and REST API")
+    request = resolve(json.loads(page.get_by_test_id("request").input_value()))
+    (kick,) = request.kicks
+    played = run(request)
+    assert f"recovered in {played.settling_time - kick.time:.2f} s from the kick at" in line
+    assert f"{kick.time:.2f} s" in line and kick.force == DEFAULT_FORCE
+    g_hat = chart(page, "Adaptive gain")
+    times, values = g_hat["data"][0], g_hat["data"][1]
+    at_kick = max(v for t, v in zip(times, values, strict=True) if t <= kick.time)
+    assert values[-1] - at_kick > 0.1  # N: a tenth of its axis
+    assert tab.errors == []

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
-from cartpole_ftc.viewer import outcome
+from cartpole_ftc.viewer import kicks, outcome
 
 
 def test_a_converged_run_says_so_with_its_settling_time():
@@ -48,3 +48,40 @@ def test_a_preset_s_goals_get_one_line_of_verdicts_and_none_without_goals():
     line = outcome.goals_line(run(failing), failing.goals)
     assert line.startswith("**Goals: failed** (0 of 3 passed) — ✗ settling_time < 2: failed")
     assert outcome.goals_line(run(resolve({"duration": 1.0})), []) == ""
+
+
+def kicked(time: float, force: float = 100.0):
+    return resolve(
+        {"preset": "scenario-1", "kicks": [{"time": time, "force": force, "duration": 0.1}]}
+    )
+
+
+def test_a_kick_after_settling_is_reported_as_a_recovery_from_it():
+    request = kicked(6.0)
+    played = run(request)
+    line = outcome.final_outcome(played, request)
+    recovery = played.settling_time - 6.0
+    assert line.startswith(f"**Outcome: converged** — recovered in {recovery:.2f} s from the kick")
+    before = run(resolve({"preset": "scenario-1"})).settling_time
+    earlier = outcome.settled_before(played, request, 6.0)  # from the samples, every 10 ms
+    assert before <= earlier < before + request.output_period
+    assert f"settled by {earlier:.2f} s, kicked out" in line
+    assert f"again from t = {played.settling_time:.3f} s on" in line
+    assert 2.0 < recovery < 3.0  # the default kick: 100 N for 0.1 s
+
+
+def test_a_kick_before_settling_or_too_small_to_unsettle_is_not_a_recovery():
+    early = kicked(1.0)
+    line = outcome.final_outcome(run(early), early)
+    assert "after the kick at 1.00 s (it had not settled before it)" in line
+    tiny = kicked(6.0, force=1e-3)
+    played = run(tiny)
+    assert played.settling_time < 6.0  # it never left the band
+    assert outcome.final_outcome(played, tiny) == outcome.final_outcome(played)
+
+
+def test_the_default_kick_moves_g_hat_enough_to_see():
+    base = run(resolve({"preset": "scenario-1"}))
+    played = run(kicked(6.0, kicks.DEFAULT_FORCE))
+    rise = played.final_g_hat - base.final_g_hat
+    assert rise > 0.1 * base.final_g_hat  # a tenth of Ĝ's axis at least: 20 N gave 0.3 %
