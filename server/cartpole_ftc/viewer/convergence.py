@@ -9,6 +9,13 @@ defined on) and ‖z − z_ref‖ with z_ref = (x_ref, 0, 0, 0) (8.73) from 10 d
 zeros drawn at the floor; the settling tolerance as a line and the settling instant as a
 vertical stroke. The table beside it comes from the core's ``metrics.error_decades``,
 computed at the control rate rather than from the plotted samples.
+
+The time axis shows the settling region at first: from 0 to a quarter past the instant the
+error entered its last decade (or settled, if later), where the table's decades happen; a
+40 s run whose error reaches its floor at 5 s would otherwise squeeze them into its first
+eighth. **Whole run** shows all of it. A second time axis along the top marks the instant
+the error last left each decade, labelled with its level (1e-2, 1e-3, …), so the chart and
+the table can be read against each other.
 """
 
 from __future__ import annotations
@@ -17,14 +24,15 @@ import itertools
 import math
 
 import numpy as np
-from viser import GuiApi
+from viser import GuiApi, uplot
 
 from cartpole_ftc.analysis.decades import measured_ratio, predicted_ratio
 from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import ticks
-from cartpole_ftc.viewer.plots import LOG, Chart, ChartSet, Line
+from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.plots import LOG, Chart, ChartSet, Line, time_scale
 from cartpole_ftc.viewer.recording import Recording
 
 HOW_TO_READ = (
@@ -76,6 +84,49 @@ CONVERGENCE = Chart(
     (("e", "error"),),
     fit=LOG,
 )
+
+
+WHOLE_RUN = "Whole run"  # the checkbox that shows the run's whole time axis
+ZOOM_MARGIN = 1.25  # the settling region ends this far past the error's last decade
+MIN_MARK_GAP = 0.06  # share of the time axis between two labelled decade marks, at least
+MARK_AXIS_SIZE = 22  # px: the top axis's labels
+
+
+def settling_end(run: Run) -> float:
+    """The end (s) of a run's settling region: a quarter past the later of the instants it
+    last left its lowest decade and settled, within the run."""
+    reached = [time for _, time in run.error_decades if time is not None]
+    last = max([*reached, run.settling_time or 0.0])
+    end = float(run.samples[-1, 0])
+    return min(end, max(ZOOM_MARGIN * last, min(end, 1.0)))
+
+
+def decade_marks(run: Run, end: float) -> tuple[tuple[float, ...], tuple[str, ...]]:
+    """(times, labels) of the instants the error last left each level, for the top axis:
+    within [0, end] s, later than 0 (a level it started below has no mark), and spaced by
+    MIN_MARK_GAP of the axis at least (the lower level kept when two are closer)."""
+    marks: list[tuple[float, str]] = []
+    for level, time in run.error_decades:
+        if time is None or not 0 < time <= end:
+            continue
+        while marks and time - marks[-1][0] < MIN_MARK_GAP * end:
+            marks.pop()
+        marks.append((time, level_text(level)))
+    return tuple(t for t, _ in marks), tuple(label for _, label in marks)
+
+
+def marks_axis(run: Run, end: float) -> uplot.Axis:
+    """The top time axis: a tick and a level label where the error left each decade."""
+    times, labels = decade_marks(run, end)
+    return {
+        "scale": "x",
+        "side": 0,
+        "splits": times,
+        "values": labels,
+        "size": MARK_AXIS_SIZE,
+        "grid": {"show": True, "stroke": "#ffc9c9", "width": 1, "dash": (3.0, 3.0)},
+        "ticks": {"show": True, "size": 4},
+    }
 
 
 def decade_times(run: Run) -> list[tuple[str, float | None]]:
@@ -133,18 +184,47 @@ def ratio_line(run: Run, request: SimulationRequest) -> str:
 
 
 class ConvergenceView:
-    """The chart, the sentence that says how to read it, and the table per decade."""
+    """The chart, the sentence that says how to read it, the table per decade, and the
+    switch between the settling region and the whole run."""
 
     def __init__(self, gui: GuiApi) -> None:
         self.charts = ChartSet(gui, (CONVERGENCE,), height=190)
+        self.whole = gui.add_checkbox(
+            WHOLE_RUN, False, hint="the whole run's time axis, not only where it settles"
+        )
+        self.whole.on_update(from_user(lambda _: self._fit_time()))
         gui.add_markdown(HOW_TO_READ)
         self.table = gui.add_markdown("")
+        self.loaded: tuple[Recording, Recording | None] | None = None
 
     def load(self, recording: Recording, reference: Recording | None) -> None:
         """Fit to a run and its reference; the table shows the whole run at once."""
         self.charts.load(recording, reference)
+        self.loaded = (recording, reference)
+        self._fit_time()
         table = decade_table(recording.run, reference.run if reference else None)
         self.table.content = f"{table}\n\n{ratio_line(recording.run, recording.request)}"
+
+    def shown_end(self) -> float:
+        """The end of the time axis (s): the whole run, or its settling region (and the
+        reference's)."""
+        assert self.loaded is not None
+        recording, reference = self.loaded
+        if self.whole.value:
+            return recording.end
+        ends = [settling_end(r.run) for r in (recording, reference) if r is not None]
+        return min(recording.end, max(ends))
+
+    def _fit_time(self) -> None:
+        """The time axis over the settling region or the whole run, with the decade marks."""
+        if self.loaded is None:
+            return
+        recording = self.loaded[0]
+        end = self.shown_end()
+        handle = self.charts.handles[0]
+        handle.scales = {**handle.scales, **time_scale(end)}
+        kept = tuple(axis for axis in handle.axes if axis.get("side") != 0)
+        handle.axes = (*kept, marks_axis(recording.run, end))
 
     def show(self, recording: Recording, t: float) -> int:
         """Draw up to ``t`` s; the bytes of data sent."""

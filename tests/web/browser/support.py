@@ -135,3 +135,11 @@ def open_tab(page, name: str) -> None:
 def play_fast(page) -> None:
     """Playback at 8×, so a 40 s run takes 5 s."""
     choose(page, "Speed", "8×")
+
+
+def run_on_tab(page, name: str) -> str:
+    """Run the settings with tab ``name`` of the charts panel shown; the outcome, once
+    the time slider has been dragged to the run's end (:func:`skip_to_end`)."""
+    open_tab(page, name)
+    page.get_by_role("button", name="Run").click()
+    return skip_to_end(page)

@@ -10,14 +10,12 @@ from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.ticks import LOG_FLOOR
 
 from .conftest import keep_screenshot
-from .support import chart, choose, open_tab, present, skip_to_end
+from .support import chart, choose, open_tab, present, run_on_tab, skip_to_end
 
 
 def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(tab):
     page = tab.page
-    open_tab(page, "Convergence")
-    page.get_by_role("button", name="Run").click()
-    skip_to_end(page)
+    run_on_tab(page, "Convergence")
     shown = chart(page, "Convergence")
     assert shown["labels"][1:] == ["max(|x − x_ref|, |θ|)", "‖z − z_ref‖", "tolerance", "settled"]
     assert shown["scales"]["e"]["distr"] == 3  # logarithmic

@@ -5,16 +5,26 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from playwright.sync_api import expect
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.convergence import WHOLE_RUN, decade_marks, settling_end
 from cartpole_ftc.viewer.exports import COPIED, COPIED_FOR
 from cartpole_ftc.viewer.kicks import DEFAULT_FORCE
 from cartpole_ftc.viewer.phone import PLOTS
 
 from .conftest import PHONE, open_page
-from .support import chart, open_folder, open_tab, outcome, play_fast, wait_ready
+from .support import (
+    chart,
+    open_folder,
+    open_tab,
+    outcome,
+    play_fast,
+    run_on_tab,
+    wait_ready,
+)
 
 # The time axis of a chart as uPlot last laid it out: the space between its ticks (0 when
 # laid out on no width: nothing is drawn), the ticks, their labels, and whether its grid shows.
@@ -142,4 +152,34 @@ def test_a_kick_after_settling_is_reported_as_its_recovery_and_g_hat_shows_it(ta
     times, values = g_hat["data"][0], g_hat["data"][1]
     at_kick = max(v for t, v in zip(times, values, strict=True) if t <= kick.time)
     assert values[-1] - at_kick > 0.1  # N: a tenth of its axis
+    assert tab.errors == []
+
+
+# The convergence chart's x scale and its top axis (the decade marks) as uPlot drew them.
+ZOOM = """() => {
+    const entry = Object.values(window.__viserTestpoints?.uplots ?? {})
+        .find((e) => e.chart.root.textContent.startsWith("Convergence"));
+    const top = entry.chart.axes.find((a) => a.scale === "x" && a.side === 0);
+    return {min: entry.chart.scales.x.min, max: entry.chart.scales.x.max,
+            marks: top ? (top._values ?? []).filter(Boolean) : [],
+            at: top ? top._splits ?? [] : []};
+}"""
+
+
+def test_the_convergence_chart_zooms_to_the_settling_region_with_labelled_decade_marks(tab):
+    page = tab.page
+    run_on_tab(page, "Convergence")
+    expected = run(resolve({"preset": "scenario-1"}))
+    page.wait_for_timeout(300)
+    zoom = page.evaluate(ZOOM)
+    end = settling_end(expected)
+    assert zoom["min"] == 0 and zoom["max"] == pytest.approx(end) and end < 6.0  # of 40 s
+    assert expected.settling_time < end
+    assert zoom["marks"] == list(decade_marks(expected, end)[1])
+    assert zoom["marks"][:3] == ["1e-1", "1e-2", "1e-3"]
+    assert zoom["at"][2] == pytest.approx(expected.error_decades[2][1])  # where 1e-3 was left
+    page.get_by_text(WHOLE_RUN, exact=True).click()  # the whole run is one click away
+    page.wait_for_function(f"() => ({ZOOM})().max === 40")
+    page.get_by_text(WHOLE_RUN, exact=True).click()
+    page.wait_for_function(f"() => Math.abs(({ZOOM})().max - {end}) < 1e-9")
     assert tab.errors == []

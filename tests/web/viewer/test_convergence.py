@@ -6,11 +6,16 @@ import numpy as np
 import pytest
 
 from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.convergence import (
+    MIN_MARK_GAP,
+    ZOOM_MARGIN,
+    decade_marks,
     decade_table,
     decade_times,
     normal_form_error,
     ratio_line,
+    settling_end,
     settling_stroke,
     state_error,
 )
@@ -76,3 +81,16 @@ def test_the_ratio_of_decades_is_shown_beside_the_prediction_for_the_ell_in_use(
     assert "predicts 0.85 for ℓ = 2" in ratio_line(ell_2.run, ell_2.request)
     exponential = ratio_line(lqr.run, lqr.request)
     assert "**1.0" in exponential and "(1 for an exponential law)" in exponential
+
+
+def test_the_settling_region_ends_a_quarter_past_the_last_decade_within_the_run():
+    played = run(resolve({"preset": "scenario-1"}))
+    last = max(t for _, t in played.error_decades if t is not None)
+    assert settling_end(played) == pytest.approx(ZOOM_MARGIN * last)
+    times, labels = decade_marks(played, settling_end(played))
+    assert labels[:3] == ("1e-1", "1e-2", "1e-3") and len(times) == len(labels)
+    gaps = np.diff(times)
+    assert (gaps >= MIN_MARK_GAP * settling_end(played)).all()
+    diverged = run(resolve({"preset": "paper-gains"}))
+    assert settling_end(diverged) == diverged.samples[-1, 0]  # nothing settles: all of it
+    assert decade_marks(diverged, settling_end(diverged)) == ((), ())
