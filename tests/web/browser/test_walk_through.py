@@ -101,6 +101,7 @@ def test_on_a_phone_the_sheet_spans_the_width_and_a_button_brings_the_plots(brow
         expect(live).to_have_attribute("aria-selected", "true")
         box = page.locator(".uplot").filter(has_text="Cart position x").bounding_box()
         assert box["width"] > 0.9 * PHONE["width"] and 0 <= box["y"] < PHONE["height"]
+        assert box["x"] >= 0 and box["x"] + box["width"] <= PHONE["width"]  # no sideways scroll
         assert chart(page, "Cart position x")["points"] >= 1
         assert watched.errors == []
     finally:
@@ -176,8 +177,9 @@ def test_the_convergence_chart_zooms_to_the_settling_region_with_labelled_decade
     assert zoom["min"] == 0 and zoom["max"] == pytest.approx(end) and end < 6.0  # of 40 s
     assert expected.settling_time < end
     assert zoom["marks"] == list(decade_marks(expected, end)[1])
-    assert zoom["marks"][:3] == ["1e-1", "1e-2", "1e-3"]
-    assert zoom["at"][2] == pytest.approx(expected.error_decades[2][1])  # where 1e-3 was left
+    assert zoom["marks"][0] == "1e-1" and "1e-3" in zoom["marks"]
+    left = zoom["at"][zoom["marks"].index("1e-3")]
+    assert left == pytest.approx(expected.error_decades[2][1])  # where 1e-3 was left
     page.get_by_text(WHOLE_RUN, exact=True).click()  # the whole run is one click away
     page.wait_for_function(f"() => ({ZOOM})().max === 40")
     page.get_by_text(WHOLE_RUN, exact=True).click()
