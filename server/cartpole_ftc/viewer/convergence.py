@@ -88,7 +88,8 @@ CONVERGENCE = Chart(
 
 WHOLE_RUN = "Whole run"  # the checkbox that shows the run's whole time axis
 ZOOM_MARGIN = 1.25  # the settling region ends this far past the error's last decade
-MIN_MARK_GAP = 0.06  # share of the time axis between two labelled decade marks, at least
+MIN_MARK_GAP = 0.08  # share of the time axis between two labelled decade marks, at least
+MARK_FONT = "10px system-ui, sans-serif"  # smaller than the ticks': the marks crowd
 MARK_AXIS_SIZE = 22  # px: the top axis's labels
 
 
@@ -104,14 +105,13 @@ def settling_end(run: Run) -> float:
 def decade_marks(run: Run, end: float) -> tuple[tuple[float, ...], tuple[str, ...]]:
     """(times, labels) of the instants the error last left each level, for the top axis:
     within [0, end] s, later than 0 (a level it started below has no mark), and spaced by
-    MIN_MARK_GAP of the axis at least (the lower level kept when two are closer)."""
+    MIN_MARK_GAP of the axis at least (of two closer ones, the first is labelled)."""
     marks: list[tuple[float, str]] = []
     for level, time in run.error_decades:
         if time is None or not 0 < time <= end:
             continue
-        while marks and time - marks[-1][0] < MIN_MARK_GAP * end:
-            marks.pop()
-        marks.append((time, level_text(level)))
+        if not marks or time - marks[-1][0] >= MIN_MARK_GAP * end:
+            marks.append((time, level_text(level)))
     return tuple(t for t, _ in marks), tuple(label for _, label in marks)
 
 
@@ -124,6 +124,7 @@ def marks_axis(run: Run, end: float) -> uplot.Axis:
         "splits": times,
         "values": labels,
         "size": MARK_AXIS_SIZE,
+        "font": MARK_FONT,
         "grid": {"show": True, "stroke": "#ffc9c9", "width": 1, "dash": (3.0, 3.0)},
         "ticks": {"show": True, "size": 4},
     }

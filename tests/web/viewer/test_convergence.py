@@ -88,7 +88,8 @@ def test_the_settling_region_ends_a_quarter_past_the_last_decade_within_the_run(
     last = max(t for _, t in played.error_decades if t is not None)
     assert settling_end(played) == pytest.approx(ZOOM_MARGIN * last)
     times, labels = decade_marks(played, settling_end(played))
-    assert labels[:3] == ("1e-1", "1e-2", "1e-3") and len(times) == len(labels)
+    assert labels == ("1e-1", "1e-2", "1e-3", "1e-4")  # 1e-5, 0.26 s after 1e-4: unlabelled
+    assert times == tuple(played.error_decades[i][1] for i in range(4))
     gaps = np.diff(times)
     assert (gaps >= MIN_MARK_GAP * settling_end(played)).all()
     diverged = run(resolve({"preset": "paper-gains"}))
