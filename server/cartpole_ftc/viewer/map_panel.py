@@ -43,6 +43,8 @@ COLOUR_BY = {"settling time": "settling_time", "peak force": "peak_force", "stat
 # Viridis at five stops: slow (dark blue) to fast (yellow) settling, or low to high force.
 RAMP = np.array([(68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (253, 231, 37)])
 CONVERGED, COMPLETED, DIVERGED = (60, 170, 90), (190, 190, 190), (150, 30, 30)
+TRIPPED = (214, 51, 132)  # magenta: on neither the ramp nor the failure's red
+STATUS_COLOURS = {"completed": COMPLETED, "diverged": DIVERGED, "tripped": TRIPPED}
 WALL_Y = 1.2  # m behind the rail
 WALL_WIDTH, WALL_HEIGHT = 2.0, 1.5  # m
 WALL_BOTTOM = 0.4  # m
@@ -60,10 +62,10 @@ def ramp(fractions: np.ndarray) -> np.ndarray:
 
 def cell_colours(result: MapResult) -> tuple[np.ndarray, str]:
     """Each cell's RGB and a legend line for the colour ramp."""
-    colours = np.empty((len(result.cells), 3))
     status = np.array([cell.status for cell in result.cells])
-    colours[status == "completed"] = COMPLETED
-    colours[status == "diverged"] = DIVERGED
+    colours = np.zeros((len(result.cells), 3))
+    for name, colour in STATUS_COLOURS.items():
+        colours[status == name] = colour
     converged = status == "converged"
     if result.color_by == "status" or not converged.any():
         colours[converged] = CONVERGED
@@ -168,8 +170,9 @@ class MapPanel:
         counts = result.counts
         self.legend.content = (
             f"**Legend** — {ramp_line}; grey: completed without settling; dark red: "
-            f"diverged. Cells: {counts['converged']} converged, {counts['completed']} "
-            f"completed, {counts['diverged']} diverged. Click a cell to play it."
+            f"diverged; magenta: tripped (the rig's track or watchdog). Cells: "
+            f"{counts['converged']} converged, {counts['completed']} completed, "
+            f"{counts['diverged']} diverged, {counts['tripped']} tripped. Click a cell to play it."
         )
 
     def pick(self, index: int | None) -> None:

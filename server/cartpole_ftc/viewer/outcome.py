@@ -24,8 +24,10 @@ def final_outcome(run: Run, request: SimulationRequest | None = None) -> str:
             f"**Outcome: converged** — settled at t = {run.settling_time:.3f} s: "
             f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g} from then on."
         )
-    if run.status in ("diverged", "tripped"):
-        return f"**Outcome: {run.status}** at t = {run.stop_time:.4g} s — {run.reason}."
+    if run.status == "diverged":
+        return f"**Outcome: diverged** at t = {run.stop_time:.4g} s — {run.reason}."
+    if run.status == "tripped":  # the reason names the limit, where and when
+        return f"**Outcome: tripped** — {run.reason}."
     return (
         "**Outcome: completed** — the run reached its end without settling to within "
         f"{run.settling_tolerance:g}."

@@ -85,3 +85,13 @@ def test_the_default_kick_moves_g_hat_enough_to_see():
     played = run(kicked(6.0, kicks.DEFAULT_FORCE))
     rise = played.final_g_hat - base.final_g_hat
     assert rise > 0.1 * base.final_g_hat  # a tenth of Ĝ's axis at least: 20 N gave 0.3 %
+
+
+def test_a_tripped_run_says_which_limit_it_reached_where_and_when():
+    played = run(resolve({"preset": "ip02", "initial_state": {"x": 0.3, "theta": 0.15}}))
+    line = outcome.final_outcome(played)
+    assert played.status == "tripped"
+    assert line.startswith("**Outcome: tripped** — the cart reached the end of the track")
+    assert f"at t = {played.stop_time:.4g} s" in line and "|x| = 0.35" in line
+    assert line.count("t = ") == 1  # the time is said once
+    assert "trips" in outcome.preview_line(played)
