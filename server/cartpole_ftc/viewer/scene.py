@@ -1,11 +1,14 @@
-"""The 3D cart–pole of one tab: rail with distance marks, cart, pole, force arrows, time.
+"""The 3D cart–pole of one tab: rail with distance marks, cart, pole, force arrows, time,
+and a rig's end stops.
 
 World frame: x along the rail (m), z up, the camera looks along +y. θ = 0 is the pole
 upright and θ > 0 leans it towards +x (its point mass sits at x + l·sinθ, height l·cosθ).
 The pole is a child of the cart (``/track/cart/pole``), so one frame of animation is the
 cart's position and the pole's rotation about y. Everything physical hangs from
 ``/track``, which slides under a still camera so that the cart stays in view however far
-it travels: the distance marks show where it really is.
+it travels: the distance marks show where it really is. A request whose ``rig`` has a
+``track`` gets two end stops on the rail, placed so that the cart's body touches one when its
+centre reaches ±half_length; the one the cart hit turns red when the run trips there.
 """
 
 from __future__ import annotations
@@ -39,6 +42,9 @@ DISTURBANCE_COLOUR = (112, 72, 232)
 CART_COLOUR = (52, 98, 178)
 POLE_COLOUR = (214, 150, 40)
 FAILED_COLOUR = (230, 20, 20)  # the pole of a run that diverged, at its end
+STOP = (0.05, 0.16, 0.14)  # an end stop's block, m
+STOP_COLOUR = (70, 70, 80)
+SIDES = (-1, 1)  # the stops at −x and +x
 
 
 def camera_pose(
@@ -82,6 +88,23 @@ def mark_positions(half_length: float) -> np.ndarray:
     spacing = mark_spacing(half_length)
     count = int(half_length // spacing)
     return spacing * np.arange(-count, count + 1)
+
+
+def stop_centre(side: int, half_length: float) -> tuple[float, float, float]:
+    """Where the end stop on ``side`` (−1, +1) of a ±``half_length`` m track sits (m): its
+    inner face half the body's width beyond the limit, where the body meets it."""
+    x = side * (half_length + BODY[0] / 2 + STOP[0] / 2)
+    return (x, 0.0, RAIL_HEIGHT + STOP[2] / 2)
+
+
+def stop_hit(recording: Recording) -> int:
+    """The side (−1, +1) of the end stop a run tripped on, 0 if it did not trip on the
+    track (no track, not tripped, or tripped by the pole's watchdog)."""
+    rig = recording.request.rig
+    if recording.run.status != "tripped" or rig is None or rig.track is None:
+        return 0
+    x = recording.pose(recording.end).x
+    return (1 if x > 0 else -1) if abs(x) > rig.track.half_length else 0
 
 
 def newtons_per_metre(peak: float) -> float:
@@ -152,6 +175,17 @@ class CartPoleScene:
             "/track/failure/label", "", position=(0.0, 0.0, 0.12), anchor="bottom-center"
         )
         self.failed = False
+        self.stops = [
+            scene.add_box(
+                f"/track/stop{'+' if side > 0 else '-'}",
+                color=STOP_COLOUR,
+                dimensions=STOP,
+                visible=False,
+            )
+            for side in SIDES
+        ]
+        self.track_limit: float | None = None
+        self.hit = 0  # the side of the stop drawn red
         self.set_pole_length(0.5)
         self.set_rail(MIN_RAIL_HALF_LENGTH)
 
@@ -218,8 +252,30 @@ class CartPoleScene:
                 )
             )
 
+    def set_track(self, half_length: float | None) -> None:
+        """End stops at ±``half_length`` m of cart travel; None: an endless rail, none."""
+        if half_length == self.track_limit:
+            return
+        self.track_limit = half_length
+        for side, stop in zip(SIDES, self.stops, strict=True):
+            stop.visible = half_length is not None
+            if half_length is not None:
+                stop.position = stop_centre(side, half_length)
+
+    def show_hit(self, side: int) -> None:
+        """Draw the end stop on ``side`` (−1, +1) red, the cart having hit it; 0: none."""
+        if side == self.hit:
+            return
+        self.hit = side
+        for stop_side, stop in zip(SIDES, self.stops, strict=True):
+            stop.color = FAILED_COLOUR if stop_side == side else STOP_COLOUR
+
     def load(self, recording: Recording) -> None:
-        """Fit the scene to a run: pole length, rail length, arrow scales, first pose."""
+        """Fit the scene to a run: pole length, rail length, end stops, arrow scales, first
+        pose."""
+        rig = recording.request.rig
+        self.set_track(rig.track.half_length if rig and rig.track else None)
+        self.show_hit(0)
         self.set_pole_length(recording.request.plant.pole_length)
         self.set_rail(rail_half_length(float(np.abs(recording.column("x")).max())))
         self.force_scale = newtons_per_metre(float(np.abs(recording.column("u")).max()))

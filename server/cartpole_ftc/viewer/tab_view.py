@@ -26,7 +26,7 @@ from cartpole_ftc.viewer.player import Player
 from cartpole_ftc.viewer.plots import CHARTS, ChartSet
 from cartpole_ftc.viewer.recording import Pose, Recording
 from cartpole_ftc.viewer.reference import ReferencePanel, describe_run
-from cartpole_ftc.viewer.scene import CartPoleScene
+from cartpole_ftc.viewer.scene import CartPoleScene, stop_hit
 from cartpole_ftc.viewer.tab_state import TabState
 
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
@@ -128,10 +128,15 @@ class TabView:
         stats.frames.append(now)
 
     def _failure_cue(self, recording: Recording, pose: Pose) -> None:
-        """At the end of a diverged run, the pole turns red and a marker shows where."""
-        run = recording.run
-        if run.status == "diverged" and self.state.clock.finished:
-            self.scene.show_failure(pose, f"diverged at t = {run.stop_time:.3g} s")
+        """At the end of a diverged run, the pole turns red and a marker shows where; at the
+        end of a tripped one, the end stop the cart hit turns red (or, for the watchdog, the
+        pole)."""
+        run, finished = recording.run, self.state.clock.finished
+        hit = stop_hit(recording) if finished else 0
+        self.scene.show_hit(hit)
+        watchdog = run.status == "tripped" and not hit
+        if finished and (run.status == "diverged" or watchdog):
+            self.scene.show_failure(pose, f"{run.status} at t = {run.stop_time:.3g} s")
         else:
             self.scene.show_failure(None)
 

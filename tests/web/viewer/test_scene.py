@@ -7,11 +7,15 @@ import math
 import numpy as np
 import pytest
 
+from cartpole_ftc.results import resolve
+from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.scene import (
     BODY,
     DESKTOP_CAMERA,
     LONGEST_ARROW,
     PHONE_CAMERA,
+    RAIL_HEIGHT,
+    STOP,
     camera_pose,
     follow,
     mark_positions,
@@ -19,6 +23,8 @@ from cartpole_ftc.viewer.scene import (
     pole_wxyz,
     push_arrow,
     rail_half_length,
+    stop_centre,
+    stop_hit,
 )
 
 
@@ -74,3 +80,24 @@ def test_phones_get_a_camera_that_keeps_the_cart_above_viser_s_control_sheet():
     assert camera_pose(1280) == DESKTOP_CAMERA
     assert camera_pose(390) == PHONE_CAMERA
     assert camera_pose(0) == DESKTOP_CAMERA  # size not yet known
+
+
+def test_end_stops_meet_the_cart_body_at_the_track_limit():
+    for side in (-1, 1):
+        x, _, z = stop_centre(side, 0.35)
+        assert side * (abs(x) - STOP[0] / 2) == pytest.approx(side * (0.35 + BODY[0] / 2))
+        assert z - STOP[2] / 2 == pytest.approx(RAIL_HEIGHT)  # on the rail
+
+
+def test_the_stop_hit_is_the_side_the_cart_left_the_track_on():
+    left = Recording.of(resolve({"preset": "ip02", "initial_state": {"x": -0.3, "theta": -0.15}}))
+    right = Recording.of(resolve({"preset": "ip02", "initial_state": {"x": 0.3, "theta": 0.15}}))
+    assert left.run.status == right.run.status == "tripped"
+    assert (stop_hit(left), stop_hit(right)) == (-1, 1)
+    settled = Recording.of(resolve({"preset": "ip02", "duration": 2.0}))
+    assert settled.run.status != "tripped" and stop_hit(settled) == 0
+    watchdog = Recording.of(
+        resolve({"preset": "ip02", "initial_state": {"theta": 0.3, "theta_dot": 3.0}})
+    )
+    assert watchdog.run.status == "tripped" and "angle_limit" in watchdog.run.reason
+    assert stop_hit(watchdog) == 0  # the pole's watchdog, not an end stop

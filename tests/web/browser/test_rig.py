@@ -1,0 +1,35 @@
+"""Facts about a rig on the page: its end stops, its trip in words, its actuator's band, its
+measured states and its folder of inputs."""
+
+from __future__ import annotations
+
+import pytest
+
+from .support import choose, node, open_folder, outcome, play_fast, set_number
+
+
+def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab):
+    page = tab.page
+    choose(page, "Preset", "ip02")
+    page.wait_for_timeout(500)
+    for name in ("/track/stop-", "/track/stop+"):
+        stop = node(page, name)
+        assert stop["visible"] is True
+        assert tuple(stop["props"]["color"]) == (70, 70, 80)
+    assert node(page, "/track/stop+")["position"][0] == pytest.approx(0.35 + 0.2 + 0.025)
+    open_folder(page, "Initial state")
+    set_number(page, "x(0)", "0.3")
+    set_number(page, "θ(0)", "0.15")
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    line = outcome(page)
+    assert line.startswith("Outcome: tripped — the cart reached the end of the track")
+    assert "|x| = 0.3511 m, at t = 0.098 s" in line
+    page.wait_for_timeout(500)
+    assert tuple(node(page, "/track/stop+")["props"]["color"]) == (230, 20, 20)
+    assert tuple(node(page, "/track/stop-")["props"]["color"]) == (70, 70, 80)
+    assert node(page, "/track/failure")["visible"] is False  # the stop says it, not the pole
+    choose(page, "Preset", "scenario-1")  # the ideal bench: an endless rail
+    page.wait_for_timeout(800)
+    assert node(page, "/track/stop+")["visible"] is False
+    assert tab.errors == []
