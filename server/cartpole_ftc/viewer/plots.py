@@ -7,7 +7,11 @@ u is drawn as its envelope over each output bin (the core's ``u_min`` and ``u_ma
 force that alternates every control period shows as a band, not as an aliased constant.
 Every y axis is fixed for the run by :mod:`cartpole_ftc.viewer.ticks`. While the tab has a
 reference run, each line gets a dashed grey twin that draws the reference on the same axes.
-Time is in s; every axis names its unit.
+The u chart also shows the actuator's limit as a faint band between two dashed red lines:
+the rig's force limit, or for a DC motor the force its voltage limit gives at rest
+(force_per_volt · voltage_limit: back-EMF takes from it once the cart moves), or else the
+controller's own clip u_max; its legend entry says which. Time is in s; every axis names
+its unit.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from viser import GuiApi, GuiUplotHandle, uplot
 
+from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.viewer import ticks, writes
 from cartpole_ftc.viewer.recording import Recording
 
@@ -29,6 +34,8 @@ REFERENCE_COLOUR = "#868e96"
 REFERENCE_DASH = (6.0, 4.0)
 REFERENCE_LABEL = "reference"  # the overlay's legend entries begin with it; the ghost's label
 LINEAR, SYMMETRIC, LOG = "linear", "symmetric", "log"
+ENVELOPE_FILL = "#f08c0033"
+LIMIT_COLOUR, LIMIT_FILL, LIMIT_DASH = "#e03131", "#e0313112", (3.0, 3.0)
 
 
 @dataclass(frozen=True)
@@ -43,6 +50,14 @@ class Line:
     width: float = 1.5
     points: bool = False  # draw markers, not a line (a single marked instant)
     referenced: bool = True  # overlaid by the reference's own values
+    dash: tuple[float, ...] | None = None
+    name: Callable[[Recording], str] | None = None  # the label for a run, if it depends on it
+
+    def label_for(self, recording: Recording | None) -> str:
+        """The legend's entry for this line while ``recording`` is shown."""
+        if self.name is None or recording is None:
+            return self.label
+        return self.name(recording)
 
     def values(self, recording: Recording) -> np.ndarray:
         """The series over every sample of ``recording``."""
@@ -63,7 +78,7 @@ class Chart:
     lines: tuple[Line, ...]
     axes: tuple[tuple[str, str], ...]
     fit: str = LINEAR
-    bands: tuple[tuple[int, int], ...] = field(default=())
+    bands: tuple[tuple[int, int, str], ...] = field(default=())  # (line, line, fill colour)
 
 
 def _external(recording: Recording) -> np.ndarray:
@@ -84,6 +99,37 @@ def settled_change(recording: Recording) -> np.ndarray:
     return change
 
 
+def force_limit(request: SimulationRequest) -> tuple[float, str] | None:
+    """The largest force the cart can get (N) and what sets it: the rig's force limit, its
+    DC motor's voltage limit at rest, or the controller's clip u_max; None for no limit."""
+    rig = request.rig
+    actuator = rig.actuator if rig is not None else None
+    if actuator is not None and actuator.kind == "force":
+        assert actuator.limit is not None  # the schema requires it of this kind
+        return actuator.limit, "the rig's force limit"
+    if actuator is not None:
+        assert actuator.voltage_limit is not None and actuator.force_per_volt is not None
+        at_rest = actuator.force_per_volt * actuator.voltage_limit
+        return at_rest, f"the motor at rest, {actuator.voltage_limit:g} V"
+    u_max = request.controller.u_max
+    return None if u_max is None else (u_max, "the controller's clip u_max")
+
+
+def _limit(sign: float) -> Callable[[Recording], np.ndarray]:
+    def values(recording: Recording) -> np.ndarray:
+        found = force_limit(recording.request)
+        return np.full(len(recording.t), np.nan if found is None else sign * found[0])
+
+    return values
+
+
+def _limit_name(recording: Recording) -> str:
+    found = force_limit(recording.request)
+    if found is None:
+        return "no force limit"
+    return f"limit ±{found[0]:.4g} N ({found[1]})"
+
+
 X_THETA = Chart(
     "Cart position x and pole angle θ",
     (
@@ -98,9 +144,31 @@ U_ENVELOPE = Chart(
     (
         Line("u_max", "u max (N)", "#f08c00", "N", width=1.0),
         Line("u_min", "u min (N)", "#e67700", "N", width=1.0),
+        Line(
+            "limit_high",
+            "limit (N)",
+            LIMIT_COLOUR,
+            "N",
+            derive=_limit(1.0),
+            width=1.0,
+            referenced=False,
+            dash=LIMIT_DASH,
+            name=_limit_name,
+        ),
+        Line(
+            "limit_low",
+            "−limit (N)",
+            LIMIT_COLOUR,
+            "N",
+            derive=_limit(-1.0),
+            width=1.0,
+            referenced=False,
+            dash=LIMIT_DASH,
+            name=lambda recording: "−" + _limit_name(recording).replace("±", "", 1),
+        ),
     ),
     (("N", "u (N)"),),
-    bands=((0, 1),),
+    bands=((0, 1, ENVELOPE_FILL), (2, 3, LIMIT_FILL)),
 )
 CHARTS = (
     X_THETA,
@@ -253,16 +321,21 @@ def time_scale(end: float) -> dict[str, uplot.Scale]:
     return {"x": {"time": False, "range": (0.0, max(end, 1e-6))}}
 
 
-def series_of(chart: Chart, referenced: bool) -> tuple[uplot.Series, ...]:
-    """uPlot's series: t, the lines, and the reference's dashed grey twins if wanted."""
+def series_of(
+    chart: Chart, referenced: bool, recording: Recording | None = None
+) -> tuple[uplot.Series, ...]:
+    """uPlot's series: t, the lines (labelled for ``recording``), and the reference's dashed
+    grey twins if wanted."""
     series: list[uplot.Series] = [{"label": "t (s)"}]
     for line in chart.lines:
         item: uplot.Series = {
-            "label": line.label,
+            "label": line.label_for(recording),
             "stroke": line.color,
             "width": 0.0 if line.points else line.width,
             "scale": line.scale,
         }
+        if line.dash is not None:
+            item["dash"] = line.dash
         if line.points:
             item["points"] = {"show": True, "size": 9.0, "fill": line.color}
         series.append(item)
@@ -333,7 +406,7 @@ def add_chart(gui: GuiApi, chart: Chart, height: int = CHART_HEIGHT) -> GuiUplot
         title=chart.title,
         scales=scales,
         axes=axes,
-        bands=tuple({"series": (a + 1, b + 1), "fill": "#f08c0033"} for a, b in chart.bands),
+        bands=tuple({"series": (a + 1, b + 1), "fill": fill} for a, b, fill in chart.bands),
         height=height,
         aspect=2.0,
         padding=PADDING,
@@ -350,6 +423,7 @@ class ChartSet:
         self.widths = [1] * len(charts)
         self.values: list[np.ndarray] = [np.zeros((1, len(c.lines))) for c in charts]
         self.referenced = False
+        self.series = [series_of(chart, False) for chart in charts]  # as the browser has them
         self.prefixes: list[Prefixes] = []  # each chart's extremes of the loaded run
 
     def load(self, recording: Recording, reference: Recording | None = None) -> None:
@@ -359,24 +433,32 @@ class ChartSet:
         self.widths = [bucket_width(total, v.shape[1]) for v in self.values]
         self.prefixes = [Prefixes(v, w) for v, w in zip(self.values, self.widths, strict=True)]
         referenced = reference is not None
-        for handle, chart, values in zip(self.handles, self.charts, self.values, strict=True):
+        for i, (handle, chart, values) in enumerate(
+            zip(self.handles, self.charts, self.values, strict=True)
+        ):
             scales, axes = scales_and_axes(chart, recording.end, axis_ticks(chart, values))
             handle.scales = scales
             handle.axes = axes
+            series = series_of(chart, referenced, recording)
             if referenced != self.referenced:
-                self._reseries(handle, chart, values.shape[1], referenced)
+                self._reseries(handle, series, values.shape[1], referenced)
+            elif series != self.series[i]:  # a label that names this run's limit
+                handle.series = series
+            self.series[i] = series
         self.referenced = referenced
 
     @staticmethod
-    def _reseries(handle: GuiUplotHandle, chart: Chart, count: int, referenced: bool) -> None:
+    def _reseries(
+        handle: GuiUplotHandle, series: tuple[uplot.Series, ...], count: int, referenced: bool
+    ) -> None:
         """Add or drop the reference's twins. uPlot must never hold fewer data columns than
         series: the columns grow before the series, and shrink after them."""
         placeholder = tuple(np.zeros(1) for _ in range(count + 1))
         if referenced:
             handle.data = placeholder
-            handle.series = series_of(chart, True)
+            handle.series = series
         else:
-            handle.series = series_of(chart, False)
+            handle.series = series
             handle.data = placeholder
 
     def show(self, recording: Recording, t: float) -> int:

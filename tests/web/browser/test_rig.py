@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from .support import choose, node, open_folder, outcome, play_fast, set_number
+from .support import chart, choose, node, open_folder, outcome, play_fast, present, set_number
 
 
 def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab):
@@ -32,4 +32,28 @@ def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab):
     choose(page, "Preset", "scenario-1")  # the ideal bench: an endless rail
     page.wait_for_timeout(800)
     assert node(page, "/track/stop+")["visible"] is False
+    assert tab.errors == []
+
+
+def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab):
+    page = tab.page
+    choose(page, "Preset", "ip02")
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    outcome(page, timeout=90_000)
+    u = chart(page, "Control force u")
+    assert u["labels"][3:5] == [
+        "limit ±17.2 N (the motor at rest, 10 V)",
+        "−limit 17.2 N (the motor at rest, 10 V)",
+    ]
+    assert u["dashed"][3] and u["dashed"][4]
+    high = [v for v in u["data"][3] if present(v)]
+    assert high and all(v == pytest.approx(17.2) for v in high)
+    assert u["scales"]["N"]["max"] >= 17.2  # the axis shows the band
+    choose(page, "Preset", "scenario-1")
+    page.get_by_role("button", name="Run").click()
+    page.wait_for_timeout(1500)
+    u = chart(page, "Control force u")
+    assert u["labels"][3] == "no force limit"
+    assert not any(present(v) for v in u["data"][3])
     assert tab.errors == []

@@ -19,6 +19,7 @@ from cartpole_ftc.viewer.plots import (
     chart_data,
     chart_values,
     decimate,
+    force_limit,
     prefix_data,
     scales_and_axes,
     series_of,
@@ -162,3 +163,25 @@ def test_g_hat_s_change_once_settled_is_drawn_in_millinewtons_on_its_own_axis():
     assert g_axis.high - g_axis.low < 0.2
     never = Recording.of(resolve({"preset": "hand-tuned", "duration": 2.0}))
     assert np.isnan(settled_change(never)).all()
+
+
+def test_the_actuator_limit_is_the_rigs_force_its_motor_at_rest_or_the_controllers_clip():
+    motor = resolve({"preset": "ip02"})
+    assert force_limit(motor) == pytest.approx((17.2, "the motor at rest, 10 V"))
+    assert force_limit(resolve({"preset": "chapter-bench"})) == (30.0, "the rig's force limit")
+    clipped = resolve({"preset": "scenario-1", "controller": {"u_max": 50.0}})
+    assert force_limit(clipped) == (50.0, "the controller's clip u_max")
+    assert force_limit(resolve({"preset": "scenario-1"})) is None
+
+
+def test_the_u_chart_bands_the_limit_and_its_legend_says_what_sets_it():
+    recording = Recording.of(resolve({"preset": "ip02", "duration": 2.0}))
+    values = chart_values(recording, U_ENVELOPE)
+    assert np.all(values[:, 2] == pytest.approx(17.2)) and np.all(values[:, 3] == -values[:, 2])
+    assert (values[:, 0] <= 17.2 + 1e-9).all()  # the cart never gets more than at rest
+    labels = [s["label"] for s in series_of(U_ENVELOPE, False, recording)]
+    assert labels[3] == "limit ±17.2 N (the motor at rest, 10 V)"
+    assert (2, 3) in [band[:2] for band in U_ENVELOPE.bands]
+    ideal = Recording.of(resolve({"preset": "scenario-1", "duration": 2.0}))
+    assert np.isnan(chart_values(ideal, U_ENVELOPE)[:, 2:]).all()  # nothing drawn
+    assert series_of(U_ENVELOPE, False, ideal)[3]["label"] == "no force limit"
