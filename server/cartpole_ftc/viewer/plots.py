@@ -10,8 +10,9 @@ reference run, each line gets a dashed grey twin that draws the reference on the
 The u chart also shows the actuator's limit as a faint band between two dashed red lines:
 the rig's force limit, or for a DC motor the force its voltage limit gives at rest
 (force_per_volt · voltage_limit: back-EMF takes from it once the cart moves), or else the
-controller's own clip u_max; its legend entry says which. Time is in s; every axis names
-its unit.
+controller's own clip u_max; its legend entry says which. On a rig with sensors, the x/θ
+chart can also draw what the controller measured (the encoders' counts with their noise),
+thin, over the true x and θ. Time is in s; every axis names its unit.
 """
 
 from __future__ import annotations
@@ -52,6 +53,7 @@ class Line:
     referenced: bool = True  # overlaid by the reference's own values
     dash: tuple[float, ...] | None = None
     name: Callable[[Recording], str] | None = None  # the label for a run, if it depends on it
+    measured: bool = False  # what the sensors gave: drawn when asked for and the run has them
 
     def label_for(self, recording: Recording | None) -> str:
         """The legend's entry for this line while ``recording`` is shown."""
@@ -61,6 +63,8 @@ class Line:
 
     def values(self, recording: Recording) -> np.ndarray:
         """The series over every sample of ``recording``."""
+        if self.measured and not recording.sensed:
+            return np.full(len(recording.t), np.nan)
         if self.derive is not None:
             return self.derive(recording)
         if self.column == "d":
@@ -123,11 +127,15 @@ def _limit(sign: float) -> Callable[[Recording], np.ndarray]:
     return values
 
 
-def _limit_name(recording: Recording) -> str:
-    found = force_limit(recording.request)
-    if found is None:
-        return "no force limit"
-    return f"limit ±{found[0]:.4g} N ({found[1]})"
+def _limit_name(sign: str) -> Callable[[Recording], str]:
+    def name(recording: Recording) -> str:
+        found = force_limit(recording.request)
+        if found is None:
+            return f"{sign}limit: none"
+        what = f" ({found[1]})" if sign == "+" else ""
+        return f"{sign}limit {found[0]:.4g} N{what}"
+
+    return name
 
 
 X_THETA = Chart(
@@ -135,6 +143,24 @@ X_THETA = Chart(
     (
         Line("x", "x (m)", "#1c7ed6", "m"),
         Line("theta", "θ (rad)", "#e8590c", "rad"),
+        Line(
+            "x_measured",
+            "x measured (m)",
+            "#0b3d91",
+            "m",
+            width=1.0,
+            referenced=False,
+            measured=True,
+        ),
+        Line(
+            "theta_measured",
+            "θ measured (rad)",
+            "#862e0b",
+            "rad",
+            width=1.0,
+            referenced=False,
+            measured=True,
+        ),
     ),
     (("m", "x (m)"), ("rad", "θ (rad)")),
     fit=SYMMETRIC,
@@ -146,14 +172,14 @@ U_ENVELOPE = Chart(
         Line("u_min", "u min (N)", "#e67700", "N", width=1.0),
         Line(
             "limit_high",
-            "limit (N)",
+            "+limit (N)",
             LIMIT_COLOUR,
             "N",
             derive=_limit(1.0),
             width=1.0,
             referenced=False,
             dash=LIMIT_DASH,
-            name=_limit_name,
+            name=_limit_name("+"),
         ),
         Line(
             "limit_low",
@@ -164,7 +190,7 @@ U_ENVELOPE = Chart(
             width=1.0,
             referenced=False,
             dash=LIMIT_DASH,
-            name=lambda recording: "−" + _limit_name(recording).replace("±", "", 1),
+            name=_limit_name("−"),
         ),
     ),
     (("N", "u (N)"),),
@@ -322,10 +348,11 @@ def time_scale(end: float) -> dict[str, uplot.Scale]:
 
 
 def series_of(
-    chart: Chart, referenced: bool, recording: Recording | None = None
+    chart: Chart, referenced: bool, recording: Recording | None = None, measured: bool = False
 ) -> tuple[uplot.Series, ...]:
     """uPlot's series: t, the lines (labelled for ``recording``), and the reference's dashed
-    grey twins if wanted."""
+    grey twins if wanted; the measured lines are hidden unless ``measured`` is asked for and
+    ``recording`` has sensors."""
     series: list[uplot.Series] = [{"label": "t (s)"}]
     for line in chart.lines:
         item: uplot.Series = {
@@ -336,6 +363,8 @@ def series_of(
         }
         if line.dash is not None:
             item["dash"] = line.dash
+        if line.measured:
+            item["show"] = measured and recording is not None and recording.sensed
         if line.points:
             item["points"] = {"show": True, "size": 9.0, "fill": line.color}
         series.append(item)
@@ -426,8 +455,11 @@ class ChartSet:
         self.series = [series_of(chart, False) for chart in charts]  # as the browser has them
         self.prefixes: list[Prefixes] = []  # each chart's extremes of the loaded run
 
-    def load(self, recording: Recording, reference: Recording | None = None) -> None:
-        """Prepare for a new recording (and reference): values, axes and bucket widths."""
+    def load(
+        self, recording: Recording, reference: Recording | None = None, measured: bool = False
+    ) -> None:
+        """Prepare for a new recording (and reference): values, axes and bucket widths;
+        ``measured``: draw what the sensors gave, if the run has sensors."""
         total = len(recording.t)
         self.values = [chart_values(recording, chart, reference) for chart in self.charts]
         self.widths = [bucket_width(total, v.shape[1]) for v in self.values]
@@ -439,7 +471,7 @@ class ChartSet:
             scales, axes = scales_and_axes(chart, recording.end, axis_ticks(chart, values))
             handle.scales = scales
             handle.axes = axes
-            series = series_of(chart, referenced, recording)
+            series = series_of(chart, referenced, recording, measured)
             if referenced != self.referenced:
                 self._reseries(handle, series, values.shape[1], referenced)
             elif series != self.series[i]:  # a label that names this run's limit

@@ -15,10 +15,11 @@ from functools import cached_property
 import numpy as np
 
 from cartpole_ftc.disturbances import forces_at, loop_inputs
-from cartpole_ftc.schema import TRAJECTORY_COLUMNS, SimulationRequest
-from cartpole_ftc.simulator import Run, run
+from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.simulator import RIG_COLUMNS, Run, run
 
-COLUMN = {name: index for index, name in enumerate(TRAJECTORY_COLUMNS)}
+# A run on a rig has the measured columns after the trajectory's, which come first either way.
+COLUMN = {name: index for index, name in enumerate(RIG_COLUMNS)}
 
 
 @dataclass(frozen=True)
@@ -57,8 +58,16 @@ class Recording:
         return float(self.run.samples[-1, 0])
 
     def column(self, name: str) -> np.ndarray:
-        """One column of the samples by its name in ``TRAJECTORY_COLUMNS``."""
+        """One column of the samples by its name in ``TRAJECTORY_COLUMNS`` (or, for a run
+        on a rig, in ``MEASURED_COLUMNS``)."""
         return self.run.samples[:, COLUMN[name]]
+
+    @property
+    def sensed(self) -> bool:
+        """Whether the controller saw the state through the rig's sensors (then the
+        measured columns differ from the true state)."""
+        rig = self.request.rig
+        return rig is not None and rig.sensors is not None
 
     @cached_property
     def _table(self) -> tuple[list[float], ...]:

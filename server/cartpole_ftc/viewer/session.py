@@ -157,6 +157,8 @@ class Session:
         )
         panel = gui.add_panel()
         self.view.add_charts(gui, panel)
+        measured = self.view.measured
+        measured.on_update(from_user(lambda _: self.show_measured(measured.value)))
         if self.jobs is not None:
             self._add_analysis_tabs(panel, self.jobs)
         panel.dock_right()
@@ -381,6 +383,12 @@ class Session:
         with self.state.lock:
             self.state.reference = reference
             self.view.set_reference(reference)
+            self._redraw()
+
+    def show_measured(self, shown: bool) -> None:
+        """The switch for the measured states was flipped: redraw the charts."""
+        with self.state.lock:
+            self.view.set_measured(shown)
             self._redraw()
 
     def pause(self) -> None:

@@ -98,6 +98,7 @@ class TabState:
         self.stats = Stats()
         self.dirty = False  # a change waits to be drawn
         self.charted: Recording | None = None  # the run the charts are set up for
+        self.show_measured = False  # draw what the rig's sensors gave over the true x and θ
         self.paperwork_frames: int | None = None  # frames until a kick's paperwork is due
         self.previewing: Future[Recording] | None = None  # the preview being simulated
         self.preview_again = False  # the settings changed while it was

@@ -67,6 +67,13 @@ class TabView:
     def add_charts(self, gui: GuiApi, panel: Any) -> None:
         """The Live plots and Convergence tabs of the right-hand ``panel``."""
         with panel.add_tab("Live plots"):
+            self.measured = gui.add_checkbox(
+                "Draw what the sensors measured",
+                False,
+                disabled=True,
+                hint="On a rig with sensors: the encoders' x and θ (counted, with their "
+                "noise), thin and dark, over the true ones. The controller sees only these.",
+            )
             self.charts = ChartSet(gui, CHARTS)
             gui.add_markdown(
                 "Arrows in the 3D view: orange, the control force u; purple, the "
@@ -92,6 +99,11 @@ class TabView:
             self.ghost.set_pole_length(reference.request.plant.pole_length)
         self.state.charted = None
         self.compare(self.state.shown_run())
+
+    def set_measured(self, shown: bool) -> None:
+        """Draw (or stop drawing) the measured states: the charts are set up again."""
+        self.state.show_measured = shown
+        self.state.charted = None
 
     def compare(self, run: Run | None) -> None:
         """The reference table: the reference alone, or beside ``run`` once it has played."""
@@ -145,8 +157,9 @@ class TabView:
         state = self.state
         state.charted = recording
         with self.client.atomic():
-            self.charts.load(recording, state.reference)
+            self.charts.load(recording, state.reference, state.show_measured)
             self.convergence.load(recording, state.reference)
+        self.measured.disabled = not recording.sensed
         self.compare(None)
         self.player.set_range(recording.end, recording.request.output_period, state.clock.t)
         self.legend.content = (

@@ -17,7 +17,7 @@ def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
     page.get_by_role("button", name="Run").click()
     skip_to_end(page)
     u = chart(page, "Control force u")
-    assert u["labels"][1:] == ["u max (N)", "u min (N)"]
+    assert u["labels"][1:3] == ["u max (N)", "u min (N)"]  # then the limit's band, if any
     widest = max(
         hi - lo
         for hi, lo in zip(u["data"][1], u["data"][2], strict=True)

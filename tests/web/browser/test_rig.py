@@ -42,10 +42,7 @@ def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab):
     page.get_by_role("button", name="Run").click()
     outcome(page, timeout=90_000)
     u = chart(page, "Control force u")
-    assert u["labels"][3:5] == [
-        "limit ±17.2 N (the motor at rest, 10 V)",
-        "−limit 17.2 N (the motor at rest, 10 V)",
-    ]
+    assert u["labels"][3:5] == ["+limit 17.2 N (the motor at rest, 10 V)", "−limit 17.2 N"]
     assert u["dashed"][3] and u["dashed"][4]
     high = [v for v in u["data"][3] if present(v)]
     assert high and all(v == pytest.approx(17.2) for v in high)
@@ -54,6 +51,32 @@ def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab):
     page.get_by_role("button", name="Run").click()
     page.wait_for_timeout(1500)
     u = chart(page, "Control force u")
-    assert u["labels"][3] == "no force limit"
+    assert u["labels"][3] == "+limit: none"
     assert not any(present(v) for v in u["data"][3])
+    assert tab.errors == []
+
+
+SHOWN = """(title) => {
+    const entry = Object.values(window.__viserTestpoints?.uplots ?? {})
+        .find((e) => e.chart.root.textContent.startsWith(title));
+    return entry ? entry.chart.series.map((s) => s.show) : null;
+}"""
+
+
+def test_a_switch_draws_what_the_sensors_measured_over_the_true_states(tab):
+    page = tab.page
+    switch = page.get_by_label("Draw what the sensors measured")
+    assert switch.is_disabled()  # the ideal bench measures nothing
+    choose(page, "Preset", "ip02")
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    outcome(page, timeout=90_000)
+    assert switch.is_enabled()
+    assert page.evaluate(SHOWN, "Cart position x")[3:5] == [False, False]
+    switch.check()
+    page.wait_for_function(f"() => ({SHOWN})('Cart position x')[3] === true", timeout=5000)
+    xt = chart(page, "Cart position x")
+    assert xt["labels"][3:5] == ["x measured (m)", "θ measured (rad)"]
+    counts = [v / 22.75e-6 for v in xt["data"][3] if present(v)]
+    assert counts and all(abs(c - round(c)) < 1e-6 for c in counts)
     assert tab.errors == []

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -71,7 +73,7 @@ def test_bucket_edges_do_not_move_as_the_run_grows():
 def test_chart_data_is_time_then_one_array_per_line_up_to_the_rows_asked():
     recording = Recording.of(resolve({"preset": "scenario-2"}))
     data = chart_data(recording, chart_values(recording, X_THETA), 500, 1)
-    assert len(data) == 3
+    assert len(data) == 5  # t, x, θ and the measured x, θ (none on the ideal bench)
     assert np.array_equal(data[0], recording.t[:500])
     assert np.array_equal(data[1], recording.column("x")[:500])
 
@@ -80,13 +82,13 @@ def test_a_reference_adds_a_twin_per_line_on_the_runs_times_and_ends_where_it_en
     recording = Recording.of(resolve({"preset": "hand-tuned"}))
     reference = Recording.of(resolve({"preset": "hand-tuned", "duration": 10.0}))
     values = chart_values(recording, X_THETA, reference)
-    assert values.shape == (len(recording.t), 4)
+    assert values.shape == (len(recording.t), 6)  # the measured lines have no twins
     early = recording.t <= 10.0
-    assert np.allclose(values[early, 2], values[early, 0])  # the same run, dashed
-    assert np.isnan(values[~early, 2]).all()
+    assert np.allclose(values[early, 4], values[early, 0])  # the same run, dashed
+    assert np.isnan(values[~early, 4]).all()
     series = series_of(X_THETA, True)
-    assert [s["label"] for s in series[3:]] == ["reference x (m)", "reference θ (rad)"]
-    assert all(s["dash"] and s["stroke"] == "#868e96" for s in series[3:])
+    assert [s["label"] for s in series[5:]] == ["reference x (m)", "reference θ (rad)"]
+    assert all(s["dash"] and s["stroke"] == "#868e96" for s in series[5:])
 
 
 def test_x_and_theta_share_their_zero_line():
@@ -180,8 +182,28 @@ def test_the_u_chart_bands_the_limit_and_its_legend_says_what_sets_it():
     assert np.all(values[:, 2] == pytest.approx(17.2)) and np.all(values[:, 3] == -values[:, 2])
     assert (values[:, 0] <= 17.2 + 1e-9).all()  # the cart never gets more than at rest
     labels = [s["label"] for s in series_of(U_ENVELOPE, False, recording)]
-    assert labels[3] == "limit ±17.2 N (the motor at rest, 10 V)"
+    assert labels[3:5] == ["+limit 17.2 N (the motor at rest, 10 V)", "−limit 17.2 N"]
     assert (2, 3) in [band[:2] for band in U_ENVELOPE.bands]
     ideal = Recording.of(resolve({"preset": "scenario-1", "duration": 2.0}))
     assert np.isnan(chart_values(ideal, U_ENVELOPE)[:, 2:]).all()  # nothing drawn
-    assert series_of(U_ENVELOPE, False, ideal)[3]["label"] == "no force limit"
+    assert [s["label"] for s in series_of(U_ENVELOPE, False, ideal)[3:]] == [
+        "+limit: none",
+        "−limit: none",
+    ]
+
+
+def test_the_measured_states_are_counts_drawn_over_the_true_ones_only_when_asked():
+    recording = Recording.of(resolve({"preset": "ip02", "duration": 2.0}))
+    assert recording.sensed
+    values = chart_values(recording, X_THETA)
+    counts = values[:, 2] / recording.request.rig.sensors.cart_resolution
+    assert np.allclose(counts, np.round(counts), atol=1e-6)  # what an encoder gives
+    assert np.abs(values[:, 3] - values[:, 1]).max() <= 2 * math.pi / 4096  # within a count
+    shown = [s.get("show") for s in series_of(X_THETA, False, recording, measured=True)[3:]]
+    assert shown == [True, True]
+    hidden = [s.get("show") for s in series_of(X_THETA, False, recording)[3:]]
+    assert hidden == [False, False]
+    ideal = Recording.of(resolve({"preset": "scenario-1", "duration": 1.0}))
+    assert not ideal.sensed and np.isnan(chart_values(ideal, X_THETA)[:, 2:]).all()
+    asked = [s.get("show") for s in series_of(X_THETA, False, ideal, measured=True)[3:]]
+    assert asked == [False, False]  # nothing measured to draw
