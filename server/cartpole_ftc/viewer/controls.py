@@ -109,12 +109,17 @@ class Controls:
         values = self.values()
         for path, handle in self.handles.items():
             handle.visible = shown(NUMBERS[path].when, values)
+        unticked = [t for t in TOGGLES.values() if values[t.key] == t.none_when]
+        unused = {path for toggle in unticked for path in toggle.numbers}
+        parts = tuple(f"{toggle.path}." for toggle in unticked)
         for toggle in TOGGLES.values():
-            unused = values[toggle.key] == toggle.none_when
             for path in toggle.numbers:
-                self.handles[path].disabled = unused
+                self.handles[path].disabled = path in unused
             box = self.toggles[toggle.key]
-            box.visible = all(self.handles[p].visible for p in toggle.numbers)
+            box.visible = any(self.handles[p].visible for p in toggle.numbers)
+            box.disabled = toggle.path.startswith(parts)  # inside an unticked part
+        for path, menu in self.choices.items():
+            menu.disabled = path.startswith(parts)
         if values["ticked:model"]:  # the model mirrors the plant it equals
             for name in ("cart_mass", "pole_mass", "pole_length"):
                 self.handles[f"model.{name}"].value = self.handles[f"plant.{name}"].value

@@ -20,6 +20,7 @@ from pydantic import BaseModel, ValidationError
 
 from cartpole_ftc.merge import get_path, parse_path, set_path
 from cartpole_ftc.results import resolve
+from cartpole_ftc.rig.schema import Rig
 from cartpole_ftc.schema import SimulationRequest
 
 
@@ -103,6 +104,18 @@ FEEDBACK = ("controller.kind", frozenset({"api", "lqr"}))
 ACTING = ("disturbance.kind", frozenset({"sine", "step", "noise"}))
 SINE = ("disturbance.kind", frozenset({"sine"}))
 NOISE = ("disturbance.kind", frozenset({"noise"}))
+FORCE = ("rig.actuator.kind", frozenset({"force"}))
+MOTOR = ("rig.actuator.kind", frozenset({"dc_motor"}))
+FILTERED = ("rig.sensors.velocity.kind", frozenset({"filtered_difference"}))
+SENSED = (
+    "rig.sensors.cart_resolution",
+    "rig.sensors.angle_resolution",
+    "rig.sensors.noise.x",
+    "rig.sensors.noise.theta",
+    "rig.sensors.seed",
+    "rig.sensors.velocity.cutoff",
+    "rig.sensors.velocity.damping",
+)
 
 SECTIONS = (
     Section(
@@ -198,6 +211,92 @@ SECTIONS = (
         ),
     ),
     Section(
+        "Rig: the lab bench",
+        (
+            Toggle(
+                "rig.track",
+                "End stops",
+                none_when=False,
+                numbers=("rig.track.half_length",),
+                hint="A track of finite length: the run trips when |x| passes the end stop. "
+                "Unticked: an endless rail.",
+            ),
+            Number("rig.track.half_length", "track ±", "m", 0.01),
+            Toggle(
+                "rig.angle_limit",
+                "Pole watchdog",
+                none_when=False,
+                numbers=("rig.angle_limit",),
+                hint="The rig's watchdog: the run trips when |θ| passes the angle limit.",
+            ),
+            Number("rig.angle_limit", "angle limit", "rad", 0.01),
+            Toggle(
+                "rig.actuator",
+                "Actuator",
+                none_when=False,
+                numbers=(
+                    "rig.actuator.limit",
+                    "rig.actuator.voltage_limit",
+                    "rig.actuator.force_per_volt",
+                    "rig.actuator.back_emf",
+                ),
+                hint="What drives the cart: a force limit or a DC motor. Unticked: any force "
+                "the controller asks for.",
+            ),
+            Choice(
+                "rig.actuator.kind",
+                "Actuator kind",
+                {"force — a force limit": "force", "dc_motor — a voltage-driven motor": "dc_motor"},
+                "force: |F| ≤ limit; dc_motor: F = force_per_volt·V − back_emf·ẋ with "
+                "|V| ≤ voltage_limit, the amplifier using the measured velocity.",
+            ),
+            Number("rig.actuator.limit", "force limit", "N", 1.0, FORCE),
+            Number("rig.actuator.voltage_limit", "voltage limit", "V", 0.5, MOTOR),
+            Number("rig.actuator.force_per_volt", "force per volt", "N/V", 0.01, MOTOR),
+            Number("rig.actuator.back_emf", "back-EMF", "N·s/m", 0.1, MOTOR),
+            Toggle(
+                "rig.sensors",
+                "Sensors",
+                none_when=False,
+                numbers=SENSED,
+                hint="The controller sees encoders' counts with noise, and estimated "
+                "velocities. Unticked: it sees the true state.",
+            ),
+            Toggle(
+                "rig.sensors.cart_resolution",
+                "Cart encoder",
+                none_when=False,
+                numbers=("rig.sensors.cart_resolution",),
+                hint="The cart's position is counted in steps of the resolution.",
+            ),
+            Number("rig.sensors.cart_resolution", "cart resolution", "m", 1e-6),
+            Toggle(
+                "rig.sensors.angle_resolution",
+                "Pole encoder",
+                none_when=False,
+                numbers=("rig.sensors.angle_resolution",),
+                hint="The pole's angle is counted in steps of the resolution.",
+            ),
+            Number("rig.sensors.angle_resolution", "angle resolution", "rad", 1e-4),
+            Number("rig.sensors.noise.x", "noise on x", "m", 1e-5),
+            Number("rig.sensors.noise.theta", "noise on θ", "rad", 1e-4),
+            Number("rig.sensors.seed", "noise seed", "", 1),
+            Choice(
+                "rig.sensors.velocity.kind",
+                "Velocities",
+                {
+                    "exact — the true ones": "exact",
+                    "filtered_difference — estimated": "filtered_difference",
+                },
+                "exact: the controller gets the true ẋ and θ̇; filtered_difference: a "
+                "second-order filtered difference of the measured positions.",
+            ),
+            Number("rig.sensors.velocity.cutoff", "filter cutoff", "Hz", 1.0, FILTERED),
+            Number("rig.sensors.velocity.damping", "filter damping ζ", "", 0.05, FILTERED),
+            Number("rig.delay", "delay", "periods", 1),
+        ),
+    ),
+    Section(
         "Timing",
         (
             Number("duration", "duration", "s", 1.0),
@@ -209,8 +308,30 @@ SECTIONS = (
 NUMBERS = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Number)}
 TOGGLES = {item.key: item for s in SECTIONS for item in s.items if isinstance(item, Toggle)}
 CHOICES = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Choice)}
-# Shown in a number input while its nullable field is None.
-PLACEHOLDERS = {"controller.u_max": 100.0}
+# Shown in an input while its nullable field (or the part holding it) is None: for the rig,
+# a teaching bench's numbers (Quanser's IP02, see the presets).
+PLACEHOLDERS: dict[str, Any] = {
+    "controller.u_max": 100.0,
+    "rig.track.half_length": 0.5,
+    "rig.angle_limit": 0.35,
+    "rig.actuator.kind": "force",
+    "rig.actuator.limit": 30.0,
+    "rig.actuator.voltage_limit": 10.0,
+    "rig.actuator.force_per_volt": 1.72,
+    "rig.actuator.back_emf": 7.7,
+    "rig.sensors.cart_resolution": 22.75e-6,
+    "rig.sensors.angle_resolution": 2 * math.pi / 4096,
+    "rig.sensors.noise.x": 0.0,
+    "rig.sensors.noise.theta": 0.0,
+    "rig.sensors.seed": 0,
+    "rig.sensors.velocity.kind": "exact",
+    "rig.sensors.velocity.cutoff": 10.0,
+    "rig.sensors.velocity.damping": 0.9,
+    "rig.delay": 0,
+}
+# Nullable parts, innermost first, so that a part is emptied after what it holds.
+NULLED_FIRST = sorted(TOGGLES.values(), key=lambda toggle: -toggle.path.count("."))
+IDEAL_RIG = Rig().model_dump()
 
 
 def number_text(value: float) -> str:
@@ -282,24 +403,44 @@ def form_values(request: SimulationRequest) -> dict[str, Any]:
             value = PLACEHOLDERS.get(path, request.duration)
         values[path] = value
     for path in CHOICES:
-        values[path] = get_path(tree, path)
+        value = get_path(tree, path)
+        values[path] = PLACEHOLDERS[path] if value is None else value
     for key, toggle in TOGGLES.items():
         values[key] = (get_path(request.model_dump(), toggle.path) is None) == toggle.none_when
     return values
 
 
 def full_request(base: SimulationRequest, values: dict[str, Any]) -> dict[str, Any]:
-    """The whole request (no preset) that the inputs' ``values`` describe."""
+    """The whole request (no preset) that the inputs' ``values`` describe. A hidden input
+    (another kind's) whose field ``base`` leaves null stays null: it only holds a
+    placeholder. A rig whose every part is unticked is the ideal bench, ``rig: null``."""
     tree = base.model_dump(exclude={"preset"})
     if tree["model"] is None:
         tree["model"] = base.nominal.model_dump()
     for path, value in values.items():
-        if path in NUMBERS or path in CHOICES:
+        if path in CHOICES or (path in NUMBERS and _applies(path, tree, values)):
+            _open_parts(tree, path)
             set_path(tree, path, value)
-    for key, toggle in TOGGLES.items():
-        if values[key] == toggle.none_when:
+    for toggle in NULLED_FIRST:
+        if values[toggle.key] == toggle.none_when:
             set_path(tree, toggle.path, None)
+    if tree["rig"] == IDEAL_RIG:
+        tree["rig"] = None
     return tree
+
+
+def _open_parts(tree: dict[str, Any], path: str) -> None:
+    """Make the null parts along ``path`` (an ideal rig's ``sensors``) empty objects, so
+    that the field can be set; an unticked part is nulled again afterwards."""
+    node = tree
+    for part in parse_path(path)[:-1]:
+        if isinstance(part, str) and node.get(part) is None:
+            node[part] = {}
+        node = node[part]
+
+
+def _applies(path: str, tree: dict[str, Any], values: dict[str, Any]) -> bool:
+    return shown(NUMBERS[path].when, values) or get_path(tree, path) is not None
 
 
 def overrides(full: dict[str, Any], base: dict[str, Any]) -> dict[str, Any]:

@@ -5,7 +5,17 @@ from __future__ import annotations
 
 import pytest
 
-from .support import chart, choose, node, open_folder, outcome, play_fast, present, set_number
+from .support import (
+    chart,
+    choose,
+    node,
+    number_input,
+    open_folder,
+    outcome,
+    play_fast,
+    present,
+    set_number,
+)
 
 
 def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab):
@@ -79,4 +89,27 @@ def test_a_switch_draws_what_the_sensors_measured_over_the_true_states(tab):
     assert xt["labels"][3:5] == ["x measured (m)", "θ measured (rad)"]
     counts = [v / 22.75e-6 for v in xt["data"][3] if present(v)]
     assert counts and all(abs(c - round(c)) < 1e-6 for c in counts)
+    assert tab.errors == []
+
+
+def test_the_rig_folder_puts_a_track_under_the_chapters_run_and_names_a_bad_field(tab, app):
+    page = tab.page
+    open_folder(page, "Rig: the lab bench")
+    half_length = number_input(page, "track ±")
+    assert half_length.is_disabled()  # the ideal bench: no end stops
+    page.get_by_label("End stops").check()
+    set_number(page, "track ±", "0")
+    notice = page.locator("p").filter(has_text="rig.track.half_length")
+    notice.wait_for(timeout=5000)
+    assert "track ± (rig.track.half_length): Input should be greater than 0" in (
+        notice.inner_text()
+    )
+    set_number(page, "track ±", "2")
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    line = outcome(page)
+    assert line.startswith("Outcome: tripped — the cart reached the end of the track")
+    session = next(iter(app.state.viewer_sessions.open.values()))
+    assert session.resolved.rig.track.half_length == 2.0
+    assert session.resolved.rig.actuator is None and session.resolved.rig.sensors is None
     assert tab.errors == []

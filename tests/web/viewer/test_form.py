@@ -154,4 +154,69 @@ def test_choices_map_what_is_shown_to_the_schemas_literals():
         "model",
         "controller.u_max",
         "disturbance.t_end",
+        "rig.track",
+        "rig.angle_limit",
+        "rig.actuator",
+        "rig.sensors",
+        "rig.sensors.cart_resolution",
+        "rig.sensors.angle_resolution",
     }
+
+
+def test_the_ideal_bench_shows_every_rig_part_unticked_and_sends_no_rig():
+    values = form_values(resolve({"preset": "scenario-1"}))
+    parts = ("rig.track", "rig.angle_limit", "rig.actuator", "rig.sensors")
+    assert not any(values[f"ticked:{part}"] for part in parts)
+    assert full_request(resolve({"preset": "scenario-1"}), values)["rig"] is None
+
+
+def test_ticking_end_stops_sends_a_track_and_nothing_else_of_a_rig():
+    values = form_values(resolve({"preset": "scenario-1"}))
+    values["ticked:rig.track"] = True
+    values["rig.track.half_length"] = 0.4
+    rig = resolve(preset_request("scenario-1", values)).rig
+    assert rig is not None and rig.track.half_length == 0.4
+    assert (rig.angle_limit, rig.actuator, rig.sensors, rig.delay) == (None, None, None, 0)
+
+
+def test_a_rig_preset_shows_its_bench_and_unticking_every_part_makes_it_ideal():
+    values = form_values(resolve({"preset": "ip02"}))
+    assert values["rig.track.half_length"] == 0.35
+    assert values["rig.actuator.kind"] == "dc_motor" and values["rig.actuator.back_emf"] == 7.7
+    assert values["rig.sensors.velocity.kind"] == "filtered_difference"
+    assert values["ticked:rig.sensors.cart_resolution"]
+    for part in ("rig.track", "rig.angle_limit", "rig.actuator", "rig.sensors"):
+        values[f"ticked:{part}"] = False
+    assert preset_request("ip02", values) == {"preset": "ip02", "rig": None}
+
+
+def test_a_rig_part_of_another_kind_gets_its_own_fields():
+    values = form_values(resolve({"preset": "ip02"}))
+    values["rig.actuator.kind"] = "force"
+    values["rig.actuator.limit"] = 12.0
+    values["ticked:rig.sensors.cart_resolution"] = False  # the cart's position uncounted
+    values["rig.sensors.noise.x"] = 1e-4
+    values["rig.delay"] = 2
+    rig = resolve(preset_request("ip02", values)).rig
+    assert rig.actuator.kind == "force" and rig.actuator.limit == 12.0
+    assert rig.sensors.cart_resolution is None and rig.sensors.noise.x == 1e-4
+    assert rig.sensors.angle_resolution == pytest.approx(2 * 3.141592653589793 / 4096)
+    assert rig.delay == 2
+
+
+def test_refusals_of_rig_fields_name_the_input_and_the_field():
+    values = form_values(resolve({"preset": "ip02"}))
+    values["rig.track.half_length"] = 0.0
+    with pytest.raises(ValidationError) as refused:
+        resolve(preset_request("ip02", values))
+    found = dict(problems(refused.value))
+    assert describe("rig.track.half_length", found["rig.track.half_length"]) == (
+        "track ± (rig.track.half_length): Input should be greater than 0"
+    )
+    values["rig.track.half_length"] = 0.35
+    values["rig.sensors.velocity.cutoff"] = 300.0  # above the Nyquist frequency at 500 Hz
+    with pytest.raises(ValidationError) as refused:
+        resolve(preset_request("ip02", values))
+    found = dict(problems(refused.value))
+    assert "Nyquist" in found["rig.sensors.velocity.cutoff"]
+    assert inputs_of("rig.sensors.velocity.cutoff") == ["rig.sensors.velocity.cutoff"]
