@@ -98,6 +98,11 @@ class Section:
     expanded: bool = False
 
 
+def optional(path: str, label: str, number: Number, hint: str) -> tuple[Toggle, Number]:
+    """A part of the request that is there when ticked (null when not), with one input."""
+    return Toggle(path, label, none_when=False, numbers=(number.path,), hint=hint), number
+
+
 API = ("controller.kind", frozenset({"api"}))
 LQR = ("controller.kind", frozenset({"lqr"}))
 FEEDBACK = ("controller.kind", frozenset({"api", "lqr"}))
@@ -213,23 +218,19 @@ SECTIONS = (
     Section(
         "Rig: the lab bench",
         (
-            Toggle(
+            *optional(
                 "rig.track",
                 "End stops",
-                none_when=False,
-                numbers=("rig.track.half_length",),
-                hint="A track of finite length: the run trips when |x| passes the end stop. "
+                Number("rig.track.half_length", "track ±", "m", 0.01),
+                "A track of finite length: the run trips when |x| passes the end stop. "
                 "Unticked: an endless rail.",
             ),
-            Number("rig.track.half_length", "track ±", "m", 0.01),
-            Toggle(
+            *optional(
                 "rig.angle_limit",
                 "Pole watchdog",
-                none_when=False,
-                numbers=("rig.angle_limit",),
-                hint="The rig's watchdog: the run trips when |θ| passes the angle limit.",
+                Number("rig.angle_limit", "angle limit", "rad", 0.01),
+                "The rig's watchdog: the run trips when |θ| passes the angle limit.",
             ),
-            Number("rig.angle_limit", "angle limit", "rad", 0.01),
             Toggle(
                 "rig.actuator",
                 "Actuator",
@@ -262,22 +263,18 @@ SECTIONS = (
                 hint="The controller sees encoders' counts with noise, and estimated "
                 "velocities. Unticked: it sees the true state.",
             ),
-            Toggle(
+            *optional(
                 "rig.sensors.cart_resolution",
                 "Cart encoder",
-                none_when=False,
-                numbers=("rig.sensors.cart_resolution",),
-                hint="The cart's position is counted in steps of the resolution.",
+                Number("rig.sensors.cart_resolution", "cart resolution", "m", 1e-6),
+                "The cart's position is counted in steps of the resolution.",
             ),
-            Number("rig.sensors.cart_resolution", "cart resolution", "m", 1e-6),
-            Toggle(
+            *optional(
                 "rig.sensors.angle_resolution",
                 "Pole encoder",
-                none_when=False,
-                numbers=("rig.sensors.angle_resolution",),
-                hint="The pole's angle is counted in steps of the resolution.",
+                Number("rig.sensors.angle_resolution", "angle resolution", "rad", 1e-4),
+                "The pole's angle is counted in steps of the resolution.",
             ),
-            Number("rig.sensors.angle_resolution", "angle resolution", "rad", 1e-4),
             Number("rig.sensors.noise.x", "noise on x", "m", 1e-5),
             Number("rig.sensors.noise.theta", "noise on θ", "rad", 1e-4),
             Number("rig.sensors.seed", "noise seed", "", 1),
