@@ -1,11 +1,12 @@
-"""The Map panel of a tab: a region-of-attraction map as a heatmap in the 3D view.
+"""The Map panel of a tab: a region-of-attraction map as a figure in the right panel.
 
 Pick two fields, their ranges and the resolution; **Run map** runs the map as a background
-job with a progress bar and **Cancel**. The map is drawn behind the rail as a wall of square
-cells (one batched mesh, so one click reports the cell's index), with the axes' names and
-ends as labels and a legend beside it: converged cells on a colour ramp by settling time
-(or peak force), completed-without-settling cells grey, diverged cells dark red. Clicking a
-cell loads that cell's request into the controls and plays it.
+job with a progress bar and **Cancel**. The finished map is a chart of its cells
+(:mod:`.map_figure`): the axes name the fields in words with their units, and its legend
+names every colour with its count. Choose a cell with the two sliders (it is ringed in the
+figure and described below it) and **Play this cell** loads its request into the controls
+and plays it. Once the settings change (other than by playing a cell) the map says it is
+stale. Nothing of the map is drawn in the 3D view.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from viser import GuiApi, SceneApi
+from viser import GuiApi
 
 from cartpole_ftc.analysis.map import MapResult, MapSpec
 from cartpole_ftc.merge import get_path
@@ -22,75 +23,23 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.map_figure import (
+    FIELD_WORDS,
+    cell_classes,
+    field_words,
+    figure_data,
+    figure_layout,
+    figure_series,
+    middle,
+    nearest_cell,
+)
+from cartpole_ftc.viewer.staleness import STALE, Freshness
 from cartpole_ftc.viewer.tab_state import TabState
 
-FIELDS = {
-    "x0 [m]": "initial_state.x",
-    "ẋ0 [m/s]": "initial_state.x_dot",
-    "θ0 [rad]": "initial_state.theta",
-    "θ̇0 [rad/s]": "initial_state.theta_dot",
-    "M [kg]": "plant.cart_mass",
-    "m [kg]": "plant.pole_mass",
-    "l [m]": "plant.pole_length",
-    "β1": "controller.beta[0]",
-    "β2": "controller.beta[1]",
-    "β3": "controller.beta[2]",
-    "β4": "controller.beta[3]",
-    "γ": "controller.gamma",
-    "d amplitude [N]": "disturbance.amplitude",
-}
+FIELDS = {words: path for path, words in FIELD_WORDS.items()}  # the menus' entries
 COLOUR_BY = {"settling time": "settling_time", "peak force": "peak_force", "status": "status"}
-# Viridis at five stops: slow (dark blue) to fast (yellow) settling, or low to high force.
-RAMP = np.array([(68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (253, 231, 37)])
-CONVERGED, COMPLETED, DIVERGED = (60, 170, 90), (190, 190, 190), (150, 30, 30)
-TRIPPED = (214, 51, 132)  # magenta: on neither the ramp nor the failure's red
-STATUS_COLOURS = {"completed": COMPLETED, "diverged": DIVERGED, "tripped": TRIPPED}
-WALL_Y = 1.2  # m behind the rail
-WALL_WIDTH, WALL_HEIGHT = 2.0, 1.5  # m
-WALL_BOTTOM = 0.4  # m
-QUAD = (
-    np.array([(-0.5, 0, -0.5), (0.5, 0, -0.5), (0.5, 0, 0.5), (-0.5, 0, 0.5)], dtype=np.float32),
-    np.array([(0, 1, 2), (0, 2, 3)], dtype=np.uint32),
-)
-
-
-def ramp(fractions: np.ndarray) -> np.ndarray:
-    """RGB (0–255) of values in [0, 1] on :data:`RAMP` (1 is the top of the ramp)."""
-    stops = np.linspace(0.0, 1.0, len(RAMP))
-    return np.stack([np.interp(fractions, stops, RAMP[:, k]) for k in range(3)], axis=1)
-
-
-def cell_colours(result: MapResult) -> tuple[np.ndarray, str]:
-    """Each cell's RGB and a legend line for the colour ramp."""
-    status = np.array([cell.status for cell in result.cells])
-    colours = np.zeros((len(result.cells), 3))
-    for name, colour in STATUS_COLOURS.items():
-        colours[status == name] = colour
-    converged = status == "converged"
-    if result.color_by == "status" or not converged.any():
-        colours[converged] = CONVERGED
-        return colours, "green: converged"
-    key = result.color_by
-    values = np.array([getattr(c, key) or 0.0 for c in result.cells], dtype=float)[converged]
-    low, high = float(values.min()), float(values.max())
-    spread = (values - low) / (high - low) if high > low else np.ones_like(values)
-    # Fast settling or small force is good: it gets the bright end of the ramp.
-    colours[converged] = ramp(1.0 - spread)
-    unit = "s" if key == "settling_time" else "N"
-    name = key.replace("_", " ")
-    return colours, f"yellow → blue: {name} {low:.3g} → {high:.3g} {unit}"
-
-
-def cell_layout(steps: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-    """Centres (N, 3) and sizes (N, 3) of the cells, m: first axis across, second up."""
-    n0, n1 = steps
-    width, height = WALL_WIDTH / n0, WALL_HEIGHT / n1
-    i, j = np.divmod(np.arange(n0 * n1), n1)
-    x = -WALL_WIDTH / 2 + (i + 0.5) * width
-    z = WALL_BOTTOM + (j + 0.5) * height
-    centres = np.stack([x, np.full_like(x, WALL_Y), z], axis=1)
-    sizes = np.tile([width * 0.94, 1.0, height * 0.94], (n0 * n1, 1))
-    return centres, sizes
+FIGURE_TITLE = "Map: how the run from each cell ended"
+FIGURE_HEIGHT = 340  # px
 
 
 class MapPanel:
@@ -100,30 +49,46 @@ class MapPanel:
     def __init__(
         self,
         gui: GuiApi,
-        scene: SceneApi,
         jobs: JobService,
         tab: int,
         base: Callable[[], dict[str, Any] | None],
         play: Callable[[dict[str, Any]], None],
     ) -> None:
-        self.scene = scene
         self.base = base
         self.play = play
         self.result: MapResult | None = None
-        self.clicked: int | None = None  # the last cell clicked
-        self.nodes: list[Any] = []
+        self.chosen: int | None = None  # the cell ringed in the figure
+        self.played: int | None = None  # the last cell played
+        self.freshness = Freshness()
         gui.add_markdown("Where do these settings converge? Sweep two fields.")
-        self.first = gui.add_dropdown("Across", tuple(FIELDS), initial_value="x0 [m]")
+        first, second = field_words("initial_state.x"), field_words("initial_state.theta")
+        self.first = gui.add_dropdown("Across", tuple(FIELDS), initial_value=first)
         self.first_from = gui.add_number("Across from", -3.0, step=0.1)
         self.first_to = gui.add_number("Across to", 3.0, step=0.1)
-        self.second = gui.add_dropdown("Up", tuple(FIELDS), initial_value="θ0 [rad]")
+        self.second = gui.add_dropdown("Up", tuple(FIELDS), initial_value=second)
         self.second_from = gui.add_number("Up from", -1.4, step=0.1)
         self.second_to = gui.add_number("Up to", 1.4, step=0.1)
         self.steps = gui.add_number("Cells per axis", 21, min=2, max=100, step=1)
         self.colour_by = gui.add_dropdown("Colour by", tuple(COLOUR_BY))
         self.job = JobControl(gui, jobs, tab, "Run map", self.spec, self.show, what="Map")
+        self.stale_note = gui.add_markdown(STALE.format(what="map"), visible=False)
+        self.figure = gui.add_uplot(
+            (np.zeros(1), np.full(1, np.nan)),
+            ({"label": "across"}, {"label": "no map yet", "scale": "y"}),
+            title=FIGURE_TITLE,
+            scales={"x": {"time": False}},
+            height=FIGURE_HEIGHT,
+            aspect=1.0,
+            visible=False,
+        )
         self.legend = gui.add_markdown("")
+        self.across = gui.add_slider("Cell across", min=1, max=2, step=1, initial_value=1)
+        self.up = gui.add_slider("Cell up", min=1, max=2, step=1, initial_value=1)
         self.cell_text = gui.add_markdown("")
+        self.play_button = gui.add_button("Play this cell", disabled=True)
+        self.play_button.on_click(from_user(lambda _: self.pick(self.chosen)))
+        for slider in (self.across, self.up):
+            slider.on_update(from_user(lambda _: self._choose_from_sliders()))
         for menu in (self.first, self.second):
             menu.on_update(from_user(lambda event: self._default_range(event.target)))
 
@@ -132,6 +97,7 @@ class MapPanel:
         base = self.base()
         if base is None:
             raise ValueError("the settings are invalid; fix the marked inputs first")
+        self.freshness.started(base)
         steps = int(self.steps.value)
         axes = [
             {"path": FIELDS[menu.value], "from": low.value, "to": high.value, "steps": steps}
@@ -145,73 +111,77 @@ class MapPanel:
         )
 
     def show(self, text: str) -> None:
-        """Draw a finished map's cells, axes and legend in the 3D view."""
+        """Draw a finished map as the figure, with its legend and the middle cell chosen."""
         result = MapResult.model_validate_json(text)
         self.result = result
-        for node in self.nodes:
-            node.remove()
-        colours, ramp_line = cell_colours(result)
-        centres, sizes = cell_layout((result.axes[0].steps, result.axes[1].steps))
-        cells = self.scene.add_batched_meshes_simple(
-            "/map/cells",
-            *QUAD,
-            batched_wxyzs=np.tile([1.0, 0.0, 0.0, 0.0], (len(centres), 1)),
-            batched_positions=centres,
-            batched_scales=sizes,
-            batched_colors=colours.astype(np.uint8),
-            side="double",
-            cast_shadow=False,
-            receive_shadow=False,
-            material="toon3",
-            lod="off",  # level-of-detail needs a WebAssembly simplifier; squares need none
-        )
-        cells.on_click(lambda event: self.pick(event.instance_index))
-        self.nodes = [cells, *self._axis_labels(result)]
-        counts = result.counts
+        self.freshness.finished()
+        self.classes = cell_classes(result)
+        self._reseries(figure_series(result, self.classes))
+        self.figure.scales, self.figure.axes = figure_layout(result)
+        self.figure.visible = True
+        a, b = result.axes
+        self.across.max, self.up.max = a.steps, b.steps
+        self.across.value, self.up.value = middle(a.steps), middle(b.steps)
+        self._choose(nearest_cell(result, middle(a.steps), middle(b.steps)))
+        counts = ", ".join(f"{counted} {status}" for status, counted in result.counts.items())
         self.legend.content = (
-            f"**Legend** — {ramp_line}; grey: completed without settling; dark red: "
-            f"diverged; magenta: tripped (the rig's track or watchdog). Cells: "
-            f"{counts['converged']} converged, {counts['completed']} completed, "
-            f"{counts['diverged']} diverged, {counts['tripped']} tripped. Click a cell to play it."
+            f"**Legend**: the chart's, one entry per colour with its cells. Cells: {counts}. "
+            "Choose a cell with the sliders; it is ringed in black."
         )
+        self._mark_stale(self.base())
 
-    def pick(self, index: int | None) -> None:
-        """A cell was clicked: play its run."""
-        if self.result is None or index is None or not 0 <= index < len(self.result.cells):
-            return
-        self.clicked = index
-        cell = self.result.cells[index]
-        a, b = self.result.axes
+    def _reseries(self, series: tuple[dict[str, Any], ...]) -> None:
+        """New series for a new map. uPlot must never hold fewer data columns than series:
+        the columns grow before the series, and shrink after them."""
+        placeholder = tuple(np.zeros(1) for _ in series)
+        if len(series) > len(self.figure.series):
+            self.figure.data = placeholder
+            self.figure.series = series
+        else:
+            self.figure.series = series
+            self.figure.data = placeholder
+
+    def _choose_from_sliders(self) -> None:
+        if self.result is not None:
+            self._choose(nearest_cell(self.result, int(self.across.value), int(self.up.value)))
+
+    def _choose(self, index: int) -> None:
+        """Ring cell ``index`` in the figure and describe it."""
+        result = self.result
+        assert result is not None
+        self.chosen = index
+        self.figure.data = figure_data(result, self.classes, index)
+        cell = result.cells[index]
+        a, b = result.axes
         settling = "never" if cell.settling_time is None else f"{cell.settling_time:.3f} s"
         self.cell_text.content = (
             f"Cell: {a.path} = {cell.values[0]:.4g}, {b.path} = {cell.values[1]:.4g} — "
             f"{cell.status}, settling {settling}, peak |u| {cell.peak_force:.4g} N."
         )
-        self.play(self.result.cell_request(index))
+        self.play_button.disabled = False
+
+    def pick(self, index: int | None) -> None:
+        """Play cell ``index``'s run (it becomes the chosen cell)."""
+        if self.result is None or index is None or not 0 <= index < len(self.result.cells):
+            return
+        n1 = self.result.axes[1].steps
+        self.across.value, self.up.value = index // n1 + 1, index % n1 + 1
+        self._choose(index)
+        self.played = index
+        request = self.result.cell_request(index)
+        self.freshness.load(request)
+        self.play(request)
 
     def settings_changed(self, state: TabState) -> None:
-        """Nothing to redraw: the map reads the settings when it is run."""
+        """Say whether the map shown is still of these settings."""
+        self._mark_stale(state.resolved)
+
+    def _mark_stale(self, current: Any) -> None:
+        self.stale_note.visible = self.freshness.stale(current)
 
     def close(self) -> None:
         """The tab has gone: stop its job."""
         self.job.close()
-
-    def _axis_labels(self, result: MapResult) -> list[Any]:
-        a, b = result.axes
-        left, right = -WALL_WIDTH / 2, WALL_WIDTH / 2
-        bottom, top = WALL_BOTTOM, WALL_BOTTOM + WALL_HEIGHT
-        labels = {
-            "across": (f"{a.path} →", (0.0, WALL_Y, bottom - 0.12)),
-            "across_low": (f"{a.start:.3g}", (left, WALL_Y, bottom - 0.06)),
-            "across_high": (f"{a.stop:.3g}", (right, WALL_Y, bottom - 0.06)),
-            "up": (f"{b.path} ↑", (left - 0.3, WALL_Y, (bottom + top) / 2)),
-            "up_low": (f"{b.start:.3g}", (left - 0.12, WALL_Y, bottom)),
-            "up_high": (f"{b.stop:.3g}", (left - 0.12, WALL_Y, top)),
-        }
-        return [
-            self.scene.add_label(f"/map/{name}", text, position=position, font_screen_scale=0.8)
-            for name, (text, position) in labels.items()
-        ]
 
     def _default_range(self, menu: Any) -> None:
         """A field was picked: start from ±20 % of its current value (or ±1 if it is 0)."""

@@ -5,7 +5,8 @@ uniformly within ± a percentage of their values, and optionally a sinusoidal di
 acting over the whole run with an amplitude drawn from [0, A] N and a frequency from
 [0.5, 5] rad/s. **Run** runs it as a background job with a progress bar and **Cancel**; the
 panel then shows the success rate with its 95 % Wilson interval, the settling-time
-quantiles and histogram, and **Replay worst case** plays the worst sample in 3D.
+quantiles and histogram, and **Replay worst case** plays the worst sample in 3D. Once the
+settings change (other than by replaying the worst case) the result says it is stale.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.staleness import STALE, Freshness
 from cartpole_ftc.viewer.tab_state import TabState
 
 FREQUENCIES = (0.5, 5.0)  # rad/s
@@ -52,6 +54,7 @@ class RobustnessPanel:
         self.base = base
         self.play = play
         self.result: MonteCarloResult | None = None
+        self.freshness = Freshness()
         gui.add_markdown("How often do these settings work when the plant is uncertain?")
         self.samples = gui.add_number("Samples", 200, min=1, max=10_000, step=1)
         self.seed = gui.add_number("Seed", 0, min=0, max=2**31 - 1, step=1)
@@ -60,6 +63,7 @@ class RobustnessPanel:
         self.job = JobControl(
             gui, jobs, tab, "Run Monte Carlo", self.spec, self.show, what="Monte Carlo"
         )
+        self.stale_note = gui.add_markdown(STALE.format(what="Monte Carlo"), visible=False)
         self.summary = gui.add_markdown("")
         self.histogram = gui.add_uplot(
             (np.zeros(1), np.zeros(1)),
@@ -81,6 +85,7 @@ class RobustnessPanel:
         base = self.base()
         if base is None:
             raise ValueError("the settings are invalid; fix the marked inputs first")
+        self.freshness.started(base)
         share = float(self.spread.value) / 100.0
         vary: dict[str, Any] = {
             f"plant.{name}": {"dist": "uniform", "low": -share, "high": share, "relative": True}
@@ -106,6 +111,8 @@ class RobustnessPanel:
         """Show a finished Monte Carlo: rate, interval, quantiles, histogram."""
         result = MonteCarloResult.model_validate_json(text)
         self.result = result
+        self.freshness.finished()
+        self.stale_note.visible = self.freshness.stale(self.base())
         low, high = result.success_interval
         quantiles = result.settling_time.quantiles
         settling = (
@@ -120,8 +127,9 @@ class RobustnessPanel:
             f"**Success rate {100 * result.success_rate:.1f} %** (95 % interval "
             f"{100 * low:.1f}–{100 * high:.1f} %) of {result.samples} runs: "
             f"{counts['converged']} converged, {counts['completed']} completed, "
-            f"{counts['diverged']} diverged. {settling} Worst case: sample {worst.index}, "
-            f"{worst.status}. {_capitalised(result.model_note)}."
+            f"{counts['diverged']} diverged, {counts['tripped']} tripped. {settling} "
+            f"Worst case: sample {worst.index}, {worst.status}. "
+            f"{_capitalised(result.model_note)}."
         )
         x, y = stairs(result.settling_time)
         self.histogram.data = (x, y)
@@ -130,10 +138,13 @@ class RobustnessPanel:
     def replay_worst(self) -> None:
         """Load the worst sample's request into the controls and play it."""
         if self.result is not None:
-            self.play(self.result.worst_case.request)
+            request = self.result.worst_case.request
+            self.freshness.load(request)
+            self.play(request)
 
     def settings_changed(self, state: TabState) -> None:
-        """Nothing to redraw: the monte carlo reads the settings when it is run."""
+        """Say whether the result shown is still of these settings."""
+        self.stale_note.visible = self.freshness.stale(state.resolved)
 
     def close(self) -> None:
         """The tab has gone: stop its job."""

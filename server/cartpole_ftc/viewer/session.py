@@ -168,7 +168,7 @@ class Session:
     def _add_analysis_tabs(self, panel: Any, jobs: JobService) -> None:
         gui, tab, current = self.client.gui, self.client.client_id, self.state.current
         with panel.add_tab("Map"):
-            self.map_panel = MapPanel(gui, self.client.scene, jobs, tab, current, self.play)
+            self.map_panel = MapPanel(gui, jobs, tab, current, self.play)
         with panel.add_tab("Robustness"):
             self.robustness = RobustnessPanel(gui, jobs, tab, current, self.play)
         with panel.add_tab("Studies"):

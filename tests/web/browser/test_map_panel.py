@@ -1,10 +1,9 @@
-"""Facts about the Map and Robustness tabs in the browser: a map is run, drawn, and a click
-on one of its cells plays that cell's run in the 3D view."""
+"""Facts about the Map and Robustness tabs in the browser: a map is run and drawn as a
+figure of the right panel, a chosen cell plays its run, and a result says when it is stale."""
 
 from __future__ import annotations
 
 import re
-import time
 
 import pytest
 
@@ -12,9 +11,16 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
 from .conftest import keep_screenshot
-from .support import cart_x, open_tab, set_number, skip_to_end
+from .support import cart_x, chart, node, open_tab, present, set_number, skip_to_end
 
 CELL = re.compile(r"Cell: initial_state\.x = (\S+), initial_state\.theta = (\S+) — (\w+)")
+
+
+AXES = """(title) => {
+    const entry = Object.values(window.__viserTestpoints?.uplots ?? {})
+        .find((e) => e.chart.root.textContent.startsWith(title));
+    return entry ? entry.chart.axes.map((a) => a.label) : null;
+}"""
 
 
 def session_of(app):
@@ -24,24 +30,12 @@ def session_of(app):
     return sessions[0]
 
 
-def click_a_cell(page, panel, timeout: float = 20.0) -> int:
-    """Click up the middle of the 3D view until a cell of the map reports the click."""
-    canvas = page.locator("canvas").first.bounding_box()
-    deadline = time.monotonic() + timeout
-    heights = [0.45, 0.4, 0.35, 0.3, 0.5, 0.25]
-    while panel.clicked is None:
-        assert time.monotonic() < deadline, "no click reached a cell of the map"
-        for height in heights:
-            page.mouse.click(
-                canvas["x"] + canvas["width"] / 2, canvas["y"] + canvas["height"] * height
-            )
-            time.sleep(0.3)
-            if panel.clicked is not None:
-                break
-    return panel.clicked
+def cell_slider(page, index: int):
+    """The map's cell sliders (0: across, 1: up): visible after the time slider."""
+    return page.locator("[role=slider]:visible").nth(1 + index)
 
 
-def test_run_map_then_click_a_cell_plays_that_state(app, tab):
+def test_a_map_is_a_figure_with_words_a_legend_and_a_chosen_cell_that_plays(app, tab):
     page = tab.page
     open_tab(page, "Map")
     set_number(page, "Cells per axis", "7")
@@ -49,23 +43,48 @@ def test_run_map_then_click_a_cell_plays_that_state(app, tab):
     page.get_by_role("button", name="Run map").click()
     page.get_by_text("Done in").first.wait_for(timeout=120_000)
     panel = session_of(app).map_panel
-    assert panel.result is not None and len(panel.result.cells) == 49
+    result = panel.result
+    assert result is not None and len(result.cells) == 49
     page.get_by_text("Legend").first.wait_for()
+    page.wait_for_timeout(500)
+    figure = chart(page, "Map: how the run from each cell ended")
+    assert figure is not None
+    assert figure["labels"][0] == "initial cart position x0 (m)"
+    legend = figure["labels"][1:]
+    assert legend[-1] == "chosen cell"
+    counted = sum(int(re.search(r"\((\d+)\)$", label).group(1)) for label in legend[:-1])
+    assert counted == 49  # every cell is in one legend entry
+    drawn = sum(present(v) for column in figure["data"][1:-1] for v in column)
+    assert drawn == 49
+    axes = page.evaluate(AXES, "Map: how")
+    assert axes == ["initial cart position x0 (m)", "initial pole angle θ0 (rad)"]
+    assert node(page, "/map/cells")["props"] is None  # nothing of the map in the 3D view
     keep_screenshot(page, "map.png")
 
-    index = click_a_cell(page, panel)
-    cell = panel.result.cells[index]
+    assert panel.chosen == 24  # the middle cell, ringed
+    ring = [v for v in figure["data"][-1] if present(v)]
+    assert ring == [pytest.approx(result.cells[24].values[1])]
+    thumb = cell_slider(page, 0)
+    thumb.focus()
+    thumb.press("ArrowRight")
+    page.wait_for_timeout(500)
+    assert panel.chosen == 31  # one across: 7 cells further on
+    cell = result.cells[31]
     shown = page.locator("p").filter(has_text=CELL)
-    shown.wait_for()
     x, theta, status = CELL.search(shown.inner_text()).groups()
     assert abs(float(x) - cell.values[0]) < 1e-3 and abs(float(theta) - cell.values[1]) < 1e-3
     assert status == cell.status
+    page.get_by_role("button", name="Play this cell").click()
+    assert skip_to_end(page).startswith(f"Outcome: {cell.status}")
     resolved = session_of(app).resolved
     assert resolved.initial_state.x == cell.values[0]
     assert resolved.initial_state.theta == cell.values[1]
-    assert skip_to_end(page).startswith(f"Outcome: {cell.status}")
-    ran = run(resolve(panel.result.cell_request(index)))
+    ran = run(resolve(result.cell_request(31)))
     assert cart_x(page) == pytest.approx(ran.samples[-1, 1], abs=1e-3)  # where that run ends
+    stale = page.get_by_text("Stale: the settings have changed since this map was run")
+    assert not stale.is_visible()  # a cell of the map is the map's
+    set_number(page, "β1", "0.9")
+    stale.wait_for(timeout=5000)
     assert tab.errors == []
 
 
@@ -92,4 +111,8 @@ def test_robustness_shows_a_rate_a_histogram_and_replays_the_worst_case(app, tab
     worst = result.worst_case
     assert skip_to_end(page).startswith(f"Outcome: {worst.status}")
     assert session_of(app).resolved.plant.cart_mass == worst.request["plant"]["cart_mass"]
+    stale = page.get_by_text("Stale: the settings have changed since this Monte Carlo was run")
+    assert not stale.is_visible()  # the worst case is the Monte Carlo's own
+    set_number(page, "β1", "0.9")
+    stale.wait_for(timeout=5000)
     assert tab.errors == []

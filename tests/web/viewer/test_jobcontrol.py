@@ -71,7 +71,7 @@ def spy_on_preparation(app, monkeypatch) -> list[tuple[str, str, bool]]:
 
 def map_panel(app, base=BASE) -> MapPanel:
     server = app.state.viser
-    panel = MapPanel(server.gui, server.scene, app.state.background, TAB, lambda: base, print)
+    panel = MapPanel(server.gui, app.state.background, TAB, lambda: base, print)
     panel.steps.value = 2
     return panel
 
