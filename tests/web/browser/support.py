@@ -100,6 +100,13 @@ CHART = """(title) => {
     };
 }"""
 
+# One property of each series or axis of a chart by the start of its title.
+CHART_PARTS = """([title, part, key]) => {
+    const entry = Object.values(window.__viserTestpoints?.uplots ?? {})
+        .find((e) => e.chart.root.textContent.startsWith(title));
+    return entry ? entry.chart[part].map((item) => item[key]) : null;
+}"""
+
 # The scene node at a path: its pose and its latest props (visible, color, opacity…).
 NODE = """(name) => {
     const pose = window.__viserMutable?.nodePoseData?.[name];
@@ -120,6 +127,12 @@ def present(value: float | None) -> bool:
 def chart(page, title: str) -> dict | None:
     """What the browser's uPlot chart whose title starts with ``title`` holds."""
     return page.evaluate(CHART, title)
+
+
+def chart_parts(page, title: str, part: str, key: str) -> list | None:
+    """``key`` of every entry of ``part`` ("series", "axes") of the chart whose title
+    starts with ``title``, as uPlot holds them in the browser."""
+    return page.evaluate(CHART_PARTS, [title, part, key])
 
 
 def node(page, name: str) -> dict:

@@ -11,16 +11,18 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 
 from .conftest import keep_screenshot
-from .support import cart_x, chart, node, open_tab, present, set_number, skip_to_end
+from .support import (
+    cart_x,
+    chart,
+    chart_parts,
+    node,
+    open_tab,
+    present,
+    set_number,
+    skip_to_end,
+)
 
 CELL = re.compile(r"Cell: initial_state\.x = (\S+), initial_state\.theta = (\S+) — (\w+)")
-
-
-AXES = """(title) => {
-    const entry = Object.values(window.__viserTestpoints?.uplots ?? {})
-        .find((e) => e.chart.root.textContent.startsWith(title));
-    return entry ? entry.chart.axes.map((a) => a.label) : null;
-}"""
 
 
 def session_of(app):
@@ -56,9 +58,10 @@ def test_a_map_is_a_figure_with_words_a_legend_and_a_chosen_cell_that_plays(app,
     assert counted == 49  # every cell is in one legend entry
     drawn = sum(present(v) for column in figure["data"][1:-1] for v in column)
     assert drawn == 49
-    axes = page.evaluate(AXES, "Map: how")
+    axes = chart_parts(page, "Map: how", "axes", "label")
     assert axes == ["initial cart position x0 (m)", "initial pole angle θ0 (rad)"]
     assert node(page, "/map/cells")["props"] is None  # nothing of the map in the 3D view
+    page.get_by_text("Play this cell").scroll_into_view_if_needed()  # the figure in view
     keep_screenshot(page, "map.png")
 
     assert panel.chosen == 24  # the middle cell, ringed

@@ -6,7 +6,9 @@ from __future__ import annotations
 import pytest
 
 from .support import (
+    CHART_PARTS,
     chart,
+    chart_parts,
     choose,
     node,
     number_input,
@@ -66,13 +68,6 @@ def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab):
     assert tab.errors == []
 
 
-SHOWN = """(title) => {
-    const entry = Object.values(window.__viserTestpoints?.uplots ?? {})
-        .find((e) => e.chart.root.textContent.startsWith(title));
-    return entry ? entry.chart.series.map((s) => s.show) : null;
-}"""
-
-
 def test_a_switch_draws_what_the_sensors_measured_over_the_true_states(tab):
     page = tab.page
     switch = page.get_by_label("Draw what the sensors measured")
@@ -82,9 +77,14 @@ def test_a_switch_draws_what_the_sensors_measured_over_the_true_states(tab):
     page.get_by_role("button", name="Run").click()
     outcome(page, timeout=90_000)
     assert switch.is_enabled()
-    assert page.evaluate(SHOWN, "Cart position x")[3:5] == [False, False]
+    assert chart_parts(page, "Cart position x", "series", "show")[3:5] == [False, False]
     switch.check()
-    page.wait_for_function(f"() => ({SHOWN})('Cart position x')[3] === true", timeout=5000)
+    page.wait_for_function(
+        f"(args) => ({CHART_PARTS})(args)?.[3] === true",
+        arg=["Cart position x", "series", "show"],
+        timeout=5000,
+    )
+    assert chart_parts(page, "Cart position x", "series", "show")[3:5] == [True, True]
     xt = chart(page, "Cart position x")
     assert xt["labels"][3:5] == ["x measured (m)", "θ measured (rad)"]
     counts = [v / 22.75e-6 for v in xt["data"][3] if present(v)]
