@@ -234,17 +234,30 @@ PREVIEW = Chart(
 )
 
 
-def bucket_width(total_rows: int, series: int, max_points: int = MAX_POINTS) -> int:
+def bucket_width(total_rows: int, series: int, max_points: int = MAX_POINTS, extra: int = 0) -> int:
     """Rows per min/max bucket so that a whole run of ``total_rows`` fits ``max_points``.
 
-    Each bucket keeps at most 2·``series`` rows (every series' min and max) and the first and
-    last rows are always kept.
+    Each bucket keeps at most 2·``series`` rows (every series' min and max) plus ``extra``
+    and the first and last rows are always kept.
     """
     if total_rows <= max_points:
         return 1
-    per_bucket = 2 * series
+    per_bucket = 2 * series + extra
     buckets = max(1, (max_points - 2) // per_bucket)
     return math.ceil(total_rows / buckets)
+
+
+def varying(values: np.ndarray) -> tuple[int, int]:
+    """(series that vary, 1 if any does not) among the columns of ``values``: a column that
+    is all NaN or constant (an absent measurement, a force limit) keeps only the first row
+    of each bucket, shared by all such columns."""
+    finite = np.isfinite(values)
+    spans = [
+        np.ptp(values[finite[:, k], k]) if finite[:, k].any() else 0.0
+        for k in range(values.shape[1])
+    ]
+    moving = sum(1 for span in spans if span > 0)
+    return moving, int(moving < values.shape[1])
 
 
 def decimate(values: np.ndarray, width: int) -> np.ndarray:
@@ -313,11 +326,19 @@ def resampled(reference: Recording, times: np.ndarray, values: np.ndarray) -> np
 
 
 def chart_values(
-    recording: Recording, chart: Chart, reference: Recording | None = None
+    recording: Recording,
+    chart: Chart,
+    reference: Recording | None = None,
+    measured: bool = False,
 ) -> np.ndarray:
     """The values a chart shows at the run's samples, shape (rows, series): its lines, then
-    the reference's twins of the lines it overlays."""
-    columns = [line.values(recording) for line in chart.lines]
+    the reference's twins of the lines it overlays; the measured lines are NaN unless
+    ``measured`` is asked for (hidden, they cost no points)."""
+    nothing = np.full(len(recording.t), np.nan)
+    columns = [
+        nothing if line.measured and not measured else line.values(recording)
+        for line in chart.lines
+    ]
     if reference is not None:
         columns += [
             resampled(reference, recording.t, line.values(reference))
@@ -461,8 +482,10 @@ class ChartSet:
         """Prepare for a new recording (and reference): values, axes and bucket widths;
         ``measured``: draw what the sensors gave, if the run has sensors."""
         total = len(recording.t)
-        self.values = [chart_values(recording, chart, reference) for chart in self.charts]
-        self.widths = [bucket_width(total, v.shape[1]) for v in self.values]
+        self.values = [chart_values(recording, chart, reference, measured) for chart in self.charts]
+        self.widths = [
+            bucket_width(total, moving, extra=extra) for moving, extra in map(varying, self.values)
+        ]
         self.prefixes = [Prefixes(v, w) for v, w in zip(self.values, self.widths, strict=True)]
         referenced = reference is not None
         for i, (handle, chart, values) in enumerate(

@@ -27,6 +27,7 @@ from cartpole_ftc.viewer.plots import (
     series_of,
     settled_change,
     time_scale,
+    varying,
 )
 from cartpole_ftc.viewer.recording import Recording
 
@@ -195,7 +196,8 @@ def test_the_u_chart_bands_the_limit_and_its_legend_says_what_sets_it():
 def test_the_measured_states_are_counts_drawn_over_the_true_ones_only_when_asked():
     recording = Recording.of(resolve({"preset": "ip02", "duration": 2.0}))
     assert recording.sensed
-    values = chart_values(recording, X_THETA)
+    assert np.isnan(chart_values(recording, X_THETA)[:, 2:]).all()  # not asked for
+    values = chart_values(recording, X_THETA, measured=True)
     counts = values[:, 2] / recording.request.rig.sensors.cart_resolution
     assert np.allclose(counts, np.round(counts), atol=1e-6)  # what an encoder gives
     assert np.abs(values[:, 3] - values[:, 1]).max() <= 2 * math.pi / 4096  # within a count
@@ -204,6 +206,17 @@ def test_the_measured_states_are_counts_drawn_over_the_true_ones_only_when_asked
     hidden = [s.get("show") for s in series_of(X_THETA, False, recording)[3:]]
     assert hidden == [False, False]
     ideal = Recording.of(resolve({"preset": "scenario-1", "duration": 1.0}))
-    assert not ideal.sensed and np.isnan(chart_values(ideal, X_THETA)[:, 2:]).all()
+    assert not ideal.sensed
+    assert np.isnan(chart_values(ideal, X_THETA, measured=True)[:, 2:]).all()
     asked = [s.get("show") for s in series_of(X_THETA, False, ideal, measured=True)[3:]]
     assert asked == [False, False]  # nothing measured to draw
+
+
+def test_columns_that_do_not_vary_cost_one_row_a_bucket_not_two_each():
+    recording = Recording.of(resolve({"preset": "ip02", "duration": 40.0}))
+    values = chart_values(recording, U_ENVELOPE)  # u's envelope and the two limit lines
+    assert varying(values) == (2, 1)
+    width = bucket_width(len(recording.t), 2, extra=1)
+    assert width < bucket_width(len(recording.t), 4)
+    assert len(decimate(values, width)) <= MAX_POINTS
+    assert varying(chart_values(recording, X_THETA)) == (2, 1)  # the measured lines hidden
