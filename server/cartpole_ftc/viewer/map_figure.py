@@ -74,7 +74,8 @@ def ramp(fractions: np.ndarray) -> np.ndarray:
 
 
 def _ramp_classes(result: MapResult, converged: np.ndarray) -> list[CellClass]:
-    """The converged cells in bins of the coloured metric, fast (or gentle) ones bright."""
+    """The converged cells in bins of the coloured metric, fast (or gentle) ones bright;
+    the bins no cell falls in are left out."""
     key = result.color_by
     values = np.array([getattr(c, key) or 0.0 for c in result.cells], dtype=float)
     low, high = float(values[converged].min()), float(values[converged].max())
@@ -88,7 +89,8 @@ def _ramp_classes(result: MapResult, converged: np.ndarray) -> list[CellClass]:
         brightness = 1.0 - (k + 0.5) / bins if bins > 1 else 1.0
         colour = tuple(round(float(c)) for c in ramp(np.array([brightness]))[0])
         label = f"{name} {edges[k]:.3g}–{edges[k + 1]:.3g} {unit} ({int(members.sum())})"
-        classes.append(CellClass(label, colour, members))
+        if members.any():  # a colour no cell has needs no legend entry
+            classes.append(CellClass(label, colour, members))
     return classes
 
 

@@ -71,8 +71,8 @@ def test_every_cell_is_in_one_colour_and_no_two_colours_are_the_same():
 
 def test_the_legend_names_each_colour_with_its_range_or_status_and_its_count():
     labels = [found.label for found in cell_classes(a_map(STATUSES, SETTLING, "settling_time"))]
-    assert labels[0] == "settling time 2–2.4 s (1)" and labels[4] == "settling time 3.6–4 s (1)"
-    assert labels[5:] == [
+    assert labels[:2] == ["settling time 2–2.4 s (1)", "settling time 3.6–4 s (1)"]  # no empty bin
+    assert labels[2:] == [
         "completed, not settled (1)",
         "diverged (1)",
         "tripped (track or watchdog) (2)",
