@@ -20,6 +20,7 @@ from .support import (
     present,
     set_number,
     skip_to_end,
+    until,
 )
 
 CELL = re.compile(r"Cell: initial_state\.x = (\S+), initial_state\.theta = (\S+) — (\w+)")
@@ -48,9 +49,9 @@ def test_a_map_is_a_figure_with_words_a_legend_and_a_chosen_cell_that_plays(app,
     result = panel.result
     assert result is not None and len(result.cells) == 49
     page.get_by_text("Legend").first.wait_for()
-    page.wait_for_timeout(500)
-    figure = chart(page, "Map: how the run from each cell ended")
-    assert figure is not None
+    title = "Map: how the run from each cell ended"
+    assert until(lambda: (chart(page, title) or {}).get("labels", [""])[-1] == "chosen cell")
+    figure = chart(page, title)
     assert figure["labels"][0] == "initial cart position x0 (m)"
     legend = figure["labels"][1:]
     assert legend[-1] == "chosen cell"
@@ -70,10 +71,9 @@ def test_a_map_is_a_figure_with_words_a_legend_and_a_chosen_cell_that_plays(app,
     thumb = cell_slider(page, 0)
     thumb.focus()
     thumb.press("ArrowRight")
-    page.wait_for_timeout(500)
-    assert panel.chosen == 31  # one across: 7 cells further on
+    assert until(lambda: panel.chosen == 31)  # one across: 7 cells further on
     cell = result.cells[31]
-    shown = page.locator("p").filter(has_text=CELL)
+    shown = page.locator("p").filter(has_text=f"{cell.values[0]:.4g}, initial_state.theta")
     x, theta, status = CELL.search(shown.inner_text()).groups()
     assert abs(float(x) - cell.values[0]) < 1e-3 and abs(float(theta) - cell.values[1]) < 1e-3
     assert status == cell.status

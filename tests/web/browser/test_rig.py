@@ -6,53 +6,55 @@ from __future__ import annotations
 import pytest
 
 from .support import (
-    CHART_PARTS,
     chart,
     chart_parts,
     choose,
     node,
     number_input,
     open_folder,
-    outcome,
-    play_fast,
     present,
     set_number,
+    skip_to_end,
+    until,
 )
+
+GREY, RED = (70, 70, 80), (230, 20, 20)
+
+
+def colour(page, name: str) -> tuple | None:
+    """The colour of the scene node at ``name``, if it has one yet."""
+    props = node(page, name)["props"]
+    return tuple(props["color"]) if props else None
 
 
 def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab):
     page = tab.page
     choose(page, "Preset", "ip02")
-    page.wait_for_timeout(500)
+    assert until(lambda: node(page, "/track/stop+")["visible"] is True)
     for name in ("/track/stop-", "/track/stop+"):
-        stop = node(page, name)
-        assert stop["visible"] is True
-        assert tuple(stop["props"]["color"]) == (70, 70, 80)
-    assert node(page, "/track/stop+")["position"][0] == pytest.approx(0.35 + 0.2 + 0.025)
+        assert node(page, name)["visible"] is True and colour(page, name) == GREY
+    assert until(lambda: node(page, "/track/stop+")["position"][0] == pytest.approx(0.575))
+    assert node(page, "/track/stop-")["position"][0] == pytest.approx(-(0.35 + 0.2 + 0.025))
     open_folder(page, "Initial state")
     set_number(page, "x(0)", "0.3")
     set_number(page, "θ(0)", "0.15")
-    play_fast(page)
     page.get_by_role("button", name="Run").click()
-    line = outcome(page)
+    line = skip_to_end(page)
     assert line.startswith("Outcome: tripped — the cart reached the end of the track")
     assert "|x| = 0.3511 m, at t = 0.098 s" in line
-    page.wait_for_timeout(500)
-    assert tuple(node(page, "/track/stop+")["props"]["color"]) == (230, 20, 20)
-    assert tuple(node(page, "/track/stop-")["props"]["color"]) == (70, 70, 80)
+    assert until(lambda: colour(page, "/track/stop+") == RED)
+    assert colour(page, "/track/stop-") == GREY
     assert node(page, "/track/failure")["visible"] is False  # the stop says it, not the pole
     choose(page, "Preset", "scenario-1")  # the ideal bench: an endless rail
-    page.wait_for_timeout(800)
-    assert node(page, "/track/stop+")["visible"] is False
+    assert until(lambda: node(page, "/track/stop+")["visible"] is False)
     assert tab.errors == []
 
 
 def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab):
     page = tab.page
     choose(page, "Preset", "ip02")
-    play_fast(page)
     page.get_by_role("button", name="Run").click()
-    outcome(page, timeout=90_000)
+    skip_to_end(page, timeout=90_000)
     u = chart(page, "Control force u")
     assert u["labels"][3:5] == ["+limit 17.2 N (the motor at rest, 10 V)", "−limit 17.2 N"]
     assert u["dashed"][3] and u["dashed"][4]
@@ -61,7 +63,8 @@ def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab):
     assert u["scales"]["N"]["max"] >= 17.2  # the axis shows the band
     choose(page, "Preset", "scenario-1")
     page.get_by_role("button", name="Run").click()
-    page.wait_for_timeout(1500)
+    skip_to_end(page)
+    assert until(lambda: chart(page, "Control force u")["labels"][3] == "+limit: none")
     u = chart(page, "Control force u")
     assert u["labels"][3] == "+limit: none"
     assert not any(present(v) for v in u["data"][3])
@@ -73,17 +76,12 @@ def test_a_switch_draws_what_the_sensors_measured_over_the_true_states(tab):
     switch = page.get_by_label("Draw what the sensors measured")
     assert switch.is_disabled()  # the ideal bench measures nothing
     choose(page, "Preset", "ip02")
-    play_fast(page)
     page.get_by_role("button", name="Run").click()
-    outcome(page, timeout=90_000)
-    assert switch.is_enabled()
+    skip_to_end(page, timeout=90_000)
+    assert until(switch.is_enabled)
     assert chart_parts(page, "Cart position x", "series", "show")[3:5] == [False, False]
     switch.check()
-    page.wait_for_function(
-        f"(args) => ({CHART_PARTS})(args)?.[3] === true",
-        arg=["Cart position x", "series", "show"],
-        timeout=5000,
-    )
+    assert until(lambda: chart_parts(page, "Cart position x", "series", "show")[3] is True)
     assert chart_parts(page, "Cart position x", "series", "show")[3:5] == [True, True]
     xt = chart(page, "Cart position x")
     assert xt["labels"][3:5] == ["x measured (m)", "θ measured (rad)"]
@@ -105,9 +103,8 @@ def test_the_rig_folder_puts_a_track_under_the_chapters_run_and_names_a_bad_fiel
         notice.inner_text()
     )
     set_number(page, "track ±", "2")
-    play_fast(page)
     page.get_by_role("button", name="Run").click()
-    line = outcome(page)
+    line = skip_to_end(page)
     assert line.startswith("Outcome: tripped — the cart reached the end of the track")
     session = next(iter(app.state.viewer_sessions.open.values()))
     assert session.resolved.rig.track.half_length == 2.0
