@@ -21,13 +21,17 @@ def test_a_new_tab_goes_to_the_process_with_the_fewest_tabs():
     assert [host.tabs for host in hosts.hosts] == [2, 2, 1]
 
 
-async def play(port: int, count: int, seconds: float) -> list[Tab]:
+async def play(port: int, count: int, seconds: float) -> list[float]:
+    """Open ``count`` tabs, press Run on each, watch them ``seconds`` s: their pose rates (Hz)
+    over that window (opening them, which a busy machine makes slow, is not in it)."""
     tabs = [Tab(f"ws://127.0.0.1:{port}/") for _ in range(count)]
     await asyncio.gather(*(tab.open() for tab in tabs))
     await asyncio.gather(*(tab.press() for tab in tabs))
+    pressed = time.monotonic()
     await asyncio.sleep(seconds)
+    watched = time.monotonic()
     await asyncio.gather(*(tab.close() for tab in tabs))
-    return tabs
+    return [tab.rate(pressed, watched) for tab in tabs]
 
 
 def command_line(pid: int) -> str:
@@ -41,10 +45,11 @@ def test_two_page_processes_draw_the_tabs_of_one_port_and_end_with_the_server():
         pages = [pid for pid in children if "cartpole_ftc.viewer.page_process" in command_line(pid)]
         assert len(pages) == 2  # the others: the bulk process, multiprocessing's tracker
         before = [cpu_seconds(pid) for pid in pages]
-        started = time.monotonic()
-        tabs = asyncio.run(play(server.port, 4, 2.0))
-        assert all(tab.rate(started, time.monotonic()) > 5 for tab in tabs)  # all four play
+        rates = asyncio.run(play(server.port, 4, 2.0))
+        assert all(rate > 5 for rate in rates), rates  # all four play
         spent = [cpu_seconds(pid) - was for pid, was in zip(pages, before, strict=True)]
         assert all(seconds > 0.2 for seconds in spent), spent  # both processes drew tabs
-    time.sleep(1.0)
+    deadline = time.monotonic() + 10
+    while [pid for pid in children if running(pid)] and time.monotonic() < deadline:
+        time.sleep(0.1)
     assert not [pid for pid in children if running(pid)]  # none outlives the server
