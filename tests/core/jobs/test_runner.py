@@ -75,9 +75,10 @@ def test_a_full_queue_is_refused_with_the_limit_named(runner):
     first, second = submit(runner, LONG), submit(runner, LONG)
     with pytest.raises(JobsFullError, match="MAX_QUEUED_JOBS"):
         submit(runner, SMALL)
-    runner.cancel(first)
-    runner.cancel(second)
+    runner.cancel(second)  # queued behind the first, which runs for ~20 s: cancelled at once
     assert runner.store.get(second).status == "cancelled"
+    runner.cancel(first)
+    assert wait_for(runner, first, ("cancelled",), timeout=5).status == "cancelled"
 
 
 def test_closing_the_runner_marks_the_running_job_interrupted(tmp_path):
