@@ -393,6 +393,11 @@ class PlannedWork:
         """Runs to do."""
         return len(self.planned)
 
+    @property
+    def steps(self) -> int:
+        """Control periods summed over the runs."""
+        return sum(cost.steps for cost in costs_of(self.planned))
+
     def execute(
         self,
         executor: executors.Executor,

@@ -138,11 +138,36 @@ class Settings(BaseSettings):
         8, ge=0, description="background jobs that may wait to start before POST /api/jobs is 503"
     )
     running_jobs: int = Field(1, gt=0, description="background jobs that run at the same time")
+    max_client_active_jobs: int = Field(
+        3,
+        gt=0,
+        description="background jobs one client (an address, or a page's tab) may have queued "
+        "or running; beyond it that client gets 503 (a client with none is admitted even when "
+        "the queue is full of others' jobs)",
+    )
+    job_max_seconds: float = Field(
+        1800.0,
+        gt=0,
+        description="longest a background job may run, s (of any kind); past it the job is "
+        "stopped and reported failed",
+    )
     job_max_age_days: float = Field(
         7.0, gt=0, description="finished jobs older than this are deleted, days"
     )
     job_store_max_mb: float = Field(
-        256.0, gt=0, description="the stored results' total size above which the oldest go, MB"
+        256.0,
+        gt=0,
+        description="the kept jobs' total size (specs and results) above which the oldest of "
+        "the client keeping the most go first, MB",
+    )
+    job_client_store_mb: float = Field(
+        128.0,
+        gt=0,
+        description="most one client may keep (its jobs' specs and results), MB; past it its "
+        "oldest go, and a job whose result alone is larger fails",
+    )
+    job_expiry_period: float = Field(
+        600.0, gt=0, description="s between two expiries of old or excess jobs"
     )
     dask_scheduler: str | None = Field(
         None,

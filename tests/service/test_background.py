@@ -40,15 +40,23 @@ def api(tmp_path):
         yield client
 
 
-def wait_for(api: TestClient, job_id: str, statuses: tuple[str, ...], timeout: float = 60) -> dict:
+def owned(ticket: dict) -> dict[str, str]:
+    """The headers that show a job's token."""
+    return {"X-Job-Token": ticket["token"]}
+
+
+def wait_for(api: TestClient, ticket: dict, statuses: tuple[str, ...], timeout: float = 60) -> dict:
+    """The job's report once its status is one of ``statuses``."""
     deadline = time.monotonic() + timeout
-    while (job := strict_json(api.get(f"/api/jobs/{job_id}").text))["status"] not in statuses:
+    url = f"/api/jobs/{ticket['id']}"
+    while (job := strict_json(api.get(url, headers=owned(ticket)).text))["status"] not in statuses:
         assert time.monotonic() < deadline, job
         time.sleep(0.05)
     return job
 
 
 def submit(api: TestClient, spec: dict) -> dict:
+    """The ticket of a job queued: its report and its token."""
     response = api.post("/api/jobs", json=spec)
     assert response.status_code == 202, response.text
     return response.json()
@@ -61,17 +69,17 @@ def test_a_map_job_is_accepted_then_done_with_its_result(api):
         "self": f"/api/jobs/{job['id']}",
         "events": f"/api/jobs/{job['id']}/events",
     }
-    done = wait_for(api, job["id"], ("done",))
+    done = wait_for(api, job, ("done",))
     assert done["progress"]["done"] == done["progress"]["total"] == 6
     assert done["progress"]["eta"] == 0.0 and done["progress"]["elapsed"] > 0
     assert [cell["values"] for cell in done["result"]["cells"]][:2] == [[-1.0, -1.0], [-1.0, 1.0]]
 
 
 def test_a_montecarlo_and_a_batch_job_run_too(api):
-    mc = wait_for(api, submit(api, MONTECARLO)["id"], ("done",))
+    mc = wait_for(api, submit(api, MONTECARLO), ("done",))
     assert mc["result"]["samples"] == 6 and len(mc["result"]["success_interval"]) == 2
     batch = {"kind": "batch", "base": {"duration": 1.0}, "grid": {"controller.gamma": [0.5, 2.0]}}
-    done = wait_for(api, submit(api, batch)["id"], ("done",))
+    done = wait_for(api, submit(api, batch), ("done",))
     assert [run["overrides"] for run in done["result"]["runs"]] == [
         {"controller.gamma": 0.5},
         {"controller.gamma": 2.0},
@@ -88,7 +96,7 @@ def test_the_list_shows_the_newest_first_without_results(api):
 
 def test_the_events_websocket_pushes_progress_until_the_end(api):
     job = submit(api, LONG_MAP | {"base": {"duration": 20.0}})
-    with api.websocket_connect(job["urls"]["events"]) as ws:
+    with api.websocket_connect(f"{job['urls']['events']}?token={job['token']}") as ws:
         events = []
         while not events or events[-1]["status"] in ("queued", "running"):
             events.append(ws.receive_json())
@@ -99,11 +107,11 @@ def test_the_events_websocket_pushes_progress_until_the_end(api):
 
 
 def test_delete_cancels_a_running_job_quickly(api):
-    job_id = submit(api, LONG_MAP)["id"]
-    wait_for(api, job_id, ("running",))
+    ticket = submit(api, LONG_MAP)
+    wait_for(api, ticket, ("running",))
     asked = time.monotonic()
-    assert api.delete(f"/api/jobs/{job_id}").status_code == 200
-    job = wait_for(api, job_id, ("cancelled",), timeout=5)
+    assert api.delete(f"/api/jobs/{ticket['id']}", headers=owned(ticket)).status_code == 200
+    job = wait_for(api, ticket, ("cancelled",), timeout=5)
     assert time.monotonic() - asked < 2.0  # ~20 s of work were left
     assert job["progress"]["done"] < job["progress"]["total"]
     assert job["result"] is None
@@ -141,30 +149,31 @@ def test_an_unknown_job_is_404(api):
 
 def test_a_full_queue_is_503_with_retry_after(tmp_path):
     with TestClient(make_app(data_dir=tmp_path, max_queued_jobs=0, retry_after=3)) as api:
-        running = submit(api, LONG_MAP)["id"]
+        running = submit(api, LONG_MAP)
         response = api.post("/api/jobs", json=SMALL_MAP)
         assert response.status_code == 503
         assert response.headers["Retry-After"] == "3"
         assert "MAX_QUEUED_JOBS" in response.json()["detail"][0]["msg"]
-        api.delete(f"/api/jobs/{running}")
+        api.delete(f"/api/jobs/{running['id']}", headers=owned(running))
 
 
 def test_a_restart_keeps_finished_jobs_and_reports_running_ones_interrupted(tmp_path):
     with TestClient(make_app(data_dir=tmp_path)) as api:
-        finished = wait_for(api, submit(api, SMALL_MAP)["id"], ("done",))
-        running = submit(api, LONG_MAP)["id"]
+        small = submit(api, SMALL_MAP)
+        finished = wait_for(api, small, ("done",))
+        running = submit(api, LONG_MAP)
         wait_for(api, running, ("running",))
     with TestClient(make_app(data_dir=tmp_path)) as api:
-        again = api.get(f"/api/jobs/{finished['id']}").json()
+        again = api.get(f"/api/jobs/{small['id']}", headers=owned(small)).json()
         assert again["status"] == "done" and again["result"] == finished["result"]
-        interrupted = api.get(f"/api/jobs/{running}").json()
+        interrupted = api.get(f"/api/jobs/{running['id']}", headers=owned(running)).json()
         assert interrupted["status"] == "interrupted"
         assert interrupted["result"] is None
 
 
 def events_of(api: TestClient, job: dict) -> list[dict]:
     """The reports a job's events websocket sends until it ends."""
-    with api.websocket_connect(job["urls"]["events"]) as ws:
+    with api.websocket_connect(f"{job['urls']['events']}?token={job['token']}") as ws:
         events = [ws.receive_json()]
         while events[-1]["status"] in ("queued", "running"):
             events.append(ws.receive_json())

@@ -6,7 +6,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from .support import make_app, strict_json
-from .test_background import SMALL_MAP, submit, wait_for
+from .test_background import SMALL_MAP, owned, submit, wait_for
 
 TUNE = {
     "kind": "tune",
@@ -32,7 +32,7 @@ def api(tmp_path):
 def test_a_tune_job_ends_with_the_tuned_controller_and_its_cases(api):
     job = submit(api, TUNE)
     assert job["kind"] == "tune" and job["progress"]["total"] == 72
-    done = wait_for(api, job["id"], ("done", "failed"))
+    done = wait_for(api, job, ("done", "failed"))
     assert done["status"] == "done", done
     result = done["result"]
     assert result["feasible"] is True
@@ -43,7 +43,7 @@ def test_a_tune_job_ends_with_the_tuned_controller_and_its_cases(api):
 
 def test_the_events_and_the_status_carry_the_best_so_far_which_ends_as_the_result(api):
     job = submit(api, TUNE)
-    with api.websocket_connect(job["urls"]["events"]) as ws:
+    with api.websocket_connect(f"{job['urls']['events']}?token={job['token']}") as ws:
         events = [ws.receive_json()]
         while events[-1]["status"] in ("queued", "running"):
             events.append(ws.receive_json())
@@ -51,7 +51,7 @@ def test_the_events_and_the_status_carry_the_best_so_far_which_ends_as_the_resul
     bests = [event["progress"]["best"] for event in events if event["progress"]["best"]]
     objectives = [best["objective"] for best in bests]
     assert objectives and objectives == sorted(objectives, reverse=True)
-    done = strict_json(api.get(f"/api/jobs/{job['id']}").text)
+    done = strict_json(api.get(f"/api/jobs/{job['id']}", headers=owned(job)).text)
     result, controller = done["result"], done["result"]["controller"]
     tuned = {
         "objective": result["objective"],
@@ -66,14 +66,14 @@ def test_the_events_and_the_status_carry_the_best_so_far_which_ends_as_the_resul
 
 def test_failing_starting_gains_are_said_first_and_the_answer_says_how_many_cases_hold(api):
     job = submit(api, {**TUNE, "peak_force_limit": 1.0})  # no gains can keep to 1 N
-    with api.websocket_connect(job["urls"]["events"]) as ws:
+    with api.websocket_connect(f"{job['urls']['events']}?token={job['token']}") as ws:
         events = [ws.receive_json()]
         while events[-1]["status"] in ("queued", "running"):
             events.append(ws.receive_json())
     said = "the starting gains exceed the force limit on 8 of 8 cases; searching for feasible gains"
     notes = [event["progress"]["note"] for event in events if event["progress"]["note"]]
     assert notes and set(notes) == {said}  # none closer: the words stay the start's
-    done = strict_json(api.get(f"/api/jobs/{job['id']}").text)
+    done = strict_json(api.get(f"/api/jobs/{job['id']}", headers=owned(job)).text)
     result = done["result"]
     assert done["progress"]["note"] == result["start_verdict"] == said
     assert done["progress"]["best"] is None and result["feasible"] is False
@@ -82,7 +82,7 @@ def test_failing_starting_gains_are_said_first_and_the_answer_says_how_many_case
 
 
 def test_other_kinds_have_no_best_so_far_and_the_docs_give_its_unit(api):
-    done = wait_for(api, submit(api, SMALL_MAP)["id"], ("done",))
+    done = wait_for(api, submit(api, SMALL_MAP), ("done",))
     assert done["progress"]["best"] is None and done["progress"]["note"] is None
     schemas = api.get("/openapi.json").json()["components"]["schemas"]
     assert "(s for settling time)" in schemas["JobProgress"]["properties"]["best"]["description"]
@@ -100,6 +100,6 @@ def test_a_bad_tune_is_422_naming_the_field_before_it_is_queued(api):
 
 def test_a_running_tune_can_be_cancelled(api):
     job = submit(api, {**TUNE, "budget": 20000, "popsize": 16})
-    wait_for(api, job["id"], ("running",))
-    assert api.delete(f"/api/jobs/{job['id']}").status_code in (200, 202)
-    assert wait_for(api, job["id"], ("cancelled", "done", "failed"))["status"] == "cancelled"
+    wait_for(api, job, ("running",))
+    assert api.delete(f"/api/jobs/{job['id']}", headers=owned(job)).status_code == 200
+    assert wait_for(api, job, ("cancelled", "done", "failed"))["status"] == "cancelled"

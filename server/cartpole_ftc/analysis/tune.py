@@ -176,9 +176,10 @@ class TuneSpec(Strict):
         """What a feasible case may not exceed: this spec's limits, the rig's where null."""
         return limits_for(request, self.peak_force_limit, self.excursion_limit, self.max_saturation)
 
-    def prepare(self, _: Settings | None = None) -> TuneWork:
-        """Everything validated — the base, every case, the budget — before any run."""
-        return TuneWork(self)
+    def prepare(self, limits: Settings | None = None) -> TuneWork:
+        """Everything validated — the base, every case, the budget and its cost (the budget
+        times the costliest case, at most ``max_batch_steps`` control periods) — before any run."""
+        return TuneWork(self, limits or get_settings())
 
 
 @dataclass(frozen=True)
@@ -500,16 +501,18 @@ class Search:
 class TuneWork:
     """A validated tuning job: ``total`` is its budget of runs."""
 
-    def __init__(self, spec: TuneSpec) -> None:
+    def __init__(self, spec: TuneSpec, limits: Settings | None = None) -> None:
         self.spec = spec
         request = spec.request()
         states = [s.model_dump() for s in spec.initial_states] if spec.initial_states else None
         self.cases = case_overrides(request, spec.mismatch, states)
         base = request.model_dump(exclude={"preset"})
-        for overrides in self.cases:  # a case the schema refuses is refused now, not mid-way
-            _validated(base, overrides)
+        # a case the schema refuses is refused now, not mid-way
+        run_steps = max(_validated(base, overrides).control_steps for overrides in self.cases)
         popsize = SearchSpace(spec, request.controller).popsize
         _check_budget(spec, (popsize + 1) * len(self.cases))
+        self.steps = spec.budget * run_steps
+        _check_cost(spec, self.steps, run_steps, (limits or get_settings()).max_batch_steps)
 
     @property
     def total(self) -> int:
@@ -702,6 +705,19 @@ def _check_budget(spec: TuneSpec, needed: int) -> None:
             ("budget",),
             "budget_too_small",
             f"the start and one generation take {needed} runs; the budget is {spec.budget}",
+            spec.budget,
+        )
+        raise ValidationError.from_exception_data("TuneSpec", [error])
+
+
+def _check_cost(spec: TuneSpec, steps: int, run_steps: int, max_steps: int) -> None:
+    if steps > max_steps:
+        error = field_error(
+            ("budget",),
+            "too_many_steps",
+            f"a budget of {spec.budget} runs of up to {run_steps} control steps each adds up "
+            f"to {steps}; a job may have at most {max_steps} (a smaller budget, a shorter "
+            "duration or a longer control_period; CARTPOLE_FTC_MAX_BATCH_STEPS)",
             spec.budget,
         )
         raise ValidationError.from_exception_data("TuneSpec", [error])

@@ -53,6 +53,16 @@ class JobInfo(BaseModel):
     urls: dict[str, str] = Field(description="'self': this job; 'events': its progress websocket")
 
 
+class JobTicket(JobInfo):
+    """A job just queued: its report and the secret token that reading, cancelling,
+    deleting and following it need (header ``X-Job-Token``, or ``?token=`` in a link)."""
+
+    token: str = Field(
+        description="the job's secret: send it as X-Job-Token (or ?token=) to read, cancel, "
+        "delete or follow the job; it is shown once, here"
+    )
+
+
 def job_info(record: JobRecord) -> JobInfo:
     """The report of a stored job."""
     elapsed = record.elapsed

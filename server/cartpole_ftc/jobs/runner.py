@@ -10,6 +10,15 @@ progress (runs done and, for a search, its best answer so far) to the store ever
 flag, and the executor stops within one chunk (~50 ms per worker). Closing the runner stops
 the running jobs and stores them as ``interrupted``.
 
+Every job is bounded whatever its kind: a job running longer than ``max_seconds`` is stopped
+by the heartbeat and stored ``failed`` with the limit named, and a result longer than
+``max_result`` characters (what one client may keep) is not kept: the job fails, saying so.
+The queue is shared fairly: a client (an address, or a page's tab) may have at most
+``client_active`` jobs queued or running, fewer than the queue holds, so that one client's
+flood leaves room for the others; and a client with none is admitted even when the queue is
+full of others' jobs (up to twice the queue), so that its first job is never refused
+because of them.
+
 *Listeners* hear a job's changes without reading the store: :meth:`JobRunner.subscribe` (or
 ``listener=`` at submit, which cannot miss a quick job's end) registers a function called
 with the job's :class:`~cartpole_ftc.jobs.store.JobRecord` when it starts running, at each
@@ -27,6 +36,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -47,14 +57,16 @@ Listener = Callable[[JobRecord], None]  # told a job's record as it changes (see
 
 
 class JobsFullError(Exception):
-    """As many jobs are queued and running as allowed; retry after ``retry_after`` s."""
+    """As many jobs are queued and running as allowed (``reason`` says which limit); retry
+    after ``retry_after`` s."""
 
-    def __init__(self, active: int, retry_after: int) -> None:
-        super().__init__(
-            f"{active} jobs are queued or running, the most allowed; retry after {retry_after} s "
-            "or raise CARTPOLE_FTC_MAX_QUEUED_JOBS"
-        )
+    def __init__(self, reason: str, retry_after: int) -> None:
+        super().__init__(f"{reason}; retry after {retry_after} s")
         self.retry_after = retry_after
+
+
+class ResultTooLargeError(Exception):
+    """A job's result is longer than one client may keep."""
 
 
 @dataclass
@@ -68,6 +80,8 @@ class _Active:
     listeners: list[Listener] = field(default_factory=list)  # guarded by the runner's lock
     telling: threading.Lock = field(default_factory=threading.Lock)  # one call round at a time
     told: tuple[int, str | None] = (0, None)  # the progress the listeners last heard
+    started: float | None = None  # time.monotonic() when it began running
+    overran: bool = False  # stopped for running past the wall-time limit
 
     def advance(self, runs: int) -> None:
         with self.lock:
@@ -90,9 +104,15 @@ class JobRunner:
         queued: int = 8,
         retry_after: int = 1,
         on_finished: Callable[[], None] | None = None,
+        client_active: int | None = None,
+        max_seconds: float | None = None,
+        max_result: int | None = None,
     ) -> None:
         self.store = store
         self.capacity = running + queued
+        self.client_active = client_active or self.capacity
+        self.max_seconds = max_seconds
+        self.max_result = max_result
         self.retry_after = retry_after
         self._executor_for = executor_for
         self._on_finished = on_finished
@@ -110,18 +130,38 @@ class JobRunner:
         work: Work,
         client: str = "",
         listener: Listener | None = None,
+        owner: str | None = None,
     ) -> JobRecord:
-        """Queue a prepared job, ``listener`` subscribed to it from the start; JobsFullError
-        if the queue is full."""
+        """Queue a prepared job of ``client``, ``owner`` the hash of its token, ``listener``
+        subscribed to it from the start; JobsFullError if the client or the queue is full."""
         with self._lock:
-            if len(self._active) >= self.capacity or self._closing.is_set():
-                raise JobsFullError(len(self._active), self.retry_after)
-            record = self.store.add(kind, spec_json, work.total, client)
+            reason = self._refusal(client)
+            if reason is not None:
+                raise JobsFullError(reason, self.retry_after)
+            record = self.store.add(kind, spec_json, work.total, client, owner)
             job = self._active[record.id] = _Active(record, work)
             if listener is not None:
                 job.listeners.append(listener)
         self._drivers.submit(self._drive, job)
         return record
+
+    def _refusal(self, client: str) -> str | None:
+        """Why a new job of ``client`` must wait, or None (holding the lock)."""
+        active = len(self._active)
+        mine = sum(1 for job in self._active.values() if job.record.client == client)
+        if self._closing.is_set():
+            return "the server is shutting down"
+        if active >= (2 * self.capacity if mine == 0 else self.capacity):
+            return (
+                f"{active} jobs are queued or running, the most allowed "
+                "(CARTPOLE_FTC_MAX_QUEUED_JOBS)"
+            )
+        if mine >= self.client_active:
+            return (
+                f"{client or 'this client'} has {mine} jobs queued or running, the most one "
+                "client may have (CARTPOLE_FTC_MAX_CLIENT_ACTIVE_JOBS)"
+            )
+        return None
 
     def subscribe(self, job_id: str, listener: Listener) -> bool:
         """Tell ``listener`` of the job's changes until it ends; False (and nothing will be
@@ -167,15 +207,25 @@ class JobRunner:
         try:
             if job.cancel.is_set() or not self.store.start(job_id):
                 raise CancelledError
+            job.started = time.monotonic()
             self._tell_status(job, "running")
             executor = self._executor_for(job.record.client)
             result: BaseModel = job.work.execute(
                 executor, job.advance, job.cancel, on_best=job.keep_best
             )
-            text = result.model_dump_json(by_alias=True)
+            text = self._kept(result.model_dump_json(by_alias=True))
         except CancelledError:
-            status = "interrupted" if self._closing.is_set() else "cancelled"
-            self.store.finish(job_id, status, done=job.done, best=job.best)
+            if job.overran:
+                self._fail(
+                    job,
+                    f"ran past {self.max_seconds:g} s, the most a job may run "
+                    "(CARTPOLE_FTC_JOB_MAX_SECONDS)",
+                )
+            else:
+                status = "interrupted" if self._closing.is_set() else "cancelled"
+                self.store.finish(job_id, status, done=job.done, best=job.best)
+        except ResultTooLargeError as error:
+            self._fail(job, str(error))
         except Exception as error:  # a bug or a lost cluster: the job fails, the service stays
             log.exception("job %s failed", job_id)
             self.store.finish(
@@ -195,6 +245,28 @@ class JobRunner:
             self._tell_status(job, status)
             if self._on_finished is not None:
                 self._on_finished()
+
+    def _kept(self, text: str) -> str:
+        """The result's text, if it is not longer than a client may keep."""
+        if self.max_result is not None and len(text) > self.max_result:
+            raise ResultTooLargeError(
+                f"its result is {len(text) / 1e6:.1f} MB, more than the {self.max_result / 1e6:g}"
+                " MB one client may keep (CARTPOLE_FTC_JOB_CLIENT_STORE_MB)"
+            )
+        return text
+
+    def _fail(self, job: _Active, error: str) -> None:
+        """Store the job failed for ``error`` (a limit it broke)."""
+        self.store.finish(job.record.id, "failed", done=job.done, best=job.best, error=error)
+
+    def _overran(self, job: _Active) -> bool:
+        """Whether a running job has run past the wall-time limit."""
+        started = job.started
+        return (
+            self.max_seconds is not None
+            and started is not None
+            and time.monotonic() - started > self.max_seconds
+        )
 
     def _tell_status(self, job: _Active, status: str) -> None:
         """Tell the listeners the job's stored record: its status has just become ``status``."""
@@ -238,6 +310,9 @@ class JobRunner:
             with self._lock:
                 jobs = list(self._active.values())
             for job in jobs:
+                if self._overran(job):
+                    job.overran = True
+                    job.cancel.set()
                 try:
                     if self.store.beat(job.record.id, job.done, job.best):
                         job.cancel.set()

@@ -7,7 +7,9 @@ on_runs, cancel)`` runs it through an executor of :mod:`cartpole_ftc.executors` 
 the result model. A kind that searches (the tuner) also calls ``on_best(model)`` with a
 small model of its best answer so far each time it changes, which the job's progress shows;
 the other kinds never call it. A new kind is a model with a ``kind`` literal and those two
-methods, added to :data:`JobSpec`.
+methods, added to :data:`JobSpec`; whatever its kind, :func:`check_work` refuses a job whose
+runs add up to more control periods than ``max_batch_steps`` (each kind refuses it first,
+naming its own field).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Annotated, Literal, Protocol
 
-from pydantic import BaseModel, Field, TypeAdapter
+from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
 from cartpole_ftc import executors
 from cartpole_ftc.analysis.map import MapSpec
@@ -31,13 +33,20 @@ from cartpole_ftc.batch import (
     RunSummary,
 )
 from cartpole_ftc.settings import Settings
+from cartpole_ftc.strict import field_error
 
 
 class Work(Protocol):
-    """A validated job: how many runs it holds, and how to run them."""
+    """A validated job: how many runs it holds, what they cost, and how to run them."""
 
     @property
     def total(self) -> int: ...
+
+    @property
+    def steps(self) -> int:
+        """Control periods summed over every run the job may make (a search: its budget
+        times its costliest run)."""
+        ...
 
     def execute(
         self,
@@ -73,3 +82,17 @@ JobSpec = Annotated[
 ]
 
 job_spec = TypeAdapter(JobSpec)  # validates a spec of any kind from a dictionary
+
+
+def check_work(kind: str, work: Work, limits: Settings) -> None:
+    """Raise ValidationError if a prepared job of any kind costs more control periods than
+    ``max_batch_steps``."""
+    if work.steps > limits.max_batch_steps:
+        error = field_error(
+            (),
+            "too_many_steps",
+            f"the {kind} job's runs add up to {work.steps} control steps; a job may have at "
+            f"most {limits.max_batch_steps} (CARTPOLE_FTC_MAX_BATCH_STEPS)",
+            work.steps,
+        )
+        raise ValidationError.from_exception_data(kind, [error])

@@ -2,12 +2,20 @@
 
 A row per job: its kind, spec, status, progress (runs done of total and, for a job that
 searches, its best answer so far as a small JSON text of at most :data:`MAX_BEST` characters),
-times (Unix seconds), and, once done, its result as JSON text. The process running a job
+times (Unix seconds), the hash of its owner's token (:mod:`cartpole_ftc.jobs.owner`) and
+the address it came from, and, once done, its result as JSON text. The process running a job
 writes its progress and a heartbeat a few times a second; a job left ``queued`` or
 ``running`` whose heartbeat has stopped for :data:`STALE_AFTER` seconds belonged to a process
 that is gone, and is reported ``interrupted`` from then on, never silently lost. Several
 processes may share the file (WAL lets readers and one writer work at once). Finished jobs
-expire by age and by the total size of the kept results, oldest first.
+expire by age and by size: a job's size is its spec's and its result's characters together
+(a cancelled job's spec counts too), each client may keep at most so many, and when all the
+kept jobs together are over the store's limit, the oldest jobs of the client keeping the most
+go first, so that one client's results never push out another's while it has any left.
+
+A file SQLite cannot read (truncated, garbled) is moved aside by :func:`open_store`, kept for
+inspection and named in the log, and a fresh one takes its place: the jobs are lost, the
+service is not.
 
 The file's version is SQLite's ``user_version`` (:data:`VERSION`). Opening a file of an
 older version adds the columns it lacks (:data:`ADDED`, empty in the old rows) inside one
@@ -17,21 +25,25 @@ columns are named in every query, so an older program still reads a newer file.
 
 from __future__ import annotations
 
+import logging
 import sqlite3
 import threading
 import time
 import uuid
-from collections.abc import Iterator
+from collections import defaultdict, deque
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+
+log = logging.getLogger(__name__)
 
 ACTIVE = ("queued", "running")
 FINISHED = ("done", "failed", "cancelled", "interrupted")
 STALE_AFTER = 10.0  # s without a heartbeat before an active job counts as interrupted
 MAX_BEST = 2000  # characters of a job's best so far (a few numbers: far more than needed)
-VERSION = 2  # 1: the first file; 2: adds ``best``
-ADDED = {"best": "TEXT"}  # columns added since version 1, with their types
+VERSION = 3  # 1: the first file; 2: adds ``best``; 3: adds ``owner``
+ADDED = {"best": "TEXT", "owner": "TEXT"}  # columns added since version 1, with their types
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -50,12 +62,15 @@ CREATE TABLE IF NOT EXISTS jobs (
     error TEXT,
     result TEXT,
     size INTEGER NOT NULL DEFAULT 0,
-    best TEXT
+    best TEXT,
+    owner TEXT
 );
 CREATE INDEX IF NOT EXISTS jobs_created ON jobs (created);
 """
 
-_COLUMNS = "id, kind, client, status, spec, total, done, created, started, finished, error, best"
+_COLUMNS = (
+    "id, kind, client, status, spec, total, done, created, started, finished, error, best, owner"
+)
 
 
 @dataclass(frozen=True)
@@ -74,6 +89,7 @@ class JobRecord:
     finished: float | None
     error: str | None
     best: str | None = None  # JSON text: the best answer so far of a job that searches
+    owner: str | None = None  # the hash of its owner's token (None: a job of an older file)
 
     @property
     def elapsed(self) -> float:
@@ -97,15 +113,18 @@ class JobStore:
         self._db.executescript(_SCHEMA)
         self._migrate()
 
-    def add(self, kind: str, spec: str, total: int, client: str = "") -> JobRecord:
-        """A new queued job; returns its record."""
+    def add(
+        self, kind: str, spec: str, total: int, client: str = "", owner: str | None = None
+    ) -> JobRecord:
+        """A new queued job of ``client`` (an address), ``owner`` the hash of its token;
+        returns its record."""
         now = time.time()
         job_id = uuid.uuid4().hex
         with self._write() as db:
             db.execute(
-                "INSERT INTO jobs (id, kind, client, status, spec, total, created, heartbeat)"
-                " VALUES (?, ?, ?, 'queued', ?, ?, ?, ?)",
-                (job_id, kind, client, spec, total, now, now),
+                "INSERT INTO jobs (id, kind, client, status, spec, total, created, heartbeat,"
+                " size, owner) VALUES (?, ?, ?, 'queued', ?, ?, ?, ?, ?, ?)",
+                (job_id, kind, client, spec, total, now, now, len(spec), owner),
             )
         record = self.get(job_id)
         assert record is not None
@@ -155,14 +174,15 @@ class JobStore:
         error: str | None = None,
         best: str | None = None,
     ) -> None:
-        """The job has ended with ``status`` (one of FINISHED); its last progress is kept."""
+        """The job has ended with ``status`` (one of FINISHED); its last progress is kept, and
+        its size becomes its spec's and its result's characters."""
         assert status in FINISHED
         _check_best(best)
         now = time.time()
         with self._write() as db:
             db.execute(
                 "UPDATE jobs SET status = ?, finished = ?, heartbeat = ?, result = ?, error = ?,"
-                " size = ?, done = COALESCE(?, done), best = COALESCE(?, best)"
+                " size = LENGTH(spec) + ?, done = COALESCE(?, done), best = COALESCE(?, best)"
                 " WHERE id = ? AND status IN (?, ?)",
                 (status, now, now, result, error, len(result or ""), done, best, job_id, *ACTIVE),
             )
@@ -183,39 +203,69 @@ class JobStore:
             row = self._db.execute("SELECT result FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return row[0] if row else None
 
-    def list(self, limit: int = 100) -> list[JobRecord]:
-        """The newest jobs first."""
+    def list(
+        self, limit: int = 100, client: str | None = None, owners: Sequence[str] = ()
+    ) -> list[JobRecord]:
+        """The newest jobs first: all of them, or with ``client`` or ``owners`` given only
+        those of that client (an address) or of those owners (token hashes)."""
         self._mark_stale()
+        where, args = "", ()
+        if client is not None or owners:
+            marks = ", ".join("?" * len(owners))
+            where, args = f"WHERE client = ? OR owner IN ({marks})", (client, *owners)
         with self._lock:
             rows = self._db.execute(
-                f"SELECT {_COLUMNS} FROM jobs ORDER BY created DESC LIMIT ?", (limit,)
+                f"SELECT {_COLUMNS} FROM jobs {where} ORDER BY created DESC LIMIT ?",
+                (*args, limit),
             ).fetchall()
         return [JobRecord(*row) for row in rows]
 
-    def expire(self, max_age: float, max_bytes: int) -> int:
-        """Delete finished jobs older than ``max_age`` s, then the oldest until the results
-        kept total at most ``max_bytes``; returns how many were deleted."""
+    def delete(self, job_id: str) -> bool:
+        """Delete a finished job and its result; False if there is no such finished job."""
+        with self._write() as db:
+            deleted = db.execute(
+                f"DELETE FROM jobs WHERE id = ? AND status IN {FINISHED}", (job_id,)
+            ).rowcount
+        return deleted == 1
+
+    def expire(self, max_age: float, max_bytes: int, client_bytes: int | None = None) -> int:
+        """Delete finished jobs older than ``max_age`` s, then each client's oldest until it
+        keeps at most ``client_bytes``, then, while all the jobs kept total more than
+        ``max_bytes``, the oldest of the client keeping the most; returns how many were
+        deleted (sizes in characters of spec and result)."""
         with self._write() as db:
             cutoff = time.time() - max_age
             deleted = db.execute(
                 f"DELETE FROM jobs WHERE status IN {FINISHED} AND finished < ?", (cutoff,)
             ).rowcount
-            total = db.execute("SELECT COALESCE(SUM(size), 0) FROM jobs").fetchone()[0]
-            rows = db.execute(
-                f"SELECT id, size FROM jobs WHERE status IN {FINISHED} ORDER BY finished"
+            kept = _Kept(db.execute("SELECT client, size FROM jobs").fetchall())
+            finished = db.execute(
+                f"SELECT id, client, size FROM jobs WHERE status IN {FINISHED} ORDER BY finished"
             ).fetchall()
-            for job_id, size in rows:
-                if total <= max_bytes:
-                    break
+            for job_id in kept.victims(finished, max_bytes, client_bytes):
                 db.execute("DELETE FROM jobs WHERE id = ?", (job_id,))
-                total -= size
                 deleted += 1
         return deleted
+
+    def stored(self, client: str) -> int:
+        """The characters (specs and results) the store keeps of ``client``."""
+        with self._lock:
+            row = self._db.execute(
+                "SELECT COALESCE(SUM(size), 0) FROM jobs WHERE client = ?", (client,)
+            ).fetchone()
+        return row[0]
 
     def close(self) -> None:
         """Close the file."""
         with self._lock:
             self._db.close()
+
+    def check(self) -> None:
+        """Raise sqlite3.DatabaseError if the file is damaged (SQLite's quick check)."""
+        with self._lock:
+            verdict = self._db.execute("PRAGMA quick_check").fetchone()[0]
+        if verdict != "ok":
+            raise sqlite3.DatabaseError(f"{self.path}: {verdict}")
 
     def _migrate(self) -> None:
         """Bring a file of an older version up to :data:`VERSION`."""
@@ -252,6 +302,58 @@ class JobStore:
                 self._db.execute("ROLLBACK")
                 raise
             self._db.execute("COMMIT")
+
+
+class _Kept:
+    """What each client keeps (characters), and who must lose what to fit the limits."""
+
+    def __init__(self, rows: Sequence[tuple[str, int]]) -> None:
+        self.by_client: dict[str, int] = defaultdict(int)
+        for client, size in rows:
+            self.by_client[client] += size
+        self.total = sum(self.by_client.values())
+
+    def victims(
+        self, finished: Sequence[tuple[str, str, int]], max_bytes: int, client_bytes: int | None
+    ) -> list[str]:
+        """The ids to delete among ``finished`` (id, client, size; oldest first)."""
+        queues: dict[str, deque[tuple[str, int]]] = defaultdict(deque)
+        for job_id, client, size in finished:
+            queues[client].append((job_id, size))
+        victims = []
+        for client, queue in queues.items():
+            while client_bytes is not None and queue and self.by_client[client] > client_bytes:
+                victims.append(self._drop(client, queue))
+        while self.total > max_bytes and any(queues.values()):
+            largest = max((c for c, q in queues.items() if q), key=self.by_client.__getitem__)
+            victims.append(self._drop(largest, queues[largest]))
+        return victims
+
+    def _drop(self, client: str, queue: deque[tuple[str, int]]) -> str:
+        job_id, size = queue.popleft()
+        self.by_client[client] -= size
+        self.total -= size
+        return job_id
+
+
+def open_store(path: Path) -> JobStore:
+    """The store of ``path``; a file SQLite cannot read is moved aside (kept, its new name
+    logged) and a fresh store opened in its place."""
+    store = None
+    try:
+        store = JobStore(path)
+        store.check()
+        return store
+    except sqlite3.DatabaseError as error:
+        if store is not None:
+            store.close()
+        aside = path.with_name(f"{path.name}.corrupt-{time.strftime('%Y%m%dT%H%M%S')}")
+        for suffix in ("", "-wal", "-shm"):  # the journal belongs to the damaged file
+            part = Path(f"{path}{suffix}")
+            if part.exists():
+                part.replace(Path(f"{aside}{suffix}"))
+        log.error("the job store %s could not be read (%s); moved aside to %s", path, error, aside)
+        return JobStore(path)
 
 
 def _check_best(best: str | None) -> None:

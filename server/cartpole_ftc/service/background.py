@@ -24,6 +24,13 @@ lists those jobs with their progress and results, and ``DELETE`` reaches them th
 store's cancel flag, which the page process's heartbeat reads within :data:`~cartpole_ftc.
 jobs.runner.BEAT` s; their events websocket, served by the app, follows the store.
 
+A job belongs to its submitter (:mod:`cartpole_ftc.jobs.owner`): :meth:`JobService.queue`
+answers a :class:`~cartpole_ftc.jobs.info.JobTicket` carrying the job's secret token, and
+every other door takes the :class:`~cartpole_ftc.jobs.owner.Caller` asking, and answers 404,
+as for a job that does not exist, to one who does not hold the token (a stranger learns
+nothing, not even that the job exists). Old and excess jobs expire every
+``job_expiry_period`` s and when a job ends.
+
 The executor is chosen here, in one place: the Dask cluster of ``dask_scheduler`` when one
 is configured, else the local workers (whose bulk calls run in that process too).
 """
@@ -42,10 +49,11 @@ from pydantic import ValidationError
 
 from cartpole_ftc import executors
 from cartpole_ftc.executors.choice import open_executor
-from cartpole_ftc.jobs.info import JobInfo, job_info
+from cartpole_ftc.jobs.info import JobInfo, JobTicket, job_info
+from cartpole_ftc.jobs.owner import Caller, new_token, token_hash
 from cartpole_ftc.jobs.runner import JobRunner, Listener
-from cartpole_ftc.jobs.specs import JobSpec
-from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
+from cartpole_ftc.jobs.specs import JobSpec, check_work
+from cartpole_ftc.jobs.store import ACTIVE, JobRecord, open_store
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.pool import FairPool, PoolClosedError
 from cartpole_ftc.settings import Settings
@@ -65,7 +73,7 @@ class JobService:
         self.limits = settings
         self.pool = pool
         self._loop = asyncio.get_running_loop()
-        self.store = JobStore(settings.data_path / STORE_FILE)
+        self.store = open_store(settings.data_path / STORE_FILE)
         self._expire()
         self.executor_for, self._close_executor = _executors(settings, pool)
         self.runner = JobRunner(
@@ -75,17 +83,27 @@ class JobService:
             queued=settings.max_queued_jobs,
             retry_after=settings.retry_after,
             on_finished=self._expire,
+            client_active=settings.max_client_active_jobs,
+            max_seconds=settings.job_max_seconds,
+            max_result=int(settings.job_client_store_mb * 1e6),
         )
+        self._expiry = self._loop.create_task(self._expire_every(settings.job_expiry_period))
 
-    async def queue(self, spec: JobSpec, client: str, listener: Listener | None = None) -> JobInfo:
-        """Prepare ``spec`` in the bulk process and queue it, ``listener`` told of its changes
-        (see :mod:`cartpole_ftc.jobs.runner`). Raises ValidationError if it is invalid or
-        too costly, PoolFullError or JobsFullError if the client or the queue is full."""
+    async def queue(
+        self, spec: JobSpec, client: str, listener: Listener | None = None
+    ) -> JobTicket:
+        """Prepare ``spec`` in the bulk process and queue it as ``client``'s, ``listener``
+        told of its changes (see :mod:`cartpole_ftc.jobs.runner`); its report and token.
+        Raises ValidationError if it is invalid or too costly, PoolFullError or
+        JobsFullError if the client or the queue is full."""
         work = await self.pool.run(client, spec.prepare, self.limits, bulk=True)
+        check_work(spec.kind, work, self.limits)
         text = spec.model_dump_json(by_alias=True)
-        return job_info(self.runner.submit(spec.kind, text, work, client, listener))
+        token = new_token()
+        record = self.runner.submit(spec.kind, text, work, client, listener, token_hash(token))
+        return JobTicket(**job_info(record).model_dump(), token=token)
 
-    async def submit(self, spec: JobSpec, client: str) -> JobInfo:
+    async def submit(self, spec: JobSpec, client: str) -> JobTicket:
         """``POST /api/jobs``: :meth:`queue`, an invalid spec answered 422 naming its field."""
         try:
             return await self.queue(spec, client)
@@ -94,7 +112,7 @@ class JobService:
 
     def submit_from_thread(
         self, spec: JobSpec, client: str, listener: Listener | None = None
-    ) -> concurrent.futures.Future[JobInfo]:
+    ) -> concurrent.futures.Future[JobTicket]:
         """:meth:`queue` from a thread that is not the loop's (a tab's event thread): the
         future of its answer or of its error (as :meth:`queue` raises them), at once, so the
         thread need not wait while the job is prepared (seconds for a 10,000-run Monte
@@ -113,36 +131,51 @@ class JobService:
         """Tell ``listener`` nothing more of the job."""
         self.runner.unsubscribe(job_id, listener)
 
-    def record(self, job_id: str) -> JobRecord:
-        """The stored job, or 404."""
+    def record(self, job_id: str, caller: Caller) -> JobRecord:
+        """The stored job, or 404 if there is none or ``caller`` does not hold its token."""
         record = self.store.get(job_id)
-        if record is None:
-            raise HTTPException(404, f"no job {job_id!r} (it never existed or has expired)")
+        if record is None or not caller.holds(record):
+            raise HTTPException(
+                404, f"no job {job_id!r} of yours (it never existed, has expired or is another's)"
+            )
         return record
 
-    def answer(self, job_id: str) -> str:
+    def answer(self, job_id: str, caller: Caller) -> str:
         """The job's report as JSON, with ``result`` once it is done."""
-        record = self.record(job_id)
+        record = self.record(job_id, caller)
         text = job_info(record).model_dump_json()
-        result = self.result(job_id) if record.status == "done" else None
+        result = self.store.result(job_id) if record.status == "done" else None
         return text[:-1] + f',"result":{result or "null"}}}'
 
-    def result(self, job_id: str) -> str | None:
-        """The finished job's result as JSON text; None if it has none (not done, or gone)."""
+    def result(self, job_id: str, caller: Caller) -> str | None:
+        """The finished job's result as JSON text; None if it has none (not done, gone, or
+        not the caller's)."""
+        record = self.store.get(job_id)
+        if record is None or not caller.holds(record):
+            return None
         return self.store.result(job_id)
 
-    def listing(self) -> list[JobInfo]:
-        """The newest jobs, without results."""
-        return [job_info(record) for record in self.store.list(LISTED)]
+    def listing(self, caller: Caller) -> list[JobInfo]:
+        """The newest jobs of the caller's address or tokens, without results."""
+        records = self.store.list(LISTED, caller.address, caller.owners())
+        return [job_info(record) for record in records]
 
-    def cancel(self, job_id: str) -> JobInfo:
+    def cancel(self, job_id: str, caller: Caller) -> JobInfo:
         """Stop the job (whichever process runs it); its report after the request, or 404."""
-        self.record(job_id)
+        self.record(job_id, caller)
         record = self.runner.cancel(job_id)
         assert record is not None
         return job_info(record)
 
-    async def events(self, job_id: str) -> AsyncIterator[JobInfo]:
+    def delete(self, job_id: str, caller: Caller) -> JobInfo:
+        """Stop the job if it is active, else delete it and its result; its last report."""
+        record = self.record(job_id, caller)
+        if record.status in ACTIVE:
+            return self.cancel(job_id, caller)
+        self.store.delete(job_id)
+        return job_info(record)
+
+    async def events(self, job_id: str, caller: Caller) -> AsyncIterator[JobInfo]:
         """The job's report each time it changes, until it has ended (404 if there is none):
         pushed by the runner when this process runs the job, else read from the store every
         EVENT_PERIOD s."""
@@ -152,7 +185,7 @@ class JobService:
         def heard(record: JobRecord) -> None:  # on the runner's thread: hand over, at once
             loop.call_soon_threadsafe(updates.put_nowait, record)
 
-        record = self.record(job_id)  # first: every record heard afterwards is as new or newer
+        record = self.record(job_id, caller)  # first: every record heard afterwards is newer
         pushed = self.follow(job_id, heard)
         try:
             last = None
@@ -168,20 +201,34 @@ class JobService:
                     record = await updates.get()
                 else:
                     await asyncio.sleep(EVENT_PERIOD)
-                    record = self.record(job_id)
+                    record = self.record(job_id, caller)
         finally:
             if pushed:
                 self.unfollow(job_id, heard)
 
     def close(self) -> None:
         """Stop the running jobs (stored as interrupted), the executor and the store."""
+        self._expiry.cancel()
         self.runner.close()
         self._close_executor()
         self.store.close()
 
     def _expire(self) -> None:
         limits = self.limits
-        self.store.expire(limits.job_max_age_days * 86400, int(limits.job_store_max_mb * 1e6))
+        self.store.expire(
+            limits.job_max_age_days * 86400,
+            int(limits.job_store_max_mb * 1e6),
+            int(limits.job_client_store_mb * 1e6),
+        )
+
+    async def _expire_every(self, period: float) -> None:
+        """Expire old and excess jobs every ``period`` s (off the loop: it writes the file)."""
+        while True:
+            await asyncio.sleep(period)
+            try:
+                await asyncio.to_thread(self._expire)
+            except Exception:  # a busy or closed file: try again next period
+                log.warning("could not expire old jobs", exc_info=True)
 
 
 def _executors(

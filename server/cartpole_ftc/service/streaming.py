@@ -7,7 +7,8 @@ session has at most one run: ``start`` replaces it, ``stop`` ends it, and a disc
 cancels it at once (the pacing task is cancelled; a simulation not yet started is dropped
 from the pool's queue). The protocol's messages are in :mod:`.messages`.
 
-The server holds at most ``max_streams`` sessions, and ``max_client_streams`` of one client;
+The server holds at most ``max_streams`` sessions, and ``max_client_streams`` of one client
+(a job's events websocket counts as one);
 a session silent for ``stream_idle_timeout`` s with nothing playing is closed (1001).
 """
 
@@ -43,7 +44,7 @@ class StreamRegistry:
     def __init__(self, limit: int, client_limit: int | None = None) -> None:
         self.limit = limit
         self.client_limit = client_limit or limit
-        self.sessions: dict[StreamSession, str] = {}  # session → its client
+        self.sessions: dict[object, str] = {}  # session (or a job's events socket) → client
 
     def refusal(self, client: str) -> str | None:
         """Why a new session of ``client`` must be turned away, or None."""
@@ -60,7 +61,7 @@ class StreamRegistry:
         return None
 
     @contextmanager
-    def holding(self, session: StreamSession, client: str) -> Iterator[None]:
+    def holding(self, session: object, client: str) -> Iterator[None]:
         """Count ``session`` as ``client``'s while the block runs."""
         self.sessions[session] = client
         try:
@@ -78,16 +79,24 @@ async def serve_stream(
     idle_timeout: float,
 ) -> None:
     """Accept a client and serve it until it leaves; turn it away when a limit is reached."""
-    await websocket.accept()
-    reason = streams.refusal(client)
-    if reason is not None:
-        refusal = [{"type": "too_many_streams", "loc": [], "msg": reason}]
-        await websocket.send_text(messages.encode(messages.error(refusal)))
-        await websocket.close(code=TRY_AGAIN_LATER)
+    if not await admitted(websocket, streams, client):
         return
     session = StreamSession(websocket, pool, client, fps, idle_timeout)
     with streams.holding(session, client):
         await session.serve()
+
+
+async def admitted(websocket: WebSocket, streams: StreamRegistry, client: str) -> bool:
+    """Accept the websocket; if the server or ``client`` has as many streams open as
+    allowed, say why in an error message and close it (1013): whether it may go on."""
+    await websocket.accept()
+    reason = streams.refusal(client)
+    if reason is None:
+        return True
+    refusal = [{"type": "too_many_streams", "loc": [], "msg": reason}]
+    await websocket.send_text(messages.encode(messages.error(refusal)))
+    await websocket.close(code=TRY_AGAIN_LATER)
+    return False
 
 
 class StreamSession:

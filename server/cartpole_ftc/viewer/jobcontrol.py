@@ -11,6 +11,9 @@ the control's listener on the runner's own thread, and the listener only keeps t
 queues one redraw in the lane (a redraw already waiting stands for it). Once the job is done,
 its result's JSON text goes to ``on_result``; ``on_progress`` hears every report drawn (a
 panel's own lines).
+
+The job is the tab's: queued as the client ``page:<tab>``, its token kept by the control
+alone (never shown), so no REST caller, nor another tab, can read or cancel it.
 """
 
 from __future__ import annotations
@@ -23,7 +26,8 @@ from typing import Any
 from pydantic import ValidationError
 from viser import GuiApi
 
-from cartpole_ftc.jobs.info import JobInfo, JobProgress, job_info
+from cartpole_ftc.jobs.info import JobInfo, JobProgress, JobTicket, job_info
+from cartpole_ftc.jobs.owner import Caller
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import LANES, from_user
@@ -87,6 +91,7 @@ class JobControl:
         self.on_progress = on_progress
         self.what = what
         self.job_id: str | None = None
+        self.caller = Caller(self.client)  # with the token of the job being followed
         self.closed = False
         self._latest: JobRecord | None = None  # the newest record the runner told
         self.run_button = gui.add_button(label, hint=hint)
@@ -115,7 +120,7 @@ class JobControl:
             return
         answer.add_done_callback(lambda done: LANES.submit(self.tab, self._accepted, done))
 
-    def _accepted(self, answer: Future[JobInfo]) -> None:
+    def _accepted(self, answer: Future[JobTicket]) -> None:
         """The job service has answered: follow the job, or say why it was not queued."""
         try:
             info = answer.result()
@@ -125,11 +130,13 @@ class JobControl:
         except Exception as error:  # the client's or the app's queue is full: which limit
             self._idle(f"Not started: {error}")
             return
+        caller = Caller(self.client, (info.token,))
         if self.closed:  # the tab went while the job was being prepared
             self.jobs.unfollow(info.id, self._heard)
-            self.jobs.cancel(info.id)
+            self.jobs.cancel(info.id, caller)
             return
         self.job_id = info.id
+        self.caller = caller
         self.bar.value = 0.0
         self.bar.animated = True
         self.cancel_button.disabled = False
@@ -140,7 +147,7 @@ class JobControl:
     def cancel(self) -> None:
         """Stop the job that is running (its end arrives as any other change)."""
         if self.job_id is not None:
-            self.jobs.cancel(self.job_id)
+            self.jobs.cancel(self.job_id, self.caller)
 
     def close(self) -> None:
         """The tab has gone: stop its job and hear nothing more of it."""
@@ -148,7 +155,7 @@ class JobControl:
         job_id = self.job_id
         if job_id is not None:
             self.jobs.unfollow(job_id, self._heard)
-            self.jobs.cancel(job_id)
+            self.jobs.cancel(job_id, self.caller)
 
     def _heard(self, record: JobRecord) -> None:
         """The runner's listener (on its thread): keep the record, redraw in the tab's lane."""
@@ -186,7 +193,7 @@ class JobControl:
             self.on_progress(info)
 
     def _result(self, job_id: str) -> None:
-        text = self.jobs.result(job_id)
+        text = self.jobs.result(job_id, self.caller)
         if text is None:
             return
         try:

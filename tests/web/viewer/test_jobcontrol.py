@@ -1,5 +1,6 @@
 """Facts about a job started from the page: it goes through the service's one door (prepared
-where a REST job is, listed by the API), its progress arrives by callback, and its lines."""
+where a REST job is, kept in the same store), it is the tab's alone, its progress arrives by
+callback, and its lines."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from pydantic import ValidationError
 
 from cartpole_ftc.analysis.map import MapSpec
 from cartpole_ftc.jobs.info import JobInfo, JobProgress
+from cartpole_ftc.jobs.store import JobRecord
 from cartpole_ftc.viewer.jobcontrol import ended_line, page_client, progress_line, refusal
 from cartpole_ftc.viewer.map_panel import MapPanel
 
@@ -81,18 +83,25 @@ def listed(client) -> dict[str, dict]:
     return {job["id"]: job for job in client.get("/api/jobs").json()}
 
 
-def test_a_page_job_is_prepared_where_a_rest_job_is_and_listed_by_the_api(jobs_app, monkeypatch):
+def stored(app) -> dict[str, JobRecord]:
+    """Every job of the app's store, by id."""
+    return {record.id: record for record in app.state.background.store.list()}
+
+
+def test_a_page_job_is_prepared_where_a_rest_job_is_and_is_the_tabs_alone(jobs_app, monkeypatch):
     app, client = jobs_app
     calls = spy_on_preparation(app, monkeypatch)
-    before = listed(client)
+    before = stored(app)
     panel = map_panel(app)
     panel.job.start()  # as the Run map button does, on a thread other than the app's loop
     assert panel.job.run_button.disabled  # while the job is prepared, and then while it runs
     wait_until(lambda: panel.result is not None)  # told by the runner, drawn in the tab's lane
     assert len(panel.result.cells) == 4
     assert panel.job.status.content.startswith("Done in") and not panel.job.run_button.disabled
-    (job,) = [job for job_id, job in listed(client).items() if job_id not in before]
-    assert job["kind"] == "map" and job["status"] == "done" and job["progress"]["total"] == 4
+    (job,) = [job for job_id, job in stored(app).items() if job_id not in before]
+    assert (job.kind, job.status, job.total, job.client) == ("map", "done", 4, page_client(TAB))
+    assert job.id not in listed(client)  # nor can a REST caller read it, without its token
+    assert client.get(f"/api/jobs/{job.id}").status_code == 404
     spec = MapSpec.model_validate_json(panel.spec().model_dump_json()).model_dump(by_alias=True)
     assert client.post("/api/jobs", json={"kind": "map", **spec}).status_code == 202
     assert calls == [
@@ -116,7 +125,7 @@ def test_a_page_job_is_refused_with_the_errors_and_limits_of_rest(jobs_app, monk
 
 
 def test_a_job_accepted_after_its_tab_has_gone_is_cancelled(jobs_app, monkeypatch):
-    app, client = jobs_app
+    app, _ = jobs_app
     pool = app.state.pool
     original = pool.run
 
@@ -125,14 +134,14 @@ def test_a_job_accepted_after_its_tab_has_gone_is_cancelled(jobs_app, monkeypatc
         return await original(*args, **kwargs)
 
     monkeypatch.setattr(pool, "run", slow)
-    before = listed(client)
+    before = stored(app)
     panel = map_panel(app, {**BASE, "duration": 100.0})
     panel.steps.value = 20  # ~20 s of one core once it starts
     panel.job.start()
     panel.close()
 
-    def new_jobs() -> list[dict]:
-        return [job for job_id, job in listed(client).items() if job_id not in before]
+    def new_jobs() -> list[JobRecord]:
+        return [job for job_id, job in stored(app).items() if job_id not in before]
 
-    wait_until(lambda: new_jobs() and new_jobs()[0]["status"] not in ("queued", "running"))
-    assert new_jobs()[0]["status"] == "cancelled" and panel.job.job_id is None
+    wait_until(lambda: new_jobs() and new_jobs()[0].status not in ("queued", "running"))
+    assert new_jobs()[0].status == "cancelled" and panel.job.job_id is None

@@ -1,4 +1,5 @@
-"""``/api/jobs``: long work (batches, maps, Monte Carlo, tuning, sweeps) in the background."""
+"""``/api/jobs``: long work (batches, maps, Monte Carlo, tuning, sweeps) in the background,
+each job its submitter's (its token in ``X-Job-Token`` or ``?token=``; anyone else gets 404)."""
 
 from __future__ import annotations
 
@@ -10,19 +11,20 @@ from fastapi import (
     Body,
     HTTPException,
     Path,
-    Request,
     Response,
     WebSocket,
     WebSocketDisconnect,
 )
 from pydantic import Field
 
-from cartpole_ftc.jobs.info import JobInfo
+from cartpole_ftc.jobs.info import JobInfo, JobTicket
 from cartpole_ftc.jobs.specs import JobSpec
 from cartpole_ftc.service import examples
-from cartpole_ftc.service.deps import Background
+from cartpole_ftc.service.deps import Background, Client, Limits, Owner, Streams
 from cartpole_ftc.service.json_body import JSONRoute
 from cartpole_ftc.service.openapi import BUSY, NOT_FOUND, TOO_LARGE
+from cartpole_ftc.service.origins import refuse_foreign
+from cartpole_ftc.service.streaming import admitted
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"], route_class=JSONRoute)
 
@@ -39,45 +41,58 @@ class JobAnswer(JobInfo):
     )
 
 
-@router.post("", status_code=202, response_model=JobInfo, responses={**BUSY, **TOO_LARGE})
+@router.post("", status_code=202, response_model=JobTicket, responses={**BUSY, **TOO_LARGE})
 async def submit(
     body: Annotated[JobSpec, Body(openapi_examples=examples.JOBS)],
     jobs: Background,
-    request: Request,
-) -> JobInfo:
-    """Validate a job and queue it; its ``urls`` say where to follow it."""
-    client = request.client.host if request.client else ""
+    client: Client,
+) -> JobTicket:
+    """Validate a job and queue it; its ``token`` is needed to read it, its ``urls`` say
+    where to follow it."""
     return await jobs.submit(body, client)
 
 
 @router.get("", response_model=list[JobInfo])
-async def listing(jobs: Background) -> list[JobInfo]:
-    """The newest jobs first (at most 100), without results."""
-    return jobs.listing()
+async def listing(jobs: Background, caller: Owner) -> list[JobInfo]:
+    """The newest of your jobs first (at most 100): those whose tokens you send, and those
+    submitted from your address; without results."""
+    return jobs.listing(caller)
 
 
 @router.get("/{job_id}", response_model=JobAnswer, responses=NOT_FOUND)
-async def report(job_id: JobId, jobs: Background) -> Response:
-    """Status, progress and, when done, the result."""
-    return Response(jobs.answer(job_id), media_type="application/json")
+async def report(job_id: JobId, jobs: Background, caller: Owner) -> Response:
+    """Status, progress and, when done, the result (the job's token needed)."""
+    return Response(jobs.answer(job_id, caller), media_type="application/json")
 
 
 @router.delete("/{job_id}", response_model=JobInfo, responses=NOT_FOUND)
-async def cancel(job_id: JobId, jobs: Background) -> JobInfo:
-    """Cancel the job (its CPU work stops within half a second)."""
-    return jobs.cancel(job_id)
+async def delete(job_id: JobId, jobs: Background, caller: Owner) -> JobInfo:
+    """Cancel the job (its CPU work stops within half a second), or delete it and its result
+    once it has ended (the job's token needed)."""
+    return jobs.delete(job_id, caller)
 
 
 @router.websocket("/{job_id}/events")
-async def events(websocket: WebSocket, job_id: str, jobs: Background) -> None:
-    """Push the job's report whenever its progress or status changes, then close."""
-    await websocket.accept()
-    try:
-        async with aclosing(jobs.events(job_id)) as reports:  # a gone client stops following
-            async for info in reports:
-                await websocket.send_text(info.model_dump_json())
-    except HTTPException as error:
-        await websocket.send_json({"type": "error", "detail": error.detail})
-    except WebSocketDisconnect:
+async def events(
+    websocket: WebSocket,
+    job_id: str,
+    jobs: Background,
+    caller: Owner,
+    client: Client,
+    limits: Limits,
+    streams: Streams,
+) -> None:
+    """Push the job's report whenever its progress or status changes, then close (its token
+    as ``?token=``; a page of another origin is refused; one of the client's streams)."""
+    if await refuse_foreign(websocket, limits) or not await admitted(websocket, streams, client):
         return
-    await websocket.close()
+    with streams.holding(websocket, client):
+        try:
+            async with aclosing(jobs.events(job_id, caller)) as reports:  # a gone client stops
+                async for info in reports:
+                    await websocket.send_text(info.model_dump_json())
+        except HTTPException as error:
+            await websocket.send_json({"type": "error", "detail": error.detail})
+        except WebSocketDisconnect:
+            return
+        await websocket.close()
