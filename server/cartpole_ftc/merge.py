@@ -49,12 +49,16 @@ def parse_path(path: str) -> list[str | int]:
 
 
 def get_path(tree: Any, path: str) -> Any:
-    """The value at a dotted path in nested dictionaries and lists (None if missing)."""
+    """The value at a dotted path in nested dictionaries and lists (None if missing: a name
+    not in its dictionary, an index past its list's end, or either where the other is)."""
     node = tree
     for part in parse_path(path):
+        if isinstance(part, int):
+            node = node[part] if isinstance(node, list) and part < len(node) else None
+        else:
+            node = node.get(part) if isinstance(node, dict) else None
         if node is None:
             return None
-        node = node[part] if isinstance(part, int) or part in node else None
     return node
 
 

@@ -6,7 +6,7 @@ import copy
 
 import pytest
 
-from cartpole_ftc.merge import copy_tree, deep_merge, set_path, with_path
+from cartpole_ftc.merge import copy_tree, deep_merge, get_path, set_path, with_path
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 
@@ -67,3 +67,10 @@ def test_presets_are_untouched_by_requests_resolved_from_them() -> None:
     request = resolve({"preset": "scenario-1", "controller": {"gamma": 3.0}})
     assert request.controller.gamma == 3.0
     assert PRESETS["scenario-1"].overrides == before
+
+
+def test_get_path_is_none_where_nothing_is():
+    tree = {"controller": {"beta": [1.0, 2.0]}, "kicks": []}
+    assert get_path(tree, "controller.beta[1]") == 2.0
+    for missing in ("controller.beta[2]", "kicks[0].force", "controller.beta.x", "x[0]"):
+        assert get_path(tree, missing) is None, missing

@@ -80,6 +80,13 @@ class Distribution(Strict):
                 )
             if self.high < self.low:  # type: ignore[operator]
                 _refuse(("high",), "range_order", "high must not be below low")
+            if not math.isfinite(self.high - self.low):  # type: ignore[operator]
+                _refuse(
+                    ("high",),
+                    "range_too_wide",
+                    f"high − low overflows ({self.low:g} to {self.high:g}): draws need a "
+                    "range narrower than about 1.8e308",
+                )
         elif self.std is None:
             _refuse(("std",), "missing", "normal needs std")
         return self
@@ -160,6 +167,9 @@ class MonteCarloSpec(Strict):
         errors = []
         for e in error.errors():
             loc = tuple(e["loc"])
+            if len(loc) < 2:  # the batch as a whole (its cost), not one sample: the samples
+                errors.append(field_error(("samples",), e["type"], e["msg"], e.get("input")))
+                continue
             field = ".".join(str(part) for part in loc[2:])
             path = next((p for p in self.vary if _same_path(p, loc[2:])), None)
             where = ("vary", path) if path else ("samples",)

@@ -111,6 +111,22 @@ def test_csv_has_one_row_per_cell_and_json_round_trips(executor):
         ),
         (
             [
+                {"path": "controller.beta[7]", "from": 0, "to": 1},  # past the list's end
+                {"path": "initial_state.x", "from": 0, "to": 1},
+            ],
+            ("axes", 0, "path"),
+            "not a real-valued field",
+        ),
+        (
+            [
+                {"path": "initial_state.x", "from": 0, "to": 1},
+                {"path": "kicks[0].force", "from": 0, "to": 1},  # a list the base lacks
+            ],
+            ("axes", 1, "path"),
+            "not a real-valued field",
+        ),
+        (
+            [
                 {"path": "controller.kind", "from": 0, "to": 1},
                 {"path": "initial_state.x", "from": 0, "to": 1},
             ],

@@ -103,6 +103,10 @@ def test_a_draw_outside_a_fields_range_is_refused_naming_the_field():
             ("vary", "plant.cart_mass", "high"),
         ),
         ({"plant.cart_mass": {"dist": "normal"}}, ("vary", "plant.cart_mass", "std")),
+        (
+            {"plant.cart_mass": {"dist": "uniform", "low": -1e308, "high": 1e308}},
+            ("vary", "plant.cart_mass", "high"),  # high − low overflows a draw
+        ),
         ({}, ("vary",)),
     ],
 )
@@ -110,6 +114,14 @@ def test_bad_distributions_are_refused_naming_the_field(vary, loc):
     with pytest.raises(ValidationError) as caught:
         spec(vary=vary).prepare(Settings())
     assert caught.value.errors()[0]["loc"] == loc
+
+
+def test_samples_over_the_step_budget_are_refused_naming_samples():
+    with pytest.raises(ValidationError) as caught:
+        spec(samples=10_000, base={**BASE, "duration": 41.0}).prepare(Settings())
+    (error,) = caught.value.errors()
+    assert error["loc"] == ("samples",) and error["type"] == "too_many_steps"
+    assert "410000000 control steps" in error["msg"]
 
 
 def test_a_run_that_trips_counts_as_tripped_and_is_a_worst_case(executor):
