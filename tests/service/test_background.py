@@ -198,3 +198,27 @@ def test_the_events_of_a_job_another_process_runs_are_read_from_the_shared_store
     done = [event["progress"]["done"] for event in events]
     assert events[-1]["status"] == "done" and done[-1] == 400
     assert done == sorted(done) and len(set(done)) > 2
+
+
+def test_a_clients_flood_is_503_naming_the_limit_and_another_clients_first_job_is_taken(tmp_path):
+    app = make_app(data_dir=tmp_path, max_client_active_jobs=2, max_queued_jobs=2)
+    with TestClient(app, client=("10.0.0.2", 1)) as flooder:
+        flood = [submit(flooder, LONG_MAP) for _ in range(2)]
+        refused = flooder.post("/api/jobs", json=SMALL_MAP)
+        assert refused.status_code == 503 and "Retry-After" in refused.headers
+        assert "CARTPOLE_FTC_MAX_CLIENT_ACTIVE_JOBS" in refused.json()["detail"][0]["msg"]
+        for address in ("10.0.0.3", "10.0.0.4"):  # the queue is full, but not of theirs
+            first = TestClient(app, client=(address, 1)).post("/api/jobs", json=SMALL_MAP)
+            assert first.status_code == 202, first.text
+        for ticket in flood:
+            flooder.delete(f"/api/jobs/{ticket['id']}", headers=owned(ticket))
+
+
+def test_the_app_starts_with_a_fresh_store_when_its_file_is_damaged(tmp_path, caplog):
+    (tmp_path / background.STORE_FILE).write_bytes(b"not a database" * 500)
+    with TestClient(make_app(data_dir=tmp_path)) as api:
+        assert api.get("/api/health").status_code == 200
+        assert api.get("/api/jobs").json() == []
+        wait_for(api, submit(api, SMALL_MAP), ("done",))
+    (aside,) = tmp_path.glob(f"{background.STORE_FILE}.corrupt-*")
+    assert aside.read_bytes() == b"not a database" * 500 and str(aside) in caplog.text

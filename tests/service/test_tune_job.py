@@ -103,3 +103,19 @@ def test_a_running_tune_can_be_cancelled(api):
     wait_for(api, job, ("running",))
     assert api.delete(f"/api/jobs/{job['id']}", headers=owned(job)).status_code == 200
     assert wait_for(api, job, ("cancelled", "done", "failed"))["status"] == "cancelled"
+
+
+def test_a_tune_whose_budget_times_its_runs_is_over_the_step_limit_is_refused_up_front(api):
+    base = {
+        "preset": "hand-tuned",
+        "duration": 600.0,
+        "control_period": 0.0003,
+        "output_period": 0.03,
+    }
+    response = api.post("/api/jobs", json={**TUNE, "base": base, "budget": 100_000})
+    assert response.status_code == 422
+    (error,) = response.json()["detail"]
+    assert error["loc"] == ["body", "tune", "budget"] and error["type"] == "too_many_steps"
+    assert "100000 runs of up to 2000000 control steps" in error["msg"]
+    assert "CARTPOLE_FTC_MAX_BATCH_STEPS" in error["msg"]
+    assert api.get("/api/jobs").json() == []  # nothing was queued

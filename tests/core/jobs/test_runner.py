@@ -35,9 +35,9 @@ def runner(tmp_path):
     executor.close()
 
 
-def submit(runner: JobRunner, spec: dict) -> str:
+def submit(runner: JobRunner, spec: dict, client: str = "") -> str:
     model = MapSpec.model_validate(spec)
-    return runner.submit("map", model.model_dump_json(), model.prepare(Settings())).id
+    return runner.submit("map", model.model_dump_json(), model.prepare(Settings()), client).id
 
 
 def wait_for(runner: JobRunner, job_id: str, statuses: tuple[str, ...], timeout: float = 60):
@@ -79,6 +79,61 @@ def test_a_full_queue_is_refused_with_the_limit_named(runner):
     assert runner.store.get(second).status == "cancelled"
     runner.cancel(first)
     assert wait_for(runner, first, ("cancelled",), timeout=5).status == "cancelled"
+
+
+@pytest.fixture
+def bounded(tmp_path):
+    """A runner of 1 running and 5 queued jobs, at most 2 of them one client's."""
+    executor = LocalExecutor(workers=2)
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    runner = JobRunner(store, lambda client: executor, queued=5, client_active=2)
+    yield runner
+    runner.close()
+    executor.close()
+
+
+def test_a_client_may_have_only_so_many_jobs_and_its_flood_leaves_room_for_others(bounded):
+    mine = [submit(bounded, LONG, "A") for _ in range(2)]
+    with pytest.raises(JobsFullError, match=r"A has 2 jobs.*MAX_CLIENT_ACTIVE_JOBS"):
+        submit(bounded, SMALL, "A")
+    others = [submit(bounded, LONG, client) for client in ("B", "C")]
+    for job_id in mine + others:
+        bounded.cancel(job_id)
+
+
+def test_a_clients_first_job_is_admitted_past_a_queue_full_of_others(bounded):
+    full = [submit(bounded, LONG, client) for client in "AABBCC"]  # 6: the queue is full
+    with pytest.raises(JobsFullError, match="MAX_QUEUED_JOBS"):
+        submit(bounded, SMALL, "C")  # a client with jobs waits for room
+    first = submit(bounded, SMALL, "D")  # one with none does not
+    assert bounded.store.get(first).status in ("queued", "running")
+    for job_id in full:
+        bounded.cancel(job_id)
+    assert wait_for(bounded, first, ("done",)).status == "done"
+
+
+def test_a_job_past_the_wall_time_limit_is_stopped_and_failed_naming_it(tmp_path):
+    executor = LocalExecutor(workers=2)
+    runner = JobRunner(JobStore(tmp_path / "jobs.sqlite3"), lambda c: executor, max_seconds=0.5)
+    job_id = submit(runner, LONG)  # ~20 s of work
+    started = time.monotonic()
+    record = wait_for(runner, job_id, FINISHED, timeout=10)
+    runner.close()
+    executor.close()
+    assert time.monotonic() - started < 3.0
+    assert record.status == "failed" and record.done < record.total
+    assert "ran past 0.5 s" in record.error and "CARTPOLE_FTC_JOB_MAX_SECONDS" in record.error
+
+
+def test_a_result_longer_than_a_client_may_keep_fails_the_job_naming_the_limit(tmp_path):
+    executor = LocalExecutor(workers=2)
+    runner = JobRunner(JobStore(tmp_path / "jobs.sqlite3"), lambda c: executor, max_result=1000)
+    job_id = submit(runner, SMALL)
+    record = wait_for(runner, job_id, FINISHED)
+    runner.close()
+    executor.close()
+    assert record.status == "failed" and "CARTPOLE_FTC_JOB_CLIENT_STORE_MB" in record.error
+    assert runner.store.result(job_id) is None
 
 
 def test_closing_the_runner_marks_the_running_job_interrupted(tmp_path):

@@ -8,7 +8,7 @@ import time
 import pytest
 
 from cartpole_ftc.jobs import store as store_module
-from cartpole_ftc.jobs.store import MAX_BEST, JobStore
+from cartpole_ftc.jobs.store import MAX_BEST, JobStore, open_store
 
 # The file as the first version of the store made it: no ``best`` column, user_version 0.
 VERSION_1 = """
@@ -128,3 +128,77 @@ def test_a_file_of_the_first_version_opens_with_its_jobs_and_takes_a_best(tmp_pa
     assert [r.id for r in again.list()] == [job_id, "old"]
     version = sqlite3.connect(path).execute("PRAGMA user_version").fetchone()[0]
     assert version == store_module.VERSION
+
+
+def finished(store: JobStore, client: str, size: int) -> str:
+    """A done job of ``client`` whose result is ``size`` characters (spec: 2)."""
+    job_id = store.add("batch", "{}", total=1, client=client).id
+    store.start(job_id)
+    store.finish(job_id, "done", result="x" * size)
+    return job_id
+
+
+def test_a_flooding_clients_oldest_results_go_first_not_anothers(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    alices = finished(store, "A", 1000)  # the oldest of all
+    bobs = [finished(store, "B", 1290) for _ in range(2)]
+    assert store.expire(max_age=3600, max_bytes=3000) == 1
+    assert store.get(alices) is not None  # not the oldest of all, but the flooder's oldest
+    assert store.get(bobs[0]) is None and store.get(bobs[1]) is not None
+
+
+def test_each_client_keeps_at_most_its_share(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    bobs = [finished(store, "B", 500) for _ in range(3)]
+    alices = finished(store, "A", 500)
+    assert store.expire(max_age=3600, max_bytes=10**9, client_bytes=1100) == 1
+    assert [store.get(job_id) is None for job_id in bobs] == [True, False, False]
+    assert store.get(alices) is not None
+    assert store.stored("B") == 2 * 502 and store.stored("A") == 502
+
+
+def test_a_cancelled_jobs_spec_counts_towards_the_size(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    job_id = store.add("batch", "s" * 5000, total=1, client="B").id
+    store.request_cancel(job_id)
+    assert store.stored("B") == 5000
+    assert store.expire(max_age=3600, max_bytes=4000) == 1 and store.get(job_id) is None
+
+
+def test_delete_removes_a_finished_job_and_its_result_but_not_an_active_one(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    done = finished(store, "A", 10)
+    active = store.add("map", "{}", total=1, client="A").id
+    assert store.delete(done) and store.get(done) is None and store.result(done) is None
+    assert not store.delete(active) and store.get(active).status == "queued"
+    assert not store.delete("nope")
+
+
+def test_the_listing_of_a_client_or_of_owners_shows_only_theirs(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    mine = store.add("map", "{}", total=1, client="A", owner="h1").id
+    held = store.add("map", "{}", total=1, client="B", owner="h2").id
+    store.add("map", "{}", total=1, client="C", owner="h3")
+    assert [r.id for r in store.list(client="A")] == [mine]
+    assert [r.id for r in store.list(client="A", owners=["h2"])] == [held, mine]
+    assert len(store.list()) == 3
+
+
+@pytest.mark.parametrize("damage", ["garbled", "truncated"])
+def test_a_damaged_file_is_moved_aside_and_a_fresh_store_opened(tmp_path, damage, caplog):
+    path = tmp_path / "jobs.sqlite3"
+    store = JobStore(path)
+    for _ in range(50):
+        finished(store, "A", 4000)
+    store.close()
+    data = path.read_bytes()
+    path.write_bytes(b"\x5a" * 4096 + data[4096:] if damage == "garbled" else data[:9000])
+    (tmp_path / "jobs.sqlite3-wal").unlink(missing_ok=True)
+    with pytest.raises(sqlite3.DatabaseError):  # what the service met before
+        JobStore(path).check()
+    fresh = open_store(path)
+    assert fresh.list() == []
+    (aside,) = tmp_path.glob("jobs.sqlite3.corrupt-*[0-9]")  # its journal beside it, if any
+    assert aside.read_bytes()[4096:9000] == data[4096:9000]  # kept as it was, for inspection
+    assert str(aside) in caplog.text and "could not be read" in caplog.text
+    assert fresh.add("map", "{}", total=1).status == "queued"
