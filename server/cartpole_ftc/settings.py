@@ -80,6 +80,15 @@ class Settings(BaseSettings):
         ge=1024,
         description="largest request line plus headers, bytes; larger gets 400",
     )
+    header_timeout: float = Field(
+        10.0,
+        gt=0,
+        description="s a connection has to send its request line and headers (after it "
+        "opens, or after its previous answer); slower ones are closed unanswered",
+    )
+    keep_alive_timeout: float = Field(
+        5.0, gt=0, description="s an idle connection is kept open after an answer"
+    )
     max_message_bytes: int = Field(
         64 * 1024,
         ge=1024,

@@ -10,6 +10,8 @@ import time
 
 import httpx
 import pytest
+from uvicorn.protocols.http.h11_impl import H11Protocol
+from websockets.sync.client import connect
 
 from cartpole_ftc.service.server import Server, uvicorn_config
 from tests.support.processes import running
@@ -53,7 +55,7 @@ def test_an_oversized_header_is_refused_400_at_once_and_health_keeps_answering()
 def test_the_http_parser_is_h11_with_the_header_bound() -> None:
     # httptools, uvicorn's default when installed, does not bound headers.
     config = uvicorn_config(make_app(), make_app().state.settings, "127.0.0.1", 0)
-    assert config.http == "h11"
+    assert issubclass(config.http, H11Protocol)
     assert config.h11_max_incomplete_event_size == make_app().state.settings.max_header_bytes
     assert config.proxy_headers is False  # no forwarded address is believed by default
 
@@ -122,3 +124,44 @@ def test_the_server_starts_the_bulk_process_with_itself_and_ends_it_with_itself(
         child = bulk.pid
         assert running(child)
     wait_until(lambda: not running(child), timeout=10)
+
+
+def slow_head(address: str, pause: float, seconds: float) -> tuple[bytes, float]:
+    """Send a request's headers a line every ``pause`` s for up to ``seconds`` s; what came
+    back and when the server closed the connection (or ``seconds`` if it never did)."""
+    host, port = address.split(":")
+    start = time.perf_counter()
+    with socket.create_connection((host, int(port)), timeout=seconds) as sock:
+        sock.sendall(b"GET /api/health HTTP/1.1\r\nHost: x\r\n")
+        try:
+            while time.perf_counter() - start < seconds:
+                sock.sendall(b"X-Slow: a\r\n")
+                time.sleep(pause)
+        except (BrokenPipeError, ConnectionResetError):
+            return b"", time.perf_counter() - start
+        try:
+            return sock.recv(1000), time.perf_counter() - start
+        except (TimeoutError, ConnectionResetError):
+            return b"", time.perf_counter() - start
+
+
+def test_headers_sent_too_slowly_are_cut_off_and_others_are_served() -> None:
+    with live_server(make_app(header_timeout=1.0)) as address:
+        answer, seconds = slow_head(address, pause=0.2, seconds=6)
+        assert answer == b"" and seconds < 3  # closed unanswered after ~1 s, not 6
+        host, port = address.split(":")
+        with socket.create_connection((host, int(port)), timeout=5) as sock:
+            for _ in range(2):  # a second request on the connection has its own deadline
+                time.sleep(0.6)
+                sock.sendall(b"GET /api/health HTTP/1.1\r\nHost: x\r\n\r\n")
+                assert sock.recv(1000).startswith(b"HTTP/1.1 200")
+
+
+def test_a_websocket_outlives_the_header_deadline() -> None:
+    with (
+        live_server(make_app(header_timeout=0.5)) as address,
+        connect(f"ws://{address}/api/stream") as ws,
+    ):
+        time.sleep(1.5)
+        ws.send('{"type": "stop"}')
+        assert '"stopped"' in ws.recv(timeout=5)

@@ -18,6 +18,8 @@ from uvicorn import Config
 
 from cartpole_ftc.results import warm_up
 from cartpole_ftc.service.app import create_app
+from cartpole_ftc.service.http_protocol import bounded_h11
+from cartpole_ftc.service.owners import redact_access_log
 from cartpole_ftc.settings import Settings, get_settings
 
 # The page's frame thread, viser's loop and uvicorn's share one interpreter lock; handing it
@@ -41,17 +43,22 @@ def uvicorn_config(app: FastAPI, settings: Settings, host: str, port: int, **ext
 
     HTTP is parsed by h11, whose ``max_incomplete_event_size`` bounds the request line and
     headers (``max_header_bytes``; beyond it the answer is 400 and the connection closes):
-    httptools, uvicorn's default when installed, reads headers of any size. X-Forwarded-*
+    httptools, uvicorn's default when installed, reads headers of any size. They must also
+    arrive within ``header_timeout`` s (:mod:`.http_protocol`), and a connection idle after
+    an answer is closed after ``keep_alive_timeout`` s. Job tokens are blanked out of the
+    access log (:func:`~.owners.redact_access_log`). X-Forwarded-*
     headers are believed only from ``trusted_proxies`` (uvicorn believes 127.0.0.1 by
     default, which would let any local process claim to be any client).
     """
     proxies = settings.proxies()
+    redact_access_log()
     return Config(
         app,
         host=host,
         port=port,
-        http="h11",
+        http=bounded_h11(settings.header_timeout),
         h11_max_incomplete_event_size=settings.max_header_bytes,
+        timeout_keep_alive=settings.keep_alive_timeout,
         proxy_headers=bool(proxies),
         forwarded_allow_ips=proxies or None,
         # Compression tripled the server's CPU for a plot stream, for little gain on a LAN.
