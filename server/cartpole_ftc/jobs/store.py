@@ -41,6 +41,7 @@ log = logging.getLogger(__name__)
 ACTIVE = ("queued", "running")
 FINISHED = ("done", "failed", "cancelled", "interrupted")
 STALE_AFTER = 10.0  # s without a heartbeat before an active job counts as interrupted
+RESULT_CHUNK = 1 << 20  # bytes of a result read at a time when it is served
 MAX_BEST = 2000  # characters of a job's best so far (a few numbers: far more than needed)
 VERSION = 3  # 1: the first file; 2: adds ``best``; 3: adds ``owner``
 ADDED = {"best": "TEXT", "owner": "TEXT"}  # columns added since version 1, with their types
@@ -203,6 +204,26 @@ class JobStore:
             row = self._db.execute("SELECT result FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return row[0] if row else None
 
+    def result_chunks(self, job_id: str, size: int = RESULT_CHUNK) -> Iterator[bytes] | None:
+        """The finished job's result as UTF-8 bytes, ``size`` at a time, or None if it has
+        none: read through a connection of its own, in one read transaction (the row as it
+        was when the reading began, whatever is written meanwhile), so that a result of
+        hundreds of MB is never whole in memory nor holds the store's lock."""
+        db = sqlite3.connect(f"file:{self.path}?mode=ro", uri=True, check_same_thread=False)
+        try:
+            db.execute("BEGIN")
+            row = db.execute(
+                "SELECT rowid FROM jobs WHERE id = ? AND result IS NOT NULL", (job_id,)
+            ).fetchone()
+            blob = None if row is None else db.blobopen("jobs", "result", row[0], readonly=True)
+        except BaseException:
+            db.close()
+            raise
+        if blob is None:
+            db.close()
+            return None
+        return _read(db, blob, size)
+
     def list(
         self, limit: int = 100, client: str | None = None, owners: Sequence[str] = ()
     ) -> list[JobRecord]:
@@ -334,6 +355,16 @@ class _Kept:
         self.by_client[client] -= size
         self.total -= size
         return job_id
+
+
+def _read(db: sqlite3.Connection, blob: sqlite3.Blob, size: int) -> Iterator[bytes]:
+    """The blob's bytes, ``size`` at a time; its connection closed at the end."""
+    try:
+        while data := blob.read(size):
+            yield data
+    finally:
+        blob.close()
+        db.close()
 
 
 def open_store(path: Path) -> JobStore:

@@ -40,7 +40,7 @@ from __future__ import annotations
 import asyncio
 import concurrent.futures
 import logging
-from collections.abc import AsyncIterator, Callable
+from collections.abc import AsyncIterator, Callable, Iterator
 from functools import partial
 
 from fastapi import HTTPException
@@ -100,7 +100,8 @@ class JobService:
         check_work(spec.kind, work, self.limits)
         text = spec.model_dump_json(by_alias=True)
         token = new_token()
-        record = self.runner.submit(spec.kind, text, work, client, listener, token_hash(token))
+        submit = partial(self.runner.submit, spec.kind, text, work, client, listener)
+        record = await asyncio.to_thread(submit, token_hash(token))  # it writes the file
         return JobTicket(**job_info(record).model_dump(), token=token)
 
     async def submit(self, spec: JobSpec, client: str) -> JobTicket:
@@ -140,12 +141,14 @@ class JobService:
             )
         return record
 
-    def answer(self, job_id: str, caller: Caller) -> str:
-        """The job's report as JSON, with ``result`` once it is done."""
+    def answer(self, job_id: str, caller: Caller) -> Iterator[bytes]:
+        """The job's report as JSON, with ``result`` once it is done (404 at once if the job
+        is not the caller's): its bytes as they are read from the store, a megabyte at a
+        time, for a response that streams them from a worker thread, never from the loop."""
         record = self.record(job_id, caller)
         text = job_info(record).model_dump_json()
-        result = self.store.result(job_id) if record.status == "done" else None
-        return text[:-1] + f',"result":{result or "null"}}}'
+        chunks = self.store.result_chunks(job_id) if record.status == "done" else None
+        return _answer(text, chunks)
 
     def result(self, job_id: str, caller: Caller) -> str | None:
         """The finished job's result as JSON text; None if it has none (not done, gone, or
@@ -229,6 +232,16 @@ class JobService:
                 await asyncio.to_thread(self._expire)
             except Exception:  # a busy or closed file: try again next period
                 log.warning("could not expire old jobs", exc_info=True)
+
+
+def _answer(report: str, result: Iterator[bytes] | None) -> Iterator[bytes]:
+    """``report`` (a JSON object) with a ``result`` member made of ``result``'s bytes."""
+    yield report[:-1].encode() + b',"result":'
+    if result is None:
+        yield b"null"
+    else:
+        yield from result
+    yield b"}"
 
 
 def _executors(

@@ -202,3 +202,18 @@ def test_a_damaged_file_is_moved_aside_and_a_fresh_store_opened(tmp_path, damage
     assert aside.read_bytes()[4096:9000] == data[4096:9000]  # kept as it was, for inspection
     assert str(aside) in caplog.text and "could not be read" in caplog.text
     assert fresh.add("map", "{}", total=1).status == "queued"
+
+
+def test_a_result_is_read_a_chunk_at_a_time_as_it_was_when_the_reading_began(tmp_path):
+    store = JobStore(tmp_path / "jobs.sqlite3")
+    text = '{"runs": [' + ",".join(f'"{i}·"' for i in range(20_000)) + "]}"  # not ASCII only
+    job_id = store.add("batch", "{}", total=1).id
+    store.start(job_id)
+    store.finish(job_id, "done", result=text)
+    chunks = store.result_chunks(job_id, size=4096)
+    first = next(chunks)
+    assert store.delete(job_id)  # deleted while it is being read: the reader sees it whole
+    data = first + b"".join(chunks)
+    assert len(first) == 4096 and data.decode() == text
+    assert store.result_chunks(job_id) is None
+    assert store.result_chunks(store.add("map", "{}", total=1).id) is None  # no result yet

@@ -1,5 +1,9 @@
 """``/api/jobs``: long work (batches, maps, Monte Carlo, tuning, sweeps) in the background,
-each job its submitter's (its token in ``X-Job-Token`` or ``?token=``; anyone else gets 404)."""
+each job its submitter's (its token in ``X-Job-Token`` or ``?token=``; anyone else gets 404).
+
+The routes that read the job store are plain functions, which FastAPI runs on its worker
+threads: a store's write waits for the disk, and a result of hundreds of MB is streamed
+from those threads, never from the event loop that answers everyone else."""
 
 from __future__ import annotations
 
@@ -15,6 +19,7 @@ from fastapi import (
     WebSocket,
     WebSocketDisconnect,
 )
+from fastapi.responses import StreamingResponse
 from pydantic import Field
 
 from cartpole_ftc.jobs.info import JobInfo, JobTicket
@@ -53,20 +58,20 @@ async def submit(
 
 
 @router.get("", response_model=list[JobInfo])
-async def listing(jobs: Background, caller: Owner) -> list[JobInfo]:
+def listing(jobs: Background, caller: Owner) -> list[JobInfo]:
     """The newest of your jobs first (at most 100): those whose tokens you send, and those
     submitted from your address; without results."""
     return jobs.listing(caller)
 
 
 @router.get("/{job_id}", response_model=JobAnswer, responses=NOT_FOUND)
-async def report(job_id: JobId, jobs: Background, caller: Owner) -> Response:
+def report(job_id: JobId, jobs: Background, caller: Owner) -> Response:
     """Status, progress and, when done, the result (the job's token needed)."""
-    return Response(jobs.answer(job_id, caller), media_type="application/json")
+    return StreamingResponse(jobs.answer(job_id, caller), media_type="application/json")
 
 
 @router.delete("/{job_id}", response_model=JobInfo, responses=NOT_FOUND)
-async def delete(job_id: JobId, jobs: Background, caller: Owner) -> JobInfo:
+def delete(job_id: JobId, jobs: Background, caller: Owner) -> JobInfo:
     """Cancel the job (its CPU work stops within half a second), or delete it and its result
     once it has ended (the job's token needed)."""
     return jobs.delete(job_id, caller)
