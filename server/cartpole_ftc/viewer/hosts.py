@@ -14,20 +14,32 @@ among themselves. A tab's job goes through that process's own
 runner, its progress told to the tab by callback); the app's REST API lists it and reads
 its progress and result from the shared store, and ``DELETE`` stops it through the store's
 cancel flag, which the page process's heartbeat picks up.
+
+A page process that dies (killed, out of memory, a crash) is out of rotation at once (a new
+tab goes to a living one; with none alive it is told to try again, 1013) and is replaced:
+a supervisor thread looks every :data:`SUPERVISE_PERIOD` s and starts another in its place.
+The tabs it drew are lost (their pages reconnect to a living process); the jobs it ran are
+reported ``interrupted`` by the store. :meth:`PageHosts.states` says how each process is,
+for ``GET /api/health``.
 """
 
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 import subprocess
 import sys
 import threading
 from dataclasses import dataclass, field
+from typing import Any
+
+log = logging.getLogger(__name__)
 
 PORT_PREFIX = "viser port "
 CHILD = "cartpole_ftc.viewer.page_process"  # what a page process runs
 STARTUP_TIMEOUT = 120.0  # s for a page process to load the app and report its port
+SUPERVISE_PERIOD = 1.0  # s between two looks for a page process that has died
 
 
 @dataclass
@@ -38,13 +50,21 @@ class PageHost:
     port: int
     tabs: int = 0
 
+    @property
+    def alive(self) -> bool:
+        """Whether the process is still running."""
+        return self.process.poll() is None
+
 
 @dataclass
 class PageHosts:
     """The page processes of one app; thread-safe."""
 
     hosts: list[PageHost]
+    replaced: int = 0  # page processes that died and were replaced
     _lock: threading.Lock = field(default_factory=threading.Lock)
+    _stopping: threading.Event = field(default_factory=threading.Event)
+    _supervisor: threading.Thread | None = None
 
     @classmethod
     def start(cls, count: int) -> PageHosts:
@@ -57,10 +77,14 @@ class PageHosts:
                 _stop(process)
             raise
 
-    def enter(self) -> PageHost:
-        """The process with the fewest tabs, with one more tab counted."""
+    def enter(self) -> PageHost | None:
+        """The living process with the fewest tabs, with one more tab counted; None if
+        none is alive (they are being replaced)."""
         with self._lock:
-            host = min(self.hosts, key=lambda h: h.tabs)
+            alive = [host for host in self.hosts if host.alive]
+            if not alive:
+                return None
+            host = min(alive, key=lambda h: h.tabs)
             host.tabs += 1
             return host
 
@@ -73,10 +97,59 @@ class PageHosts:
         """The page processes' ids."""
         return [host.process.pid for host in self.hosts]
 
+    def states(self) -> list[dict[str, Any]]:
+        """Each page process: its pid, its port, whether it is alive, and its tabs."""
+        with self._lock:
+            return [
+                {"pid": h.process.pid, "port": h.port, "alive": h.alive, "tabs": h.tabs}
+                for h in self.hosts
+            ]
+
+    def supervise(self, period: float = SUPERVISE_PERIOD) -> None:
+        """Replace, from now on, every page process that dies (looking every ``period`` s)."""
+        self._supervisor = threading.Thread(
+            target=self._supervise, args=(period,), name="page-supervisor", daemon=True
+        )
+        self._supervisor.start()
+
     def stop(self) -> None:
         """End every page process (closing its input; killed if it lingers)."""
-        for host in self.hosts:
+        self._stopping.set()
+        with self._lock:
+            hosts = list(self.hosts)
+        for host in hosts:
             _stop(host.process)
+        if self._supervisor is not None:
+            self._supervisor.join(timeout=SUPERVISE_PERIOD + 5)
+
+    def _supervise(self, period: float) -> None:
+        while not self._stopping.wait(period):
+            for index, host in enumerate(list(self.hosts)):
+                if not host.alive and not self._stopping.is_set():
+                    self._replace(index, host)
+
+    def _replace(self, index: int, dead: PageHost) -> None:
+        """Start a page process in the place of ``dead`` (tried again next look if it fails)."""
+        code = dead.process.poll()
+        log.warning(
+            "page process %d (port %d) ended with %s; starting another",
+            dead.process.pid,
+            dead.port,
+            code,
+        )
+        process = _spawn()
+        try:
+            port = _port_of(process)
+        except Exception:
+            log.exception("a page process to replace %d did not start", dead.process.pid)
+            _stop(process)
+            return
+        if self._stopping.is_set():  # the app stopped while it started
+            _stop(process)
+            return
+        with self._lock:
+            self.hosts[index] = PageHost(process, port)
+            self.replaced += 1
 
 
 def _spawn() -> subprocess.Popen:

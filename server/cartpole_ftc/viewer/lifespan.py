@@ -174,6 +174,7 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
             yield
         return
     hosts = await asyncio.to_thread(PageHosts.start, count)
+    hosts.supervise()
     app.state.page_hosts = hosts
     try:
         yield

@@ -11,7 +11,8 @@ queued as that client's; so do the page's address and width (cookies set by
 ``web/page.js``), so that a tab opens the settings its link names. A page of another
 origin is refused before the relay opens (:mod:`cartpole_ftc.service.origins`), and so
 is a tab past the page's capacity (:mod:`cartpole_ftc.viewer.capacity`). With several page
-processes (:mod:`cartpole_ftc.viewer.hosts`) a tab goes to the one with the fewest tabs.
+processes (:mod:`cartpole_ftc.viewer.hosts`) a tab goes to the living one with the fewest
+tabs (none alive: 1013, try again).
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ FORWARDED_PROTO = "X-Forwarded-Proto"
 # The page's own address and width, from the cookies web/page.js sets (see viewer/address.py).
 FORWARDED_PAGE = "X-Cartpole-Page"
 FORWARDED_WIDTH = "X-Cartpole-Width"
+NO_PAGE_PROCESS = "the 3D viewer is restarting; try again in a few seconds"
 # Codes a peer may not send in a close frame (RFC 6455 §7.4.1); they become 1000 / 1011.
 _RESERVED = {1005: 1000, 1006: 1011, 1015: 1011}
 
@@ -55,6 +57,11 @@ async def viewer_socket(websocket: WebSocket) -> None:
         return
     hosts = websocket.app.state.page_hosts
     host = None if hosts is None else hosts.enter()
+    if hosts is not None and host is None:  # every page process has died: being replaced
+        capacity.leave()
+        await websocket.accept(subprotocol=chosen_subprotocol(_offered(websocket)))
+        await websocket.close(code=TRY_AGAIN_LATER, reason=NO_PAGE_PROCESS)
+        return
     try:
         port = websocket.app.state.viser.get_port() if host is None else host.port
         await relay(websocket, port)
