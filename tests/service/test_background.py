@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import time
 
 import pytest
@@ -181,7 +182,8 @@ def events_of(api: TestClient, job: dict) -> list[dict]:
 
 
 def test_the_events_of_a_job_run_here_are_pushed_by_the_runner_not_polled(api, monkeypatch):
-    monkeypatch.setattr(background, "EVENT_PERIOD", 60.0)  # a poller would look once a minute
+    # a poller would look once a minute
+    monkeypatch.setattr(api.app.state.background.watch, "period", 60.0)
     started = time.monotonic()
     events = events_of(api, submit(api, LONG_MAP | {"base": {"duration": 20.0}}))  # ~4 s of work
     assert events[-1]["status"] == "done" and time.monotonic() - started < 50
@@ -222,3 +224,38 @@ def test_the_app_starts_with_a_fresh_store_when_its_file_is_damaged(tmp_path, ca
         wait_for(api, submit(api, SMALL_MAP), ("done",))
     (aside,) = tmp_path.glob(f"{background.STORE_FILE}.corrupt-*")
     assert aside.read_bytes() == b"not a database" * 500 and str(aside) in caplog.text
+
+
+def counted(store, name: str, calls: list[str]):
+    """The store's method ``name``, each call of it noted in ``calls``."""
+    method = getattr(store, name)
+
+    def call(*args):
+        calls.append(name)
+        return method(*args)
+
+    return call
+
+
+def test_the_sockets_following_jobs_another_process_runs_share_one_reader(tmp_path, monkeypatch):
+    with (
+        TestClient(make_app(data_dir=tmp_path)) as runs,
+        TestClient(make_app(data_dir=tmp_path, max_client_streams=6)) as api,
+    ):
+        jobs = [submit(runs, LONG_MAP | {"base": {"duration": 20.0}}) for _ in range(2)]
+        service = api.app.state.background
+        urls = [f"{job['urls']['events']}?token={job['token']}" for job in jobs for _ in range(3)]
+        with contextlib.ExitStack() as stack:
+            sockets = [stack.enter_context(api.websocket_connect(url)) for url in urls]
+            for ws in sockets:
+                assert ws.receive_json()["status"] in ("queued", "running")
+            reads: list[str] = []  # the store's reads of jobs by the app serving the sockets
+            for name in ("get", "get_many"):
+                monkeypatch.setattr(service.store, name, counted(service.store, name, reads))
+            started = time.monotonic()
+            time.sleep(2.0)
+            periods = (time.monotonic() - started) / service.watch.period
+        assert set(reads) == {"get_many"}  # never a socket's own read
+        assert len(reads) <= periods + 1  # one read a period, for six sockets
+        for job in jobs:
+            runs.delete(f"/api/jobs/{job['id']}", headers=owned(job))

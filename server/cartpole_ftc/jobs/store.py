@@ -198,6 +198,16 @@ class JobStore:
             ).fetchone()
         return JobRecord(*row) if row else None
 
+    def get_many(self, job_ids: Sequence[str]) -> dict[str, JobRecord]:
+        """The records of those of ``job_ids`` that exist, by id, in one query."""
+        self._mark_stale()
+        marks = ", ".join("?" * len(job_ids))
+        with self._lock:
+            rows = self._db.execute(
+                f"SELECT {_COLUMNS} FROM jobs WHERE id IN ({marks})", tuple(job_ids)
+            ).fetchall()
+        return {row[0]: JobRecord(*row) for row in rows}
+
     def result(self, job_id: str) -> str | None:
         """The finished job's result as JSON text, or None."""
         with self._lock:

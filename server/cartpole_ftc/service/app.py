@@ -45,6 +45,9 @@ the field path and the rule (at most 20 errors, then how many more). Work is que
 client and served in turn; a client with too much queued already is answered 503 with
 Retry-After.
 
+`POST /api/jobs` answers a job's `id` and a secret `token`: reading, cancelling, deleting
+and following the job need it (header `X-Job-Token`, or `?token=`); anyone else gets 404.
+
 `WS /api/stream` streams a run: send `{"type": "start", "request": {...}, "speed": 1}`,
 receive `meta`, then `frames` (samples in column form, paced at speed × wall time; speed 0
 is as fast as possible), then `done`. Send `pause`, `resume`, `{"type": "speed", "value": 4}`,

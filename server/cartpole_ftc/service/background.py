@@ -22,7 +22,8 @@ its loop, its pool (prepared on its workers: a page process has no bulk process 
 its runner. The store is the one SQLite file they all share, so ``GET /api/jobs`` of the app
 lists those jobs with their progress and results, and ``DELETE`` reaches them through the
 store's cancel flag, which the page process's heartbeat reads within :data:`~cartpole_ftc.
-jobs.runner.BEAT` s; their events websocket, served by the app, follows the store.
+jobs.runner.BEAT` s; their events websockets, served by the app, follow the store through
+one watcher for them all (:mod:`.job_watch`).
 
 A job belongs to its submitter (:mod:`cartpole_ftc.jobs.owner`): :meth:`JobService.queue`
 answers a :class:`~cartpole_ftc.jobs.info.JobTicket` carrying the job's secret token, and
@@ -55,13 +56,14 @@ from cartpole_ftc.jobs.runner import JobRunner, Listener
 from cartpole_ftc.jobs.specs import JobSpec, check_work
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, open_store
 from cartpole_ftc.service.errors import body_errors
+from cartpole_ftc.service.job_watch import JobWatch
 from cartpole_ftc.service.pool import FairPool, PoolClosedError
 from cartpole_ftc.settings import Settings
 
 log = logging.getLogger(__name__)
 
 STORE_FILE = "jobs.sqlite3"
-EVENT_PERIOD = 0.2  # s between looks at a job another process runs, for its events websocket
+EVENT_PERIOD = 0.2  # s between looks at the jobs other processes run, for events websockets
 LISTED = 100  # jobs in GET /api/jobs
 
 
@@ -88,6 +90,7 @@ class JobService:
             max_result=int(settings.job_client_store_mb * 1e6),
         )
         self._expiry = self._loop.create_task(self._expire_every(settings.job_expiry_period))
+        self.watch = JobWatch(self.store, EVENT_PERIOD)
 
     async def queue(
         self, spec: JobSpec, client: str, listener: Listener | None = None
@@ -134,12 +137,7 @@ class JobService:
 
     def record(self, job_id: str, caller: Caller) -> JobRecord:
         """The stored job, or 404 if there is none or ``caller`` does not hold its token."""
-        record = self.store.get(job_id)
-        if record is None or not caller.holds(record):
-            raise HTTPException(
-                404, f"no job {job_id!r} of yours (it never existed, has expired or is another's)"
-            )
-        return record
+        return _held(job_id, self.store.get(job_id), caller)
 
     def answer(self, job_id: str, caller: Caller) -> Iterator[bytes]:
         """The job's report as JSON, with ``result`` once it is done (404 at once if the job
@@ -181,7 +179,7 @@ class JobService:
     async def events(self, job_id: str, caller: Caller) -> AsyncIterator[JobInfo]:
         """The job's report each time it changes, until it has ended (404 if there is none):
         pushed by the runner when this process runs the job, else read from the store every
-        EVENT_PERIOD s."""
+        EVENT_PERIOD s by the watcher of them all."""
         loop = asyncio.get_running_loop()
         updates: asyncio.Queue[JobRecord] = asyncio.Queue()
 
@@ -190,6 +188,7 @@ class JobService:
 
         record = self.record(job_id, caller)  # first: every record heard afterwards is newer
         pushed = self.follow(job_id, heard)
+        watched = None if pushed else self.watch.watch(job_id)
         try:
             last = None
             while True:
@@ -200,18 +199,20 @@ class JobService:
                     last = current
                 if info.status not in ACTIVE:
                     return
-                if pushed:
+                if watched is None:
                     record = await updates.get()
                 else:
-                    await asyncio.sleep(EVENT_PERIOD)
-                    record = self.record(job_id, caller)
+                    record = _held(job_id, await watched.get(), caller)
         finally:
-            if pushed:
+            if watched is None:
                 self.unfollow(job_id, heard)
+            else:
+                self.watch.unwatch(job_id, watched)
 
     def close(self) -> None:
         """Stop the running jobs (stored as interrupted), the executor and the store."""
         self._expiry.cancel()
+        self.watch.close()
         self.runner.close()
         self._close_executor()
         self.store.close()
@@ -232,6 +233,15 @@ class JobService:
                 await asyncio.to_thread(self._expire)
             except Exception:  # a busy or closed file: try again next period
                 log.warning("could not expire old jobs", exc_info=True)
+
+
+def _held(job_id: str, record: JobRecord | None, caller: Caller) -> JobRecord:
+    """``record`` if it is the caller's; 404 if it is missing or another's."""
+    if record is None or not caller.holds(record):
+        raise HTTPException(
+            404, f"no job {job_id!r} of yours (it never existed, has expired or is another's)"
+        )
+    return record
 
 
 def _answer(report: str, result: Iterator[bytes] | None) -> Iterator[bytes]:

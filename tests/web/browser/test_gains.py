@@ -76,10 +76,10 @@ def test_a_running_tune_can_be_cancelled_from_the_page(tab):
     page = tab.page
     page.set_default_timeout(SLOW)
     open_folder(page, "Tune the gains")
-    set_number(page, "Budget", "20000")
+    set_number(page, "Budget", "9000")  # 360 M control steps, within the limit
     page.get_by_role("button", name="Tune").click()
-    progress = page.locator("p").filter(has_text="of 20,000 runs")
-    running = re.compile(r" of 20,000 runs, \d+ s, about \d+ s to go")
+    progress = page.locator("p").filter(has_text="of 9,000 runs")
+    running = re.compile(r" of 9,000 runs, \d+ s, about \d+ s to go")
     expect(progress).to_have_text(running, timeout=SLOW)  # runs done of the budget, time, to go
     best = page.locator("p").filter(has_text="Best so far")
     found = re.compile(r"Best so far \d+(\.\d+)? s with β = \(\d")

@@ -46,10 +46,10 @@ def run_rig_montecarlo(block: Block, ctx: Context) -> None:
 
 
 def run_job_curl(block: Block, ctx: Context) -> None:
-    """POST /api/jobs answers with the job's id and where to follow it."""
+    """POST /api/jobs answers with the job's id, its token and where to follow it."""
     (job,) = json_values(ctx.sh(block.text).stdout)
     assert job["kind"] == "montecarlo" and job["status"] in ("queued", "running")
-    assert job["urls"]["self"] == f"/api/jobs/{job['id']}"
+    assert job["urls"]["self"] == f"/api/jobs/{job['id']}" and len(job["token"]) >= 32
 
 
 def run_sweeps(block: Block, ctx: Context) -> None:

@@ -89,13 +89,13 @@ def test_its_run_cancel_bar_and_status_are_a_job_control_s_and_it_keeps_its_best
     used = []
     panel = TunePanel(server.gui, app.state.background, 3, lambda: {"preset": "scenario-1"}, used)
     assert isinstance(panel.job, JobControl) and panel.job.run_button.label == "Tune"
-    panel.budget.value = 20_000
+    panel.budget.value = 9_000  # 360 M control steps, within the limit
     panel.job.start()
     job = panel.job
     wait_until(lambda: not job.cancel_button.disabled)  # queued: it can be cancelled
     assert job.run_button.disabled and panel.use.disabled
     wait_until(lambda: panel.found.content.startswith("<small>Best so far "))  # by callback
-    wait_until(lambda: "of 20,000 runs" in job.status.content and job.bar.value > 0)
+    wait_until(lambda: "of 9,000 runs" in job.status.content and job.bar.value > 0)
     job.cancel()
     wait_until(lambda: job.status.content == "Search cancelled.")
     assert not job.run_button.disabled and job.cancel_button.disabled
