@@ -24,6 +24,11 @@ class CancelledError(Exception):
     """The work was cancelled before it finished."""
 
 
+class WorkersLostError(Exception):
+    """The workers went away during the work (a process killed, a cluster lost): the work
+    was interrupted, through no fault of its own."""
+
+
 @dataclass
 class Progress:
     """How far a job is: units of work (runs) done of the total, and time so far (s)."""

@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 from pydantic import BaseModel
 
 from cartpole_ftc import executors
-from cartpole_ftc.executors import CancelledError
+from cartpole_ftc.executors import CancelledError, WorkersLostError
 from cartpole_ftc.jobs.specs import Work
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
 
@@ -226,6 +226,10 @@ class JobRunner:
                 self.store.finish(job_id, status, done=job.done, best=job.best)
         except ResultTooLargeError as error:
             self._fail(job, str(error))
+        except WorkersLostError as error:  # not the job's fault: it may be submitted again
+            status = "interrupted"
+            lost = f"its workers were lost: {error}"
+            self.store.finish(job_id, status, done=job.done, best=job.best, error=lost)
         except Exception as error:  # a bug or a lost cluster: the job fails, the service stays
             log.exception("job %s failed", job_id)
             self.store.finish(

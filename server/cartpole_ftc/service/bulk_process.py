@@ -33,6 +33,7 @@ from functools import lru_cache
 from multiprocessing.managers import BaseManager
 from typing import Any, Generic, TypeVar
 
+from cartpole_ftc.executors import WorkersLostError
 from cartpole_ftc.service.pool import PoolFullError
 
 T = TypeVar("T")
@@ -40,8 +41,9 @@ T = TypeVar("T")
 RETRY_AFTER = 1  # s: the next call starts another child
 
 
-class BulkProcessLostError(PoolFullError):
-    """The bulk process ended during a call (killed, out of memory), or is closed: 503."""
+class BulkProcessLostError(PoolFullError, WorkersLostError):
+    """The bulk process ended during a call (killed, out of memory), or is closed: 503 (a
+    job it was running is interrupted)."""
 
     def __init__(self, message: str) -> None:
         super().__init__(f"{message}; retry after {RETRY_AFTER} s", RETRY_AFTER)

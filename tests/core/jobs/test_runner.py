@@ -10,7 +10,7 @@ import time
 import pytest
 
 from cartpole_ftc.analysis.map import MapSpec
-from cartpole_ftc.executors import LocalExecutor
+from cartpole_ftc.executors import LocalExecutor, WorkersLostError
 from cartpole_ftc.jobs.runner import BEAT, JobRunner, JobsFullError
 from cartpole_ftc.jobs.store import FINISHED, JobStore
 from cartpole_ftc.settings import Settings
@@ -134,6 +134,22 @@ def test_a_result_longer_than_a_client_may_keep_fails_the_job_naming_the_limit(t
     executor.close()
     assert record.status == "failed" and "CARTPOLE_FTC_JOB_CLIENT_STORE_MB" in record.error
     assert runner.store.result(job_id) is None
+
+
+class LostExecutor(LocalExecutor):
+    """An executor whose workers are gone (as when the bulk process is killed)."""
+
+    def map(self, fn, items, **options):
+        raise WorkersLostError("the bulk process ended during a call")
+
+
+def test_a_job_whose_workers_are_lost_is_interrupted_not_failed(tmp_path):
+    executor = LostExecutor(workers=1)
+    runner = JobRunner(JobStore(tmp_path / "jobs.sqlite3"), lambda client: executor)
+    record = wait_for(runner, submit(runner, SMALL), FINISHED)
+    runner.close()
+    executor.close()
+    assert record.status == "interrupted" and "workers were lost" in record.error
 
 
 def test_closing_the_runner_marks_the_running_job_interrupted(tmp_path):
