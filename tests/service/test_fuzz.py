@@ -28,7 +28,9 @@ from .support import make_app
 EXAMPLES = 50  # per operation and generation mode
 
 # Queued jobs are not what is fuzzed: room for every generated one, so none is refused 503.
-schema = schemathesis.openapi.from_asgi("/openapi.json", make_app(max_queued_jobs=10_000))
+schema = schemathesis.openapi.from_asgi(
+    "/openapi.json", make_app(max_queued_jobs=10_000, max_client_active_jobs=10_000)
+)
 JSON = {"Content-Type": "application/json"}
 schema.config.generation.update(max_examples=EXAMPLES, deterministic=True)
 
