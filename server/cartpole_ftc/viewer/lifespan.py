@@ -24,6 +24,7 @@ from fastapi import FastAPI
 
 from cartpole_ftc.results import warm_up
 from cartpole_ftc.service.background import JobService
+from cartpole_ftc.viewer import bad_messages
 from cartpole_ftc.viewer.address import css_width, from_cookie
 from cartpole_ftc.viewer.capacity import Capacity
 from cartpole_ftc.viewer.events import LANES, close_lane
@@ -148,6 +149,7 @@ def start_viser() -> viser.ViserServer:
     # app's, so that banner is swallowed.
     with contextlib.redirect_stdout(io.StringIO()):
         server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    bad_messages.install()
     server.gui.configure_theme(
         titlebar_content=TITLEBAR,
         show_logo=False,
