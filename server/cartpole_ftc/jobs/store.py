@@ -41,6 +41,7 @@ log = logging.getLogger(__name__)
 ACTIVE = ("queued", "running")
 FINISHED = ("done", "failed", "cancelled", "interrupted")
 STALE_AFTER = 10.0  # s without a heartbeat before an active job counts as interrupted
+BUSY_TIMEOUT = 5.0  # s a statement waits for another process's write before it fails
 RESULT_CHUNK = 1 << 20  # bytes of a result read at a time when it is served
 MAX_BEST = 2000  # characters of a job's best so far (a few numbers: far more than needed)
 VERSION = 3  # 1: the first file; 2: adds ``best``; 3: adds ``owner``
@@ -72,6 +73,13 @@ CREATE INDEX IF NOT EXISTS jobs_created ON jobs (created);
 _COLUMNS = (
     "id, kind, client, status, spec, total, done, created, started, finished, error, best, owner"
 )
+
+
+class DamagedStoreError(sqlite3.DatabaseError):
+    """The store's file is damaged (SQLite's quick check found faults)."""
+
+
+DAMAGED = (sqlite3.SQLITE_CORRUPT, sqlite3.SQLITE_NOTADB)  # SQLite's codes of a damaged file
 
 
 @dataclass(frozen=True)
@@ -108,9 +116,11 @@ class JobStore:
         self.path = path
         self._lock = threading.Lock()
         self._stale_checked = 0.0
-        self._db = sqlite3.connect(path, check_same_thread=False, isolation_level=None)
+        # The busy timeout from the first statement on: another process may be writing.
+        self._db = sqlite3.connect(
+            path, timeout=BUSY_TIMEOUT, check_same_thread=False, isolation_level=None
+        )
         self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.execute("PRAGMA busy_timeout=5000")
         self._db.executescript(_SCHEMA)
         self._migrate()
 
@@ -292,11 +302,11 @@ class JobStore:
             self._db.close()
 
     def check(self) -> None:
-        """Raise sqlite3.DatabaseError if the file is damaged (SQLite's quick check)."""
+        """Raise DamagedStoreError if the file is damaged (SQLite's quick check)."""
         with self._lock:
             verdict = self._db.execute("PRAGMA quick_check").fetchone()[0]
         if verdict != "ok":
-            raise sqlite3.DatabaseError(f"{self.path}: {verdict}")
+            raise DamagedStoreError(f"{self.path}: {verdict}")
 
     def _migrate(self) -> None:
         """Bring a file of an older version up to :data:`VERSION`."""
@@ -388,6 +398,8 @@ def open_store(path: Path) -> JobStore:
     except sqlite3.DatabaseError as error:
         if store is not None:
             store.close()
+        if not _damaged(error):
+            raise  # a busy or unreadable file is not a damaged one: leave it be
         aside = path.with_name(f"{path.name}.corrupt-{time.strftime('%Y%m%dT%H%M%S')}")
         for suffix in ("", "-wal", "-shm"):  # the journal belongs to the damaged file
             part = Path(f"{path}{suffix}")
@@ -395,6 +407,11 @@ def open_store(path: Path) -> JobStore:
                 part.replace(Path(f"{aside}{suffix}"))
         log.error("the job store %s could not be read (%s); moved aside to %s", path, error, aside)
         return JobStore(path)
+
+
+def _damaged(error: sqlite3.DatabaseError) -> bool:
+    """Whether ``error`` says the file is damaged (not busy, locked or out of reach)."""
+    return isinstance(error, DamagedStoreError) or error.sqlite_errorcode in DAMAGED
 
 
 def _check_best(best: str | None) -> None:

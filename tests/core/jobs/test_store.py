@@ -217,3 +217,16 @@ def test_a_result_is_read_a_chunk_at_a_time_as_it_was_when_the_reading_began(tmp
     assert len(first) == 4096 and data.decode() == text
     assert store.result_chunks(job_id) is None
     assert store.result_chunks(store.add("map", "{}", total=1).id) is None  # no result yet
+
+
+def test_a_store_busy_in_another_process_is_not_taken_for_a_damaged_one(tmp_path, monkeypatch):
+    path = tmp_path / "jobs.sqlite3"
+    job_id = finished(JobStore(path), "A", 10)
+    holder = sqlite3.connect(path, isolation_level=None)
+    holder.execute("BEGIN EXCLUSIVE")  # another process writing, for longer than we wait
+    monkeypatch.setattr(store_module, "BUSY_TIMEOUT", 0.1)
+    with pytest.raises(sqlite3.OperationalError, match="locked"):
+        open_store(path)
+    holder.execute("ROLLBACK")
+    assert not list(tmp_path.glob("*corrupt*"))
+    assert open_store(path).get(job_id).status == "done"
