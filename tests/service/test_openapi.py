@@ -4,8 +4,17 @@ from __future__ import annotations
 
 import httpx
 import pytest
+from fastapi import FastAPI
+
+from .support import make_app
 
 pytestmark = pytest.mark.anyio
+
+
+@pytest.fixture
+def app(tmp_path) -> FastAPI:
+    """The app, with room for every example job its one client queues in a row."""
+    return make_app(data_dir=tmp_path, max_client_active_jobs=100)
 
 
 @pytest.fixture

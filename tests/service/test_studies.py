@@ -22,7 +22,7 @@ def api(tmp_path):
 
 
 def test_a_sweep_job_runs_through_the_job_door_and_answers_its_points(api):
-    job = wait_for(api, submit(api, SWEEP)["id"], ("done", "failed"))
+    job = wait_for(api, submit(api, SWEEP), ("done", "failed"))
     assert job["status"] == "done" and job["kind"] == "sweep"
     result = job["result"]
     assert [point["value"] for point in result["points"]] == pytest.approx([0.4, 0.5, 0.6])
@@ -55,7 +55,7 @@ def test_a_study_is_one_call_away_and_its_base_can_be_changed(api):
     changes = {"base": {"duration": 20.0, "controller.ell": 1}}
     response = api.post("/api/studies/decade-ratio", json=changes)
     assert response.status_code == 202, response.text
-    job = wait_for(api, response.json()["id"], ("done", "failed"), timeout=120)
+    job = wait_for(api, response.json(), ("done", "failed"), timeout=120)  # its ticket
     assert job["status"] == "done" and job["result"]["study"] == "decade-ratio"
     assert job["result"]["theory"]["values"][0] == pytest.approx(10 ** (-2 / 13))
 

@@ -5,16 +5,16 @@ from __future__ import annotations
 from functools import cache
 from typing import Annotated
 
-from fastapi import APIRouter, Body, HTTPException, Path, Request
+from fastapi import APIRouter, Body, HTTPException, Path
 from fastapi.exceptions import RequestValidationError
 from pydantic import Field, ValidationError
 
 from cartpole_ftc.analysis.studies import STUDIES, StudyInfo, info
 from cartpole_ftc.batch import BoundedOverrides
-from cartpole_ftc.jobs.info import JobInfo
+from cartpole_ftc.jobs.info import JobTicket
 from cartpole_ftc.schema import Strict
 from cartpole_ftc.service import examples
-from cartpole_ftc.service.deps import Background
+from cartpole_ftc.service.deps import Background, Client
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.json_body import JSONRoute
 from cartpole_ftc.service.openapi import BUSY, NOT_FOUND
@@ -51,14 +51,15 @@ def _listing() -> list[StudyInfo]:
     return [info(study) for study in STUDIES.values()]
 
 
-@router.post("/{name}", status_code=202, response_model=JobInfo, responses={**BUSY, **NOT_FOUND})
+@router.post("/{name}", status_code=202, response_model=JobTicket, responses={**BUSY, **NOT_FOUND})
 async def run(
     name: StudyName,
     jobs: Background,
-    request: Request,
+    client: Client,
     changes: Annotated[StudyChanges | None, Body(openapi_examples=examples.STUDY_CHANGES)] = None,
-) -> JobInfo:
-    """Queue the study as a job of kind sweep; its ``urls`` say where to follow it."""
+) -> JobTicket:
+    """Queue the study as a job of kind sweep; its ``token`` is needed to read it, its
+    ``urls`` say where to follow it."""
     study = STUDIES.get(name)
     if study is None:
         raise HTTPException(404, f"no study {name!r}; the studies are {', '.join(STUDIES)}")
@@ -66,5 +67,4 @@ async def run(
         spec = study.spec(changes.base if changes else None)
     except ValidationError as error:
         raise RequestValidationError(body_errors(error, ("body", "base"))) from None
-    client = request.client.host if request.client else ""
     return await jobs.submit(spec, client)
