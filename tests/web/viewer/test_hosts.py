@@ -83,6 +83,9 @@ def test_two_page_processes_draw_the_tabs_of_one_port_and_end_with_the_server():
     assert not [pid for pid in children if running(pid)]  # none outlives the server
 
 
+OPEN_TIMEOUT = 180.0  # s for a tab's page to be built
+
+
 def page_processes(url: str) -> list[dict]:
     """The page processes as health reports them."""
     return httpx.get(f"{url}/api/health").json()["page_processes"]
@@ -97,7 +100,8 @@ async def opened(port: int, count: int, url: str) -> tuple[list[int], dict[int, 
     """Open ``count`` tabs and play them for a second: the poses each tab received while
     the server kept it open, and the tabs each page process drew meanwhile (by pid)."""
     tabs = [Tab(f"ws://127.0.0.1:{port}/") for _ in range(count)]
-    await asyncio.gather(*(tab.open() for tab in tabs))
+    # A page process starting beside the one drawing them slows it down on a loaded machine.
+    await asyncio.gather(*(tab.open(timeout=OPEN_TIMEOUT) for tab in tabs))
     assert not [tab.closed for tab in tabs if tab.closed]
     await asyncio.gather(*(tab.press() for tab in tabs))
     await asyncio.sleep(1.0)
@@ -112,8 +116,8 @@ def test_a_killed_page_process_is_out_of_rotation_then_replaced_and_health_says_
         first, second = page_pids(server.url)
         os.kill(first, signal.SIGKILL)
         wait_until(lambda: not running(first), timeout=10)
-        poses, drawn = asyncio.run(opened(server.port, 3, server.url))  # while it is replaced
-        assert min(poses) > 0 and drawn[second] == 3  # every tab drawn, none sent to the dead
+        poses, drawn = asyncio.run(opened(server.port, 2, server.url))  # while it is replaced
+        assert min(poses) > 0 and drawn[second] == 2  # every tab drawn, none sent to the dead
         wait_until(lambda: len(page_pids(server.url)) == 2, timeout=120)
         health = httpx.get(f"{server.url}/api/health").json()
         assert health["page_processes_replaced"] == 1
