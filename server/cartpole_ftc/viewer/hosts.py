@@ -124,8 +124,12 @@ class PageHosts:
 
     def _supervise(self, period: float) -> None:
         while not self._stopping.wait(period):
-            for index, host in enumerate(list(self.hosts)):
-                if not host.alive and not self._stopping.is_set():
+            # Under the lock, as in enter(): Popen.poll answers None ("running") while another
+            # thread's poll of the same process is under way, so two must never overlap.
+            with self._lock:
+                dead = [(i, host) for i, host in enumerate(self.hosts) if not host.alive]
+            for index, host in dead:
+                if not self._stopping.is_set():
                     self._replace(index, host)
 
     def _replace(self, index: int, dead: PageHost) -> None:

@@ -38,6 +38,10 @@ FORWARDED_PROTO = "X-Forwarded-Proto"
 FORWARDED_PAGE = "X-Cartpole-Page"
 FORWARDED_WIDTH = "X-Cartpole-Width"
 NO_PAGE_PROCESS = "the 3D viewer is restarting; try again in a few seconds"
+# s for a page process to take a tab's websocket: a living one busy building other tabs (or
+# sharing the cores with a page process starting beside it) can take seconds, and a tab kept
+# waiting loads later, where a refused one shows the user an error.
+UPSTREAM_OPEN_TIMEOUT = 60.0
 # Codes a peer may not send in a close frame (RFC 6455 §7.4.1); they become 1000 / 1011.
 _RESERVED = {1005: 1000, 1006: 1011, 1015: 1011}
 
@@ -108,7 +112,7 @@ async def relay(browser: WebSocket, port: int) -> None:
             max_size=None,
             compression=None,
             additional_headers=headers,
-            open_timeout=10,
+            open_timeout=UPSTREAM_OPEN_TIMEOUT,
         ) as upstream:
             await _pump(browser, upstream)
     except (OSError, InvalidHandshake, TimeoutError):
