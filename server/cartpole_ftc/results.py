@@ -19,8 +19,9 @@ from cartpole_ftc.schema import (
     SimulationResult,
     SteadyRMS,
     Trajectory,
+    columns_of,
 )
-from cartpole_ftc.simulator import RIG_COLUMNS, Run, run
+from cartpole_ftc.simulator import Run, run
 
 _Z_COLUMNS = {"z1", "z2", "z3", "z4"}
 
@@ -75,15 +76,30 @@ def metrics_of(outcome: Run) -> Metrics:
         steady_rms=None
         if outcome.steady_rms is None
         else SteadyRMS(x=outcome.steady_rms[0], theta=outcome.steady_rms[1]),
+        **_swing_metrics(outcome),
     )
+
+
+def _swing_metrics(outcome: Run) -> dict[str, Any]:
+    """A swing-up's metrics (none for another run)."""
+    if outcome.swing is None:
+        return {}
+    catches, losses, first, last = outcome.swing
+    return {
+        "swing_up_time": first,
+        "catches": catches,
+        "losses": losses,
+        "last_catch_time": last,
+    }
 
 
 def trajectory_of(samples: np.ndarray) -> Trajectory:
     """Column-wise samples (a run's, or rows of it); NaN (z outside |θ| < π/2) becomes None.
-    Samples of a run with a rig have what its controller saw as their last columns."""
+    Samples of a run with a rig have what its controller saw after the trajectory's columns,
+    a swing-up's its mode and energy last."""
     columns: dict[str, list[float | None]] = {}
-    for name, column in zip(RIG_COLUMNS[: samples.shape[1]], samples.T, strict=True):
-        values = column.tolist()
+    for name, column in zip(columns_of(samples.shape[1]), samples.T, strict=True):
+        values = column.astype(int).tolist() if name == "mode" else column.tolist()
         if name in _Z_COLUMNS and not np.isfinite(column).all():
             values = [v if np.isfinite(v) else None for v in values]
         columns[name] = values

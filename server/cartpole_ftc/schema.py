@@ -69,6 +69,12 @@ def _gain_count_message(count: int) -> str:
     )
 
 
+def _left_out(description: str) -> Any:
+    """An optional field left out of the JSON when null, so that the requests and results
+    without it read as they always did."""
+    return Field(None, description=description, exclude_if=lambda v: v is None)
+
+
 # Positive, and no smaller than a gram or a millimetre: below that the model means nothing.
 Mass = Annotated[float, Field(ge=1e-3, le=1e4, description="mass, kg")]
 Length = Annotated[float, Field(ge=1e-3, le=100, description="pivot-to-centre-of-mass distance, m")]
@@ -102,16 +108,14 @@ class NominalModel(Strict):
     pole_length: Length = Field(0.5, description="nominal l used by the normal form (8.73), m")
 
 
-class Controller(Strict):
-    """Which control law drives the cart, its gains and an optional actuator limit.
+class Gains(Strict):
+    """The gains of a balancing law: ``beta``, ``ell``, ``gamma``, ``g_hat0`` and
+    ``theta_max`` belong to the adding-a-power-integrator law (8.26)–(8.27), (8.64)–(8.65);
+    ``q`` and ``r`` to the LQR baseline, designed on the nominal model linearised about
+    upright. Another kind's fields are ignored."""
 
-    ``beta``, ``ell``, ``gamma``, ``g_hat0``, ``x_ref`` and ``theta_max`` belong to the
-    adding-a-power-integrator law (8.26)–(8.27), (8.64)–(8.65); ``q`` and ``r`` to the LQR
-    baseline, designed on the nominal model linearised about upright; ``u_max`` to all.
-    """
-
-    kind: Literal["api", "lqr", "none"] = Field(
-        "api", description="api: the chapter's law; lqr: linear baseline; none: u = 0"
+    kind: Literal["api", "lqr"] = Field(
+        "api", description="api: the chapter's law; lqr: linear baseline"
     )
     beta: Annotated[
         list[Annotated[float, Field(gt=0, le=1e6)]],
@@ -127,7 +131,6 @@ class Controller(Strict):
     ell: int = Field(1, ge=1, le=50, description="api: precision parameter ℓ ≥ 1 of the q_m")
     gamma: float = Field(1.0, ge=0, le=1e6, description="api: adaptation gain γ, dĜ/dt = γ|σ|")
     g_hat0: float = Field(0.0, ge=0, le=1e6, description="api: initial adaptive gain Ĝ(0), N")
-    x_ref: float = Field(0.0, ge=-100, le=100, description="api and lqr: cart set-point, m")
     theta_max: float = Field(
         1.5,
         gt=0,
@@ -141,9 +144,92 @@ class Controller(Strict):
         description="lqr: diagonal of Q for [x, ẋ, θ, θ̇], in the inverse squares of their units",
     )
     r: float = Field(0.01, gt=0, le=1e9, description="lqr: weight R on the force, 1/N²")
+
+
+class Swing(Strict):
+    """The energy-shaping swing law (:mod:`cartpole_ftc.controllers.swingup`):
+    a = sat(k_E·(E − E_0)·θ̇ cos θ) − k_x (x − x_ref) − k_v ẋ, asked of the cart through the
+    model."""
+
+    energy_gain: float = Field(
+        5.0, ge=0, le=1e4, description="k_E of the energy pump, m/s² per J per rad/s"
+    )
+    energy_margin: float = Field(
+        0.1,
+        ge=0,
+        le=1e4,
+        description="E_0, the energy the swing aims at above upright at rest, J",
+    )
+    accel_limit: float = Field(
+        5.0, gt=0, le=1e3, description="a_max, the bound on the pump's acceleration, m/s²"
+    )
+    cart_gain: float = Field(6.0, ge=0, le=1e4, description="k_x of the cart-centring spring, 1/s²")
+    cart_damping: float = Field(
+        4.0, ge=0, le=1e4, description="k_v of the cart-centring damper, 1/s"
+    )
+
+
+# 0.35 rad (20°): the pole is caught as the swing brings it within it (Quanser's rotary
+# swing-up uses 20°, its cart lab 10°); both catch laws of the IP02 presets hold it from there
+# at the speed the swing brings, inside the motor's limit, and the normal form (8.73) is
+# still far from its singularity at π/2.
+CATCH_ANGLE = 0.35  # rad
+CATCH_HYSTERESIS = 0.25  # rad: released at 0.6 rad, past where a caught pole still returns
+
+
+class Catch(Gains):
+    """The balancing law of a swing-up, and when it takes over: caught when |θ| wrapped to
+    (−π, π] falls below ``angle``, released back to the swing when it passes ``angle`` +
+    ``hysteresis`` (the api law needs that below its theta_max)."""
+
+    angle: float = Field(
+        CATCH_ANGLE, gt=0, lt=math.pi, description="catch when |θ| wrapped is below this, rad"
+    )
+    hysteresis: float = Field(
+        CATCH_HYSTERESIS,
+        ge=0,
+        lt=math.pi,
+        description="release to the swing when |θ| wrapped passes angle + hysteresis, rad",
+    )
+
+    @property
+    def release_angle(self) -> float:
+        """|θ| at which the balancing law gives the pole back to the swing, rad."""
+        return self.angle + self.hysteresis
+
+
+class Controller(Gains):
+    """Which control law drives the cart, its gains and an optional actuator limit.
+
+    The gains are the balancing law's (:class:`Gains`); ``swingup`` swings the pole up with
+    ``swing`` and balances it with ``catch``'s own kind and gains; ``x_ref`` and ``u_max``
+    belong to all.
+    """
+
+    kind: Literal["api", "lqr", "none", "swingup"] = Field(
+        "api",
+        description="api: the chapter's law; lqr: linear baseline; none: u = 0; swingup: "
+        "energy swing-up, then the catch controller",
+    )
+    x_ref: float = Field(0.0, ge=-100, le=100, description="api, lqr, swingup: cart set-point, m")
     u_max: float | None = Field(
         None, gt=0, le=1e6, description="actuator limit |u| ≤ u_max, N; null for none"
     )
+    swing: Swing | None = _left_out("swingup: the energy swing law; null: its defaults")
+    catch: Catch | None = _left_out("swingup: the balancing law and its switch; null: its defaults")
+
+    @model_validator(mode="after")
+    def _swing_resolved(self) -> Controller:
+        """A swing-up's request holds its swing and catch in full, defaults included."""
+        if self.kind == "swingup":
+            self.swing = self.swing or Swing()
+            self.catch = self.catch or Catch()
+        return self
+
+    @property
+    def balancing(self) -> Gains:
+        """The gains of the law that balances: the catch's in a swing-up, else its own."""
+        return self.catch if self.catch is not None and self.kind == "swingup" else self
 
 
 class InitialState(Strict):
@@ -324,9 +410,26 @@ class SimulationRequest(Strict):
             errors += [_within(("rig",), e) for e in self.rig.errors_at(self.control_period)]
         if self.controller.kind == "api":
             errors += self._api_errors()
-        if self.controller.kind == "lqr":
+        if self.controller.balancing.kind == "lqr":
             errors += self._lqr_errors()
+        if self.controller.kind == "swingup":
+            errors += self._catch_errors()
         return errors
+
+    def _catch_errors(self) -> list[InitErrorDetails]:
+        catch = self.controller.catch
+        if catch is None or catch.kind != "api" or catch.release_angle < catch.theta_max:
+            return []
+        return [
+            field_error(
+                ("controller", "catch", "hysteresis"),
+                "release_outside_normal_form",
+                f"angle + hysteresis = {catch.release_angle:.4g} rad must be below the catch's "
+                f"theta_max = {catch.theta_max:.4g} rad: the api law is released to the swing "
+                "before the normal form (8.73) is lost",
+                catch.hysteresis,
+            )
+        ]
 
     def _kick_errors(self) -> list[InitErrorDetails]:
         return [
@@ -376,7 +479,8 @@ class SimulationRequest(Strict):
         ]
 
     def _lqr_errors(self) -> list[InitErrorDetails]:
-        nominal, ctrl = self.nominal, self.controller
+        nominal, ctrl = self.nominal, self.controller.balancing
+        where = ("controller", "catch") if self.controller.kind == "swingup" else ("controller",)
         try:
             gain = lqr_gain(
                 nominal.cart_mass,
@@ -394,7 +498,7 @@ class SimulationRequest(Strict):
             reason = "the gain is not finite"
         return [
             field_error(
-                ("controller", "q"),
+                (*where, "q"),
                 "no_lqr_solution",
                 f"no stabilising LQR gain for these weights and this nominal model ({reason}); "
                 "the linearised model must be controllable (gravity > 0) and q must weigh x",
@@ -457,6 +561,16 @@ TRAJECTORY_COLUMNS = (
 )
 # What the controller saw, in every run with a rig (the columns of Trajectory after the above).
 MEASURED_COLUMNS = ("x_measured", "theta_measured", "x_dot_estimated", "theta_dot_estimated")
+# What a swing-up adds, after the above (the Trajectory's mode and energy).
+SWING_COLUMNS = ("mode", "energy")
+
+
+def columns_of(width: int) -> tuple[str, ...]:
+    """The columns of a run's samples by their number: the trajectory's, a rig's measured
+    ones (17 or 19), a swing-up's (15 or 19)."""
+    measured = MEASURED_COLUMNS if width - len(TRAJECTORY_COLUMNS) in (4, 6) else ()
+    swing = SWING_COLUMNS if width - len(TRAJECTORY_COLUMNS) in (2, 6) else ()
+    return TRAJECTORY_COLUMNS + measured + swing
 
 
 class ErrorDecade(Strict):
@@ -510,11 +624,20 @@ class Metrics(Strict):
         description="RMS of the true x − x_ref and θ over the duration's last quarter (the "
         "floor that sensors and chattering leave); null if the run ended before it",
     )
+    # A swing-up's; left out of every other run.
+    swing_up_time: float | None = _left_out(
+        "swingup: the time of the first catch, s; null if never caught"
+    )
+    catches: int | None = _left_out("swingup: how many times the balancing law took over")
+    losses: int | None = _left_out("swingup: how many times it lost the pole back to the swing")
+    last_catch_time: float | None = _left_out(
+        "swingup: the time of the last catch, s (settling_time comes after it)"
+    )
 
 
 def _measured(description: str) -> Any:
     """A column of what the controller saw: left out of a run without a rig."""
-    return Field(None, description=f"with a rig: {description}", exclude_if=lambda v: v is None)
+    return _left_out(f"with a rig: {description}")
 
 
 class Trajectory(Strict):
@@ -548,9 +671,16 @@ class Trajectory(Strict):
     x_dot_estimated: list[float] | None = _measured("the cart velocity it used, m/s")
     theta_dot_estimated: list[float] | None = _measured("the angular velocity it used, rad/s")
 
+    mode: list[int] | None = _left_out("swingup: 0 swinging, 1 balancing, from t_k on")
+    energy: list[float] | None = _left_out(
+        "swingup: the pole's energy ½(J + m l²)θ̇² + m g l (cos θ − 1), J; 0 is "
+        "upright at rest, the swing's target"
+    )
+
     def columns(self) -> tuple[str, ...]:
         """The names of the columns it holds, in order."""
-        return TRAJECTORY_COLUMNS + (() if self.x_measured is None else MEASURED_COLUMNS)
+        measured = () if self.x_measured is None else MEASURED_COLUMNS
+        return TRAJECTORY_COLUMNS + measured + (() if self.mode is None else SWING_COLUMNS)
 
 
 # How a run ended: settled; ran its course without settling; lost (the state, or the normal
@@ -572,8 +702,6 @@ class SimulationResult(Strict):
     trajectory: Trajectory = Field(description="the samples, column-wise")
     request: SimulationRequest = Field(description="the fully resolved request")
     version: str = Field(description="version of cartpole-ftc that computed this")
-    goals: list[GoalResult] | None = Field(
-        None,
-        description="how each of the request's goals fared, in order; left out without goals",
-        exclude_if=lambda v: v is None,
+    goals: list[GoalResult] | None = _left_out(
+        "how each of the request's goals fared, in order; left out without goals"
     )

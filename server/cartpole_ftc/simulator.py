@@ -42,6 +42,15 @@ from numba import njit
 
 from cartpole_ftc.controllers.api import exponents, force, gain_roots, virtual_law
 from cartpole_ftc.controllers.lqr import lqr_gain
+from cartpole_ftc.controllers.swingup import (
+    BALANCING,
+    N_SWING,
+    SWINGING,
+    next_mode,
+    pole_energy,
+    swing_force,
+    wrapped,
+)
 from cartpole_ftc.disturbances import disturbance_force, held_kick_force, loop_inputs
 from cartpole_ftc.normal_form import to_normal_form
 from cartpole_ftc.plant import accelerations, pole_input_gain
@@ -53,15 +62,18 @@ from cartpole_ftc.rig.track import ANGLE_LIMIT, TRACK_END, trip_reason, tripped
 from cartpole_ftc.schema import (
     ERROR_DECADE_LEVELS,
     MEASURED_COLUMNS,
+    SWING_COLUMNS,
     TRAJECTORY_COLUMNS,
     Plant,
     SimulationRequest,
+    columns_of,
 )
 
 QUIET_FACTOR = 1e-2  # of the tolerance: an error this small is far inside it
 QUIET_HOLD = 1.0  # s the error must stay that small before a run may stop early
 
-CONTROLLERS = {"none": 0, "api": 1, "lqr": 2}
+CONTROLLERS = {"none": 0, "api": 1, "lqr": 2, "swingup": 3}
+SWINGUP = CONTROLLERS["swingup"]
 RUNNING, BLEW_UP, LEFT_DOMAIN = 0, 1, 2
 # A trip is the track's or the watchdog's code of rig.track, moved past the loop's own stops.
 TRIP_OFFSET = 2
@@ -71,11 +83,15 @@ TRIPPED_TRACK, TRIPPED_ANGLE = TRIP_OFFSET + TRACK_END, TRIP_OFFSET + ANGLE_LIMI
 STATE_BOUND = 1e6
 N_COLUMNS = len(TRAJECTORY_COLUMNS)
 RIG_COLUMNS = TRAJECTORY_COLUMNS + MEASURED_COLUMNS
+N_RIG_COLUMNS = len(RIG_COLUMNS)
 U_MIN, U_MAX = TRAJECTORY_COLUMNS.index("u_min"), TRAJECTORY_COLUMNS.index("u_max")
 _LEVELS = np.array(ERROR_DECADE_LEVELS)
 # The loop's sums, in the order of its metrics array.
 PEAK, ENERGY, IAE_X, IAE_THETA, EXCURSION, G_HAT = range(6)
 CLIPPED, PERIODS, JUMPS2, JUMPS, X2, THETA2, QUARTER = range(6, 13)
+# A swing-up's: how many catches and losses, the first and the last catch's step (−1: none).
+CATCHES, LOSSES, FIRST_CATCH, LAST_CATCH = range(13, 17)
+N_METRICS = 17
 
 
 @dataclass(frozen=True)
@@ -87,7 +103,9 @@ class Run:
     ``error_decades`` pairs each of ERROR_DECADE_LEVELS with the last time (s) the error was
     above it: 0.0 if it never was, None if it still was at the end or the run stopped early.
     ``chatter`` and ``steady_rms`` (x, θ) cover the duration's last quarter (None if the run
-    ended before it); ``limits`` are the rig's [track half-length, angle limit].
+    ended before it); ``limits`` are the rig's [track half-length, angle limit]. A swing-up
+    has ``swing`` (catches, losses, first and last catch time in s, None if never caught);
+    its θ errors are of θ wrapped to (−π, π].
     """
 
     samples: np.ndarray
@@ -108,11 +126,13 @@ class Run:
     chatter: float | None
     steady_rms: tuple[float, float] | None
     limits: tuple[float, float]
+    swing: tuple[int, int, float | None, float | None] | None = None
 
     @property
     def columns(self) -> tuple[str, ...]:
-        """The names of the samples' columns: a run with a rig adds what its controller saw."""
-        return RIG_COLUMNS if self.samples.shape[1] > N_COLUMNS else TRAJECTORY_COLUMNS
+        """The names of the samples' columns: a run with a rig adds what its controller saw,
+        a swing-up its mode and the pole's energy."""
+        return columns_of(self.samples.shape[1])
 
     @property
     def status(self) -> str:
@@ -156,12 +176,15 @@ def run(
     for good (see the module docstring). ``tolerance`` defaults to the request's."""
     tolerance = request.settling_tolerance if tolerance is None else tolerance
     plant, ctrl = request.plant, request.controller
-    q, S = exponents(len(ctrl.beta), ctrl.ell)
-    beta = np.asarray(ctrl.beta, dtype=np.float64)
+    gains = ctrl.balancing
+    q, S = exponents(len(gains.beta), gains.ell)
+    beta = np.asarray(gains.beta, dtype=np.float64)
     steps = request.control_steps
     rig = loop_rig(request.rig, request.control_period, steps)
     s0 = request.initial_state
+    swinging = ctrl.kind == "swingup"
     width = N_COLUMNS if request.rig is None else len(RIG_COLUMNS)
+    width += len(SWING_COLUMNS) if swinging else 0
     samples = np.empty((steps // request.steps_per_output + 2, width))
     last_above = np.full(_LEVELS.shape[0], -1, dtype=np.int64)
     stop, rows, stop_time, stop_state, settled_step, metrics = _closed_loop(
@@ -169,14 +192,16 @@ def run(
         plant_parameters(plant),
         float(request.nominal.pole_length),
         CONTROLLERS[ctrl.kind],
+        CONTROLLERS[gains.kind],
+        swing_parameters(request),
         beta[-1],
         gain_roots(beta, q),
         q,
         float(S),
-        float(ctrl.gamma),
-        float(ctrl.g_hat0),
+        float(gains.gamma),
+        float(gains.g_hat0),
         float(ctrl.x_ref),
-        float(ctrl.theta_max),
+        float(gains.theta_max),
         _lqr_gain(request),
         math.inf if ctrl.u_max is None else float(ctrl.u_max),
         loop_inputs(request),
@@ -213,6 +238,44 @@ def run(
         if metrics[QUARTER] == 0
         else (_rms(metrics[X2], metrics[QUARTER]), _rms(metrics[THETA2], metrics[QUARTER])),
         limits=(float(rig.limits[0]), float(rig.limits[1])),
+        swing=_swing_outcome(metrics, ts) if swinging else None,
+    )
+
+
+def _swing_outcome(metrics: np.ndarray, ts: float) -> tuple[int, int, float | None, float | None]:
+    """(catches, losses, first catch s, last catch s) of a swing-up's metrics array."""
+    first, last = metrics[FIRST_CATCH], metrics[LAST_CATCH]
+    return (
+        int(metrics[CATCHES]),
+        int(metrics[LOSSES]),
+        None if first < 0 else first * ts,
+        None if last < 0 else last * ts,
+    )
+
+
+def swing_parameters(request: SimulationRequest) -> np.ndarray:
+    """A swing-up's law and switch as :mod:`~cartpole_ftc.controllers.swingup` takes them
+    (zeros for the other controllers): its gains, the catch and release angles (rad) and the
+    controller's model [M kg, m kg, l m, J kg·m², g m/s²], J being the plant's."""
+    swing, catch = request.controller.swing, request.controller.catch
+    if swing is None or catch is None:
+        return np.zeros(N_SWING)
+    nominal = request.nominal
+    return np.array(
+        [
+            swing.energy_gain,
+            swing.energy_margin,
+            swing.accel_limit,
+            swing.cart_gain,
+            swing.cart_damping,
+            catch.angle,
+            catch.release_angle,
+            nominal.cart_mass,
+            nominal.pole_mass,
+            nominal.pole_length,
+            request.plant.pole_inertia,
+            request.plant.gravity,
+        ]
     )
 
 
@@ -234,8 +297,9 @@ def plant_parameters(plant: Plant) -> np.ndarray:
 
 
 def _lqr_gain(request: SimulationRequest) -> np.ndarray:
-    """The LQR's K on the nominal model (zeros for the other controllers)."""
-    ctrl, nominal = request.controller, request.nominal
+    """The LQR's K on the nominal model (zeros for the other controllers); a swing-up's
+    catch's if it catches with an LQR."""
+    ctrl, nominal = request.controller.balancing, request.nominal
     if ctrl.kind != "lqr":
         return np.zeros(4)
     return lqr_gain(
@@ -324,6 +388,8 @@ def _closed_loop(
     plant,
     l_nominal,
     kind,
+    catch_kind,
+    swing,
     beta_n,
     roots,
     q,
@@ -350,7 +416,10 @@ def _closed_loop(
     step whose error was above it, −1 if none) and returns (stop, rows, stop time, (x, θ) at
     stop, first settled step or −1, the metrics array indexed by PEAK … QUARTER). From step
     ``quiet_step`` on (never if −1), ``hold`` steps in a row with the error below
-    tolerance × QUIET_FACTOR end the run at the last of them."""
+    tolerance × QUIET_FACTOR end the run at the last of them. A swing-up (``kind``
+    SWINGUP) swings with ``swing`` and balances with ``catch_kind``'s law, switching as
+    :func:`~cartpole_ftc.controllers.swingup.next_mode` says; its errors and its balancing
+    law use θ wrapped to (−π, π]."""
     s = (state0[0], state0[1], state0[2], state0[3])
     kind_d, params, noise, kicks = inputs
     disturbance = (kind_d, params, noise)
@@ -359,7 +428,9 @@ def _closed_loop(
     z = np.empty(4)
     seen = s
     g_hat = g_hat0
-    metrics = np.zeros(13)
+    metrics = np.zeros(N_METRICS)
+    metrics[FIRST_CATCH] = metrics[LAST_CATCH] = -1.0
+    mode, law, theta_seen = SWINGING, kind, s[2]
     metrics[G_HAT] = g_hat0
     settled, rows, stop, u, t, quiet, previous = 0, 0, 0, 0.0, 0.0, 0, 0.0
     quiet_level = tolerance * QUIET_FACTOR
@@ -379,20 +450,28 @@ def _closed_loop(
             stop, final_row = LEFT_DOMAIN, True
             stop_x, stop_theta = s[0], seen[2]
             break
-        z[0], z[1], z[2], z[3] = to_normal_form(seen[0], seen[1], seen[2], seen[3], l_nominal)
+        theta_seen = seen[2]
+        if kind == SWINGUP:
+            theta_seen = wrapped(seen[2])
+            mode, law, g_hat = _switch(
+                metrics, k, mode, theta_seen, swing, catch_kind, g_hat, g_hat0
+            )
+        z[0], z[1], z[2], z[3] = to_normal_form(seen[0], seen[1], theta_seen, seen[3], l_nominal)
         # The controller, written here: as a function of its own it cost 15 % of the loop.
         wanted, sigma = 0.0, 0.0
-        if kind == 1:
+        if law == 1:
             v, sigma = virtual_law(z, x_ref, beta_n, roots, q, S, g_hat)
             # Only the sign of b4 is used (Assumption 8.2), −sign(cos θ) whatever the masses.
-            wanted = force(v, pole_input_gain(seen[2], plant[0], plant[1], l_nominal))
-        elif kind == 2:
+            wanted = force(v, pole_input_gain(theta_seen, plant[0], plant[1], l_nominal))
+        elif law == 2:
             wanted = -(
                 lqr_k[0] * (seen[0] - x_ref)
                 + lqr_k[1] * seen[1]
-                + lqr_k[2] * seen[2]
+                + lqr_k[2] * theta_seen
                 + lqr_k[3] * seen[3]
             )
+        elif law == SWINGUP:
+            wanted = swing_force(seen[0] - x_ref, seen[1], theta_seen, seen[3], swing)
         if not math.isfinite(wanted):
             stop = BLEW_UP
             break
@@ -402,11 +481,14 @@ def _closed_loop(
         u = pushed - damping * s[1]  # the force the cart gets at t_k
         if k % every == 0 or k == steps:
             _record(out, rows, t, s, z, u, g_hat, seen, l_nominal, sensing)
+            if kind == SWINGUP:
+                _record_swing(out, rows, s, mode, plant, l_nominal)
             rows += 1
         else:  # u_k is applied within the last recorded row's output bin
             out[rows - 1, U_MIN] = min(out[rows - 1, U_MIN], u)
             out[rows - 1, U_MAX] = max(out[rows - 1, U_MAX], u)
-        error = max(abs(s[0] - x_ref), abs(s[2]))
+        theta = wrapped(s[2]) if kind == SWINGUP else s[2]  # the error's θ, rad
+        error = max(abs(s[0] - x_ref), abs(theta))
         if error > tolerance:
             settled = k + 1
         for j in range(levels.shape[0]):
@@ -414,7 +496,7 @@ def _closed_loop(
                 last_above[j] = k
         metrics[EXCURSION] = max(metrics[EXCURSION], abs(s[0]))
         if k >= quarter:
-            _steady(metrics, s[0] - x_ref, s[2])
+            _steady(metrics, s[0] - x_ref, theta)
         if 0 <= quiet_step <= k:
             quiet = quiet + 1 if error < quiet_level else 0
             if quiet >= hold:
@@ -422,7 +504,7 @@ def _closed_loop(
                 break
         if k == steps:
             break
-        _period(metrics, u, ts, s[0] - x_ref, s[2], at_limit or abs(wanted) >= u_max)
+        _period(metrics, u, ts, s[0] - x_ref, theta, at_limit or abs(wanted) >= u_max)
         if k >= quarter and k > 0:
             metrics[JUMPS2] += (u - previous) ** 2
             metrics[JUMPS] += 1.0
@@ -440,14 +522,49 @@ def _closed_loop(
     if stop != 0:
         if final_row:
             _record_state(out, rows, t, s, z, u, g_hat, seen, l_nominal)
+            if kind == SWINGUP:
+                _record_swing(out, rows, s, mode, plant, l_nominal)
             rows += 1
         settled = -1
     elif settled > steps:
         settled = -1
     elif close_bin:  # an early end closes its output bin with a row, as at k == steps
         _record(out, rows, t, s, z, u, g_hat, seen, l_nominal, sensing)
+        if kind == SWINGUP:
+            _record_swing(out, rows, s, mode, plant, l_nominal)
         rows += 1
     return stop, rows, t, (stop_x, stop_theta), settled, metrics
+
+
+@njit(cache=True, nogil=True)
+def _switch(metrics, k, mode, theta, swing, catch_kind, g_hat, g_hat0):
+    """A swing-up's (mode, law, Ĝ) at step k from θ wrapped (rad), counting its catches and
+    losses in ``metrics``. Each catch starts the balancing law afresh, Ĝ at Ĝ(0)."""
+    following = next_mode(mode, abs(theta), swing)
+    if following == BALANCING and mode == SWINGING:
+        metrics[CATCHES] += 1.0
+        metrics[LAST_CATCH] = k
+        if metrics[FIRST_CATCH] < 0:
+            metrics[FIRST_CATCH] = k
+        g_hat = g_hat0
+    elif following == SWINGING and mode == BALANCING:
+        metrics[LOSSES] += 1.0
+    return following, catch_kind if following == BALANCING else SWINGUP, g_hat
+
+
+@njit(cache=True, nogil=True)
+def _record_swing(out, row, s, mode, plant, l_nominal):
+    """A swing-up's row: its mode, the pole's energy (J) and z of θ wrapped while balancing,
+    none while swinging."""
+    width = out.shape[1]
+    out[row, width - 2] = mode
+    m, l, g, J = plant[1], plant[2], plant[3], plant[4]
+    out[row, width - 1] = pole_energy(s[2], s[3], m, l, g, J)
+    if mode == BALANCING:
+        z = to_normal_form(s[0], s[1], wrapped(s[2]), s[3], l_nominal)
+    else:
+        z = (math.nan, math.nan, math.nan, math.nan)
+    out[row, 5], out[row, 6], out[row, 7], out[row, 8] = z
 
 
 @njit(cache=True, nogil=True)
@@ -492,5 +609,5 @@ def _record(out, row, t, s, z, u, g_hat, seen, l_nominal, sensing):
     out[row, 9] = u
     out[row, 10] = g_hat
     out[row, U_MIN] = out[row, U_MAX] = u
-    if out.shape[1] > N_COLUMNS:
+    if out.shape[1] >= N_RIG_COLUMNS:
         out[row, 13], out[row, 14], out[row, 15], out[row, 16] = seen[0], seen[2], seen[1], seen[3]
