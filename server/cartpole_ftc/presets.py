@@ -89,6 +89,32 @@ CHAPTER_BENCH_RIG = {
     "sensors": IP02_SENSORS,
 }
 
+# The swing-up lab's bench: the IP02 rig without the balance lab's 20° watchdog (the pole
+# must pass through every angle), its track's ±0.35 m stops still on.
+IP02_SWING_RIG = {key: value for key, value in IP02_RIG.items() if key != "angle_limit"}
+# At rest hanging the smooth swing law asks nothing (θ̇ = 0), so the pole starts one count of
+# its encoder off π: a nudge of less than half a count is never seen (the encoder reads π).
+ONE_COUNT_OFF = math.pi - 2 * math.pi / 4096  # rad
+HANGING = {"x": 0.0, "x_dot": 0.0, "theta": ONE_COUNT_OFF, "theta_dot": 0.0}
+# Chosen by hand on the IP02 rig: a pump bounded at 6 m/s² (the motor gives the cart at most
+# ≈ 15 m/s² at stall, less moving) aimed 0.1 J above upright against the friction it does
+# not model, and a centring spring and damper that keep the cart within ±0.26 m.
+IP02_SWING = {
+    "energy_gain": 50.0,
+    "energy_margin": 0.1,
+    "accel_limit": 6.0,
+    "cart_gain": 6.0,
+    "cart_damping": 3.0,
+}
+IP02_SWING_UP = {
+    "plant": IP02_PLANT,
+    "rig": IP02_SWING_RIG,
+    "initial_state": HANGING,
+    "control_period": 0.002,
+    "duration": 30.0,
+    "settling_tolerance": BENCH_TOLERANCE,
+}
+
 PRESETS: dict[str, Preset] = {
     preset.name: preset
     for preset in (
@@ -274,6 +300,73 @@ PRESETS: dict[str, Preset] = {
                 "duration": 40.0,
                 "settling_tolerance": BENCH_TOLERANCE,
                 "controller": {"beta": TUNED_BETA},
+            },
+        ),
+        Preset(
+            name="ip02-swing-up",
+            title="Quanser IP02: swing up from hanging, catch with the finite-time law",
+            description=(
+                "The IP02 bench of the ip02 preset (its numbers and their source are told "
+                "there) without the balance lab's 20° watchdog, the pole hanging at rest one "
+                "encoder count (1.53 mrad) off π: the smooth swing law asks nothing of a pole "
+                "at rest, and a smaller nudge the encoder would not see. An energy-shaping law "
+                "after Åström and Furuta, a = sat₆(50·(E − 0.1 J)·θ̇ cos θ) − 6x − 3ẋ in m/s², "
+                "pumps the pole's energy (J = 7.88e-3 kg·m² counted) toward 0.1 J above "
+                "upright while a centring spring and damper keep the cart on the ±0.35 m track; "
+                "once |θ| (wrapped) falls below 0.35 rad the finite-time law with the ip02 "
+                "gains takes over, and gives the pole back to the swing past 0.6 rad. "
+                "It swings up and catches at t ≈ 5.98 s, once, and settles within 5e-3 at "
+                "t ≈ 7.52 s, the cart within 0.25 m, the force at most 21.5 N (the motor "
+                "braking against its back-EMF) and at the 10 V limit in 0.45 % of the periods."
+            ),
+            overrides={
+                **IP02_SWING_UP,
+                "controller": {
+                    "kind": "swingup",
+                    "swing": IP02_SWING,
+                    "catch": {"kind": "api", "beta": IP02_BETA},
+                },
+            },
+        ),
+        Preset(
+            name="ip02-swing-up-lqr",
+            title="Quanser IP02: swing up from hanging, catch with LQR",
+            description=(
+                "The swing-up of ip02-swing-up, the same swing law and the same switch, caught "
+                "by the LQR of ip02-lqr (Q = diag(8930, 37.9, 319, 31.4), R = 1). The swing is "
+                "the same, so it catches at the same t ≈ 5.98 s; the LQR settles within 5e-3 "
+                "at t ≈ 6.98 s, a second after the catch against the finite-time law's 1.54 s, "
+                "with at most 10.5 N and never at the motor's limit."
+            ),
+            overrides={
+                **IP02_SWING_UP,
+                "controller": {
+                    "kind": "swingup",
+                    "swing": IP02_SWING,
+                    "catch": {**IP02_LQR, "kind": "lqr"},
+                },
+            },
+        ),
+        Preset(
+            name="chapter-swing-up",
+            title="The chapter's cart–pole swung up on the chapter-bench rail",
+            description=(
+                "The chapter's cart–pole (M = 2 kg, m = 1 kg, l = 0.5 m) on the rail of "
+                "chapter-bench (±0.5 m, 30 N, the IP02's sensors), hanging at rest one encoder "
+                "count off π. The swing law's defaults, a = sat₅(5·(E − 0.1 J)·θ̇ cos θ) − 6x − "
+                "4ẋ in m/s², swing it up and catch it at t ≈ 3.2 s with scenario 1's tuned "
+                "gains, the cart within 0.37 m. As on chapter-bench, the finite-time law then "
+                "holds the pole in a limit cycle (5.8 mrad RMS over the last quarter) and never "
+                "settles within 5e-3, its force at the 30 N limit in 3.9 % of the periods; "
+                "caught by the LQR baseline instead (controller.catch.kind = lqr) it settles "
+                "at t ≈ 8.08 s."
+            ),
+            overrides={
+                "rig": CHAPTER_BENCH_RIG,
+                "initial_state": HANGING,
+                "duration": 30.0,
+                "settling_tolerance": BENCH_TOLERANCE,
+                "controller": {"kind": "swingup", "catch": {"kind": "api", "beta": TUNED_BETA}},
             },
         ),
     )

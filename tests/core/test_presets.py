@@ -17,10 +17,11 @@ from cartpole_ftc.simulator import run
 
 NAMES = {"scenario-1", "scenario-2", "hand-tuned", "paper-gains", "lqr-baseline"}
 BENCHES = {"ip02", "ip02-lqr", "chapter-bench"}
+SWING_UPS = {"ip02-swing-up", "ip02-swing-up-lqr", "chapter-swing-up"}
 
 
-def test_the_eight_presets_exist():
-    assert set(PRESETS) == NAMES | BENCHES
+def test_the_eleven_presets_exist():
+    assert set(PRESETS) == NAMES | BENCHES | SWING_UPS
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -372,3 +373,59 @@ def test_chapter_bench_quotes_its_limit_cycle_and_what_ends_it():
     lqr = simulate({"preset": "chapter-bench", "controller": {"kind": "lqr"}}).metrics
     assert f"settles at {lqr.settling_time:.2f} s with {lqr.peak_force:.1f} N" in text
     assert f"and {lqr.steady_rms.theta * 1e3:.2f} mrad RMS" in text
+
+
+@pytest.mark.parametrize("name", ["ip02-swing-up", "ip02-swing-up-lqr"])
+def test_the_ip02_swing_ups_swing_up_catch_and_settle_within_a_minute_on_the_track(name):
+    result = simulate({"preset": name})
+    m, request = result.metrics, result.request
+    assert request.plant == resolve({"preset": "ip02"}).plant
+    assert request.rig.angle_limit is None and request.rig.track.half_length == 0.35
+    assert request.initial_state.theta == pytest.approx(np.pi - 2 * np.pi / 4096)
+    assert result.status == "converged" and (m.catches, m.losses) == (1, 0)
+    assert m.swing_up_time < m.settling_time < 60.0
+    assert m.max_cart_excursion < 0.3 and m.saturation < 0.01
+    text = described(name)
+    assert (
+        f"catches at {'the same ' if name.endswith('lqr') else ''}t ≈ {m.swing_up_time:.2f} s"
+        in text
+    )
+    assert f"within 5e-3 at t ≈ {m.settling_time:.2f} s" in text
+
+
+def test_the_ip02_swing_up_quotes_its_run_and_the_lqr_its_lead():
+    api = simulate({"preset": "ip02-swing-up"}).metrics
+    lqr = simulate({"preset": "ip02-swing-up-lqr"}).metrics
+    text, lqr_text = described("ip02-swing-up"), described("ip02-swing-up-lqr")
+    assert f"the cart within {api.max_cart_excursion:.2f} m" in text
+    assert f"the force at most {api.peak_force:.1f} N" in text
+    assert f"limit in {100 * api.saturation:.2f} % of the periods" in text
+    assert f"with at most {lqr.peak_force:.1f} N" in lqr_text and lqr.saturation == 0.0
+    after = api.settling_time - api.last_catch_time
+    assert f"the finite-time law's {after:.2f} s" in lqr_text
+    assert lqr.settling_time - lqr.last_catch_time < after
+
+
+def test_the_swing_up_needs_the_encoder_to_see_its_nudge():
+    # A third of a count off π the encoder reads π and the smooth law pumps nothing: only
+    # the centring answers the cart's few counts of sway, and the pole stays down.
+    unseen = {"initial_state": {"theta": np.pi - 0.3 * 2 * np.pi / 4096}}
+    result = simulate({"preset": "ip02-swing-up", **unseen})
+    assert result.metrics.catches == 0 and result.metrics.peak_force < 1e-3
+    assert np.ptp(result.trajectory.energy) < 1e-4
+
+
+def test_the_chapter_swing_up_catches_then_cycles_as_chapter_bench_does():
+    result = simulate({"preset": "chapter-swing-up"})
+    m, request = result.metrics, result.request
+    assert request.rig == resolve({"preset": "chapter-bench"}).rig
+    assert request.controller.catch.beta == TUNED_BETA
+    assert result.status == "completed" and m.catches == 1
+    text = described("chapter-swing-up")
+    assert f"catch it at t ≈ {m.swing_up_time:.1f} s" in text
+    assert f"the cart within {m.max_cart_excursion:.2f} m" in text
+    assert f"limit cycle ({m.steady_rms.theta * 1e3:.1f} mrad RMS" in text
+    assert f"30 N limit in {100 * m.saturation:.1f} % of the periods" in text
+    lqr = simulate({"preset": "chapter-swing-up", "controller": {"catch": {"kind": "lqr"}}})
+    assert lqr.status == "converged"
+    assert f"it settles at t ≈ {lqr.metrics.settling_time:.2f} s" in text
