@@ -46,7 +46,7 @@ from cartpole_ftc.merge import parse_value
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.progress import progress_bar
 from cartpole_ftc.results import resolve, simulate
-from cartpole_ftc.schema import SimulationResult
+from cartpole_ftc.schema import Metrics, SimulationResult
 from cartpole_ftc.settings import get_settings
 
 USAGE_ERROR = 2
@@ -438,8 +438,18 @@ def _summary(result: SimulationResult) -> str:
             f"{d.level:.0e}: " + ("not settled" if d.time is None else f"{d.time:.3f} s")
             for d in m.error_decades
         ),
+        *_swing_lines(m),
     ]
     return "\n".join(lines)
+
+
+def _swing_lines(m: Metrics) -> list[str]:
+    """A swing-up's lines of the summary: when it was caught, how often, how often lost."""
+    if m.catches is None:
+        return []
+    first = "never caught" if m.swing_up_time is None else f"{m.swing_up_time:.3f} s"
+    last = "" if m.last_catch_time is None else f", the last at {m.last_catch_time:.3f} s"
+    return [f"swing_up_time: {first}", f"catches: {m.catches}{last}, losses: {m.losses}"]
 
 
 def _steady(value: Any, text: Callable[[Any], str]) -> str:

@@ -40,6 +40,7 @@ def _metadata(result: SimulationResult) -> list[str]:
         "row k holds the state at t_k and the force u_k applied over [t_k, t_k + control_period)",
         "u_min and u_max bound the force over the row's bin [t_k, t_k + output_period)",
         *_rig_lines(result),
+        *_swing_lines(result),
     ]
 
 
@@ -47,6 +48,15 @@ def _rig_lines(result: SimulationResult) -> list[str]:
     if result.trajectory.x_measured is None:
         return []
     return ["x_measured … theta_dot_estimated are what the controller saw at t_k (the rig's)"]
+
+
+def _swing_lines(result: SimulationResult) -> list[str]:
+    if result.trajectory.mode is None:
+        return []
+    return [
+        "mode is 0 swinging, 1 balancing; energy is the pole's, J, 0 upright at rest; "
+        "z1 … z4 are empty while swinging"
+    ]
 
 
 def _text(value: Any) -> str:

@@ -44,6 +44,10 @@ METRICS: dict[str, str] = {
     "chatter": "N",
     "steady_rms.x": "m",
     "steady_rms.theta": "rad",
+    "swing_up_time": "s",
+    "catches": "count",
+    "losses": "count",
+    "last_catch_time": "s",
 }
 
 Operator = Literal["<", "<=", ">", ">=", "=="]

@@ -384,3 +384,25 @@ def test_studies_lists_them(capsys):
     out = capsys.readouterr().out
     for name in ("decade-ratio", "floor-vs-ts", "margin", "rejection", "noise-vs-resolution"):
         assert name in out
+
+
+@pytest.mark.parametrize("preset", ["ip02-swing-up", "ip02-swing-up-lqr"])
+def test_a_swing_up_preset_swings_up_and_settles_and_says_when(preset, capsys):
+    assert main(["simulate", "--preset", preset, "--check", "swing_up_time<60"]) == 0
+    out = capsys.readouterr().out
+    metrics = simulate({"preset": preset}).metrics
+    assert out.startswith("status: converged")
+    assert f"swing_up_time: {metrics.swing_up_time:.3f} s" in out
+    assert f"catches: 1, the last at {metrics.last_catch_time:.3f} s, losses: 0" in out
+
+
+def test_a_swing_up_csv_has_its_mode_and_energy_and_no_z_while_swinging(tmp_path):
+    path = tmp_path / "swing.csv"
+    assert main(["simulate", "--preset", "ip02-swing-up", "--out", str(path)]) == 0
+    lines = [line for line in path.read_text().splitlines() if not line.startswith("#")]
+    header = lines[0].split(",")
+    assert header[-2:] == ["mode", "energy"]
+    rows = [dict(zip(header, line.split(","), strict=True)) for line in lines[1:]]
+    assert rows[0]["mode"] == "0" and rows[0]["z1"] == "" and float(rows[0]["energy"]) < -1
+    assert rows[-1]["mode"] == "1" and rows[-1]["z1"] != ""
+    assert "mode is 0 swinging, 1 balancing" in path.read_text()

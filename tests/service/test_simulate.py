@@ -206,3 +206,20 @@ async def test_a_kick_after_the_end_is_refused_naming_it(client: httpx.AsyncClie
     response = await client.post("/api/simulate", json=body)
     assert response.status_code == 422
     assert response.json()["detail"][0]["loc"] == ["body", "kicks", 0, "time"]
+
+
+@pytest.mark.parametrize("preset", ["ip02-swing-up", "ip02-swing-up-lqr"])
+async def test_a_swing_up_preset_swings_up_and_settles_over_rest(
+    client: httpx.AsyncClient, preset: str
+) -> None:
+    response = await client.post("/api/simulate", json={"preset": preset})
+    result = strict_json(response.text)
+    metrics, trajectory = result["metrics"], result["trajectory"]
+    assert result["status"] == "converged"
+    assert metrics["catches"] == 1 and metrics["losses"] == 0
+    assert metrics["swing_up_time"] < metrics["settling_time"] < 60.0
+    assert metrics["max_cart_excursion"] < 0.35
+    swinging = [i for i, mode in enumerate(trajectory["mode"]) if mode == 0]
+    assert swinging and all(trajectory["z1"][i] is None for i in swinging)
+    assert trajectory["mode"][-1] == 1 and abs(trajectory["energy"][-1]) < 0.05
+    assert response.json() == simulate({"preset": preset}).model_dump(mode="json")
