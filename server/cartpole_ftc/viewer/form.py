@@ -133,9 +133,11 @@ SECTIONS = (
                     "api — finite-time (chapter)": "api",
                     "lqr — linear baseline": "lqr",
                     "none — u = 0": "none",
+                    "swingup — swing up, then catch": "swingup",
                 },
                 "api: adding a power integrator with adaptive Ĝ (8.64)–(8.65); lqr: LQR on "
-                "the nominal model linearised upright; none: no force.",
+                "the nominal model linearised upright; none: no force; swingup: energy "
+                "swing-up, then the catch's own law (set by the preset or over REST).",
             ),
             *(Number(f"controller.beta[{i}]", f"β{i + 1}", "", 0.01, API) for i in range(4)),
             Number("controller.ell", "ℓ", "", 1, API),

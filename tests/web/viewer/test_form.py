@@ -148,7 +148,7 @@ def test_a_refusal_of_a_whole_list_names_each_of_its_inputs():
 
 
 def test_choices_map_what_is_shown_to_the_schemas_literals():
-    assert set(CHOICES["controller.kind"].options.values()) == {"api", "lqr", "none"}
+    assert set(CHOICES["controller.kind"].options.values()) == {"api", "lqr", "none", "swingup"}
     assert set(CHOICES["disturbance.kind"].options.values()) == {"none", "sine", "step", "noise"}
     assert {toggle.path for toggle in TOGGLES.values()} == {
         "model",
