@@ -191,3 +191,15 @@ def test_the_rig_tables_are_the_benchmarks_and_the_words_beside_them_hold():
     crossings = np.count_nonzero(np.diff(np.sign(tail - tail.mean())))
     assert round(crossings / 2 / 10.0) == 5  # periods per second over the last 10 s
     assert "a limit cycle of about 5 Hz even\non the true state" in text
+
+
+def test_the_swing_up_table_is_the_simulations():
+    text = README.read_text()
+    for name in ("ip02-swing-up", "ip02-swing-up-lqr", "chapter-swing-up"):
+        m = simulate({"preset": name}).metrics
+        settled = "never" if m.settling_time is None else f"{m.settling_time:.2f} s"
+        row = (
+            f"| `{name}` | {m.swing_up_time:.2f} s | {m.catches} | {m.peak_force:.1f} N | "
+            f"{m.max_cart_excursion:.2f} m | {settled} |"
+        )
+        assert row in text
