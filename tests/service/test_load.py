@@ -27,11 +27,12 @@ STREAMS = 50
 STREAM_REQUEST = {"preset": "scenario-1", "duration": 10.0, "output_period": 0.01}
 
 
-async def test_health_keeps_answering_while_a_1000_run_batch_executes() -> None:
-    # Were the batch on the event loop, health could not answer until it ended. How fast it
-    # answers (goal < 100 ms) is measured by python -m tests.benchmarks.service.
+async def test_health_keeps_answering_while_a_batch_executes() -> None:
+    # Were the batch on the event loop, health could not answer until it ended: 200 runs
+    # last a few seconds, time for a hundred probes. How fast it answers during a 1,000-run
+    # batch (goal < 100 ms) is measured by python -m tests.benchmarks.service.
     with server_process(viewer=False) as served:
-        latencies, _ = await health_during_batch(served.url, runs=1000)
+        latencies, _ = await health_during_batch(served.url, runs=200)
     assert len(latencies) >= 20
 
 
