@@ -398,6 +398,13 @@ class PlannedWork:
         """Control periods summed over the runs."""
         return sum(cost.steps for cost in costs_of(self.planned))
 
+    @property
+    def result_samples(self) -> int:
+        """Trajectory samples the result will hold (0 unless it returns trajectories)."""
+        if not self.batch.include_trajectories:
+            return 0
+        return sum(cost.samples for cost in costs_of(self.planned))
+
     def execute(
         self,
         executor: executors.Executor,

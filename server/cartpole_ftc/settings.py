@@ -173,7 +173,8 @@ class Settings(BaseSettings):
         128.0,
         gt=0,
         description="most one client may keep (its jobs' specs and results), MB; past it its "
-        "oldest go, and a job whose result alone is larger fails",
+        "oldest go; a job whose trajectories would surely be larger is refused 413, and one "
+        "whose result alone turns out larger fails",
     )
     job_expiry_period: float = Field(
         600.0, gt=0, description="s between two expiries of old or excess jobs"

@@ -117,3 +117,18 @@ def test_the_events_websockets_count_against_the_clients_streams(tmp_path):
             with client(app, BOB).websocket_connect(url) as other:  # another client's own
                 assert other.receive_json()["id"] == job["id"]
         alice.delete(f"/api/jobs/{job['id']}", headers=owned(job))
+
+
+def test_a_batch_whose_trajectories_a_client_could_not_keep_is_refused_413_up_front(tmp_path):
+    app = make_app(data_dir=tmp_path, job_client_store_mb=1)
+    # 20 runs of 10 s at 10 ms: 20 × 1,001 samples, at least 2 MB of JSON.
+    runs = [{"initial_state": {"theta": 0.1 + 0.01 * i}} for i in range(20)]
+    big = {"kind": "batch", "base": {"duration": 10.0}, "runs": runs}
+    with TestClient(app) as api:
+        refused = api.post("/api/jobs", json={**big, "include_trajectories": True})
+        assert refused.status_code == 413
+        message = refused.json()["detail"][0]["msg"]
+        assert "20020 trajectory samples" in message
+        assert "CARTPOLE_FTC_JOB_CLIENT_STORE_MB" in message
+        assert api.get("/api/jobs").json() == []  # nothing was queued
+        assert api.post("/api/jobs", json=big).status_code == 202  # summaries only: kept

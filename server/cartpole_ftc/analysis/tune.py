@@ -519,6 +519,11 @@ class TuneWork:
         """The budget, in runs (a search that stalls ends with fewer)."""
         return self.spec.budget
 
+    @property
+    def result_samples(self) -> int:
+        """Trajectory samples the result will hold: none, a search answers summaries."""
+        return 0
+
     def execute(
         self,
         executor: Executor,

@@ -45,7 +45,7 @@ from pydantic import BaseModel
 
 from cartpole_ftc import executors
 from cartpole_ftc.executors import CancelledError, WorkersLostError
-from cartpole_ftc.jobs.specs import Work
+from cartpole_ftc.jobs.specs import ResultTooLargeError, Work
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, JobStore
 
 log = logging.getLogger(__name__)
@@ -63,10 +63,6 @@ class JobsFullError(Exception):
     def __init__(self, reason: str, retry_after: int) -> None:
         super().__init__(f"{reason}; retry after {retry_after} s")
         self.retry_after = retry_after
-
-
-class ResultTooLargeError(Exception):
-    """A job's result is longer than one client may keep."""
 
 
 @dataclass

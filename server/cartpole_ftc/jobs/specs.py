@@ -48,6 +48,11 @@ class Work(Protocol):
         times its costliest run)."""
         ...
 
+    @property
+    def result_samples(self) -> int:
+        """Trajectory samples its result will hold (0 for a result of summaries)."""
+        ...
+
     def execute(
         self,
         executor: executors.Executor,
@@ -84,9 +89,28 @@ JobSpec = Annotated[
 job_spec = TypeAdapter(JobSpec)  # validates a spec of any kind from a dictionary
 
 
+# The least a trajectory sample takes in a result's JSON: a dozen columns of a few digits.
+# Less than any real one, so a job refused for its size up front would surely be too large.
+SAMPLE_BYTES = 100
+
+
+class ResultTooLargeError(Exception):
+    """A job's result is, or would be, more than one client may keep: refused 413 up front
+    when its size is sure, failed at its end otherwise."""
+
+
 def check_work(kind: str, work: Work, limits: Settings) -> None:
     """Raise ValidationError if a prepared job of any kind costs more control periods than
-    ``max_batch_steps``."""
+    ``max_batch_steps``, ResultTooLargeError if its result would surely be larger than one
+    client may keep (``job_client_store_mb``)."""
+    least = work.result_samples * SAMPLE_BYTES
+    if least > limits.job_client_store_mb * 1e6:
+        raise ResultTooLargeError(
+            f"the {kind} job's result would hold {work.result_samples} trajectory samples, at "
+            f"least {least / 1e6:.1f} MB, more than the {limits.job_client_store_mb:g} MB one "
+            "client may keep (CARTPOLE_FTC_JOB_CLIENT_STORE_MB): fewer runs, a longer "
+            "output_period or no trajectories"
+        )
     if work.steps > limits.max_batch_steps:
         error = field_error(
             (),

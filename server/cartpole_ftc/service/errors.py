@@ -24,6 +24,7 @@ from starlette.routing import Match
 
 from cartpole_ftc.bounds import capped, more_errors_message
 from cartpole_ftc.jobs.runner import JobsFullError
+from cartpole_ftc.jobs.specs import ResultTooLargeError
 from cartpole_ftc.service.pool import PoolFullError
 
 log = logging.getLogger(__name__)
@@ -40,6 +41,7 @@ def install(app: FastAPI) -> None:
     app.add_exception_handler(RecursionError, _too_deep)
     app.add_exception_handler(PoolFullError, _busy)
     app.add_exception_handler(JobsFullError, _busy)
+    app.add_exception_handler(ResultTooLargeError, _too_large)
     app.add_exception_handler(Exception, _internal)
 
 
@@ -145,6 +147,10 @@ async def _busy(_: Request, exc: PoolFullError | JobsFullError) -> JSONResponse:
     response = refusal(503, (), "busy", str(exc))
     response.headers["Retry-After"] = str(exc.retry_after)
     return response
+
+
+async def _too_large(_: Request, exc: ResultTooLargeError) -> JSONResponse:
+    return refusal(413, (), "result_too_large", str(exc))
 
 
 async def _internal(request: Request, exc: Exception) -> JSONResponse:

@@ -57,6 +57,13 @@ TOO_LARGE: dict[int | str, dict[str, Any]] = {
         "content": {"application/json": {"schema": {"type": "object"}}},
     }
 }
+JOB_TOO_LARGE: dict[int | str, dict[str, Any]] = {
+    413: {
+        "description": "the body is larger than max_body_bytes, or the job's result would be "
+        "more than one client may keep (job_client_store_mb)",
+        "content": {"application/json": {"schema": {"type": "object"}}},
+    }
+}
 NOT_FOUND: dict[int | str, dict[str, Any]] = {
     404: {
         "description": "no such job (it never existed or has expired)",

@@ -27,7 +27,7 @@ from cartpole_ftc.jobs.specs import JobSpec
 from cartpole_ftc.service import examples
 from cartpole_ftc.service.deps import Background, Client, Limits, Owner, Streams
 from cartpole_ftc.service.json_body import JSONRoute
-from cartpole_ftc.service.openapi import BUSY, NOT_FOUND, TOO_LARGE
+from cartpole_ftc.service.openapi import BUSY, JOB_TOO_LARGE, NOT_FOUND
 from cartpole_ftc.service.origins import refuse_foreign
 from cartpole_ftc.service.streaming import admitted
 
@@ -46,7 +46,7 @@ class JobAnswer(JobInfo):
     )
 
 
-@router.post("", status_code=202, response_model=JobTicket, responses={**BUSY, **TOO_LARGE})
+@router.post("", status_code=202, response_model=JobTicket, responses={**BUSY, **JOB_TOO_LARGE})
 async def submit(
     body: Annotated[JobSpec, Body(openapi_examples=examples.JOBS)],
     jobs: Background,
