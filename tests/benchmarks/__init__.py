@@ -9,6 +9,8 @@ Run from the repository's root, in the virtual environment with the test extra:
     python -m tests.benchmarks.maps         # 100 × 100 map, Monte Carlo, cancel, LocalCluster
     python -m tests.benchmarks.tuner        # the tuner: 3,000 runs from the hand-tuned gains
     python -m tests.benchmarks.rig_table    # ip02: the finite-time law against LQR, the floor
+    python -m tests.benchmarks.job_results  # health while four clients read a 129 MB result
+    python -m tests.benchmarks.swing_up     # the IP02 swing-up presets, a 30 × 30 swing-up map
 
 Each module's docstring says what it measures and against what goal; ``--help`` lists its
 options (``arguments`` builds that command line for each). Their names do not start with

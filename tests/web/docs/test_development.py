@@ -33,7 +33,7 @@ EXAMPLES = Examples(
         ),
         "python -m tests.benchmarks.simulation # speed of the core, and python-control for "
         "comparison": "benchmarks of a minute each, run by hand: speed is not a test's to judge",
-        "first run in a fresh process (import + cached compile + run): 0.60 s   [goal <= 3 s]": (
+        "first run in a fresh process (import + cached compile + run): 0.71 s   [goal <= 3 s]": (
             "what the benchmarks printed: output, not a command"
         ),
         "map 100 x 100 of scenario-1, 20 s, 2 workers: wall 15.65 s, CPU 27.37 s "
