@@ -9,9 +9,11 @@ import sys
 import threading
 import time
 from concurrent.futures import Future, wait
+from functools import partial
 
 import pytest
 
+from cartpole_ftc.executors import CancelledError, LocalExecutor
 from cartpole_ftc.service.bulk_process import BulkProcess
 from cartpole_ftc.service.pool import (
     ClientBusyError,
@@ -224,6 +226,46 @@ def test_a_cancelled_waiting_call_gives_its_place_back_and_never_runs() -> None:
     finally:
         pool.shutdown()
     assert gate.order == ["kept"]
+
+
+def test_a_cancelled_waiting_call_ends_a_wait_for_it_at_once() -> None:
+    # concurrent.futures.wait counts a cancelled future done only once it has been told it
+    # will never run; a job's executor waits so for the chunks it cancels when it stops.
+    pool = FairPool(workers=1)
+    gate = Gate()
+    try:
+        held = occupy(pool, gate)
+        doomed = pool.submit("a", gate.record, "doomed")
+        assert doomed.cancel()
+        done, pending = wait([doomed], timeout=2)
+        assert (done, pending) == ({doomed}, set())
+        gate.opened.set()
+        wait(held, timeout=5)
+    finally:
+        pool.shutdown()
+    assert gate.order == []
+
+
+def test_a_job_cancelled_while_its_chunks_wait_for_busy_workers_stops_at_once() -> None:
+    # A job's chunks queued behind others' work, then the job cancelled (a DELETE, or the
+    # app stopping): its executor drops them and must not wait for them forever.
+    pool = FairPool(workers=1)
+    gate = Gate()
+    executor = LocalExecutor(2, submit=partial(pool.submit, "job"))
+    cancel = threading.Event()
+    try:
+        held = occupy(pool, gate)
+        threading.Timer(0.2, cancel.set).start()
+        started = time.monotonic()
+        with pytest.raises(CancelledError):
+            executor.map(gate.record, ["a", "b", "c"], cancel=cancel)
+        assert time.monotonic() - started < 5
+        gate.opened.set()
+        wait(held, timeout=5)
+    finally:
+        gate.opened.set()
+        pool.shutdown()
+    assert gate.order == []
 
 
 def test_shutdown_fails_waiting_calls_with_pool_closed_and_lets_running_ones_finish() -> None:

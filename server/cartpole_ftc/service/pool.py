@@ -136,14 +136,17 @@ class _Lane:
             del self.queues[client]
         return call
 
-    def drop(self, client: str, call: _Call) -> None:
+    def drop(self, client: str, call: _Call) -> bool:
+        """Take a waiting call out of its queue; False if a worker has taken it already
+        (and skips it)."""
         queue = self.queues.get(client)
         if queue is None or call not in queue:
-            return  # already taken by a worker, which skips it
+            return False
         queue.remove(call)
         if not queue:
             del self.queues[client]
             self.turns.remove(client)
+        return True
 
     def clear(self) -> list[_Call]:
         waiting = [call for queue in self.queues.values() for call in queue]
@@ -281,9 +284,13 @@ class FairPool:
         return future
 
     def _dropped(self, lane: _Lane, client: str, call: _Call) -> None:
-        """A waiting call was cancelled: give its place back at once."""
+        """A waiting call was cancelled: give its place back at once, and tell its future it
+        will never run. concurrent.futures.wait counts a cancelled future done only once so
+        told (a worker tells it when it takes it), so without this a wait for it would never
+        end."""
         with self._ready:
-            lane.drop(client, call)
+            if lane.drop(client, call):
+                call.future.set_running_or_notify_cancel()
 
     def _next(self, lane: _Lane) -> _Call | None:
         """The next call of a lane to run (None: closed)."""
