@@ -203,3 +203,16 @@ def test_the_swing_up_table_is_the_simulations():
             f"{m.max_cart_excursion:.2f} m | {settled} |"
         )
         assert row in text
+
+
+def test_the_ip02_swing_up_passes_the_motors_stall_force_only_when_braking():
+    """'The IP02's peak passes the motor's 17.2 N at rest: braking, its back-EMF pushes with
+    the amplifier'."""
+    run = simulate({"preset": "ip02-swing-up"})
+    motor = run.request.rig.actuator
+    stall = motor.force_per_volt * motor.voltage_limit
+    text = " ".join(README.read_text().split())
+    assert f"The IP02's peak passes the motor's {stall:.1f} N at rest: braking" in text
+    u, v = np.array(run.trajectory.u), np.array(run.trajectory.x_dot)
+    beyond = np.abs(u) > stall
+    assert beyond.any() and np.all(u[beyond] * v[beyond] < 0)  # only against the motion
