@@ -13,7 +13,9 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any, NamedTuple
 
-MODEL_FIELDS = ("cart_mass", "pole_mass", "pole_length")  # those NominalModel holds
+from cartpole_ftc.schema import NominalModel
+
+MODEL_FIELDS = tuple(NominalModel.model_fields)  # the plant's parameters the model holds
 PINNED_FIELD = (
     "true when the plant varies and the controller's model does not: pinned to the base's "
     "nominal plant (or the base's own model), so each run meets a plant its controller does "
