@@ -120,11 +120,3 @@ def check_work(kind: str, work: Work, limits: Settings) -> None:
             work.steps,
         )
         raise ValidationError.from_exception_data(kind, [error])
-
-
-def prepare_job(spec: JobSpec, limits: Settings) -> Work:
-    """``spec.prepare(limits)`` then :func:`check_work`: the whole of accepting a job, in one
-    call for a worker (or the bulk process), since both walk every run of the job."""
-    work = spec.prepare(limits)
-    check_work(spec.kind, work, limits)
-    return work

@@ -53,7 +53,7 @@ from cartpole_ftc.executors.choice import open_executor
 from cartpole_ftc.jobs.info import JobInfo, JobTicket, job_info
 from cartpole_ftc.jobs.owner import Caller, new_token, token_hash
 from cartpole_ftc.jobs.runner import JobRunner, Listener
-from cartpole_ftc.jobs.specs import JobSpec, prepare_job
+from cartpole_ftc.jobs.specs import JobSpec, check_work
 from cartpole_ftc.jobs.store import ACTIVE, JobRecord, open_store
 from cartpole_ftc.service.errors import body_errors
 from cartpole_ftc.service.job_watch import JobWatch
@@ -97,10 +97,10 @@ class JobService:
     ) -> JobTicket:
         """Prepare ``spec`` in the bulk process and queue it as ``client``'s, ``listener``
         told of its changes (see :mod:`cartpole_ftc.jobs.runner`); its report and token.
-        Raises ValidationError if it is invalid or too costly, ResultTooLargeError if its
-        result surely is more than a client may keep, PoolFullError or JobsFullError if the
-        client or the queue is full."""
-        work = await self.pool.run(client, prepare_job, spec, self.limits, bulk=True)
+        Raises ValidationError if it is invalid or too costly, PoolFullError or
+        JobsFullError if the client or the queue is full."""
+        work = await self.pool.run(client, spec.prepare, self.limits, bulk=True)
+        check_work(spec.kind, work, self.limits)
         text = spec.model_dump_json(by_alias=True)
         token = new_token()
         submit = partial(self.runner.submit, spec.kind, text, work, client, listener)
