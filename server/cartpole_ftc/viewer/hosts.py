@@ -20,7 +20,9 @@ tab goes to a living one; with none alive it is told to try again, 1013) and is 
 a supervisor thread looks every :data:`SUPERVISE_PERIOD` s and starts another in its place.
 The tabs it drew are lost (their pages reconnect to a living process); the jobs it ran are
 reported ``interrupted`` by the store. :meth:`PageHosts.states` says how each process is,
-for ``GET /api/health``.
+for ``GET /api/health``. A process that is dying still polls as running until its last
+thread has ended, which can take a while on a busy machine; a tab the relay sends it is
+refused at the connection and offered to the next living process.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ import os
 import subprocess
 import sys
 import threading
+from collections.abc import Collection
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -42,7 +45,7 @@ STARTUP_TIMEOUT = 120.0  # s for a page process to load the app and report its p
 SUPERVISE_PERIOD = 1.0  # s between two looks for a page process that has died
 
 
-@dataclass
+@dataclass(eq=False)  # one host is one process: compared by identity
 class PageHost:
     """One page process: its viser port and the tabs it draws."""
 
@@ -77,11 +80,11 @@ class PageHosts:
                 _stop(process)
             raise
 
-    def enter(self) -> PageHost | None:
+    def enter(self, excluding: Collection[PageHost] = ()) -> PageHost | None:
         """The living process with the fewest tabs, with one more tab counted; None if
-        none is alive (they are being replaced)."""
+        none is alive (they are being replaced). ``excluding``: hosts already tried."""
         with self._lock:
-            alive = [host for host in self.hosts if host.alive]
+            alive = [host for host in self.hosts if host.alive and host not in excluding]
             if not alive:
                 return None
             host = min(alive, key=lambda h: h.tabs)

@@ -12,13 +12,16 @@ queued as that client's; so do the page's address and width (cookies set by
 origin is refused before the relay opens (:mod:`cartpole_ftc.service.origins`), and so
 is a tab past the page's capacity (:mod:`cartpole_ftc.viewer.capacity`). With several page
 processes (:mod:`cartpole_ftc.viewer.hosts`) a tab goes to the living one with the fewest
-tabs (none alive: 1013, try again).
+tabs (none alive: 1013, try again); one that refuses the connection (dying) passes the tab
+on to the next living one.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+import logging
+from collections.abc import Iterable, Iterator
 
 from fastapi import APIRouter, WebSocket
 from starlette.websockets import WebSocketDisconnect, WebSocketState
@@ -29,6 +32,9 @@ from websockets.typing import Subprotocol
 from cartpole_ftc.service.clients import client_of
 from cartpole_ftc.service.origins import refuse_foreign
 from cartpole_ftc.viewer.capacity import TRY_AGAIN_LATER
+from cartpole_ftc.viewer.hosts import PageHost, PageHosts
+
+log = logging.getLogger(__name__)
 
 SUBPROTOCOL_PREFIX = "viser-v"
 FORWARDED_FOR = "X-Forwarded-For"
@@ -66,13 +72,38 @@ async def viewer_socket(websocket: WebSocket) -> None:
         await websocket.accept(subprotocol=chosen_subprotocol(_offered(websocket)))
         await websocket.close(code=TRY_AGAIN_LATER, reason=NO_PAGE_PROCESS)
         return
+    placed = None if host is None else _Placement(hosts, host)
     try:
-        port = websocket.app.state.viser.get_port() if host is None else host.port
-        await relay(websocket, port)
+        ports = [websocket.app.state.viser.get_port()] if placed is None else placed.ports()
+        await relay(websocket, ports)
     finally:
-        if host is not None:
-            hosts.leave(host)
+        if placed is not None:
+            placed.leave()
         capacity.leave()
+
+
+class _Placement:
+    """A tab's page process: the one it entered, or, when that one refuses the connection,
+    the next living one not yet tried; the tab is counted on one process at a time."""
+
+    def __init__(self, hosts: PageHosts, host: PageHost) -> None:
+        self.hosts = hosts
+        self.host: PageHost | None = host
+        self.tried = [host]
+
+    def ports(self) -> Iterator[int]:
+        """The port to try, then, each time the one before is given up, the next."""
+        while self.host is not None:
+            yield self.host.port
+            self.hosts.leave(self.host)  # it refused the tab
+            self.host = self.hosts.enter(excluding=self.tried)
+            if self.host is not None:
+                self.tried.append(self.host)
+
+    def leave(self) -> None:
+        """The tab has closed."""
+        if self.host is not None:
+            self.hosts.leave(self.host)
 
 
 def _offered(websocket: WebSocket) -> list[str]:
@@ -91,8 +122,10 @@ def sendable(code: int | None) -> int:
     return _RESERVED.get(code, code)
 
 
-async def relay(browser: WebSocket, port: int) -> None:
-    """Relay one browser websocket to ws://127.0.0.1:``port`` until either side closes."""
+async def relay(browser: WebSocket, ports: Iterable[int]) -> None:
+    """Relay one browser websocket to ws://127.0.0.1:<port> until either side closes: the
+    first of ``ports`` whose viser server accepts the connection (a refused one is logged
+    and the next tried; none: 1011)."""
     protocol = chosen_subprotocol(_offered(browser))
     if protocol is None:
         await browser.close(code=1002, reason="expected a viser-v<version> subprotocol")
@@ -105,18 +138,26 @@ async def relay(browser: WebSocket, port: int) -> None:
         FORWARDED_PAGE: browser.cookies.get("cartpole_page", ""),
         FORWARDED_WIDTH: browser.cookies.get("cartpole_width", ""),
     }
-    try:
-        async with connect(
-            f"ws://127.0.0.1:{port}",
-            subprotocols=[Subprotocol(protocol)],
-            max_size=None,
-            compression=None,
-            additional_headers=headers,
-            open_timeout=UPSTREAM_OPEN_TIMEOUT,
-        ) as upstream:
+    for port in ports:
+        try:
+            upstream = await connect(
+                f"ws://127.0.0.1:{port}",
+                subprotocols=[Subprotocol(protocol)],
+                max_size=None,
+                compression=None,
+                additional_headers=headers,
+                open_timeout=UPSTREAM_OPEN_TIMEOUT,
+            )
+        except OSError as refused:  # a page process dying: the next one may take the tab
+            log.warning("the viser server on port %d refused a tab: %s", port, refused)
+            continue
+        except (InvalidHandshake, TimeoutError) as failed:
+            log.warning("the viser server on port %d did not take a tab: %r", port, failed)
+            break
+        async with upstream:
             await _pump(browser, upstream)
-    except (OSError, InvalidHandshake, TimeoutError):
-        await _close(browser, 1011, "the 3D viewer is not available")
+        return
+    await _close(browser, 1011, "the 3D viewer is not available")
 
 
 async def _pump(browser: WebSocket, upstream: ClientConnection) -> None:

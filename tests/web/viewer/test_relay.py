@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import socket
+
 import pytest
 import viser
 from starlette.websockets import WebSocketDisconnect
 
+from cartpole_ftc.viewer.hosts import PageHost, PageHosts
 from cartpole_ftc.viewer.relay import chosen_subprotocol, sendable
 
 PROTOCOL = f"viser-v{viser.__version__}"
@@ -65,3 +68,47 @@ def test_the_page_socket_opens_from_the_server_s_own_origin(app_client):
     headers = {"origin": "http://127.0.0.1:8000", "host": "127.0.0.1:8000"}
     with app_client.websocket_connect("/", subprotocols=[PROTOCOL], headers=headers) as socket:
         assert len(socket.receive_bytes()) > 0
+
+
+class Running:
+    """A stand-in for a page process that polls as running (as a dying one still does)."""
+
+    pid = 0
+
+    def poll(self) -> None:
+        return None
+
+
+def closed_port() -> int:
+    """A loopback port nothing listens on."""
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_a_tab_refused_by_a_dying_page_process_goes_to_the_next_living_one(app_client):
+    dying = PageHost(Running(), closed_port())
+    living = PageHost(Running(), app_client.app.state.viser.get_port(), tabs=1)
+    app_client.app.state.page_hosts = PageHosts([dying, living])  # the dying one is emptier
+    try:
+        with app_client.websocket_connect("/", subprotocols=[PROTOCOL]) as page:
+            assert len(page.receive_bytes()) > 0  # drawn by the living one
+            assert (dying.tabs, living.tabs) == (0, 2)
+        assert (dying.tabs, living.tabs) == (0, 1)  # every tab counted off when it closes
+    finally:
+        app_client.app.state.page_hosts = None
+
+
+def test_a_tab_that_no_page_process_takes_is_closed_1011(app_client):
+    hosts = [PageHost(Running(), closed_port()) for _ in range(2)]
+    app_client.app.state.page_hosts = PageHosts(hosts)
+    try:
+        with (
+            app_client.websocket_connect("/", subprotocols=[PROTOCOL]) as page,
+            pytest.raises(WebSocketDisconnect) as closed,
+        ):
+            page.receive_bytes()
+        assert closed.value.code == 1011
+        assert [host.tabs for host in hosts] == [0, 0]
+    finally:
+        app_client.app.state.page_hosts = None
