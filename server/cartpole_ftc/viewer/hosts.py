@@ -21,8 +21,9 @@ a supervisor thread looks every :data:`SUPERVISE_PERIOD` s and starts another in
 The tabs it drew are lost (their pages reconnect to a living process); the jobs it ran are
 reported ``interrupted`` by the store. :meth:`PageHosts.states` says how each process is,
 for ``GET /api/health``. A process that is dying still polls as running until its last
-thread has ended, which can take a while on a busy machine; a tab the relay sends it is
-refused at the connection and offered to the next living process.
+thread has ended, which can take a while on a busy machine; a tab the relay sends it fails
+to open (refused, or dropped before viser's handshake) and is offered to the next living
+process.
 """
 
 from __future__ import annotations

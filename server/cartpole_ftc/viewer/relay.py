@@ -12,8 +12,8 @@ queued as that client's; so do the page's address and width (cookies set by
 origin is refused before the relay opens (:mod:`cartpole_ftc.service.origins`), and so
 is a tab past the page's capacity (:mod:`cartpole_ftc.viewer.capacity`). With several page
 processes (:mod:`cartpole_ftc.viewer.hosts`) a tab goes to the living one with the fewest
-tabs (none alive: 1013, try again); one that refuses the connection (dying) passes the tab
-on to the next living one.
+tabs (none alive: 1013, try again); one that fails to open the connection (dying) passes
+the tab on to the next living one.
 """
 
 from __future__ import annotations
@@ -83,8 +83,8 @@ async def viewer_socket(websocket: WebSocket) -> None:
 
 
 class _Placement:
-    """A tab's page process: the one it entered, or, when that one refuses the connection,
-    the next living one not yet tried; the tab is counted on one process at a time."""
+    """A tab's page process: the one it entered, or, when that one fails to open the
+    connection, the next living one not yet tried; the tab is counted on one at a time."""
 
     def __init__(self, hosts: PageHosts, host: PageHost) -> None:
         self.hosts = hosts
@@ -95,7 +95,7 @@ class _Placement:
         """The port to try, then, each time the one before is given up, the next."""
         while self.host is not None:
             yield self.host.port
-            self.hosts.leave(self.host)  # it refused the tab
+            self.hosts.leave(self.host)  # it did not take the tab
             self.host = self.hosts.enter(excluding=self.tried)
             if self.host is not None:
                 self.tried.append(self.host)
@@ -124,8 +124,8 @@ def sendable(code: int | None) -> int:
 
 async def relay(browser: WebSocket, ports: Iterable[int]) -> None:
     """Relay one browser websocket to ws://127.0.0.1:<port> until either side closes: the
-    first of ``ports`` whose viser server accepts the connection (a refused one is logged
-    and the next tried; none: 1011)."""
+    first of ``ports`` whose viser server opens the connection (one that refuses it, drops
+    it or times out is logged and the next tried; none: 1011)."""
     protocol = chosen_subprotocol(_offered(browser))
     if protocol is None:
         await browser.close(code=1002, reason="expected a viser-v<version> subprotocol")
@@ -148,12 +148,11 @@ async def relay(browser: WebSocket, ports: Iterable[int]) -> None:
                 additional_headers=headers,
                 open_timeout=UPSTREAM_OPEN_TIMEOUT,
             )
-        except OSError as refused:  # a page process dying: the next one may take the tab
-            log.warning("the viser server on port %d refused a tab: %s", port, refused)
-            continue
-        except (InvalidHandshake, TimeoutError) as failed:
+        except (OSError, InvalidHandshake, TimeoutError) as failed:
+            # A dying page process refuses, or accepts and drops, the connection; the next
+            # living one may take the tab.
             log.warning("the viser server on port %d did not take a tab: %r", port, failed)
-            break
+            continue
         async with upstream:
             await _pump(browser, upstream)
         return

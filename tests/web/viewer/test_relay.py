@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import socket
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import pytest
 import viser
@@ -86,29 +90,63 @@ def closed_port() -> int:
         return probe.getsockname()[1]
 
 
-def test_a_tab_refused_by_a_dying_page_process_goes_to_the_next_living_one(app_client):
-    dying = PageHost(Running(), closed_port())
-    living = PageHost(Running(), app_client.app.state.viser.get_port(), tabs=1)
-    app_client.app.state.page_hosts = PageHosts([dying, living])  # the dying one is emptier
+@contextmanager
+def dropping_port() -> Iterator[int]:
+    """A loopback port that accepts connections and closes them at once, as a dying page
+    process's socket does."""
+    listener = socket.create_server(("127.0.0.1", 0))
+
+    def drop() -> None:
+        with contextlib.suppress(OSError):  # the listener closed: the test is over
+            while True:
+                listener.accept()[0].close()
+
+    threading.Thread(target=drop, daemon=True).start()
     try:
+        yield listener.getsockname()[1]
+    finally:
+        listener.close()
+
+
+@pytest.fixture(params=["refusing", "dropping"])
+def dying_port(request) -> Iterator[int]:
+    """The port of a page process that is dying: refusing connections, or dropping them."""
+    if request.param == "refusing":
+        yield closed_port()
+    else:
+        with dropping_port() as port:
+            yield port
+
+
+@contextmanager
+def page_hosts(app_client, hosts: list[PageHost]) -> Iterator[None]:
+    """The app's tabs sent to ``hosts`` for the test's length."""
+    app_client.app.state.page_hosts = PageHosts(hosts)
+    try:
+        yield
+    finally:
+        app_client.app.state.page_hosts = None
+
+
+def test_a_tab_a_dying_page_process_does_not_take_goes_to_the_next_living_one(
+    app_client, dying_port
+):
+    dying = PageHost(Running(), dying_port)  # the emptier one
+    living = PageHost(Running(), app_client.app.state.viser.get_port(), tabs=1)
+    with page_hosts(app_client, [dying, living]):
         with app_client.websocket_connect("/", subprotocols=[PROTOCOL]) as page:
             assert len(page.receive_bytes()) > 0  # drawn by the living one
             assert (dying.tabs, living.tabs) == (0, 2)
         assert (dying.tabs, living.tabs) == (0, 1)  # every tab counted off when it closes
-    finally:
-        app_client.app.state.page_hosts = None
 
 
 def test_a_tab_that_no_page_process_takes_is_closed_1011(app_client):
     hosts = [PageHost(Running(), closed_port()) for _ in range(2)]
-    app_client.app.state.page_hosts = PageHosts(hosts)
-    try:
-        with (
-            app_client.websocket_connect("/", subprotocols=[PROTOCOL]) as page,
-            pytest.raises(WebSocketDisconnect) as closed,
-        ):
-            page.receive_bytes()
-        assert closed.value.code == 1011
-        assert [host.tabs for host in hosts] == [0, 0]
-    finally:
-        app_client.app.state.page_hosts = None
+    with (
+        page_hosts(app_client, hosts),
+        app_client.websocket_connect("/", subprotocols=[PROTOCOL]) as page,
+        pytest.raises(WebSocketDisconnect) as closed,
+    ):
+        page.receive_bytes()
+    assert closed.value.code == 1011
+    assert [host.tabs for host in hosts] == [0, 0]
