@@ -30,7 +30,7 @@ from cartpole_ftc.analysis.decades import measured_ratio, predicted_ratio
 from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
-from cartpole_ftc.viewer import ticks
+from cartpole_ftc.viewer import swing_up, ticks
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.plots import LOG, Chart, ChartSet, Line, time_scale
 from cartpole_ftc.viewer.recording import Recording
@@ -43,9 +43,13 @@ HOW_TO_READ = (
 
 
 def state_error(recording: Recording) -> np.ndarray:
-    """e = max(|x − x_ref|, |θ|) at every sample, m and rad, clamped for the log axis."""
+    """e = max(|x − x_ref|, |θ|) at every sample, m and rad, clamped for the log axis; a
+    swing-up's θ wrapped to (−π, π], as its settling time measures it."""
     x_ref = recording.request.controller.x_ref
-    error = np.maximum(np.abs(recording.column("x") - x_ref), np.abs(recording.column("theta")))
+    theta = recording.column("theta")
+    if swing_up.is_swing_up(recording.request):
+        theta = swing_up.wrapped(theta)
+    error = np.maximum(np.abs(recording.column("x") - x_ref), np.abs(theta))
     return ticks.log_clamped(error)
 
 

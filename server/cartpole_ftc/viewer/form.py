@@ -105,7 +105,7 @@ def optional(path: str, label: str, number: Number, hint: str) -> tuple[Toggle, 
 
 API = ("controller.kind", frozenset({"api"}))
 LQR = ("controller.kind", frozenset({"lqr"}))
-FEEDBACK = ("controller.kind", frozenset({"api", "lqr"}))
+SET_POINT = ("controller.kind", frozenset({"api", "lqr", "swingup"}))
 ACTING = ("disturbance.kind", frozenset({"sine", "step", "noise"}))
 SINE = ("disturbance.kind", frozenset({"sine"}))
 NOISE = ("disturbance.kind", frozenset({"noise"}))
@@ -151,7 +151,7 @@ SECTIONS = (
                 )
             ),
             Number("controller.r", "R", "1/N²", 0.001, LQR),
-            Number("controller.x_ref", "x_ref", "m", 0.1, FEEDBACK),
+            Number("controller.x_ref", "x_ref", "m", 0.1, SET_POINT),
             Toggle(
                 "controller.u_max",
                 "Actuator limit",

@@ -1,6 +1,9 @@
 """The words the page shows about a run: its outcome, its metrics, its goals, the preview line.
 
-Pure functions from a :class:`~cartpole_ftc.simulator.Run` (SI units) to markdown.
+Pure functions from a :class:`~cartpole_ftc.simulator.Run` (SI units) to markdown. A
+swing-up's outcome keeps the run's status word and says what the swing did, from the run's
+own metrics and trajectory: "swung up in 5.98 s, caught at |θ| = 0.35 rad, settled 1.54 s
+later", or why not (tripped while swinging, never caught, lost after the catch).
 """
 
 from __future__ import annotations
@@ -13,11 +16,15 @@ from cartpole_ftc.goals import Goal, assess, verdict
 from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
+from cartpole_ftc.viewer import swing_up
 
 
 def final_outcome(run: Run, request: SimulationRequest | None = None) -> str:
     """The status line once a run has been played to its end; a kicked run that converged
-    says how it recovered from the kick it settled after (``request``: the run's own)."""
+    says how it recovered from the kick it settled after, a swing-up what its swing did
+    (``request``: the run's own)."""
+    if run.swing is not None and request is not None:
+        return swing_outcome(run, request)
     if run.status == "converged":
         kicked = _recovered(run, request) if request is not None else None
         return kicked or (
@@ -32,6 +39,56 @@ def final_outcome(run: Run, request: SimulationRequest | None = None) -> str:
         "**Outcome: completed** — the run reached its end without settling to within "
         f"{run.settling_tolerance:g}."
     )
+
+
+def swing_outcome(run: Run, request: SimulationRequest) -> str:
+    """The status line of a swing-up played to its end (see the module docstring)."""
+    assert run.swing is not None and request.controller.catch is not None
+    catch = request.controller.catch
+    if run.status == "tripped":
+        when = swing_up.mode_name(swing_up.mode_at(run, run.stop_time))
+        return f"**Outcome: tripped** while {when} — {run.reason}."
+    if run.status == "diverged":
+        return f"**Outcome: diverged** at t = {run.stop_time:.4g} s — {run.reason}."
+    caught = caught_line(run)
+    if caught is None:
+        return (
+            f"**Outcome: completed** — never caught in {request.duration:g} s: the swing "
+            f"did not bring |θ| (wrapped) below the catch angle {catch.angle:g} rad."
+        )
+    lost = swing_up.lost_at(run)
+    if lost is not None:
+        return (
+            f"**Outcome: completed** — lost after catch at t = {lost:.2f} s: {caught}, then "
+            f"|θ| passed {catch.release_angle:g} rad and the swing did not catch it again "
+            f"in {request.duration:g} s."
+        )
+    if run.settling_time is None:
+        return (
+            f"**Outcome: completed** — {caught}, balanced to the end without settling to "
+            f"within {run.settling_tolerance:g}."
+        )
+    band = f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g}"
+    later = run.settling_time - (run.swing[3] or 0.0)
+    return (
+        f"**Outcome: converged** — {caught}, settled {later:.2f} s later: {band} from "
+        f"t = {run.settling_time:.3f} s on."
+    )
+
+
+def caught_line(run: Run) -> str | None:
+    """``swung up in 5.98 s, caught at |θ| = 0.35 rad`` (and, caught more than once, when
+    it was lost and caught last); None if it never caught."""
+    assert run.swing is not None
+    catches, losses, first, last = run.swing
+    angle = swing_up.caught_angle(run)
+    if first is None or angle is None:
+        return None
+    line = f"swung up in {first:.2f} s, caught at |θ| = {angle:.2f} rad"
+    if catches > 1:
+        times = "once" if losses == 1 else f"{losses} times"
+        line += f"; lost {times}, caught for the last time at t = {last:.2f} s"
+    return line
 
 
 def settled_before(run: Run, request: SimulationRequest, t: float) -> float | None:
@@ -69,12 +126,16 @@ def _recovered(run: Run, request: SimulationRequest) -> str | None:
     )
 
 
-def playing(t: float, end: float, paused: bool = False, slow: float | None = None) -> str:
+def playing(
+    t: float, end: float, paused: bool = False, slow: float | None = None, mode: str = ""
+) -> str:
     """The status line while a run plays or is paused; ``slow`` names the speed of a short
-    run played in slow motion."""
+    run played in slow motion, ``mode`` a swing-up's mode at ``t`` (swinging, balancing)."""
     state = "paused" if paused else "running"
     digits = 2 if end >= 1 else 3
     line = f"**Outcome:** {state} — t = {t:.{digits}f} s of {end:.{digits}f} s"
+    if mode:
+        line += f", {mode}"
     if slow is not None:
         line += f", in slow motion ({slow:.2g}×: the run is shorter than a second)"
     return line + "."
@@ -93,6 +154,9 @@ def preview_line(run: Run) -> str:
         if run.status == "converged"
         else "**completes** without settling"
     )
+    if run.swing is not None:
+        first = run.swing[2]
+        verdict += "; never caught" if first is None else f"; caught at {first:.2f} s"
     return (
         f"Preview: {verdict}; peak |u| {run.peak_force:.4g} N; "
         f"max |x| {run.max_cart_excursion:.3g} m."
@@ -103,6 +167,7 @@ def metrics(run: Run) -> list[tuple[str, str]]:
     """(name, value with unit) of each metric of a run."""
     settling = "never" if run.settling_time is None else f"{run.settling_time:.3f} s"
     return [
+        *swing_metrics(run),
         ("settling time", f"{settling} (tolerance {run.settling_tolerance:g})"),
         ("peak |u|", f"{run.peak_force:.4g} N"),
         ("∫u² dt", f"{run.control_energy:.4g} N²·s"),
@@ -111,6 +176,18 @@ def metrics(run: Run) -> list[tuple[str, str]]:
         ("max |x|", f"{run.max_cart_excursion:.4g} m"),
         ("final Ĝ", f"{run.final_g_hat:.4g} N"),
     ]
+
+
+def swing_metrics(run: Run) -> list[tuple[str, str]]:
+    """(name, value) of a swing-up's own metrics; none for another run."""
+    if run.swing is None:
+        return []
+    catches, losses, first, last = run.swing
+    up = "never" if first is None else f"{first:.3f} s"
+    count = f"{catches} (lost {losses})"
+    if last is not None and catches > 1:
+        count += f", the last at {last:.3f} s"
+    return [("swing-up time", up), ("catches", count)]
 
 
 def metrics_line(run: Run) -> str:

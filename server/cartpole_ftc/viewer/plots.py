@@ -13,6 +13,12 @@ the rig's force limit, or for a DC motor the force its voltage limit gives at re
 controller's own clip u_max; its legend entry says which. On a rig with sensors, the x/θ
 chart can also draw what the controller measured (the encoders' counts with their noise),
 thin, over the true x and θ. Time is in s; every axis names its unit.
+
+A swing-up's run (and only it) draws θ wrapped to (−π, π], broken where it wraps, and adds
+two charts hidden for every other run: a strip of its modes (swinging, balancing) and the
+pole's energy against the upright energy (0 J) and the swing's target; its z samples are
+null while it swings, and a null is a gap in every chart: decimation keeps the first null
+of each gap, so no line is drawn across one (:mod:`cartpole_ftc.viewer.swing_up`).
 """
 
 from __future__ import annotations
@@ -24,8 +30,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from viser import GuiApi, GuiUplotHandle, uplot
 
+from cartpole_ftc.controllers.swingup import BALANCING, SWINGING
 from cartpole_ftc.schema import SimulationRequest
-from cartpole_ftc.viewer import ticks, writes
+from cartpole_ftc.viewer import swing_up, ticks, writes
 from cartpole_ftc.viewer.recording import Recording
 
 MAX_POINTS = 1200
@@ -34,7 +41,8 @@ PADDING = (12, 6, 0, 0)  # px top, right, bottom, left: room for the top tick's 
 REFERENCE_COLOUR = "#868e96"
 REFERENCE_DASH = (6.0, 4.0)
 REFERENCE_LABEL = "reference"  # the overlay's legend entries begin with it; the ghost's label
-LINEAR, SYMMETRIC, LOG = "linear", "symmetric", "log"
+LINEAR, SYMMETRIC, LOG, STRIP = "linear", "symmetric", "log", "strip"
+STRIP_HEIGHT = 96  # px: the mode strip's chart, legend and time axis
 ENVELOPE_FILL = "#f08c0033"
 LIMIT_COLOUR, LIMIT_FILL, LIMIT_DASH = "#e03131", "#e0313112", (3.0, 3.0)
 
@@ -54,6 +62,7 @@ class Line:
     dash: tuple[float, ...] | None = None
     name: Callable[[Recording], str] | None = None  # the label for a run, if it depends on it
     measured: bool = False  # what the sensors gave: drawn when asked for and the run has them
+    fill: str | None = None  # the colour filled down to the axis' floor under the line
 
     def label_for(self, recording: Recording | None) -> str:
         """The legend's entry for this line while ``recording`` is shown."""
@@ -75,14 +84,21 @@ class Line:
 @dataclass(frozen=True)
 class Chart:
     """A chart: its title, lines, y scales as (scale, axis label), how its axes are fitted
-    (LINEAR: to the data; SYMMETRIC: about a shared zero; LOG: decades) and its bands
-    (pairs of line indices whose area between is filled)."""
+    (LINEAR: to the data; SYMMETRIC: about a shared zero; LOG: decades; STRIP: [0, 1] with
+    no ticks), its bands (pairs of line indices whose area between is filled), the runs it
+    is shown for (``applies``; None: every run) and its height (px; None: the set's)."""
 
     title: str
     lines: tuple[Line, ...]
     axes: tuple[tuple[str, str], ...]
     fit: str = LINEAR
     bands: tuple[tuple[int, int, str], ...] = field(default=())  # (line, line, fill colour)
+    applies: Callable[[SimulationRequest], bool] | None = None
+    height: int | None = None
+
+    def shown_for(self, recording: Recording) -> bool:
+        """Whether this chart is drawn while ``recording`` is shown."""
+        return self.applies is None or self.applies(recording.request)
 
 
 def _external(recording: Recording) -> np.ndarray:
@@ -138,11 +154,78 @@ def _limit_name(sign: str) -> Callable[[Recording], str]:
     return name
 
 
+def drawn_angle(name: str) -> Callable[[Recording], np.ndarray]:
+    """The θ column ``name`` as a chart draws it: a swing-up's wrapped to (−π, π] and
+    broken where it wraps, any other run's as recorded."""
+
+    def values(recording: Recording) -> np.ndarray:
+        theta = recording.column(name)
+        if swing_up.is_swing_up(recording.request):
+            return swing_up.wrapped_with_breaks(theta)
+        return theta
+
+    return values
+
+
+def angle_name(label: str) -> Callable[[Recording], str]:
+    """θ's legend entry ``label`` (``θ (rad)``), saying ``wrapped`` for a swing-up."""
+
+    def name(recording: Recording) -> str:
+        if not swing_up.is_swing_up(recording.request):
+            return label
+        return label.replace(" (rad)", " wrapped to (−π, π] (rad)")
+
+    return name
+
+
+def _energy(recording: Recording) -> np.ndarray:
+    """The pole's energy, J (NaN throughout for a run that is not a swing-up: a
+    reference's)."""
+    if not swing_up.is_swing_up(recording.request):
+        return np.full(len(recording.t), np.nan)
+    return recording.column("energy")
+
+
+def _upright(recording: Recording) -> np.ndarray:
+    return np.zeros(len(recording.t))
+
+
+def _target(recording: Recording) -> np.ndarray:
+    """The swing law's target E_0, J, above the upright energy."""
+    swing = recording.request.controller.swing
+    return np.full(len(recording.t), np.nan if swing is None else swing.energy_margin)
+
+
+def _target_name(recording: Recording) -> str:
+    swing = recording.request.controller.swing
+    return (
+        "swing target E₀ (J)" if swing is None else f"swing target E₀ ({swing.energy_margin:g} J)"
+    )
+
+
+def _strip(mode: int) -> Callable[[Recording], np.ndarray]:
+    """The strip of one mode (NaN throughout for a run that is not a swing-up)."""
+
+    def values(recording: Recording) -> np.ndarray:
+        if not swing_up.is_swing_up(recording.request):
+            return np.full(len(recording.t), np.nan)
+        return swing_up.mode_strip(recording.run, mode)
+
+    return values
+
+
 X_THETA = Chart(
     "Cart position x and pole angle θ",
     (
         Line("x", "x (m)", "#1c7ed6", "m"),
-        Line("theta", "θ (rad)", "#e8590c", "rad"),
+        Line(
+            "theta",
+            "θ (rad)",
+            "#e8590c",
+            "rad",
+            derive=drawn_angle("theta"),
+            name=angle_name("θ (rad)"),
+        ),
         Line(
             "x_measured",
             "x measured (m)",
@@ -157,13 +240,71 @@ X_THETA = Chart(
             "θ measured (rad)",
             "#862e0b",
             "rad",
+            derive=drawn_angle("theta_measured"),
             width=1.0,
             referenced=False,
             measured=True,
+            name=angle_name("θ measured (rad)"),
         ),
     ),
     (("m", "x (m)"), ("rad", "θ (rad)")),
     fit=SYMMETRIC,
+)
+MODES = Chart(
+    "Swing-up mode: swinging, then balancing once caught",
+    (
+        Line(
+            "swinging",
+            "swinging (mode 0)",
+            "#f08c00",
+            "mode",
+            derive=_strip(SWINGING),
+            referenced=False,
+            fill="#f08c0066",
+        ),
+        Line(
+            "balancing",
+            "balancing (mode 1)",
+            "#2f9e44",
+            "mode",
+            derive=_strip(BALANCING),
+            referenced=False,
+            fill="#2f9e4466",
+        ),
+    ),
+    (("mode", "mode (0, 1)"),),
+    fit=STRIP,
+    applies=swing_up.is_swing_up,
+    height=STRIP_HEIGHT,
+)
+ENERGY = Chart(
+    "Pole energy E against the upright energy (0 J)",
+    (
+        Line("energy", "E (J)", "#1971c2", "J", derive=_energy),
+        Line(
+            "upright",
+            "upright at rest (0 J)",
+            "#495057",
+            "J",
+            derive=_upright,
+            width=1.0,
+            referenced=False,
+            dash=LIMIT_DASH,
+        ),
+        Line(
+            "target",
+            "swing target E₀ (J)",
+            "#2f9e44",
+            "J",
+            derive=_target,
+            width=1.0,
+            referenced=False,
+            dash=LIMIT_DASH,
+            name=_target_name,
+        ),
+    ),
+    (("J", "E (J)"),),
+    applies=swing_up.is_swing_up,
 )
 U_ENVELOPE = Chart(
     "Control force u: least and greatest in each sample bin",
@@ -198,6 +339,8 @@ U_ENVELOPE = Chart(
 )
 CHARTS = (
     X_THETA,
+    MODES,
+    ENERGY,
     Chart(
         "Normal form z1…z4 (8.73)",
         (
@@ -227,24 +370,43 @@ PREVIEW = Chart(
     "Preview: x and θ of the whole run for these settings",
     (
         Line("x", "x (m)", "#74c0fc", "m"),
-        Line("theta", "θ (rad)", "#ffa94d", "rad"),
+        Line(
+            "theta",
+            "θ (rad)",
+            "#ffa94d",
+            "rad",
+            derive=drawn_angle("theta"),
+            name=angle_name("θ (rad)"),
+        ),
     ),
     (("m", "x (m)"), ("rad", "θ (rad)")),
     fit=SYMMETRIC,
 )
 
 
-def bucket_width(total_rows: int, series: int, max_points: int = MAX_POINTS, extra: int = 0) -> int:
+def bucket_width(
+    total_rows: int, series: int, max_points: int = MAX_POINTS, extra: int = 0, gaps: int = 0
+) -> int:
     """Rows per min/max bucket so that a whole run of ``total_rows`` fits ``max_points``.
 
-    Each bucket keeps at most 2·``series`` rows (every series' min and max) plus ``extra``
-    and the first and last rows are always kept.
+    Each bucket keeps at most 2·``series`` rows (every series' min and max) plus ``extra``;
+    the first and last rows and the first row of each of the run's ``gaps`` are always
+    kept, so the buckets share what the gaps leave.
     """
     if total_rows <= max_points:
         return 1
     per_bucket = 2 * series + extra
-    buckets = max(1, (max_points - 2) // per_bucket)
+    buckets = max(1, (max_points - 2 - gaps) // per_bucket)
     return math.ceil(total_rows / buckets)
+
+
+def gap_starts(values: np.ndarray) -> np.ndarray:
+    """Rows of ``values`` (rows, series) where some series is NaN after a finite value: the
+    first null of each gap, sorted. Kept among the plotted rows, they stop uPlot from
+    drawing a line from the finite value before a gap to the one after it."""
+    missing = np.isnan(values)
+    starts = missing[1:] & ~missing[:-1]
+    return np.flatnonzero(starts.any(axis=1)) + 1
 
 
 def varying(values: np.ndarray) -> tuple[int, int]:
@@ -263,9 +425,10 @@ def varying(values: np.ndarray) -> tuple[int, int]:
 def decimate(values: np.ndarray, width: int) -> np.ndarray:
     """Indices of the rows to plot: each series' min and max in every ``width`` rows.
 
-    ``values`` has shape (rows, series) and may hold NaN (z outside |θ| < π/2); a bucket
-    whose values are all NaN keeps its first row. Indices are sorted and unique, and always
-    include the first and the last row.
+    ``values`` has shape (rows, series) and may hold NaN (z outside |θ| < π/2, a swing-up's
+    z while it swings, θ where it wraps); a bucket whose values are all NaN keeps its first
+    row, and the first row of every gap is kept (:func:`gap_starts`). Indices are sorted and
+    unique, and always include the first and the last row.
     """
     rows = values.shape[0]
     if width <= 1 or rows <= 2:
@@ -273,7 +436,7 @@ def decimate(values: np.ndarray, width: int) -> np.ndarray:
     buckets = math.ceil(rows / width)
     padded = np.full((buckets * width, values.shape[1]), np.nan)
     padded[:rows] = values
-    keep = np.concatenate([extremes(padded, width).ravel(), [0, rows - 1]])
+    keep = np.concatenate([extremes(padded, width).ravel(), [0, rows - 1], gap_starts(values)])
     return np.unique(np.minimum(keep, rows - 1))
 
 
@@ -301,11 +464,18 @@ class Prefixes:
         # The complete buckets' extremes, sorted and each once: the first k buckets' are a
         # prefix of them (bucket b holds rows b·width … (b + 1)·width − 1).
         self.complete = np.unique(extremes(values[: complete * width], width)) if complete else None
+        self.gaps = gap_starts(values)  # a prefix's gaps are those that start inside it
 
     def keep(self, rows: int) -> np.ndarray:
         """The same indices as ``decimate(values[:rows], width)``."""
         if self.width <= 1 or rows <= 2 or self.complete is None:
             return decimate(self.values[:rows], self.width)
+        kept = self._extremes(rows)
+        gaps = self.gaps[: np.searchsorted(self.gaps, rows)]
+        return np.union1d(kept, gaps) if gaps.size else kept
+
+    def _extremes(self, rows: int) -> np.ndarray:
+        """The buckets' extremes and the first and last rows of ``values[:rows]``."""
         start = (rows // self.width) * self.width  # the bucket still filling starts here
         head = self.complete[: np.searchsorted(self.complete, start)]
         ends = [0, rows - 1]
@@ -388,6 +558,8 @@ def series_of(
             item["show"] = measured and recording is not None and recording.sensed
         if line.points:
             item["points"] = {"show": True, "size": 9.0, "fill": line.color}
+        if line.fill is not None:
+            item["fill"] = line.fill
         series.append(item)
     if referenced:
         series += [
@@ -414,6 +586,9 @@ def axis_ticks(chart: Chart, values: np.ndarray) -> list[ticks.Ticks]:
         mine = values[:, [i for i, s in enumerate(scales) if s == scale]]
         if chart.fit == LOG:
             found.append(ticks.log_ticks())
+            continue
+        if chart.fit == STRIP:
+            found.append(ticks.Ticks(0.0, 1.0, (), ()))
             continue
         fit = ticks.symmetric_range if chart.fit == SYMMETRIC else ticks.fitted_range
         found.append(ticks.linear_ticks(*fit(mine)))
@@ -447,7 +622,9 @@ def scales_and_axes(
 
 
 def add_chart(gui: GuiApi, chart: Chart, height: int = CHART_HEIGHT) -> GuiUplotHandle:
-    """A uPlot chart for ``chart`` with a single point at t = 0 until data arrives."""
+    """A uPlot chart for ``chart`` with a single point at t = 0 until data arrives (``height``
+    px unless the chart has its own), hidden until a run it applies to is loaded if it
+    applies only to some."""
     empty = tuple(np.zeros(1) for _ in range(len(chart.lines) + 1))
     scales, axes = scales_and_axes(chart, 1.0, axis_ticks(chart, np.zeros((1, 1))))
     return gui.add_uplot(
@@ -457,9 +634,10 @@ def add_chart(gui: GuiApi, chart: Chart, height: int = CHART_HEIGHT) -> GuiUplot
         scales=scales,
         axes=axes,
         bands=tuple({"series": (a + 1, b + 1), "fill": fill} for a, b, fill in chart.bands),
-        height=height,
+        height=chart.height or height,
         aspect=2.0,
         padding=PADDING,
+        visible=chart.applies is None,
     )
 
 
@@ -475,6 +653,7 @@ class ChartSet:
         self.referenced = False
         self.series = [series_of(chart, False) for chart in charts]  # as the browser has them
         self.prefixes: list[Prefixes] = []  # each chart's extremes of the loaded run
+        self.shown = [chart.applies is None for chart in charts]  # drawn for the loaded run
 
     def load(
         self, recording: Recording, reference: Recording | None = None, measured: bool = False
@@ -483,14 +662,15 @@ class ChartSet:
         ``measured``: draw what the sensors gave, if the run has sensors."""
         total = len(recording.t)
         self.values = [chart_values(recording, chart, reference, measured) for chart in self.charts]
-        self.widths = [
-            bucket_width(total, moving, extra=extra) for moving, extra in map(varying, self.values)
-        ]
+        self.widths = [self._width(total, values) for values in self.values]
         self.prefixes = [Prefixes(v, w) for v, w in zip(self.values, self.widths, strict=True)]
         referenced = reference is not None
+        self.shown = [chart.shown_for(recording) for chart in self.charts]
         for i, (handle, chart, values) in enumerate(
             zip(self.handles, self.charts, self.values, strict=True)
         ):
+            if handle.visible != self.shown[i]:
+                handle.visible = self.shown[i]
             scales, axes = scales_and_axes(chart, recording.end, axis_ticks(chart, values))
             handle.scales = scales
             handle.axes = axes
@@ -501,6 +681,12 @@ class ChartSet:
                 handle.series = series
             self.series[i] = series
         self.referenced = referenced
+
+    @staticmethod
+    def _width(total: int, values: np.ndarray) -> int:
+        """The bucket width of a chart's ``values`` over a run of ``total`` rows."""
+        moving, extra = varying(values)
+        return bucket_width(total, moving, extra=extra, gaps=len(gap_starts(values)))
 
     @staticmethod
     def _reseries(
@@ -520,7 +706,9 @@ class ChartSet:
         """Show the samples up to ``t`` s; returns the bytes of data sent (8 per value)."""
         rows = recording.rows_until(t)
         sent = 0
-        for handle, prefixes in zip(self.handles, self.prefixes, strict=True):
+        for handle, prefixes, shown in zip(self.handles, self.prefixes, self.shown, strict=True):
+            if not shown:
+                continue  # hidden for this run: nothing to send
             data = prefix_data(recording, prefixes, rows)
             writes.data(handle, data)  # many times a second per tab: no per-array checks
             sent += sum(column.nbytes for column in data)

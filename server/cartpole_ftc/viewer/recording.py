@@ -16,10 +16,7 @@ import numpy as np
 
 from cartpole_ftc.disturbances import forces_at, loop_inputs
 from cartpole_ftc.schema import SimulationRequest
-from cartpole_ftc.simulator import RIG_COLUMNS, Run, run
-
-# A run on a rig has the measured columns after the trajectory's, which come first either way.
-COLUMN = {name: index for index, name in enumerate(RIG_COLUMNS)}
+from cartpole_ftc.simulator import Run, run
 
 
 @dataclass(frozen=True)
@@ -59,8 +56,14 @@ class Recording:
 
     def column(self, name: str) -> np.ndarray:
         """One column of the samples by its name in ``TRAJECTORY_COLUMNS`` (or, for a run
-        on a rig, in ``MEASURED_COLUMNS``)."""
-        return self.run.samples[:, COLUMN[name]]
+        on a rig, in ``MEASURED_COLUMNS``; for a swing-up, ``mode`` and ``energy``)."""
+        return self.run.samples[:, self._columns[name]]
+
+    @cached_property
+    def _columns(self) -> dict[str, int]:
+        """Each column's index: a rig's measured columns and a swing-up's come after the
+        trajectory's, which come first either way."""
+        return {name: index for index, name in enumerate(self.run.columns)}
 
     @property
     def sensed(self) -> bool:

@@ -9,6 +9,14 @@ cart's position and the pole's rotation about y. Everything physical hangs from
 it travels: the distance marks show where it really is. A request whose ``rig`` has a
 ``track`` gets two end stops on the rail, placed so that the cart's body touches one when its
 centre reaches ±half_length; the one the cart hit turns red when the run trips there.
+
+A swing-up (``controller.kind = "swingup"``) starts with the pole hanging, and a pole
+hinged on top of the cart would hang through its body and, longer than the pivot is high,
+through the floor. For such a run alone the pole swings in front of the cart, as on a lab
+rig (the IP02's pendulum hangs on the cart's front face): its hinge sits on an axle
+FRONT_PIVOT m before the body, so pole and bob clear the body, wheels, rail and end stops
+at every angle, and the floor drops to below the hanging bob, the rail and its stops
+standing on it as on a bench. Every other run's scene is as before.
 """
 
 from __future__ import annotations
@@ -18,7 +26,7 @@ import math
 import numpy as np
 from viser import SceneApi
 
-from cartpole_ftc.viewer import writes
+from cartpole_ftc.viewer import swing_up, writes
 from cartpole_ftc.viewer.recording import Pose, Recording
 
 BODY = (0.40, 0.24, 0.14)  # cart body, m
@@ -45,6 +53,11 @@ FAILED_COLOUR = (230, 20, 20)  # the pole of a run that diverged, at its end
 STOP = (0.05, 0.16, 0.14)  # an end stop's block, m
 STOP_COLOUR = (70, 70, 80)
 SIDES = (-1, 1)  # the stops at −x and +x
+POLE_RADIUS, BOB_RADIUS = 0.015, 0.045  # m
+# m from the cart's centre plane to a swing-up's pole plane (−y, towards the camera): the
+# bob clears the body's front face by 15 mm.
+FRONT_PIVOT = BODY[1] / 2 + BOB_RADIUS + 0.015
+FLOOR_CLEARANCE = 0.05  # m between a hanging bob and a swing-up's floor
 
 
 def camera_pose(
@@ -95,6 +108,20 @@ def stop_centre(side: int, half_length: float) -> tuple[float, float, float]:
     inner face half the body's width beyond the limit, where the body meets it."""
     x = side * (half_length + BODY[0] / 2 + STOP[0] / 2)
     return (x, 0.0, RAIL_HEIGHT + STOP[2] / 2)
+
+
+def pivot_position(swinging: bool) -> tuple[float, float, float]:
+    """Where the pole's hinge sits in the cart's frame, m: on top of the body, or for a
+    swing-up on an axle in front of it."""
+    return (0.0, -FRONT_PIVOT if swinging else 0.0, PIVOT)
+
+
+def floor_height(pole_length: float, swinging: bool) -> float:
+    """The floor's height, m: 0 under the rail, or for a swing-up below the bob of a pole
+    ``pole_length`` m long hanging straight down, if that is lower."""
+    if not swinging:
+        return 0.0
+    return min(0.0, PIVOT - pole_length - BOB_RADIUS - FLOOR_CLEARANCE)
 
 
 def stop_hit(recording: Recording) -> int:
@@ -157,12 +184,22 @@ class CartPoleScene:
         self._add_wheels()
         self.pole = scene.add_frame("/track/cart/pole", show_axes=False, position=(0, 0, PIVOT))
         self.rod = scene.add_cylinder(
-            "/track/cart/pole/rod", radius=0.015, height=0.5, color=POLE_COLOUR
+            "/track/cart/pole/rod", radius=POLE_RADIUS, height=0.5, color=POLE_COLOUR
         )
-        self.bob = scene.add_icosphere("/track/cart/pole/bob", radius=0.045, color=POLE_COLOUR)
-        scene.add_icosphere(
+        self.bob = scene.add_icosphere("/track/cart/pole/bob", radius=BOB_RADIUS, color=POLE_COLOUR)
+        self.pivot = scene.add_icosphere(
             "/track/cart/pivot", radius=0.025, color=(60, 60, 60), position=(0, 0, PIVOT)
         )
+        self.axle = scene.add_cylinder(
+            "/track/cart/axle",
+            radius=0.012,
+            height=FRONT_PIVOT - BODY[1] / 2,
+            color=(60, 60, 60),
+            wxyz=(math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0),  # along y
+            position=(0.0, -(FRONT_PIVOT + BODY[1] / 2) / 2, PIVOT),
+            visible=False,
+        )
+        self.swinging = False
         self.force = self._add_arrow("/track/cart/force", FORCE_COLOUR)
         self.disturbance = self._add_arrow("/track/cart/disturbance", DISTURBANCE_COLOUR)
         self.clock = scene.add_label(
@@ -262,6 +299,18 @@ class CartPoleScene:
             if half_length is not None:
                 stop.position = stop_centre(side, half_length)
 
+    def set_swinging(self, swinging: bool) -> None:
+        """Hinge the pole in front of the cart and drop the floor below the hanging pole for
+        a swing-up; back on top of the cart, the floor under the rail, for any other run."""
+        self.swinging = swinging
+        pivot = pivot_position(swinging)
+        if tuple(self.pole.position) != pivot:
+            self.pole.position = self.pivot.position = pivot
+            self.axle.visible = swinging
+        floor = (0.0, 0.0, floor_height(self.pole_length, swinging))
+        if tuple(self.floor.position) != floor:
+            self.floor.position = floor
+
     def show_hit(self, side: int) -> None:
         """Draw the end stop on ``side`` (−1, +1) red, the cart having hit it; 0: none."""
         if side == self.hit:
@@ -277,6 +326,7 @@ class CartPoleScene:
         self.set_track(rig.track.half_length if rig and rig.track else None)
         self.show_hit(0)
         self.set_pole_length(recording.request.plant.pole_length)
+        self.set_swinging(swing_up.is_swing_up(recording.request))
         self.set_rail(rail_half_length(float(np.abs(recording.column("x")).max())))
         self.force_scale = newtons_per_metre(float(np.abs(recording.column("u")).max()))
         self.disturbance_scale = newtons_per_metre(float(np.abs(recording.disturbance).max()))
@@ -294,10 +344,11 @@ class CartPoleScene:
         colour = FAILED_COLOUR if failed else POLE_COLOUR
         self.rod.color = self.bob.color = colour
         if pose is not None:
+            _, y, z = pivot_position(self.swinging)
             tip = (
                 pose.x + self.pole_length * math.sin(pose.theta),
-                0.0,
-                PIVOT + self.pole_length * math.cos(pose.theta),
+                y,
+                z + self.pole_length * math.cos(pose.theta),
             )
             self.failure.position = tip
             self.failure_label.text = text

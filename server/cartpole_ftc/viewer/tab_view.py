@@ -18,7 +18,7 @@ from typing import Any
 from viser import ClientHandle, GuiApi
 
 from cartpole_ftc.simulator import Run
-from cartpole_ftc.viewer import outcome
+from cartpole_ftc.viewer import outcome, swing_up
 from cartpole_ftc.viewer.convergence import ConvergenceView
 from cartpole_ftc.viewer.frames import FrameScheduler
 from cartpole_ftc.viewer.ghost import Ghost
@@ -190,4 +190,9 @@ class TabView:
             self.compare(recording.run)
         elif clock.playing or clock.t > 0:
             slow = clock.speed if clock.speed < state.speed else None
-            self.status.content = outcome.playing(t, recording.end, not clock.playing, slow)
+            mode = (
+                swing_up.mode_name(swing_up.mode_at(recording.run, t))
+                if recording.run.swing
+                else ""
+            )
+            self.status.content = outcome.playing(t, recording.end, not clock.playing, slow, mode)

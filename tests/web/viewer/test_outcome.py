@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer import kicks, outcome
@@ -95,3 +97,72 @@ def test_a_tripped_run_says_which_limit_it_reached_where_and_when():
     assert f"at t = {played.stop_time:.4g} s" in line and "|x| = 0.35" in line
     assert line.count("t = ") == 1  # the time is said once
     assert "trips" in outcome.preview_line(played)
+
+
+def swing_outcome_of(request: dict) -> tuple[str, object]:
+    """The final line of a swing-up request's run, and the run."""
+    resolved = resolve(request)
+    played = run(resolved)
+    return outcome.final_outcome(played, resolved), played
+
+
+def test_a_swing_up_that_settles_says_when_it_swung_up_where_it_caught_and_how_soon_it_settled():
+    line, played = swing_outcome_of({"preset": "ip02-swing-up"})
+    assert line == (
+        "**Outcome: converged** — swung up in 5.98 s, caught at |θ| = 0.35 rad, settled "
+        "1.54 s later: max(|x − x_ref|, |θ|) < 0.005 from t = 7.524 s on."
+    )
+    assert played.settling_time - played.swing[3] == pytest.approx(1.54, abs=0.005)
+    lqr, _ = swing_outcome_of({"preset": "ip02-swing-up-lqr"})
+    assert "swung up in 5.98 s" in lqr and "settled 0.99 s later" in lqr
+
+
+def test_a_swing_up_caught_but_never_settled_says_it_balanced_to_the_end():
+    line, _ = swing_outcome_of({"preset": "chapter-swing-up"})
+    assert line == (
+        "**Outcome: completed** — swung up in 3.20 s, caught at |θ| = 0.35 rad, balanced "
+        "to the end without settling to within 0.005."
+    )
+
+
+def test_a_swing_up_never_caught_says_in_how_long_and_what_the_catch_wanted():
+    line, _ = swing_outcome_of({"preset": "ip02-swing-up", "duration": 4.0})
+    assert line.startswith("**Outcome: completed** — never caught in 4 s")
+    assert "below the catch angle 0.35 rad" in line
+
+
+def test_a_swing_up_lost_after_its_catch_says_when_and_a_recatch_is_counted():
+    weak = {"preset": "ip02-swing-up", "controller": {"catch": {"kind": "api", "beta": [1] * 4}}}
+    line, _ = swing_outcome_of({**weak, "duration": 7.1})
+    assert line.startswith("**Outcome: completed** — lost after catch at t = 6.80 s: swung up")
+    assert "|θ| passed 0.6 rad" in line and "in 7.1 s" in line
+    again, played = swing_outcome_of(weak)
+    catches, losses, _, last = played.swing
+    assert f"lost {losses} times, caught for the last time at t = {last:.2f} s" in again
+    assert f"catches **{catches} (lost {losses}), the last at {last:.3f} s" in (
+        outcome.metrics_line(played)
+    )
+
+
+def test_a_swing_up_that_trips_says_in_which_mode():
+    line, played = swing_outcome_of(
+        {"preset": "ip02-swing-up", "rig": {"track": {"half_length": 0.1}}}
+    )
+    assert played.status == "tripped"
+    assert line == f"**Outcome: tripped** while swinging — {played.reason}."
+
+
+def test_a_swing_up_s_preview_and_metrics_name_its_catch():
+    played = run(resolve({"preset": "ip02-swing-up"}))
+    assert "caught at 5.98 s" in outcome.preview_line(played)
+    assert outcome.metrics(played)[:2] == [("swing-up time", "5.984 s"), ("catches", "1 (lost 0)")]
+    never = run(resolve({"preset": "ip02-swing-up", "duration": 4.0}))
+    assert "never caught" in outcome.preview_line(never)
+    assert outcome.metrics(never)[0] == ("swing-up time", "never")
+    assert "swing-up time" not in outcome.metrics_line(run(resolve({"preset": "ip02"})))
+
+
+def test_while_a_swing_up_plays_the_status_line_says_its_mode():
+    line = outcome.playing(4.2, 30.0, mode="swinging")
+    assert line == "**Outcome:** running — t = 4.20 s of 30.00 s, swinging."
+    assert outcome.playing(4.2, 30.0) == "**Outcome:** running — t = 4.20 s of 30.00 s."

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -11,7 +12,9 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
 from cartpole_ftc.viewer.plots import (
     CHARTS,
+    ENERGY,
     MAX_POINTS,
+    MODES,
     PADDING,
     U_ENVELOPE,
     X_THETA,
@@ -22,6 +25,7 @@ from cartpole_ftc.viewer.plots import (
     chart_values,
     decimate,
     force_limit,
+    gap_starts,
     prefix_data,
     scales_and_axes,
     series_of,
@@ -116,7 +120,7 @@ def test_every_y_axis_is_wide_enough_for_its_labels_and_leaves_room_at_the_top()
             chart, recording.end, axis_ticks(chart, chart_values(recording, chart))
         )
         for axis in axes[1:]:
-            assert axis["size"] >= 7 * max(len(v) for v in axis["values"])
+            assert axis["size"] >= 7 * max((len(v) for v in axis["values"]), default=0)
     assert PADDING[0] >= 10
 
 
@@ -220,3 +224,106 @@ def test_columns_that_do_not_vary_cost_one_row_a_bucket_not_two_each():
     assert width < bucket_width(len(recording.t), 4)
     assert len(decimate(values, width)) <= MAX_POINTS
     assert varying(chart_values(recording, X_THETA)) == (2, 1)  # the measured lines hidden
+
+
+def joined_across_a_gap(values: np.ndarray, keep: np.ndarray) -> list[tuple[int, int, int]]:
+    """(series, row, row) of every two kept rows, finite and next to each other among the
+    kept ones, between which ``values`` has a NaN: a line uPlot would draw across a gap."""
+    joined = []
+    for k in range(values.shape[1]):
+        for a, b in itertools.pairwise(keep):
+            pair = values[[a, b], k]
+            if np.isfinite(pair).all() and np.isnan(values[a:b, k]).any():
+                joined.append((k, int(a), int(b)))
+    return joined
+
+
+@pytest.mark.parametrize("width", [2, 7, 50])
+def test_decimation_keeps_a_null_inside_every_gap_so_no_line_crosses_one(width):
+    rng = np.random.default_rng(5)
+    values = rng.standard_normal((3000, 3))
+    for start in rng.integers(0, 2990, 40):  # gaps of 1 to 9 rows, shorter than a bucket
+        values[start : start + rng.integers(1, 10), rng.integers(0, 3)] = np.nan
+    keep = decimate(values, width)
+    assert joined_across_a_gap(values, keep) == []
+    assert set(gap_starts(values).tolist()) <= set(keep.tolist())
+    prefixes = Prefixes(values, width)
+    for rows in (5, 1234, 2999, 3000):
+        assert np.array_equal(prefixes.keep(rows), decimate(values[:rows], width)), rows
+
+
+def test_a_run_with_many_gaps_still_fits_the_point_budget():
+    values = np.random.default_rng(6).standard_normal((60001, 2))
+    values[::300, 0] = np.nan  # 201 gaps
+    gaps = len(gap_starts(values))
+    keep = decimate(values, bucket_width(60001, 2, gaps=gaps))
+    assert gaps == 200 and len(keep) <= MAX_POINTS  # row 0 is no gap: nothing before it
+
+
+@pytest.fixture(scope="module")
+def swung() -> Recording:
+    """The ip02-swing-up preset: hanging at rest, caught at t ≈ 5.98 s."""
+    return Recording.of(resolve({"preset": "ip02-swing-up"}))
+
+
+def test_a_swing_up_draws_theta_wrapped_and_never_strokes_from_plus_to_minus_pi(swung):
+    values = chart_values(swung, X_THETA)
+    theta = values[:, 1]
+    assert np.nanmax(np.abs(theta)) <= math.pi
+    assert np.nanmax(np.abs(swung.column("theta"))) > 5  # recorded unwrapped, past 3π/2
+    keep = decimate(values, bucket_width(len(swung.t), *varying(values)))
+    drawn = theta[keep]
+    finite_pairs = np.isfinite(drawn[:-1]) & np.isfinite(drawn[1:])
+    assert np.abs(np.diff(drawn))[finite_pairs].max() < math.pi / 2
+    assert joined_across_a_gap(values, keep) == []
+    labels = [s["label"] for s in series_of(X_THETA, False, swung)]
+    assert labels[2] == "θ wrapped to (−π, π] (rad)"
+    other = Recording.of(resolve({"preset": "ip02"}))
+    assert [s["label"] for s in series_of(X_THETA, False, other)][2] == "θ (rad)"
+    assert np.array_equal(chart_values(other, X_THETA)[:, 1], other.column("theta"))
+
+
+def test_a_swing_up_s_z_are_gaps_while_it_swings_and_drawn_once_caught(swung):
+    z_chart = CHARTS[3]
+    assert z_chart.title.startswith("Normal form z1")
+    values = chart_values(swung, z_chart)
+    swinging = swung.column("mode") == 0
+    assert np.isnan(values[swinging]).all()  # gaps, not zeros
+    assert np.isfinite(values[~swinging]).all()
+    keep = decimate(values, bucket_width(len(swung.t), *varying(values)))
+    t, *series = chart_data(swung, values, len(swung.t), bucket_width(len(swung.t), 4))
+    assert all(np.isnan(column[t < 5.98]).all() for column in series)
+    assert joined_across_a_gap(values, keep) == []
+
+
+def test_the_mode_strip_and_energy_charts_are_a_swing_up_s_alone(swung):
+    assert MODES.shown_for(swung) and ENERGY.shown_for(swung)
+    other = Recording.of(resolve({"preset": "scenario-1"}))
+    assert not MODES.shown_for(other) and not ENERGY.shown_for(other)
+    assert all(chart.shown_for(other) for chart in CHARTS if chart not in (MODES, ENERGY))
+
+
+def test_the_mode_strip_fills_swinging_then_balancing(swung):
+    values = chart_values(swung, MODES)
+    caught = swung.t >= 5.99
+    assert np.isfinite(values[~caught, 0]).all() and np.isnan(values[caught, 0]).all()
+    assert np.isnan(values[~caught, 1]).all() and np.isfinite(values[caught, 1]).all()
+    series = series_of(MODES, False, swung)
+    assert [s["label"] for s in series[1:]] == ["swinging (mode 0)", "balancing (mode 1)"]
+    assert all("fill" in s for s in series[1:])
+    found = axis_ticks(MODES, values)[0]
+    assert (found.low, found.high, found.splits) == (0.0, 1.0, ())
+
+
+def test_the_energy_chart_rises_from_hanging_to_the_upright_line_and_the_swing_target(swung):
+    values = chart_values(swung, ENERGY)
+    plant = swung.request.plant
+    hanging = -2 * plant.pole_mass * plant.gravity * plant.pole_length
+    assert values[0, 0] == pytest.approx(hanging, rel=1e-3)
+    assert np.all(values[:, 1] == 0.0)  # the upright energy, J
+    assert np.all(values[:, 2] == swung.request.controller.swing.energy_margin)
+    assert abs(values[-1, 0]) < 1e-3  # balanced upright at rest: E ≈ 0
+    labels = [s["label"] for s in series_of(ENERGY, False, swung)]
+    assert labels[1:] == ["E (J)", "upright at rest (0 J)", "swing target E₀ (0.1 J)"]
+    found = axis_ticks(ENERGY, values)[0]
+    assert found.low < hanging and found.high > 0.1

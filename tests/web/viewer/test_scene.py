@@ -10,16 +10,21 @@ import pytest
 from cartpole_ftc.results import resolve
 from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.scene import (
+    BOB_RADIUS,
     BODY,
     DESKTOP_CAMERA,
     LONGEST_ARROW,
     PHONE_CAMERA,
+    PIVOT,
+    POLE_RADIUS,
     RAIL_HEIGHT,
     STOP,
     camera_pose,
+    floor_height,
     follow,
     mark_positions,
     newtons_per_metre,
+    pivot_position,
     pole_wxyz,
     push_arrow,
     rail_half_length,
@@ -101,3 +106,22 @@ def test_the_stop_hit_is_the_side_the_cart_left_the_track_on():
     )
     assert watchdog.run.status == "tripped" and "angle_limit" in watchdog.run.reason
     assert stop_hit(watchdog) == 0  # the pole's watchdog, not an end stop
+
+
+@pytest.mark.parametrize("length", [0.3302, 0.5, 1.0])
+def test_a_swing_up_s_pole_hangs_clear_of_the_cart_the_rail_the_stops_and_the_floor(length):
+    hinge = np.array(pivot_position(True))
+    # The pole swings in the plane y = hinge[1], in front of the cart (the camera is at −y):
+    # the back of its rod and bob is before the body's front face, the wheels, rail and stops.
+    back = hinge[1] + max(POLE_RADIUS, BOB_RADIUS)
+    assert back < -BODY[1] / 2 and back < -STOP[1] / 2 and back < -0.03
+    for theta in np.linspace(-math.pi, math.pi, 73):
+        bob = hinge + length * rotate_up(pole_wxyz(theta))
+        assert bob[2] - BOB_RADIUS > floor_height(length, True)  # above the floor
+    assert floor_height(length, True) <= 0.0
+
+
+def test_other_runs_keep_the_pole_on_top_of_the_cart_and_the_floor_under_the_rail():
+    assert pivot_position(False) == (0.0, 0.0, PIVOT)
+    assert floor_height(1.0, False) == 0.0
+    assert floor_height(0.1, True) == 0.0  # a pole shorter than the hinge is high: no drop
