@@ -38,6 +38,7 @@ from cartpole_ftc.viewer.recording import Recording
 MAX_POINTS = 1200
 CHART_HEIGHT = 150  # px
 PADDING = (12, 6, 0, 0)  # px top, right, bottom, left: room for the top tick's label
+STRIP_PADDING = (4, 6, 0, 10)  # px: without a y axis, room for the time axis' first label
 REFERENCE_COLOUR = "#868e96"
 REFERENCE_DASH = (6.0, 4.0)
 REFERENCE_LABEL = "reference"  # the overlay's legend entries begin with it; the ghost's label
@@ -259,6 +260,7 @@ MODES = Chart(
             "#f08c00",
             "mode",
             derive=_strip(SWINGING),
+            width=0.0,  # the fill is the strip; a stroke would draw the zeros too
             referenced=False,
             fill="#f08c0066",
         ),
@@ -268,6 +270,7 @@ MODES = Chart(
             "#2f9e44",
             "mode",
             derive=_strip(BALANCING),
+            width=0.0,  # the fill is the strip; a stroke would draw the zeros too
             referenced=False,
             fill="#2f9e4466",
         ),
@@ -605,6 +608,9 @@ def scales_and_axes(
         scales[scale] = {"range": (found.low, found.high), "auto": False}
         if chart.fit == LOG:
             scales[scale].update({"distr": 3, "log": 10})
+        if chart.fit == STRIP:  # the legend names the strips: a y axis would only crowd it
+            axes.append({"scale": scale, "show": False})
+            continue
         axes.append(
             {
                 "scale": scale,
@@ -636,7 +642,7 @@ def add_chart(gui: GuiApi, chart: Chart, height: int = CHART_HEIGHT) -> GuiUplot
         bands=tuple({"series": (a + 1, b + 1), "fill": fill} for a, b, fill in chart.bands),
         height=chart.height or height,
         aspect=2.0,
-        padding=PADDING,
+        padding=STRIP_PADDING if chart.fit == STRIP else PADDING,
         visible=chart.applies is None,
     )
 

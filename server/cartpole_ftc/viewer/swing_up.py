@@ -49,9 +49,10 @@ def column(run: Run, name: str) -> np.ndarray:
 
 
 def mode_strip(run: Run, mode: int) -> np.ndarray:
-    """1 at the samples in ``mode`` (SWINGING or BALANCING), NaN elsewhere: filled down to
-    0, a strip that shows when the run was in that mode."""
-    return np.where(column(run, "mode") == mode, 1.0, np.nan)
+    """1 at the samples in ``mode`` (SWINGING or BALANCING), 0 elsewhere: filled down to 0,
+    a strip that shows when the run was in that mode. Zeros, not gaps: uPlot closes a fill
+    across a gap with a slanted edge."""
+    return np.where(column(run, "mode") == mode, 1.0, 0.0)
 
 
 def mode_at(run: Run, t: float) -> int:
@@ -64,6 +65,12 @@ def mode_at(run: Run, t: float) -> int:
 def mode_name(mode: int) -> str:
     """``swinging`` or ``balancing``."""
     return "balancing" if mode == BALANCING else "swinging"
+
+
+def playing_mode(run: Run, t: float) -> str:
+    """What the status line says of the mode at ``t`` s while a run plays: ``swinging`` or
+    ``balancing`` for a swing-up, nothing for another run."""
+    return mode_name(mode_at(run, t)) if run.swing is not None else ""
 
 
 def caught_angle(run: Run) -> float | None:

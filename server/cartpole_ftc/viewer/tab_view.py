@@ -190,9 +190,5 @@ class TabView:
             self.compare(recording.run)
         elif clock.playing or clock.t > 0:
             slow = clock.speed if clock.speed < state.speed else None
-            mode = (
-                swing_up.mode_name(swing_up.mode_at(recording.run, t))
-                if recording.run.swing
-                else ""
-            )
+            mode = swing_up.playing_mode(recording.run, t)
             self.status.content = outcome.playing(t, recording.end, not clock.playing, slow, mode)

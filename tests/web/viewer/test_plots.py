@@ -119,8 +119,8 @@ def test_every_y_axis_is_wide_enough_for_its_labels_and_leaves_room_at_the_top()
         _, axes = scales_and_axes(
             chart, recording.end, axis_ticks(chart, chart_values(recording, chart))
         )
-        for axis in axes[1:]:
-            assert axis["size"] >= 7 * max((len(v) for v in axis["values"]), default=0)
+        for axis in (a for a in axes[1:] if a.get("show", True)):  # the mode strip's is hidden
+            assert axis["size"] >= 7 * max(len(v) for v in axis["values"])
     assert PADDING[0] >= 10
 
 
@@ -306,13 +306,15 @@ def test_the_mode_strip_and_energy_charts_are_a_swing_up_s_alone(swung):
 def test_the_mode_strip_fills_swinging_then_balancing(swung):
     values = chart_values(swung, MODES)
     caught = swung.t >= 5.99
-    assert np.isfinite(values[~caught, 0]).all() and np.isnan(values[caught, 0]).all()
-    assert np.isnan(values[~caught, 1]).all() and np.isfinite(values[caught, 1]).all()
+    assert np.all(values[~caught] == [1.0, 0.0]) and np.all(values[caught] == [0.0, 1.0])
     series = series_of(MODES, False, swung)
     assert [s["label"] for s in series[1:]] == ["swinging (mode 0)", "balancing (mode 1)"]
-    assert all("fill" in s for s in series[1:])
+    assert all("fill" in s and s["width"] == 0 for s in series[1:])
     found = axis_ticks(MODES, values)[0]
     assert (found.low, found.high, found.splits) == (0.0, 1.0, ())
+    scales, axes = scales_and_axes(MODES, swung.end, [found])
+    assert scales["mode"]["range"] == (0.0, 1.0)
+    assert axes[1] == {"scale": "mode", "show": False}  # the legend names the strips
 
 
 def test_the_energy_chart_rises_from_hanging_to_the_upright_line_and_the_swing_target(swung):

@@ -54,13 +54,18 @@ def test_a_swing_up_s_drawn_angle_never_jumps_by_more_than_pi_between_samples(sw
 def test_the_mode_strips_cover_every_sample_once(swung):
     swinging = swing_up.mode_strip(swung, SWINGING)
     balancing = swing_up.mode_strip(swung, BALANCING)
-    assert np.all(np.isnan(swinging) != np.isnan(balancing))
-    assert set(np.unique(swinging[np.isfinite(swinging)])) == {1.0}
+    assert np.all(swinging + balancing == 1.0)  # each sample in one mode: 1 there, 0 in the other
+    assert set(np.unique(swinging)) == {0.0, 1.0}
     t = swung.samples[:, 0]
-    assert t[np.isfinite(balancing)].min() == pytest.approx(5.99)  # the first row after 5.984
+    assert t[balancing == 1].min() == pytest.approx(5.99)  # the first row after 5.984
     assert (swing_up.mode_at(swung, 5.98), swing_up.mode_at(swung, 5.99)) == (0, 1)
     assert swing_up.mode_name(swing_up.mode_at(swung, 20.0)) == "balancing"
     assert swing_up.mode_name(swing_up.mode_at(swung, 0.0)) == "swinging"
+    assert (swing_up.playing_mode(swung, 3.0), swing_up.playing_mode(swung, 6.5)) == (
+        "swinging",
+        "balancing",
+    )
+    assert swing_up.playing_mode(run(resolve({"preset": "ip02"})), 1.0) == ""
 
 
 def test_the_caught_angle_is_the_true_theta_at_the_catch_time(swung):
