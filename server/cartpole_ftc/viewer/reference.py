@@ -5,7 +5,9 @@ plays it in step with the run, and a table compares the two runs' metrics. The r
 lives with the tab: it survives preset changes, edits and Run, and goes on Clear reference,
 reload or tab close. **Compare with LQR** simulates the current initial state, plant,
 model, disturbance, kicks and timing under the ``lqr-baseline`` controller (keeping x_ref
-and the actuator limit), so the only difference is the control law.
+and the actuator limit), so the only difference is the control law; for a swing-up, the same
+swing and switch with the baseline's LQR as the catch, so the only difference is the law that
+balances.
 """
 
 from __future__ import annotations
@@ -16,8 +18,9 @@ from typing import Any
 from viser import GuiApi
 
 from cartpole_ftc.results import resolve
-from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.schema import Gains, SimulationRequest
 from cartpole_ftc.simulator import Run
+from cartpole_ftc.viewer import swing_up
 from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.tab_state import TabState
@@ -30,9 +33,14 @@ METRICS = ("settling time", "peak |u|", "∫u² dt", "max |x|", "time per decade
 
 def lqr_request(request: SimulationRequest) -> dict[str, Any]:
     """``request`` with the lqr-baseline controller in place of its own (same x_ref and
-    u_max), as a whole request without a preset."""
+    u_max), as a whole request without a preset; a swing-up keeps its swing and switch and
+    catches with that LQR."""
     tree = request.model_dump(exclude={"preset"})
-    controller = resolve({"preset": LQR_PRESET}).controller.model_dump()
+    baseline = resolve({"preset": LQR_PRESET}).controller
+    if swing_up.is_swing_up(request):
+        tree["controller"]["catch"].update(kind="lqr", q=baseline.q, r=baseline.r)
+        return tree
+    controller = baseline.model_dump()
     controller["x_ref"] = request.controller.x_ref
     controller["u_max"] = request.controller.u_max
     tree["controller"] = controller
@@ -42,9 +50,16 @@ def lqr_request(request: SimulationRequest) -> dict[str, Any]:
 def describe_run(request: SimulationRequest) -> str:
     """A few words naming a run's controller: ``api (ℓ = 1, γ = 0.1)`` or ``lqr``."""
     ctrl = request.controller
-    if ctrl.kind == "api":
-        return f"api (ℓ = {ctrl.ell:g}, γ = {ctrl.gamma:g})"
-    return ctrl.kind
+    if swing_up.is_swing_up(request) and ctrl.catch is not None:
+        return f"swingup, caught by {describe_law(ctrl.catch)}"
+    return describe_law(ctrl)
+
+
+def describe_law(gains: Gains) -> str:
+    """``api (ℓ = 1, γ = 0.1)``, ``lqr`` or ``none``: a balancing law in a few words."""
+    if gains.kind == "api":
+        return f"api (ℓ = {gains.ell:g}, γ = {gains.gamma:g})"
+    return gains.kind
 
 
 def decades_text(run: Run, count: int = 6) -> str:

@@ -25,6 +25,22 @@ def test_compare_with_lqr_changes_only_the_control_law():
     assert describe_run(lqr) == "lqr" and describe_run(mine).startswith("api (ℓ = 1")
 
 
+def test_a_swing_up_compared_with_lqr_keeps_its_swing_and_switch_and_catches_with_lqr():
+    mine = resolve({"preset": "ip02-swing-up"})
+    lqr = resolve(lqr_request(mine))
+    baseline = resolve({"preset": "lqr-baseline"}).controller
+    assert lqr.controller.kind == "swingup"
+    assert (lqr.controller.catch.kind, lqr.controller.catch.q) == ("lqr", baseline.q)
+    assert lqr.controller.catch.angle == mine.controller.catch.angle
+    assert lqr.controller.swing == mine.controller.swing
+    for part in ("plant", "rig", "initial_state", "duration"):
+        assert getattr(lqr, part) == getattr(mine, part)
+    assert describe_run(lqr) == "swingup, caught by lqr"
+    assert describe_run(mine).startswith("swingup, caught by api (ℓ = ")
+    played = run(lqr)
+    assert played.status == "converged" and played.swing[2] == run(mine).swing[2]
+
+
 def test_the_table_puts_this_run_beside_the_reference():
     finite = run(resolve({"preset": "scenario-1"}))
     lqr = run(resolve({"preset": "lqr-baseline"}))
