@@ -215,6 +215,22 @@ def _strip(mode: int) -> Callable[[Recording], np.ndarray]:
     return values
 
 
+def _strip_line(mode: int, colour: str) -> Line:
+    """The mode strip's line of ``mode``: its fill is the strip (no stroke, which would
+    draw the zeros too), ``colour`` (#rrggbb) at 40 %."""
+    name = swing_up.mode_name(mode)
+    return Line(
+        name,
+        f"{name} (mode {mode})",
+        colour,
+        "mode",
+        derive=_strip(mode),
+        width=0.0,
+        referenced=False,
+        fill=colour + "66",
+    )
+
+
 X_THETA = Chart(
     "Cart position x and pole angle θ",
     (
@@ -253,28 +269,7 @@ X_THETA = Chart(
 )
 MODES = Chart(
     "Swing-up mode: swinging, then balancing once caught",
-    (
-        Line(
-            "swinging",
-            "swinging (mode 0)",
-            "#f08c00",
-            "mode",
-            derive=_strip(SWINGING),
-            width=0.0,  # the fill is the strip; a stroke would draw the zeros too
-            referenced=False,
-            fill="#f08c0066",
-        ),
-        Line(
-            "balancing",
-            "balancing (mode 1)",
-            "#2f9e44",
-            "mode",
-            derive=_strip(BALANCING),
-            width=0.0,  # the fill is the strip; a stroke would draw the zeros too
-            referenced=False,
-            fill="#2f9e4466",
-        ),
-    ),
+    (_strip_line(SWINGING, "#f08c00"), _strip_line(BALANCING, "#2f9e44")),
     (("mode", "mode (0, 1)"),),
     fit=STRIP,
     applies=swing_up.is_swing_up,
