@@ -16,6 +16,9 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
+from cartpole_ftc.results import resolve
+from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.outcome import final_outcome
 from tests.benchmarks.rig_table import bench_rows, floor_rows
 from tests.doc_examples import ROOT, Block, Context, Examples
 
@@ -203,6 +206,15 @@ def test_the_swing_up_table_is_the_simulations():
             f"{m.max_cart_excursion:.2f} m | {settled} |"
         )
         assert row in text
+
+
+def test_the_swing_up_outcome_quoted_is_the_pages():
+    text = " ".join(README.read_text().split())
+    finite, lqr = (resolve({"preset": name}) for name in ("ip02-swing-up", "ip02-swing-up-lqr"))
+    line = final_outcome(run(finite), finite).replace("**Outcome: ", "").replace("**", "")
+    assert f'reads "{line.split(":")[0]}"' in text
+    later = run(lqr)
+    assert f"{later.settling_time - later.swing[3]:.2f} s later with LQR" in text
 
 
 def test_the_ip02_swing_up_passes_the_motors_stall_force_only_when_braking():
