@@ -108,6 +108,17 @@ def test_every_runnable_block_runs_as_written_and_its_claims_hold(docs_server, t
     EXAMPLES.assert_run(docs_server, tmp_path)
 
 
+MAX_README_LINES = 250  # a newcomer's page: the rest lives in the guides under web/docs/
+
+
+def test_the_readme_stays_a_newcomer_s_page_and_links_the_guides():
+    text = README.read_text()
+    assert len(text.splitlines()) <= MAX_README_LINES
+    linked = set(re.findall(r"\(web/docs/([\w-]+\.md)\)", text))
+    guides = {path.name for path in (ROOT / "web" / "docs").glob("*.md")}
+    assert guides <= linked, f"guides the README does not link: {sorted(guides - linked)}"
+
+
 def test_the_two_commands_and_the_slow_tier_are_the_first_blocks_of_their_section():
     """What .ci/run reads: the ```sh blocks under '## The two commands', in order."""
     section = README.read_text().split("\n## The two commands\n")[1].split("\n## ")[0]
