@@ -38,7 +38,7 @@ from cartpole_ftc.schema import (
     field_error,
 )
 from cartpole_ftc.settings import Settings, get_settings
-from cartpole_ftc.simulator import run
+from cartpole_ftc.systems.registry import run
 
 MAX_BATCH_RUNS = get_settings().max_batch_runs
 
@@ -269,7 +269,9 @@ def summarise(
         status=outcome.status,
         reason=outcome.reason,
         metrics=metrics_of(outcome),
-        trajectory=trajectory_of(outcome.samples) if include_trajectories else None,
+        trajectory=trajectory_of(outcome.samples, outcome.columns)
+        if include_trajectories
+        else None,
     )
 
 

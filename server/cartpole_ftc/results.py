@@ -13,15 +13,18 @@ import numpy as np
 import cartpole_ftc
 from cartpole_ftc.goals import assess
 from cartpole_ftc.schema import (
+    WHEEL_COLUMNS,
     ErrorDecade,
     Metrics,
     SimulationRequest,
     SimulationResult,
     SteadyRMS,
     Trajectory,
+    WheelTrajectory,
     columns_of,
 )
-from cartpole_ftc.simulator import Run, run
+from cartpole_ftc.simulator import Run
+from cartpole_ftc.systems.registry import run
 
 _Z_COLUMNS = {"z1", "z2", "z3", "z4"}
 
@@ -36,8 +39,9 @@ def resolve(request: SimulationRequest | dict[str, Any]) -> SimulationRequest:
 def warm_up() -> None:
     """Load the compiled loop (from numba's cache, or compile it once) for every controller,
     so that a process's first run is as fast as every later one."""
-    for kind in ("api", "lqr", "none"):
-        run(resolve({"controller": {"kind": kind}, "duration": 0.01}))
+    for system in ("cartpole", "inertia_wheel"):
+        for kind in ("api", "lqr", "none"):
+            run(resolve({"system": system, "controller": {"kind": kind}, "duration": 0.01}))
 
 
 def simulate(request: SimulationRequest | dict[str, Any]) -> SimulationResult:
@@ -50,7 +54,7 @@ def simulate(request: SimulationRequest | dict[str, Any]) -> SimulationResult:
         reason=outcome.reason,
         t_end=float(outcome.samples[-1, 0]),
         metrics=metrics,
-        trajectory=trajectory_of(outcome.samples),
+        trajectory=trajectory_of(outcome.samples, outcome.columns),
         request=resolved,
         version=cartpole_ftc.__version__,
         goals=assess(resolved.goals, metrics) if resolved.goals else None,
@@ -93,14 +97,19 @@ def _swing_metrics(outcome: Run) -> dict[str, Any]:
     }
 
 
-def trajectory_of(samples: np.ndarray) -> Trajectory:
+def trajectory_of(
+    samples: np.ndarray, names: tuple[str, ...] | None = None
+) -> Trajectory | WheelTrajectory:
     """Column-wise samples (a run's, or rows of it); NaN (z outside |θ| < π/2) becomes None.
-    Samples of a run with a rig have what its controller saw after the trajectory's columns,
-    a swing-up's its mode and energy last."""
+    ``names`` are the samples' columns (:attr:`Run.columns`); without them, a cart–pole's by
+    their number: a run with a rig has what its controller saw after the trajectory's
+    columns, a swing-up its mode and energy last."""
+    names = columns_of(samples.shape[1]) if names is None else names
     columns: dict[str, list[float | None]] = {}
-    for name, column in zip(columns_of(samples.shape[1]), samples.T, strict=True):
+    for name, column in zip(names, samples.T, strict=True):
         values = column.astype(int).tolist() if name == "mode" else column.tolist()
         if name in _Z_COLUMNS and not np.isfinite(column).all():
             values = [v if np.isfinite(v) else None for v in values]
         columns[name] = values
-    return Trajectory.model_construct(**columns)
+    model = WheelTrajectory if names == WHEEL_COLUMNS else Trajectory
+    return model.model_construct(**columns)

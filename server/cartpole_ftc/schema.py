@@ -15,7 +15,13 @@ from typing import Annotated, Any, Literal, get_args
 
 import numpy as np
 from numpy.linalg import LinAlgError
-from pydantic import Field, ModelWrapValidatorHandler, ValidationError, model_validator
+from pydantic import (
+    Field,
+    ModelWrapValidatorHandler,
+    SerializeAsAny,
+    ValidationError,
+    model_validator,
+)
 from pydantic_core import InitErrorDetails
 
 from cartpole_ftc import presets
@@ -27,6 +33,14 @@ from cartpole_ftc.plant import COULOMB_VELOCITY, damping_time
 from cartpole_ftc.rig.schema import Rig
 from cartpole_ftc.settings import get_settings
 from cartpole_ftc.strict import Strict, field_error  # field_error: re-exported, used widely
+from cartpole_ftc.systems.inertia_wheel import lqr as wheel_lqr
+from cartpole_ftc.systems.inertia_wheel.schema import COLUMNS as WHEEL_COLUMNS
+from cartpole_ftc.systems.inertia_wheel.schema import (
+    WheelInitialState,
+    WheelModel,
+    WheelPlant,
+    WheelRig,
+)
 
 LIMITS = get_settings()
 MAX_DURATION = LIMITS.max_duration  # s
@@ -294,6 +308,10 @@ class Kick(Strict):
     )
 
 
+# The systems a request may simulate (:mod:`cartpole_ftc.systems`).
+System = Literal["cartpole", "inertia_wheel"]
+
+
 class SimulationRequest(Strict):
     """Everything a run depends on; a run is reproducible from this alone.
 
@@ -301,6 +319,12 @@ class SimulationRequest(Strict):
     """
 
     preset: str | None = Field(None, description="name of a preset to start from")
+    system: System = Field(
+        "cartpole",
+        description="which system is simulated: cartpole, or inertia_wheel (its plant, model, "
+        "initial state and rig have fields of their own: see WheelRequest)",
+        exclude_if=lambda system: system == "cartpole",  # a cart–pole's reads as it always did
+    )
     plant: Plant = Field(default_factory=Plant, description="the true cart–pole (8.71), SI units")
     model: NominalModel | None = Field(
         None, description="the controller's nominal model; null means it equals the plant"
@@ -357,6 +381,10 @@ class SimulationRequest(Strict):
     def _resolve_and_check(cls, data: Any, handler: ModelWrapValidatorHandler) -> Any:
         if isinstance(data, dict) and data.get("preset") is not None:
             data = deep_merge(_preset_overrides(data["preset"]), data)
+        # The system picks the request's class: its plant, model and state are its own.
+        wheel = isinstance(data, dict) and data.get("system") == "inertia_wheel"
+        if cls is SimulationRequest and wheel:
+            return WheelRequest.model_validate(data)
         request = handler(data)
         errors = request._cross_field_errors()
         if errors:
@@ -405,7 +433,11 @@ class SimulationRequest(Strict):
                 )
             )
         errors += self._kick_errors()
-        errors += self._friction_errors()
+        return errors + self._system_errors()
+
+    def _system_errors(self) -> list[InitErrorDetails]:
+        """The errors of fields whose rules are the system's own."""
+        errors = self._friction_errors()
         if self.rig is not None:
             errors += [_within(("rig",), e) for e in self.rig.errors_at(self.control_period)]
         if self.controller.kind == "api":
@@ -478,18 +510,26 @@ class SimulationRequest(Strict):
             if damping_time(inertia, d) < self.control_period
         ]
 
-    def _lqr_errors(self) -> list[InitErrorDetails]:
+    # What an LQR needs of the weights, said when there is no gain.
+    _LQR_NEEDS = "gravity > 0) and q must weigh x"
+
+    def _lqr_gain(self) -> np.ndarray:
+        """The LQR's gain on the nominal model, as the loop will compute it."""
         nominal, ctrl = self.nominal, self.controller.balancing
+        return lqr_gain(
+            nominal.cart_mass,
+            nominal.pole_mass,
+            nominal.pole_length,
+            self.plant.gravity,
+            ctrl.q,
+            ctrl.r,
+        )
+
+    def _lqr_errors(self) -> list[InitErrorDetails]:
+        ctrl = self.controller.balancing
         where = ("controller", "catch") if self.controller.kind == "swingup" else ("controller",)
         try:
-            gain = lqr_gain(
-                nominal.cart_mass,
-                nominal.pole_mass,
-                nominal.pole_length,
-                self.plant.gravity,
-                ctrl.q,
-                ctrl.r,
-            )
+            gain = self._lqr_gain()
         except (LinAlgError, ValueError) as error:
             reason = str(error)
         else:
@@ -501,7 +541,7 @@ class SimulationRequest(Strict):
                 (*where, "q"),
                 "no_lqr_solution",
                 f"no stabilising LQR gain for these weights and this nominal model ({reason}); "
-                "the linearised model must be controllable (gravity > 0) and q must weigh x",
+                f"the linearised model must be controllable ({self._LQR_NEEDS}",
                 ctrl.q,
             )
         ]
@@ -542,6 +582,82 @@ class SimulationRequest(Strict):
     def steps_per_output(self) -> int:
         """Control periods between two returned samples."""
         return round(self.output_period / self.control_period)
+
+
+class WheelRequest(SimulationRequest):
+    """A request for the inertia-wheel pendulum (``system: "inertia_wheel"``): its plant,
+    model, initial state and rig replace the cart–pole's; the controller's fields mean what
+    they mean for the cart–pole, with the torque τ (N·m) for the force (``u_max``, Ĝ(0)) and
+    q weighing (θ, θ̇, φ, φ̇); the disturbance and the kicks are torques added to the
+    motor's, N·m. The settling error is max(|θ|, 0.01 s·|φ̇|), rad: the pendulum upright and
+    the wheel at rest (see :mod:`cartpole_ftc.systems.inertia_wheel.loop`)."""
+
+    system: Literal["inertia_wheel"] = Field(
+        "inertia_wheel", description="the inertia-wheel (reaction-wheel) pendulum"
+    )
+    plant: WheelPlant = Field(
+        default_factory=WheelPlant, description="the true inertia-wheel pendulum, SI units"
+    )
+    model: WheelModel | None = Field(
+        None, description="the controller's nominal model; null means it equals the plant"
+    )
+    initial_state: WheelInitialState = Field(
+        default_factory=WheelInitialState, description="the state at t = 0 (rad, rad/s)"
+    )
+    rig: WheelRig | None = Field(
+        None, description="the bench: the motor's torque limit, the wheel's speed limit"
+    )
+
+    _LQR_NEEDS = "gravity > 0) and q must weigh θ and φ"
+
+    def _system_errors(self) -> list[InitErrorDetails]:
+        errors = []
+        ctrl = self.controller
+        if ctrl.kind == "swingup":
+            errors.append(
+                field_error(
+                    ("controller", "kind"),
+                    "no_swing_up",
+                    "the inertia wheel has no swing-up: choose api, lqr or none",
+                    ctrl.kind,
+                )
+            )
+        if ctrl.x_ref != 0.0:
+            errors.append(
+                field_error(
+                    ("controller", "x_ref"),
+                    "no_set_point",
+                    "x_ref is the cart's set-point; the inertia wheel is balanced at θ = 0, φ = 0",
+                    ctrl.x_ref,
+                )
+            )
+        if ctrl.kind == "api":
+            errors += self._api_errors()
+        if ctrl.kind == "lqr":
+            errors += self._lqr_errors()
+        return errors
+
+    def _lqr_gain(self) -> np.ndarray:
+        model, ctrl = self.nominal, self.controller
+        return wheel_lqr.lqr_gain(
+            model.pendulum_inertia,
+            model.wheel_inertia,
+            model.mass_moment,
+            self.plant.gravity,
+            ctrl.q,
+            ctrl.r,
+        )
+
+    @property
+    def nominal(self) -> WheelModel:
+        """The controller's model, defaulting to the true plant's parameters."""
+        if self.model is not None:
+            return self.model
+        return WheelModel(
+            pendulum_inertia=self.plant.pendulum_inertia,
+            wheel_inertia=self.plant.wheel_inertia,
+            mass_moment=self.plant.mass_moment,
+        )
 
 
 TRAJECTORY_COLUMNS = (
@@ -683,6 +799,30 @@ class Trajectory(Strict):
         return TRAJECTORY_COLUMNS + measured + (() if self.mode is None else SWING_COLUMNS)
 
 
+class WheelTrajectory(Strict):
+    """An inertia-wheel run's samples every output_period, column-wise, as
+    :class:`Trajectory`'s; z1..z4 of its own normal form
+    (:mod:`cartpole_ftc.systems.inertia_wheel.normal_form`), null where |θ| ≥ π/2."""
+
+    t: list[float] = Field(description="sample times t_k, every output_period from 0, s")
+    theta: list[float] = Field(description="pendulum angle θ from upright, rad")
+    theta_dot: list[float] = Field(description="pendulum angular velocity θ̇, rad/s")
+    phi: list[float] = Field(description="wheel angle φ relative to the pendulum, rad")
+    phi_dot: list[float] = Field(description="wheel speed φ̇ relative to the pendulum, rad/s")
+    z1: list[float | None] = Field(description="z1 = θ + (I_w/d11)·φ, rad")
+    z2: list[float | None] = Field(description="z2 = θ̇ + (I_w/d11)·φ̇, rad/s")
+    z3: list[float | None] = Field(description="z3 = (m̄ g/d11)·sin θ, rad/s²")
+    z4: list[float | None] = Field(description="z4 = (m̄ g/d11)·cos θ·θ̇, rad/s³")
+    u: list[float] = Field(description="the motor's torque at t_k, held over [t_k, t_k + Ts), N·m")
+    g_hat: list[float] = Field(description="adaptive gain Ĝ (8.65) at t_k, N·m")
+    u_min: list[float] = Field(description="least u over the row's output bin, N·m")
+    u_max: list[float] = Field(description="greatest u over the row's output bin, N·m")
+
+    def columns(self) -> tuple[str, ...]:
+        """The names of the columns it holds, in order."""
+        return WHEEL_COLUMNS
+
+
 # How a run ended: settled; ran its course without settling; lost (the state, or the normal
 # form's domain); stopped by the rig's track end or watchdog.
 Status = Literal["converged", "completed", "diverged", "tripped"]
@@ -699,8 +839,11 @@ class SimulationResult(Strict):
     reason: str | None = Field(description="why the run diverged or tripped, in words")
     t_end: float = Field(description="time of the last sample, s")
     metrics: Metrics = Field(description="summary numbers of the run")
-    trajectory: Trajectory = Field(description="the samples, column-wise")
-    request: SimulationRequest = Field(description="the fully resolved request")
+    trajectory: Trajectory | WheelTrajectory = Field(
+        description="the samples, column-wise (a WheelTrajectory for the inertia wheel)"
+    )
+    # As any: an inertia wheel's request is a WheelRequest, and dumps its own fields.
+    request: SerializeAsAny[SimulationRequest] = Field(description="the fully resolved request")
     version: str = Field(description="version of cartpole-ftc that computed this")
     goals: list[GoalResult] | None = _left_out(
         "how each of the request's goals fared, in order; left out without goals"

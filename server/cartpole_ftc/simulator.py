@@ -52,6 +52,7 @@ from cartpole_ftc.controllers.swingup import (
     wrapped,
 )
 from cartpole_ftc.disturbances import disturbance_force, held_kick_force, loop_inputs
+from cartpole_ftc.integrator import rk4_step_of
 from cartpole_ftc.normal_form import to_normal_form
 from cartpole_ftc.plant import accelerations, pole_input_gain
 from cartpole_ftc.rig.actuator import command, drive
@@ -217,7 +218,33 @@ def run(
         last_above,
     )
     ts = request.control_period
-    return Run(
+    return finished(
+        Run,
+        (stop, rows, stop_time, stop_state, settled_step, metrics),
+        samples,
+        last_above,
+        request,
+        tolerance,
+        (float(rig.limits[0]), float(rig.limits[1])),
+        swing=_swing_outcome(metrics, ts) if swinging else None,
+    )
+
+
+def finished(
+    kind: type[Run],
+    loop: tuple,
+    samples: np.ndarray,
+    last_above: np.ndarray,
+    request: SimulationRequest,
+    tolerance: float,
+    limits: tuple[float, float],
+    **extra: object,
+) -> Run:
+    """The ``kind`` of :class:`Run` a compiled loop's returns make: ``loop`` is its (stop,
+    rows, stop time, stop's two values, first settled step, metrics)."""
+    stop, rows, stop_time, stop_state, settled_step, metrics = loop
+    ts, steps = request.control_period, request.control_steps
+    return kind(
         samples=samples[:rows],
         stop=stop,
         stop_time=stop_time,
@@ -237,8 +264,8 @@ def run(
         steady_rms=None
         if metrics[QUARTER] == 0
         else (_rms(metrics[X2], metrics[QUARTER]), _rms(metrics[THETA2], metrics[QUARTER])),
-        limits=(float(rig.limits[0]), float(rig.limits[1])),
-        swing=_swing_outcome(metrics, ts) if swinging else None,
+        limits=limits,
+        **extra,
     )
 
 
@@ -351,24 +378,13 @@ def _rates(s, t, step, u, damping, plant, disturbance):
     return s[1], x_ddot, s[3], theta_ddot
 
 
+_rk4 = rk4_step_of(_rates)
+
+
 @njit(cache=True, nogil=True)
 def _rk4_step(s, t, step, u, plant, ts, disturbance, damping=0.0):
     """One classical RK4 step over [t, t + ts] with the force u held (zero-order hold)."""
-    h = 0.5 * ts
-    k1 = _rates(s, t, step, u, damping, plant, disturbance)
-    s2 = (s[0] + h * k1[0], s[1] + h * k1[1], s[2] + h * k1[2], s[3] + h * k1[3])
-    k2 = _rates(s2, t + h, step, u, damping, plant, disturbance)
-    s3 = (s[0] + h * k2[0], s[1] + h * k2[1], s[2] + h * k2[2], s[3] + h * k2[3])
-    k3 = _rates(s3, t + h, step, u, damping, plant, disturbance)
-    s4 = (s[0] + ts * k3[0], s[1] + ts * k3[1], s[2] + ts * k3[2], s[3] + ts * k3[3])
-    k4 = _rates(s4, t + ts, step, u, damping, plant, disturbance)
-    w = ts / 6.0
-    return (
-        s[0] + w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-        s[1] + w * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-        s[2] + w * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]),
-        s[3] + w * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]),
-    )
+    return _rk4(s, t, step, u, plant, ts, disturbance, damping)
 
 
 @njit(cache=True, nogil=True)

@@ -87,7 +87,8 @@ from cartpole_ftc.plant import COULOMB_VELOCITY, accelerations, pole_input_gain
 from cartpole_ftc.rig.actuator import IDEAL, NO_PARAMS, command, drive
 from cartpole_ftc.rig.loop import actuator_arrays
 from cartpole_ftc.schema import InitialState, SimulationRequest, Strict, field_error
-from cartpole_ftc.simulator import plant_parameters, run
+from cartpole_ftc.simulator import plant_parameters
+from cartpole_ftc.systems.registry import run
 
 PROBE_STEP = 0.01  # m, m/s, rad, rad/s: the probe's perturbation of each state in turn
 PROBE_STATES = ("x", "x_dot", "theta", "theta_dot")

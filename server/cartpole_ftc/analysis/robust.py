@@ -51,7 +51,8 @@ from pydantic import Field
 from cartpole_ftc.batch import Planned
 from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS, Metrics, SimulationRequest, Strict
-from cartpole_ftc.simulator import Run, run
+from cartpole_ftc.simulator import Run
+from cartpole_ftc.systems.registry import run
 
 Objective = Literal["settling_time", "itae", "control_energy"]
 Failure = Literal[

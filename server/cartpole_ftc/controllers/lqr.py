@@ -48,7 +48,12 @@ def lqr_gain(M: float, m: float, l: float, g: float, q: list[float], r: float) -
 # request on every edit): remember recent ones rather than solve the Riccati equation again.
 @lru_cache(maxsize=256)
 def _gain(M: float, m: float, l: float, g: float, q: tuple[float, ...], r: float) -> np.ndarray:
-    A, B = linearise(M, m, l, g)
+    return riccati_gain(*linearise(M, m, l, g), q, r)
+
+
+def riccati_gain(A: np.ndarray, B: np.ndarray, q: tuple[float, ...], r: float) -> np.ndarray:
+    """K = R⁻¹BᵀP of ṡ = A s + B u with Q = diag(q), R = r, for any system of one input;
+    raises LinAlgError, saying why, when no gain stabilises it."""
     try:
         P = solve_continuous_are(A, B, np.diag(q), np.array([[r]]))
     except LinAlgError as error:

@@ -116,9 +116,10 @@ def meta(request: SimulationRequest, outcome: Run) -> dict[str, Any]:
     }
 
 
-def frames(rows: np.ndarray) -> dict[str, Any]:
-    """Consecutive samples in column form."""
-    columns = dict(trajectory_of(rows))
+def frames(rows: np.ndarray, names: tuple[str, ...] | None = None) -> dict[str, Any]:
+    """Consecutive samples in column form; ``names`` are their columns (a cart–pole's by
+    their number if None)."""
+    columns = dict(trajectory_of(rows, names))
     return {"type": "frames", **{name: v for name, v in columns.items() if v is not None}}
 
 

@@ -28,7 +28,7 @@ from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service import messages
 from cartpole_ftc.service.clock import SimClock
 from cartpole_ftc.service.pool import FairPool, PoolFullError
-from cartpole_ftc.simulator import run
+from cartpole_ftc.systems.registry import run
 
 log = logging.getLogger(__name__)
 
@@ -173,7 +173,7 @@ class StreamSession:
             # each has at most one run.
             outcome = await self._pool.run(self._client, run, request, limited=False)
             await self._send(messages.meta(request, outcome))
-            await self._pace(outcome.samples)
+            await self._pace(outcome.samples, outcome.columns)
             await self._send(messages.done(outcome))
         except PoolFullError as busy:
             await self._send(messages.error([{"type": "busy", "loc": [], "msg": str(busy)}]))
@@ -182,7 +182,7 @@ class StreamSession:
             failure = [{"type": "internal_error", "loc": [], "msg": "the run failed; a bug"}]
             await self._send(messages.error(failure))
 
-    async def _pace(self, samples: np.ndarray) -> None:
+    async def _pace(self, samples: np.ndarray, columns: tuple[str, ...]) -> None:
         times = samples[:, 0]
         self.clock.restart()
         sent = 0
@@ -190,7 +190,7 @@ class StreamSession:
             await self._resumed.wait()
             end = self._due(times, sent)
             if end > sent:
-                await self._send(messages.frames(samples[sent:end]))
+                await self._send(messages.frames(samples[sent:end], columns))
                 self.clock.reach(float(times[end - 1]))
                 sent = end
             await asyncio.sleep(0 if self.clock.speed == 0 else self._tick)
