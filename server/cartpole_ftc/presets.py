@@ -8,19 +8,9 @@ gives overrides it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Any
 
-
-@dataclass(frozen=True)
-class Preset:
-    """A named partial request."""
-
-    name: str
-    title: str
-    description: str
-    overrides: dict[str, Any] = field(default_factory=dict)
-
+from cartpole_ftc.preset import Preset
+from cartpole_ftc.systems.inertia_wheel.presets import WHEEL_PRESETS
 
 PAPER_BETA = [13.0, 12.0, 11.0, 20.0]
 # The request's default gains (schema.DEFAULT_BETA): small outer gains, a large inner one.
@@ -370,4 +360,9 @@ PRESETS: dict[str, Preset] = {
             },
         ),
     )
+}
+PRESETS.update((preset.name, preset) for preset in WHEEL_PRESETS)
+# The page's: it draws the cart–pole only (a scene for the inertia wheel is still to come).
+CARTPOLE_PRESETS: dict[str, Preset] = {
+    name: preset for name, preset in PRESETS.items() if preset.system == "cartpole"
 }

@@ -10,7 +10,13 @@ import pytest
 from cartpole_ftc import simulate
 from cartpole_ftc.analysis.robust import Limits, case_overrides, score
 from cartpole_ftc.batch import BatchRequest, apply_overrides, evaluate
-from cartpole_ftc.presets import BENCH_TOLERANCE, HAND_TUNED_BETA, PRESETS, TUNED_BETA
+from cartpole_ftc.presets import (
+    BENCH_TOLERANCE,
+    CARTPOLE_PRESETS,
+    HAND_TUNED_BETA,
+    PRESETS,
+    TUNED_BETA,
+)
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
 from cartpole_ftc.simulator import run
@@ -18,10 +24,12 @@ from cartpole_ftc.simulator import run
 NAMES = {"scenario-1", "scenario-2", "hand-tuned", "paper-gains", "lqr-baseline"}
 BENCHES = {"ip02", "ip02-lqr", "chapter-bench"}
 SWING_UPS = {"ip02-swing-up", "ip02-swing-up-lqr", "chapter-swing-up"}
+WHEELS = {"wheel-catch", "wheel-kicked", "wheel-mismatch", "wheel-lqr"}
 
 
-def test_the_eleven_presets_exist():
-    assert set(PRESETS) == NAMES | BENCHES | SWING_UPS
+def test_the_fifteen_presets_exist_eleven_of_them_the_pages():
+    assert set(PRESETS) == NAMES | BENCHES | SWING_UPS | WHEELS
+    assert set(CARTPOLE_PRESETS) == NAMES | BENCHES | SWING_UPS
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

@@ -16,7 +16,7 @@ from urllib.parse import parse_qs, unquote
 
 from viser import GuiApi
 
-from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.presets import CARTPOLE_PRESETS
 from cartpole_ftc.viewer.exports import copyable
 from cartpole_ftc.viewer.tab_state import TabState
 
@@ -52,7 +52,7 @@ def requested(address: str) -> dict[str, Any] | None:
             return None
         return found if isinstance(found, dict) else None
     preset = parse_qs(query.lstrip("?")).get("preset", [None])[0]
-    return {"preset": preset} if preset in PRESETS else None
+    return {"preset": preset} if preset in CARTPOLE_PRESETS else None
 
 
 def from_cookie(cookie: str | None) -> str:

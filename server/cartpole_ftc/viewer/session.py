@@ -30,7 +30,7 @@ from typing import Any
 from pydantic import ValidationError
 from viser import ClientHandle
 
-from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.presets import CARTPOLE_PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
@@ -115,14 +115,14 @@ class Session:
         gui.main_panel.set_width(CONTROLS_WIDTH)
         preset = self.state.preset
         self.preset_menu = gui.add_dropdown(
-            "Preset", tuple(PRESETS), initial_value=preset, hint="a named starting point"
+            "Preset", tuple(CARTPOLE_PRESETS), initial_value=preset, hint="a named starting point"
         )
         self.preset_menu.on_update(from_user(lambda _: self.pick(self.preset_menu.value)))
         self.title = gui.add_markdown(self._preset_title())
         if on_phone(self.css_width):
             add_plots_button(gui)
         with gui.add_folder("About this preset", expand_by_default=False):
-            self.description = gui.add_markdown(PRESETS[preset].description)
+            self.description = gui.add_markdown(CARTPOLE_PRESETS[preset].description)
         self.player = Player(
             gui, Actions(self.run, self.pause, self.reset, self.set_speed, self.seek)
         )
@@ -177,7 +177,7 @@ class Session:
 
     def _preset_title(self, modified: bool = False) -> str:
         preset = self.state.preset
-        title = f"**{PRESETS[preset].title}**"
+        title = f"**{CARTPOLE_PRESETS[preset].title}**"
         return title + (f" — *modified from `{preset}`*" if modified else "")
 
     # Lifecycle ---------------------------------------------------------------------------
@@ -214,7 +214,7 @@ class Session:
             with self.state.lock:
                 shown = self.state.open(request)
                 self.preset_menu.value = self.state.preset
-                self.description.content = PRESETS[self.state.preset].description
+                self.description.content = CARTPOLE_PRESETS[self.state.preset].description
                 self.controls.apply(shown)
         self.edited()
 
@@ -222,7 +222,7 @@ class Session:
         """A preset was chosen: every input takes its values, kicks go, playback resets."""
         with self.state.lock:
             self.controls.apply(self.state.choose(name))
-            self.description.content = PRESETS[name].description
+            self.description.content = CARTPOLE_PRESETS[name].description
             self.edited()
             self.reset()
 

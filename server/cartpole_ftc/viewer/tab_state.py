@@ -20,7 +20,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.presets import CARTPOLE_PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
@@ -125,7 +125,7 @@ class TabState:
         """A whole request (from the page's address, a map's cell): its preset and kicks are
         the tab's; what the inputs are to show (a request the schema refuses: its preset)."""
         preset = request.get("preset")
-        self.preset = preset if preset in PRESETS else DEFAULT_PRESET
+        self.preset = preset if preset in CARTPOLE_PRESETS else DEFAULT_PRESET
         try:
             shown = resolve(request)
         except (ValueError, TypeError):  # pydantic's ValidationError is a ValueError

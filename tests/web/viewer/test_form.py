@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from pydantic import ValidationError
 
-from cartpole_ftc.presets import PRESETS
+from cartpole_ftc.presets import CARTPOLE_PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.viewer.form import (
     CHOICES,
@@ -69,13 +69,13 @@ def test_interval_notation_marks_open_and_closed_ends():
     assert number_text(-1e4) == "-1e4"
 
 
-@pytest.mark.parametrize("name", sorted(PRESETS))
+@pytest.mark.parametrize("name", sorted(CARTPOLE_PRESETS))
 def test_an_untouched_preset_sends_its_name_alone(name):
     values = form_values(resolve({"preset": name}))
     assert preset_request(name, values) == {"preset": name}
 
 
-@pytest.mark.parametrize("name", sorted(PRESETS))
+@pytest.mark.parametrize("name", sorted(CARTPOLE_PRESETS))
 def test_the_request_sent_resolves_to_what_the_inputs_show(name):
     values = form_values(resolve({"preset": name}))
     values["controller.beta[3]"] = 80.0

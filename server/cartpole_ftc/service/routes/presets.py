@@ -5,7 +5,7 @@ from __future__ import annotations
 from functools import cache
 
 from fastapi import APIRouter
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, SerializeAsAny
 
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
@@ -20,7 +20,9 @@ class PresetInfo(BaseModel):
     name: str = Field(description="what to send as a request's preset")
     title: str = Field(description="one line for a menu")
     description: str = Field(description="a paragraph a student can read")
-    request: SimulationRequest = Field(description="the preset's fully resolved request")
+    request: SerializeAsAny[SimulationRequest] = Field(
+        description="the preset's fully resolved request"
+    )
 
 
 @router.get("/presets")
