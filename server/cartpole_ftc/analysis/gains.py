@@ -72,7 +72,7 @@ Units: eigenvalues in 1/s, time constants in s, dampings dimensionless.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Literal, NamedTuple
 
 import numpy as np
@@ -88,10 +88,15 @@ from cartpole_ftc.rig.actuator import IDEAL, NO_PARAMS, command, drive
 from cartpole_ftc.rig.loop import actuator_arrays
 from cartpole_ftc.schema import InitialState, SimulationRequest, Strict, field_error
 from cartpole_ftc.simulator import plant_parameters
+from cartpole_ftc.systems.inertia_wheel import linear_limit as wheel_limit
+from cartpole_ftc.systems.inertia_wheel.loop import model_parameters
+from cartpole_ftc.systems.inertia_wheel.loop import plant_parameters as wheel_parameters
+from cartpole_ftc.systems.inertia_wheel.schema import WheelInitialState
 from cartpole_ftc.systems.registry import run
 
 PROBE_STEP = 0.01  # m, m/s, rad, rad/s: the probe's perturbation of each state in turn
 PROBE_STATES = ("x", "x_dot", "theta", "theta_dot")
+WHEEL_PROBE_STATES = ("theta", "theta_dot", "phi", "phi_dot")
 JACOBIAN_STEP = 1e-6  # central differences; the field is smooth at the set-point
 # ℓ → ∞ in (8.26): every q_m → 1 and S → 1, so (8.27) and (8.64) become linear.
 LINEAR_Q = np.ones(5)
@@ -172,7 +177,9 @@ class LinearLimit(Strict):
 class ProbeRun(Strict):
     """One run of the probe."""
 
-    initial_state: InitialState = Field(description="where the run started (m, m/s, rad, rad/s)")
+    initial_state: InitialState | WheelInitialState = Field(
+        description="where the run started (m, m/s, rad, rad/s; the inertia wheel's rad, rad/s)"
+    )
     status: str = Field(description="converged, completed or diverged")
     reason: str | None = Field(description="why it diverged, in words; null otherwise")
     settling_time: float | None = Field(description="s; null if it never settled")
@@ -210,7 +217,7 @@ def check(request: SimulationRequest, executor: Executor | None = None) -> GainC
     nominal = linear_limit(request, "nominal model")
     true = linear_limit(request, "true plant") if plant_differs(request) else None
     return GainCheck(
-        ideal_chain=ideal_chain(beta),
+        ideal_chain=ideal_chain(beta, request.system),
         linear_limit=nominal,
         true_plant_linear_limit=true,
         probe=probe(request, executor),
@@ -235,7 +242,14 @@ def require_api(request: SimulationRequest) -> None:
 # (a) ---------------------------------------------------------------------------------------
 
 
-def ideal_chain(beta: Sequence[float]) -> IdealChain:
+# Why the ideal chain's test says little, system by system.
+_NOT_THE_IDEAL_CHAIN = {
+    "cartpole": "The cart–pole is not the ideal chain (gravity couples z3 into ż2 and ż4)",
+    "inertia_wheel": "The inertia wheel is not the ideal chain (gravity couples z3 into ż4)",
+}
+
+
+def ideal_chain(beta: Sequence[float], system: str = "cartpole") -> IdealChain:
     """Routh–Hurwitz of s⁴ + β4 s³ + β4β3 s² + β4β3β2 s + β4β3β2β1, with values."""
     b1, b2, b3, b4 = beta
     coefficients = [1.0, b4, b4 * b3, b4 * b3 * b2, b4 * b3 * b2 * b1]
@@ -252,7 +266,7 @@ def ideal_chain(beta: Sequence[float]) -> IdealChain:
         meaning=(
             "The law's linear limit (ℓ → ∞, Ĝ = 0) on the ideal chain ż1 = z2, …, ż4 = v is "
             + ("stable" if stable else "unstable")
-            + ". The cart–pole is not the ideal chain (gravity couples z3 into ż2 and ż4), "
+            + f". {_NOT_THE_IDEAL_CHAIN[system]}, "
             "so this test alone says little: see the linear limit below."
         ),
     )
@@ -271,9 +285,13 @@ def plant_differs(request: SimulationRequest) -> bool:
     return loop_plant(request, "true plant") != loop_plant(request, "nominal model")
 
 
-def loop_plant(request: SimulationRequest, which: str) -> LoopPlant:
+def loop_plant(request: SimulationRequest, which: str) -> LoopPlant | tuple[float, ...]:
     """The plant the law acts on: the model's (a point mass without friction), or the true
-    plant's with its inertia and friction."""
+    plant's with its inertia and friction; an inertia wheel's (J_p, I_w, m̄, g)."""
+    if request.system == "inertia_wheel":
+        if which == "nominal model":
+            return model_parameters(request)
+        return tuple(float(value) for value in wheel_parameters(request.plant))
     model, plant = request.nominal, request.plant
     if which == "nominal model":
         return LoopPlant(model.cart_mass, model.pole_mass, model.pole_length, plant.gravity)
@@ -345,28 +363,50 @@ def jacobian(
     actuator: Actuator = IDEAL_ACTUATOR,
 ) -> np.ndarray:
     """∂ṡ/∂s at the set-point (x_ref, 0, 0, 0) by central differences, 4×4 in SI units."""
-    origin = np.array([x_ref, 0.0, 0.0, 0.0])
+    steps = JACOBIAN_STEP * np.array([max(1.0, abs(x_ref)), 1.0, 1.0, 1.0])
+    return central_jacobian(
+        lambda s: closed_loop_rates(s, beta, plant, l_hat, x_ref, actuator),
+        np.array([x_ref, 0.0, 0.0, 0.0]),
+        steps,
+    )
+
+
+def central_jacobian(
+    rates: Callable[[np.ndarray], np.ndarray], origin: np.ndarray, steps: np.ndarray
+) -> np.ndarray:
+    """∂ṡ/∂s of a vector field at ``origin`` by central differences of ``steps`` per state."""
     columns = []
-    for i in range(4):
-        h = JACOBIAN_STEP * (max(1.0, abs(x_ref)) if i == 0 else 1.0)
-        step = np.zeros(4)
+    for i, h in enumerate(steps):
+        step = np.zeros(origin.shape[0])
         step[i] = h
-        ahead = closed_loop_rates(origin + step, beta, plant, l_hat, x_ref, actuator)
-        behind = closed_loop_rates(origin - step, beta, plant, l_hat, x_ref, actuator)
-        columns.append((ahead - behind) / (2 * h))
+        columns.append((rates(origin + step) - rates(origin - step)) / (2 * h))
     return np.column_stack(columns)
+
+
+def _closed_form_and_jacobian(
+    request: SimulationRequest, which: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """The linear limit's characteristic polynomial and the loop's numerical Jacobian."""
+    beta = request.controller.beta
+    plant = loop_plant(request, which)
+    if request.system == "inertia_wheel":
+        model = model_parameters(request)
+        return wheel_limit.characteristic_polynomial(beta, plant, model), central_jacobian(
+            lambda s: wheel_limit.closed_loop_rates(s, beta, plant, model),
+            np.zeros(4),
+            np.full(4, JACOBIAN_STEP),
+        )
+    l_hat = request.nominal.pole_length
+    coefficients = characteristic_polynomial(beta, plant, l_hat)
+    actuator = loop_actuator(request, which)
+    return coefficients, jacobian(beta, plant, l_hat, request.controller.x_ref, actuator)
 
 
 def linear_limit(request: SimulationRequest, which: str) -> LinearLimit:
     """(b) for the nominal model's loop or the true plant's."""
-    beta = request.controller.beta
-    plant = loop_plant(request, which)
-    l_hat = request.nominal.pole_length
-    coefficients = characteristic_polynomial(beta, plant, l_hat)
+    coefficients, numerical = _closed_form_and_jacobian(request, which)
     roots = ordered(np.roots(coefficients))
-    actuator = loop_actuator(request, which)
-    x_ref = request.controller.x_ref
-    numeric = ordered(np.linalg.eigvals(jacobian(beta, plant, l_hat, x_ref, actuator)))
+    numeric = ordered(np.linalg.eigvals(numerical))
     stable = bool(np.all(roots.real < 0))
     slowest = mode(roots[np.argmax(roots.real)])
     return LinearLimit(
@@ -377,17 +417,19 @@ def linear_limit(request: SimulationRequest, which: str) -> LinearLimit:
         jacobian_deviation=deviation(roots, numeric),
         stable=stable,
         slowest_mode=slowest,
-        meaning=_limit_meaning(which, stable, slowest),
+        meaning=_limit_meaning(which, stable, slowest, request.system),
     )
 
 
-def _limit_meaning(which: str, stable: bool, slowest: Mode) -> str:
-    loop = (
-        "the controller's model"
-        if which == "nominal model"
-        else "the true plant (its pole's inertia and friction included; a DC motor's "
-        "back-EMF cancelled by its amplifier)"
-    )
+_TRUE_PLANT = {
+    "cartpole": "the true plant (its pole's inertia and friction included; a DC motor's "
+    "back-EMF cancelled by its amplifier)",
+    "inertia_wheel": "the true plant (its own inertias and mass moment)",
+}
+
+
+def _limit_meaning(which: str, stable: bool, slowest: Mode, system: str = "cartpole") -> str:
+    loop = "the controller's model" if which == "nominal model" else _TRUE_PLANT[system]
     if stable:
         behaviour = (
             f"stable: near the set-point the state shrinks at least like e^(−t/τ) with "
@@ -450,9 +492,13 @@ def probe_requests(request: SimulationRequest) -> list[SimulationRequest]:
     :data:`PROBE_STEP` in each state in turn."""
     base = request.model_dump(exclude={"preset"})
     base["disturbance"] = {"kind": "none"}
-    setpoint = {"x": request.controller.x_ref, "x_dot": 0.0, "theta": 0.0, "theta_dot": 0.0}
+    if request.system == "inertia_wheel":
+        names, setpoint = WHEEL_PROBE_STATES, dict.fromkeys(WHEEL_PROBE_STATES, 0.0)
+    else:
+        names = PROBE_STATES
+        setpoint = {"x": request.controller.x_ref, "x_dot": 0.0, "theta": 0.0, "theta_dot": 0.0}
     planned = []
-    for name in PROBE_STATES:
+    for name in names:
         state = dict(setpoint)
         state[name] += PROBE_STEP
         planned.append(SimulationRequest.model_validate({**base, "initial_state": state}))

@@ -14,8 +14,9 @@ from cartpole_ftc.systems.inertia_wheel.schema import KIT_PENDULUM_INERTIA, KIT_
 
 # Chosen: a motor about ten times the kit's, and a wheel-speed limit of 1500 rad/s (14,300 rpm).
 WHEEL_RIG = {"torque_limit": 0.5, "wheel_speed_limit": 1500.0}
-# Placed by hand: the linear limit (ℓ → ∞) of the law with these gains has the roots
-# −2.8 ± 2.86j, −3 and −3.03 (1/s) on the kit's model; ℓ = 2, because with ℓ = 1 the law
+# Placed by hand at −2.8 ± 2.86j, −3 and −3.03 (1/s), rounded to four digits: the linear limit
+# (ℓ → ∞) of the law with these gains has the roots −2.80 ± 2.86j, −2.90 and −3.14 on the
+# kit's model; ℓ = 2, because with ℓ = 1 the law
 # trips the wheel's limit in the corner J_p + 20 %, I_w − 20 % and, without the rig,
 # oscillates there without settling (its RMS wheel speed over the last quarter of a 40 s
 # run about 340 rad/s), where ℓ = 2 settles.
@@ -78,7 +79,10 @@ WHEEL_PRESETS = (
             "The wheel-catch run with the true pendulum's inertia 20 % above the kit's and the "
             "wheel's 20 % below, while the controller keeps the kit's: the corner of the ±20 % "
             "box where the torque most enters the chain's second equation with the wrong "
-            "sign. It settles from t ≈ 5.6 s, the wheel reaching 1307 rad/s of the rig's 1500. "
+            "sign. It settles from t ≈ 5.6 s, the wheel reaching 1307 rad/s of the rig's 1500, "
+            "to a floor where the wheel still wobbles (0.048 rad/s RMS over the last quarter, "
+            "half the band's 0.1 rad/s); from smaller starts, as the gain check's probe "
+            "finds, that wobble stays above the band. "
             "With ℓ = 2 the law settles in every corner of the box; with ℓ = 1 it trips the "
             "wheel's limit here within 0.06 s (without the rig it oscillates, never settling)."
         ),
