@@ -35,7 +35,9 @@ from cartpole_ftc.schema import (
     SimulationRequest,
     Strict,
     Trajectory,
+    WheelTrajectory,
     field_error,
+    request_class,
 )
 from cartpole_ftc.settings import Settings, get_settings
 from cartpole_ftc.systems.registry import run
@@ -201,7 +203,7 @@ class RunSummary(Strict):
     status: str = Field(description="converged, completed or diverged, as for one run")
     reason: str | None = Field(description="why the run diverged, in words; null otherwise")
     metrics: Metrics = Field(description="summary numbers of the run")
-    trajectory: Trajectory | None = Field(
+    trajectory: Trajectory | WheelTrajectory | None = Field(
         None, description="the samples, with include_trajectories; null otherwise"
     )
 
@@ -222,7 +224,7 @@ def apply_overrides(base: dict[str, Any], overrides: Overrides) -> dict[str, Any
     for path, value in overrides.items():
         if _is_path(path):
             try:
-                unknown = unknown_path_message(path, SimulationRequest)
+                unknown = unknown_path_message(path, request_class(base.get("system", "")))
             except ValueError as error:  # not a path at all, e.g. "["
                 raise _path_error(path, value, str(error)) from None
             if unknown is not None:

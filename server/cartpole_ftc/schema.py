@@ -660,6 +660,11 @@ class WheelRequest(SimulationRequest):
         )
 
 
+def request_class(system: str) -> type[SimulationRequest]:
+    """The request class of a system's requests (an unknown one's is refused as it is)."""
+    return WheelRequest if system == "inertia_wheel" else SimulationRequest
+
+
 TRAJECTORY_COLUMNS = (
     "t",
     "x",

@@ -135,6 +135,14 @@ class Run:
         a swing-up its mode and the pole's energy."""
         return columns_of(self.samples.shape[1])
 
+    # The column whose largest |value| is max_cart_excursion: the cart's position, m.
+    excursion_column = "x"
+
+    def errors(self, x_ref: float = 0.0) -> np.ndarray:
+        """The error max(|x − x_ref|, |θ|) at each sample, m and rad."""
+        x, theta = self.samples[:, 1], self.samples[:, 3]
+        return np.maximum(np.abs(x - x_ref), np.abs(theta))
+
     @property
     def status(self) -> str:
         """converged, completed, diverged or tripped."""

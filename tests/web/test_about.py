@@ -321,3 +321,48 @@ def test_the_rig_section_shows_the_benchmark_s_tables_and_says_where_the_law_los
     assert table_rows(html, "rig") == markdown_rows(bench_rows()) + markdown_rows(floor_rows())
     assert "The finite-time law loses on every count but the track" in text
     assert "a limit cycle of about 5 Hz even on the true state" in text  # measured in test_readme
+
+
+# --- section 12: the inertia-wheel pendulum ---------------------------------------------
+
+
+def wheel_corners(preset: str) -> list:
+    from cartpole_ftc.systems.inertia_wheel.schema import KIT_PENDULUM_INERTIA, KIT_WHEEL_INERTIA
+
+    model = {"pendulum_inertia": KIT_PENDULUM_INERTIA, "wheel_inertia": KIT_WHEEL_INERTIA}
+    return [
+        simulate(
+            {
+                "preset": preset,
+                "plant": {
+                    "pendulum_inertia": a * KIT_PENDULUM_INERTIA,
+                    "wheel_inertia": b * KIT_WHEEL_INERTIA,
+                },
+                "model": model,
+            }
+        ).metrics
+        for a in (0.8, 1.2)
+        for b in (0.8, 1.2)
+    ]
+
+
+@pytest.mark.parametrize(("preset", "law"), [("wheel-catch", "finite-time"), ("wheel-lqr", "LQR")])
+def test_the_wheels_table_quotes_its_runs(text, preset, law):
+    m = simulate({"preset": preset}).metrics
+    worst = max(wheel_corners(preset), key=lambda c: c.settling_time)
+    fastest = max(c.max_cart_excursion for c in wheel_corners(preset))
+    row = (  # the table's cells, as the text runs them together
+        f"{law} ({preset}){m.settling_time:.2f} s{m.peak_force:.2f} N·m"
+        f"{m.max_cart_excursion:.0f} rad/s{worst.settling_time:.2f} s, {fastest:.0f} rad/s"
+    )
+    assert row in text
+
+
+def test_the_wheels_decades_shrink_under_the_finite_time_law_and_not_under_lqr(text):
+    lqr = [d.time for d in simulate({"preset": "wheel-lqr"}).metrics.error_decades]
+    finite = simulate({"preset": "wheel-catch", "controller": {"gamma": 0.0}}).metrics
+    times = [d.time for d in finite.error_decades]
+    assert f"same {np.diff(lqr).mean():.2f} s to fall each decade" in text
+    assert f"not steadily: {listed(np.diff(times))} s" in text
+    assert f"reaches at {times[-1]:.2f} s against the LQR's {lqr[-1]:.2f} s" in text
+    assert all(f < q for f, q in zip(times, lqr, strict=True))  # ahead at every level

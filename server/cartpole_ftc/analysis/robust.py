@@ -64,7 +64,7 @@ FAILURE_RANK = {"diverged": 0, "tripped": 1, "force_limit": 2, "excursion_limit"
 IDEAL_LIMITS = (300.0, 10.0)  # N, m: the limits of a bench with no actuator or track
 LASTING = 0.999  # of a violation's fraction: how soon it failed; the rest is how far
 MAX_VIOLATION = 2.0 - 1e-6  # below 2 however far a run went, even added to 1e9 (candidates)
-X, THETA, U_MIN, U_MAX = (TRAJECTORY_COLUMNS.index(c) for c in ("x", "theta", "u_min", "u_max"))
+U_MIN, U_MAX = (TRAJECTORY_COLUMNS.index(c) for c in ("u_min", "u_max"))
 
 
 # (status, reason, metrics, value, violation, failure, held_for) of one run: CaseResult's fields
@@ -88,7 +88,11 @@ def limits_for(
     saturation: float = 0.2,
 ) -> Limits:
     """The limits a run of ``request`` is judged by: those given, else its rig's (the
-    actuator's force at its limit, N; the track's half-length, m), else 300 N and 10 m."""
+    actuator's force at its limit, N; the track's half-length, m), else 300 N and 10 m. An
+    inertia wheel's are its rig's torque limit (N·m) and wheel-speed limit (rad/s), else
+    300 N·m and none."""
+    if request.system == "inertia_wheel":
+        return _wheel_limits(request, peak_force, excursion, saturation)
     rig = request.rig
     actuator = None if rig is None else rig.actuator
     track = None if rig is None else rig.track
@@ -97,6 +101,19 @@ def limits_for(
     if excursion is None:
         excursion = IDEAL_LIMITS[1] if track is None else track.half_length
     return Limits(peak_force, excursion, saturation)
+
+
+def _wheel_limits(
+    request: SimulationRequest, peak_torque: float | None, speed: float | None, saturation: float
+) -> Limits:
+    rig = request.rig
+    if peak_torque is None:
+        given = None if rig is None else rig.torque_limit
+        peak_torque = IDEAL_LIMITS[0] if given is None else given
+    if speed is None:
+        given = None if rig is None else rig.wheel_speed_limit
+        speed = math.inf if given is None else given
+    return Limits(peak_torque, speed, saturation)
 
 
 class CaseResult(Strict):
@@ -142,20 +159,25 @@ class Shortfall:
         return min(1.0 + LASTING * soon + (1.0 - LASTING) * far, MAX_VIOLATION)
 
 
-def corner_plants(plant: dict[str, float], mismatch: float) -> list[dict[str, float]]:
-    """The 2³ corners of ±``mismatch`` (a fraction) on M, m and l around ``plant``; l varies
-    fastest. One plant, unchanged, when the mismatch is 0."""
+# The plant's parameters a case puts at its corners, system by system.
+UNCERTAIN = {
+    "cartpole": ("cart_mass", "pole_mass", "pole_length"),
+    "inertia_wheel": ("pendulum_inertia", "wheel_inertia", "mass_moment"),
+}
+
+
+def corner_plants(
+    plant: dict[str, float], mismatch: float, fields: Sequence[str] = UNCERTAIN["cartpole"]
+) -> list[dict[str, float]]:
+    """The 2³ corners of ±``mismatch`` (a fraction) on the ``fields`` (M, m and l of the
+    cart–pole) around ``plant``; the last varies fastest. One plant, unchanged, when the
+    mismatch is 0."""
     if mismatch == 0:
         return [dict(plant)]
     factors = (1.0 - mismatch, 1.0 + mismatch)
     return [
-        {
-            **plant,
-            "cart_mass": plant["cart_mass"] * fm,
-            "pole_mass": plant["pole_mass"] * fp,
-            "pole_length": plant["pole_length"] * fl,
-        }
-        for fm, fp, fl in itertools.product(factors, repeat=3)
+        {**plant, **{name: plant[name] * f for name, f in zip(fields, corner, strict=True)}}
+        for corner in itertools.product(factors, repeat=len(fields))
     ]
 
 
@@ -167,7 +189,7 @@ def case_overrides(
     """Every case as overrides of ``request``: each corner plant × each initial state, the
     model pinned to the request's nominal model."""
     states = list(initial_states or [request.initial_state.model_dump()])
-    plants = corner_plants(request.plant.model_dump(), mismatch)
+    plants = corner_plants(request.plant.model_dump(), mismatch, UNCERTAIN[request.system])
     model = request.nominal.model_dump()
     return [
         {"plant": plant, "model": model, "initial_state": dict(state)}
@@ -227,7 +249,8 @@ def _breaches(outcome: Run, limits: Limits) -> list[tuple[float, Failure]]:
         force = np.maximum(np.abs(samples[:, U_MIN]), np.abs(samples[:, U_MAX]))
         found.append((_first_time(samples, force > limits.peak_force), "force_limit"))
     if outcome.max_cart_excursion > limits.excursion:
-        over = np.abs(samples[:, X]) > limits.excursion
+        column = outcome.columns.index(outcome.excursion_column)
+        over = np.abs(samples[:, column]) > limits.excursion
         found.append((_first_time(samples, over), "excursion_limit"))
     return found
 
@@ -260,15 +283,14 @@ def objective_value(outcome: Run, request: SimulationRequest, objective: Objecti
         return float(outcome.settling_time)
     if objective == "control_energy":
         return outcome.control_energy
-    return itae(outcome.samples, request.controller.x_ref)
+    return itae(outcome, request.controller.x_ref)
 
 
-def itae(samples: np.ndarray, x_ref: float) -> float:
-    """∫ t·max(|x − x_ref|, |θ|) dt by the trapezoid rule over the samples (columns t, x, ẋ,
-    θ, …)."""
-    t = samples[:, 0]
-    error = np.maximum(np.abs(samples[:, X] - x_ref), np.abs(samples[:, THETA]))
-    return float(np.trapezoid(t * error, t))
+def itae(outcome: Run, x_ref: float) -> float:
+    """∫ t·e dt by the trapezoid rule over the samples, e the run's error (max(|x − x_ref|,
+    |θ|) for the cart–pole, :meth:`~cartpole_ftc.simulator.Run.errors`)."""
+    t = outcome.samples[:, 0]
+    return float(np.trapezoid(t * outcome.errors(x_ref), t))
 
 
 def evaluate(chunk: Planned, objective: Objective, limits: Limits) -> list[Scored]:

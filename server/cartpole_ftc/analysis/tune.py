@@ -113,10 +113,18 @@ class TuneSpec(Strict):
     tune_ell: StrictBool = Field(False, description="search ℓ too (an integer in [1, 10])")
     tune_gamma: StrictBool = Field(False, description="search γ too (log scale, [1e-3, 1e3])")
     mismatch: float = Field(
-        0.2, ge=0, le=0.9, description="cases: the plant's M, m, l at ±this fraction (corners)"
+        0.2,
+        ge=0,
+        le=0.9,
+        description="cases: the plant's M, m, l (the inertia wheel's J_p, I_w, m̄) at ±this "
+        "fraction (corners)",
     )
     initial_states: list[InitialState] | None = Field(
-        None, min_length=1, max_length=8, description="cases: initial states; null: the request's"
+        None,
+        min_length=1,
+        max_length=8,
+        description="cases: initial states; null: the request's (the cart–pole's only: an "
+        "inertia wheel's cases start from its request's)",
     )
     # The least limits are a millinewton and a tenth of a millimetre: below those the excess
     # over the limit (a ratio) could overflow and no rig measures them anyway.
@@ -132,7 +140,8 @@ class TuneSpec(Strict):
         ge=1e-4,
         le=1e4,
         description="feasible: max |x| ≤ this, m; null: the base's rig track's half-length, "
-        "else 10 m",
+        "else 10 m (the inertia wheel's max |φ̇|, rad/s; null: its rig's wheel_speed_limit, "
+        "else none)",
     )
     max_saturation: float = Field(
         0.2,
@@ -170,6 +179,15 @@ class TuneSpec(Strict):
             require_api(request)
         except ValidationError as error:
             raise _located(error, ("base",)) from None
+        if request.system != "cartpole" and self.initial_states is not None:
+            error = field_error(
+                ("initial_states",),
+                "cart_pole_states",
+                "initial_states are the cart–pole's; an inertia wheel's cases start from its "
+                "base's initial_state",
+                None,
+            )
+            raise ValidationError.from_exception_data("TuneSpec", [error])
         return request
 
     def limits(self, request: SimulationRequest) -> Limits:
@@ -771,9 +789,17 @@ def tune_summary(result: TuneResult) -> str:
         m = case.metrics
         settled = "never" if m.settling_time is None else f"{m.settling_time:.3f} s"
         lines.append(
-            f"  M = {plant['cart_mass']:.4g}, m = {plant['pole_mass']:.4g}, "
-            f"l = {plant['pole_length']:.4g}: {case.status}, settling {settled}, "
+            f"  {_corner_text(plant)}: {case.status}, settling {settled}, "
             f"peak |u| {m.peak_force:.4g} N, max |x| {m.max_cart_excursion:.3g} m, "
             f"at the limit {m.saturation * 100:.1f} %"
         )
     return "\n".join(lines)
+
+
+def _corner_text(plant: dict[str, float]) -> str:
+    """A case's plant as the report names it: M, m, l (J_p, I_w, m̄ for the inertia wheel)."""
+    if "cart_mass" in plant:
+        names = (("M", "cart_mass"), ("m", "pole_mass"), ("l", "pole_length"))
+    else:
+        names = (("J_p", "pendulum_inertia"), ("I_w", "wheel_inertia"), ("m̄", "mass_moment"))
+    return ", ".join(f"{symbol} = {plant[field]:.4g}" for symbol, field in names)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -107,7 +109,8 @@ def test_itae_integrates_time_times_the_larger_error():
     samples[:, 0] = t
     samples[:, 1] = 2.0 + np.exp(-t)  # x − x_ref = e^(−t)
     samples[:, 3] = 0.5 * np.exp(-t)  # smaller than the x error throughout
-    assert itae(samples, x_ref=2.0) == pytest.approx(1.0, rel=1e-6)  # ∫ t e^(−t) dt
+    outcome = replace(run(resolve({"duration": 0.1})), samples=samples)
+    assert itae(outcome, x_ref=2.0) == pytest.approx(1.0, rel=1e-6)  # ∫ t e^(−t) dt
 
 
 def test_evaluating_a_chunk_scores_each_run_in_order():

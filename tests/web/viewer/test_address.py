@@ -40,3 +40,10 @@ def test_addresses_that_name_nothing_readable_give_none():
 def test_the_css_width_cookie_is_read_leniently():
     assert css_width("390") == 390
     assert css_width(None) == 0 and css_width("wide") == 0 and css_width("-5") == 0
+
+
+def test_an_inertia_wheel_request_or_preset_names_nothing_the_page_draws():
+    assert requested(fragment({"system": "inertia_wheel"})) is None
+    assert requested(fragment({"preset": "wheel-catch"})) is None
+    assert requested("?preset=wheel-lqr") is None
+    assert requested(fragment({"system": "cartpole"})) == {"system": "cartpole"}

@@ -69,6 +69,13 @@ class WheelRun(Run):
         """t, θ, θ̇, φ, φ̇, z1 … z4, u (N·m), Ĝ, u_min, u_max."""
         return COLUMNS
 
+    excursion_column = "phi_dot"  # max_cart_excursion is the wheel's peak speed, rad/s
+
+    def errors(self, x_ref: float = 0.0) -> np.ndarray:
+        """The error max(|θ|, w·|φ̇|) at each sample, rad (``x_ref`` is the cart's: unused)."""
+        theta, phi_dot = self.samples[:, 1], self.samples[:, 4]
+        return np.maximum(np.abs(theta), WHEEL_SPEED_WEIGHT * np.abs(phi_dot))
+
     @property
     def reason(self) -> str | None:
         """Why the run stopped early, in words."""
