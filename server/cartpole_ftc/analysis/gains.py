@@ -92,11 +92,9 @@ from cartpole_ftc.systems.inertia_wheel import linear_limit as wheel_limit
 from cartpole_ftc.systems.inertia_wheel.loop import model_parameters
 from cartpole_ftc.systems.inertia_wheel.loop import plant_parameters as wheel_parameters
 from cartpole_ftc.systems.inertia_wheel.schema import WheelInitialState
-from cartpole_ftc.systems.registry import run
+from cartpole_ftc.systems.registry import SYSTEMS, run, system_of
 
 PROBE_STEP = 0.01  # m, m/s, rad, rad/s: the probe's perturbation of each state in turn
-PROBE_STATES = ("x", "x_dot", "theta", "theta_dot")
-WHEEL_PROBE_STATES = ("theta", "theta_dot", "phi", "phi_dot")
 JACOBIAN_STEP = 1e-6  # central differences; the field is smooth at the set-point
 # ℓ → ∞ in (8.26): every q_m → 1 and S → 1, so (8.27) and (8.64) become linear.
 LINEAR_Q = np.ones(5)
@@ -242,13 +240,6 @@ def require_api(request: SimulationRequest) -> None:
 # (a) ---------------------------------------------------------------------------------------
 
 
-# Why the ideal chain's test says little, system by system.
-_NOT_THE_IDEAL_CHAIN = {
-    "cartpole": "The cart–pole is not the ideal chain (gravity couples z3 into ż2 and ż4)",
-    "inertia_wheel": "The inertia wheel is not the ideal chain (gravity couples z3 into ż4)",
-}
-
-
 def ideal_chain(beta: Sequence[float], system: str = "cartpole") -> IdealChain:
     """Routh–Hurwitz of s⁴ + β4 s³ + β4β3 s² + β4β3β2 s + β4β3β2β1, with values."""
     b1, b2, b3, b4 = beta
@@ -266,7 +257,8 @@ def ideal_chain(beta: Sequence[float], system: str = "cartpole") -> IdealChain:
         meaning=(
             "The law's linear limit (ℓ → ∞, Ĝ = 0) on the ideal chain ż1 = z2, …, ż4 = v is "
             + ("stable" if stable else "unstable")
-            + f". {_NOT_THE_IDEAL_CHAIN[system]}, "
+            + f". The {SYSTEMS[system].TITLE} is not the ideal chain "
+            f"({SYSTEMS[system].CHAIN_COUPLING}), "
             "so this test alone says little: see the linear limit below."
         ),
     )
@@ -421,15 +413,9 @@ def linear_limit(request: SimulationRequest, which: str) -> LinearLimit:
     )
 
 
-_TRUE_PLANT = {
-    "cartpole": "the true plant (its pole's inertia and friction included; a DC motor's "
-    "back-EMF cancelled by its amplifier)",
-    "inertia_wheel": "the true plant (its own inertias and mass moment)",
-}
-
-
 def _limit_meaning(which: str, stable: bool, slowest: Mode, system: str = "cartpole") -> str:
-    loop = "the controller's model" if which == "nominal model" else _TRUE_PLANT[system]
+    true = f"the true plant ({SYSTEMS[system].TRUE_PLANT})"
+    loop = "the controller's model" if which == "nominal model" else true
     if stable:
         behaviour = (
             f"stable: near the set-point the state shrinks at least like e^(−t/τ) with "
@@ -492,11 +478,10 @@ def probe_requests(request: SimulationRequest) -> list[SimulationRequest]:
     :data:`PROBE_STEP` in each state in turn."""
     base = request.model_dump(exclude={"preset"})
     base["disturbance"] = {"kind": "none"}
-    if request.system == "inertia_wheel":
-        names, setpoint = WHEEL_PROBE_STATES, dict.fromkeys(WHEEL_PROBE_STATES, 0.0)
-    else:
-        names = PROBE_STATES
-        setpoint = {"x": request.controller.x_ref, "x_dot": 0.0, "theta": 0.0, "theta_dot": 0.0}
+    names = system_of(request).PROBE_STATES
+    setpoint = dict.fromkeys(names, 0.0)
+    if "x" in setpoint:
+        setpoint["x"] = request.controller.x_ref
     planned = []
     for name in names:
         state = dict(setpoint)
@@ -600,7 +585,7 @@ def report(result: GainCheck) -> str:
     lines.append(f"(c) probe at ℓ = {found.ell}: {'converged' if found.converged else 'failed'}")
     for item in found.runs:
         start = item.initial_state
-        moved = ", ".join(f"{name} = {getattr(start, name):g}" for name in PROBE_STATES)
+        moved = ", ".join(f"{name} = {getattr(start, name):g}" for name in type(start).model_fields)
         settled = "" if item.settling_time is None else f" at {item.settling_time:.3f} s"
         lines.append(f"    from {moved}: {item.status}{settled}")
     lines.append(f"    {found.meaning}")

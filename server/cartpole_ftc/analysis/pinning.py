@@ -13,20 +13,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any, NamedTuple
 
-from cartpole_ftc.schema import NominalModel, WheelModel
-from cartpole_ftc.strict import Strict
+from cartpole_ftc.systems.registry import system_named
 
-# The controller's model of each system: its fields are the plant's parameters it holds.
-MODELS: dict[str, type[Strict]] = {"cartpole": NominalModel, "inertia_wheel": WheelModel}
-# How the note names them.
-_SYMBOL = {
-    "cart_mass": ("M", "kg"),
-    "pole_mass": ("m", "kg"),
-    "pole_length": ("l", "m"),
-    "pendulum_inertia": ("J_p", "kg·m²"),
-    "wheel_inertia": ("I_w", "kg·m²"),
-    "mass_moment": ("m̄", "kg·m"),
-}
 PINNED_FIELD = (
     "true when the plant varies and the controller's model does not: pinned to the base's "
     "nominal plant (or the base's own model), so each run meets a plant its controller does "
@@ -55,9 +43,11 @@ def pin_model(base: dict[str, Any], paths: Iterable[str]) -> Pinning:
     if base.get("model") is not None:
         note = "the controller's model stays the base's own while the plant varies"
         return Pinning(base, True, note)
-    fields = MODELS[base.get("system", "cartpole")].model_fields
-    model = {name: base["plant"][name] for name in fields}
-    values = ", ".join(f"{_SYMBOL[n][0]} = {v:g} {_SYMBOL[n][1]}" for n, v in model.items())
+    system = system_named(base)
+    model = {name: base["plant"][name] for name in system.MODEL.model_fields}
+    values = ", ".join(
+        f"{sym} = {model[name]:g} {unit}" for name, (sym, unit) in system.SYMBOLS.items()
+    )
     note = (
         f"the controller's model is pinned to the base's nominal plant ({values}) while the "
         "plant varies, so each run's controller does not know the plant it meets"

@@ -52,7 +52,8 @@ from cartpole_ftc.batch import Planned
 from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import TRAJECTORY_COLUMNS, Metrics, SimulationRequest, Strict
 from cartpole_ftc.simulator import Run
-from cartpole_ftc.systems.registry import run
+from cartpole_ftc.systems import cartpole
+from cartpole_ftc.systems.registry import run, system_of
 
 Objective = Literal["settling_time", "itae", "control_energy"]
 Failure = Literal[
@@ -159,15 +160,8 @@ class Shortfall:
         return min(1.0 + LASTING * soon + (1.0 - LASTING) * far, MAX_VIOLATION)
 
 
-# The plant's parameters a case puts at its corners, system by system.
-UNCERTAIN = {
-    "cartpole": ("cart_mass", "pole_mass", "pole_length"),
-    "inertia_wheel": ("pendulum_inertia", "wheel_inertia", "mass_moment"),
-}
-
-
 def corner_plants(
-    plant: dict[str, float], mismatch: float, fields: Sequence[str] = UNCERTAIN["cartpole"]
+    plant: dict[str, float], mismatch: float, fields: Sequence[str] = cartpole.UNCERTAIN
 ) -> list[dict[str, float]]:
     """The 2³ corners of ±``mismatch`` (a fraction) on the ``fields`` (M, m and l of the
     cart–pole) around ``plant``; the last varies fastest. One plant, unchanged, when the
@@ -189,7 +183,7 @@ def case_overrides(
     """Every case as overrides of ``request``: each corner plant × each initial state, the
     model pinned to the request's nominal model."""
     states = list(initial_states or [request.initial_state.model_dump()])
-    plants = corner_plants(request.plant.model_dump(), mismatch, UNCERTAIN[request.system])
+    plants = corner_plants(request.plant.model_dump(), mismatch, system_of(request).UNCERTAIN)
     model = request.nominal.model_dump()
     return [
         {"plant": plant, "model": model, "initial_state": dict(state)}

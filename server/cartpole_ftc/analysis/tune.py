@@ -82,6 +82,7 @@ from cartpole_ftc.schema import (
     field_error,
 )
 from cartpole_ftc.settings import Settings, get_settings
+from cartpole_ftc.systems.registry import SYSTEMS
 
 MAX_TUNE_RUNS = get_settings().max_tune_runs
 STALL_IMPROVEMENT = 1e-3  # relative: less than this is no progress
@@ -798,8 +799,5 @@ def tune_summary(result: TuneResult) -> str:
 
 def _corner_text(plant: dict[str, float]) -> str:
     """A case's plant as the report names it: M, m, l (J_p, I_w, m̄ for the inertia wheel)."""
-    if "cart_mass" in plant:
-        names = (("M", "cart_mass"), ("m", "pole_mass"), ("l", "pole_length"))
-    else:
-        names = (("J_p", "pendulum_inertia"), ("I_w", "wheel_inertia"), ("m̄", "mass_moment"))
-    return ", ".join(f"{symbol} = {plant[field]:.4g}" for symbol, field in names)
+    system = next(s for s in SYSTEMS.values() if set(s.UNCERTAIN) <= set(plant))
+    return ", ".join(f"{system.SYMBOLS[name][0]} = {plant[name]:.4g}" for name in system.UNCERTAIN)

@@ -28,13 +28,29 @@ TITLE = "cart–pole"
 COLUMNS = TRAJECTORY_COLUMNS
 REQUEST = SimulationRequest
 TRAJECTORY = Trajectory
+MODEL = NominalModel
+# The plant's parameters the tuner's cases put at their corners, and how reports name them.
+UNCERTAIN = ("cart_mass", "pole_mass", "pole_length")
+SYMBOLS = {"cart_mass": ("M", "kg"), "pole_mass": ("m", "kg"), "pole_length": ("l", "m")}
+PROBE_STATES = ("x", "x_dot", "theta", "theta_dot")  # the gain check's, perturbed in turn
+# The gain check's words: why the ideal chain's test says little, what the true plant has.
+CHAIN_COUPLING = "gravity couples z3 into ż2 and ż4"
+TRUE_PLANT = (
+    "its pole's inertia and friction included; a DC motor's back-EMF cancelled by its amplifier"
+)
 
 __all__ = [
+    "CHAIN_COUPLING",
     "COLUMNS",
+    "MODEL",
     "NAME",
+    "PROBE_STATES",
     "REQUEST",
+    "SYMBOLS",
     "TITLE",
     "TRAJECTORY",
+    "TRUE_PLANT",
+    "UNCERTAIN",
     "InitialState",
     "NominalModel",
     "Plant",

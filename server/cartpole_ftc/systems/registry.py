@@ -1,10 +1,12 @@
 """Every system by its name, and the one entry point that runs a request on its own.
 
 A system is a module that names its pieces (see :mod:`cartpole_ftc.systems`): ``NAME``,
-``TITLE``, ``COLUMNS`` (its trajectory's), ``REQUEST`` and ``TRAJECTORY`` (its schema's
-classes), ``run`` (its closed loop, a validated request in, a
+``TITLE``, ``COLUMNS`` (its trajectory's), ``REQUEST``, ``TRAJECTORY`` and ``MODEL`` (its
+schema's classes), ``run`` (its closed loop, a validated request in, a
 :class:`~cartpole_ftc.simulator.Run` out), ``accelerations`` and ``energy`` (its physics),
-``to_normal_form`` and ``linearise``.
+``to_normal_form`` and ``linearise``; for the analyses, ``UNCERTAIN`` (the plant fields the
+tuner's cases put at their corners), ``SYMBOLS`` (how reports name them), ``PROBE_STATES``
+and the gain check's words ``CHAIN_COUPLING`` and ``TRUE_PLANT``.
 """
 
 from __future__ import annotations
@@ -22,6 +24,11 @@ SYSTEMS: dict[str, ModuleType] = {module.NAME: module for module in (cartpole, i
 def system_of(request: SimulationRequest) -> ModuleType:
     """The system a validated request simulates."""
     return SYSTEMS[request.system]
+
+
+def system_named(request: dict) -> ModuleType:
+    """The system of a request as a plain dictionary (a resolved one's dump)."""
+    return SYSTEMS[request.get("system", "cartpole")]
 
 
 def run(

@@ -19,13 +19,31 @@ NAME = "inertia_wheel"
 TITLE = "inertia-wheel pendulum"
 REQUEST = WheelRequest
 TRAJECTORY = WheelTrajectory
+MODEL = WheelModel
+# The plant's parameters the tuner's cases put at their corners, and how reports name them.
+UNCERTAIN = ("pendulum_inertia", "wheel_inertia", "mass_moment")
+SYMBOLS = {
+    "pendulum_inertia": ("J_p", "kg·m²"),
+    "wheel_inertia": ("I_w", "kg·m²"),
+    "mass_moment": ("m̄", "kg·m"),
+}
+PROBE_STATES = ("theta", "theta_dot", "phi", "phi_dot")  # the gain check's, perturbed in turn
+# The gain check's words: why the ideal chain's test says little, what the true plant has.
+CHAIN_COUPLING = "gravity couples z3 into ż4"
+TRUE_PLANT = "its own inertias and mass moment"
 
 __all__ = [
+    "CHAIN_COUPLING",
     "COLUMNS",
+    "MODEL",
     "NAME",
+    "PROBE_STATES",
     "REQUEST",
+    "SYMBOLS",
     "TITLE",
     "TRAJECTORY",
+    "TRUE_PLANT",
+    "UNCERTAIN",
     "WheelInitialState",
     "WheelModel",
     "WheelPlant",

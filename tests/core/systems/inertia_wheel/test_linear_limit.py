@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cartpole_ftc.analysis.gains import central_jacobian, check, ordered
+from cartpole_ftc.analysis.gains import central_jacobian, check, ordered, report
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.systems.inertia_wheel.linear_limit import (
@@ -55,7 +55,8 @@ def test_the_gain_check_takes_a_wheel_request_and_names_its_probe_states():
     result = check(resolve({"preset": "wheel-catch"}))
     assert result.linear_limit.stable and result.linear_limit.jacobian_deviation < 1e-8
     assert result.true_plant_linear_limit is None and result.probe.converged
-    assert "inertia wheel is not the ideal chain" in result.ideal_chain.meaning
+    assert "inertia-wheel pendulum is not the ideal chain" in result.ideal_chain.meaning
+    assert "from theta = 0, theta_dot = 0, phi = 0.01, phi_dot = 0: converged" in report(result)
     perturbed = [r.initial_state for r in result.probe.runs]
     assert [s.phi for s in perturbed] == [0.0, 0.0, 0.01, 0.0]
 
