@@ -48,6 +48,7 @@ from cartpole_ftc.progress import progress_bar
 from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.schema import Metrics, SimulationResult
 from cartpole_ftc.settings import get_settings
+from cartpole_ftc.systems.registry import system_of
 
 USAGE_ERROR = 2
 CHECK_FAILED = 1  # simulate --check: the run did not converge, or a goal failed
@@ -419,20 +420,26 @@ def _one_line(error: ValidationError) -> str:
 
 def _summary(result: SimulationResult) -> str:
     m = result.metrics
+    units = system_of(result.request).UNITS
+    force = units["force"]
     settling = "never" if m.settling_time is None else f"{m.settling_time:.3f} s"
     lines = [
         f"status: {result.status}" + (f" ({result.reason})" if result.reason else ""),
         f"t_end: {result.t_end:.3f} s",
         f"settling_time: {settling} (tolerance {m.settling_tolerance:g})",
-        f"peak_force: {m.peak_force:.4g} N",
-        f"control_energy: {m.control_energy:.4g} N^2 s",
-        f"iae_x: {m.iae_x:.4g} m s",
+        f"peak_force: {m.peak_force:.4g} {force}",
+        f"control_energy: {m.control_energy:.4g} {units['energy']}",
+        f"iae_x: {m.iae_x:.4g} {units['iae_x']}",
         f"iae_theta: {m.iae_theta:.4g} rad s",
-        f"max_cart_excursion: {m.max_cart_excursion:.4g} m",
-        f"final_g_hat: {m.final_g_hat:.4g} N",
+        f"max_cart_excursion: {m.max_cart_excursion:.4g} {units['excursion']}",
+        f"final_g_hat: {m.final_g_hat:.4g} {force}",
         f"saturation: {100 * m.saturation:.3g} % of the control periods at the actuator limit",
-        f"chatter: {_steady(m.chatter, lambda c: f'{c:.4g} N RMS of u_k - u_(k-1)')}",
-        "steady_rms: " + _steady(m.steady_rms, lambda r: f"x {r.x:.3g} m, theta {r.theta:.3g} rad"),
+        f"chatter: {_steady(m.chatter, lambda c: f'{c:.4g} {force} RMS of u_k - u_(k-1)')}",
+        "steady_rms: "
+        + _steady(
+            m.steady_rms,
+            lambda r: units["steady_x"].format(r.x) + f", theta {r.theta:.3g} rad",
+        ),
         "error_decades: last above "
         + ", ".join(
             f"{d.level:.0e}: " + ("not settled" if d.time is None else f"{d.time:.3f} s")

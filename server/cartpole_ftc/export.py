@@ -39,19 +39,26 @@ def _metadata(result: SimulationResult) -> list[str]:
         f"request: {result.request.model_dump_json()}",
         "row k holds the state at t_k and the force u_k applied over [t_k, t_k + control_period)",
         "u_min and u_max bound the force over the row's bin [t_k, t_k + output_period)",
+        *_wheel_lines(result),
         *_rig_lines(result),
         *_swing_lines(result),
     ]
 
 
 def _rig_lines(result: SimulationResult) -> list[str]:
-    if result.trajectory.x_measured is None:
+    if getattr(result.trajectory, "x_measured", None) is None:  # an inertia wheel has none
         return []
     return ["x_measured … theta_dot_estimated are what the controller saw at t_k (the rig's)"]
 
 
+def _wheel_lines(result: SimulationResult) -> list[str]:
+    if result.request.system != "inertia_wheel":
+        return []
+    return ["the inertia wheel's force is the motor's torque, N·m; phi is the wheel's angle"]
+
+
 def _swing_lines(result: SimulationResult) -> list[str]:
-    if result.trajectory.mode is None:
+    if getattr(result.trajectory, "mode", None) is None:
         return []
     return [
         "mode is 0 swinging, 1 balancing; energy is the pole's, J, 0 upright at rest; "

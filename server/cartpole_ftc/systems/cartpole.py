@@ -32,6 +32,14 @@ MODEL = NominalModel
 # The plant's parameters the tuner's cases put at their corners, and how reports name them.
 UNCERTAIN = ("cart_mass", "pole_mass", "pole_length")
 SYMBOLS = {"cart_mass": ("M", "kg"), "pole_mass": ("m", "kg"), "pole_length": ("l", "m")}
+# The units of the metrics whose meaning is the system's (the force's, and x's: the cart's).
+UNITS = {
+    "force": "N",
+    "energy": "N^2 s",
+    "iae_x": "m s",
+    "excursion": "m",
+    "steady_x": "x {:.3g} m",
+}
 PROBE_STATES = ("x", "x_dot", "theta", "theta_dot")  # the gain check's, perturbed in turn
 # The gain check's words: why the ideal chain's test says little, what the true plant has.
 CHAIN_COUPLING = "gravity couples z3 into ż2 and ż4"
@@ -51,6 +59,7 @@ __all__ = [
     "TRAJECTORY",
     "TRUE_PLANT",
     "UNCERTAIN",
+    "UNITS",
     "InitialState",
     "NominalModel",
     "Plant",

@@ -27,6 +27,15 @@ SYMBOLS = {
     "wheel_inertia": ("I_w", "kg·m²"),
     "mass_moment": ("m̄", "kg·m"),
 }
+# The units of the metrics whose meaning is the system's: the torque's, and the wheel speed's
+# where the cart–pole's metrics keep x (see :mod:`~cartpole_ftc.systems.inertia_wheel.loop`).
+UNITS = {
+    "force": "N m",
+    "energy": "(N m)^2 s",
+    "iae_x": "rad (of the wheel, ∫|phi_dot| dt)",
+    "excursion": "rad/s (the wheel's peak speed)",
+    "steady_x": "phi_dot {:.3g} rad/s",
+}
 PROBE_STATES = ("theta", "theta_dot", "phi", "phi_dot")  # the gain check's, perturbed in turn
 # The gain check's words: why the ideal chain's test says little, what the true plant has.
 CHAIN_COUPLING = "gravity couples z3 into ż4"
@@ -44,6 +53,7 @@ __all__ = [
     "TRAJECTORY",
     "TRUE_PLANT",
     "UNCERTAIN",
+    "UNITS",
     "WheelInitialState",
     "WheelModel",
     "WheelPlant",

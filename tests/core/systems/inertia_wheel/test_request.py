@@ -97,6 +97,10 @@ def test_the_torque_limit_bounds_the_torque():
 
 def test_the_command_line_runs_a_wheel_preset(capsys):
     assert main(["simulate", "--preset", "wheel-catch"]) == 0
-    assert capsys.readouterr().out.startswith("status: converged")
+    out = capsys.readouterr().out
+    m = simulate({"preset": "wheel-catch"}).metrics
+    assert out.startswith("status: converged")
+    assert f"peak_force: {m.peak_force:.4g} N m\n" in out  # a torque
+    assert f"max_cart_excursion: {m.max_cart_excursion:.4g} rad/s (the wheel's peak speed)" in out
     assert main(["simulate", "--preset", "wheel-catch", "--set", "plant.cart_mass=2"]) == 2
     assert "plant.cart_mass" in capsys.readouterr().err
