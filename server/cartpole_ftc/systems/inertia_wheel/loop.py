@@ -28,6 +28,7 @@ from numba import njit
 from cartpole_ftc.controllers.api import exponents, force, gain_roots, virtual_law
 from cartpole_ftc.disturbances import disturbance_force, held_kick_force, loop_inputs
 from cartpole_ftc.integrator import rk4_step_of
+from cartpole_ftc.schema import WheelRequest
 from cartpole_ftc.simulator import (
     _LEVELS,
     BLEW_UP,
@@ -54,7 +55,7 @@ from cartpole_ftc.simulator import (
 from cartpole_ftc.systems.inertia_wheel.lqr import lqr_gain
 from cartpole_ftc.systems.inertia_wheel.normal_form import input_gain, to_normal_form
 from cartpole_ftc.systems.inertia_wheel.plant import rates
-from cartpole_ftc.systems.inertia_wheel.schema import COLUMNS, WHEEL_SPEED_WEIGHT
+from cartpole_ftc.systems.inertia_wheel.schema import COLUMNS, WHEEL_SPEED_WEIGHT, WheelPlant
 
 TRIPPED_WHEEL = TRIPPED_TRACK  # the wheel's speed limit is its rig's one stop
 
@@ -87,12 +88,12 @@ class WheelRun(Run):
         return super().reason
 
 
-def plant_parameters(plant) -> np.ndarray:
+def plant_parameters(plant: WheelPlant) -> np.ndarray:
     """[J_p kg·m², I_w kg·m², m̄ kg·m, g m/s²] of a wheel plant, as the compiled rates take it."""
     return np.array([plant.pendulum_inertia, plant.wheel_inertia, plant.mass_moment, plant.gravity])
 
 
-def model_parameters(request) -> tuple[float, float, float, float]:
+def model_parameters(request: WheelRequest) -> tuple[float, float, float, float]:
     """(J_p, I_w, m̄, g) the controller believes: its nominal model with the plant's g."""
     model = request.nominal
     return (
@@ -103,7 +104,9 @@ def model_parameters(request) -> tuple[float, float, float, float]:
     )
 
 
-def run(request, tolerance: float | None = None, stop_when_settled: bool = False) -> WheelRun:
+def run(
+    request: WheelRequest, tolerance: float | None = None, stop_when_settled: bool = False
+) -> WheelRun:
     """Simulate a validated inertia-wheel request (see :func:`cartpole_ftc.simulator.run`)."""
     tolerance = request.settling_tolerance if tolerance is None else tolerance
     ctrl = request.controller
@@ -137,7 +140,7 @@ def run(request, tolerance: float | None = None, stop_when_settled: bool = False
     )
 
 
-def _limits(request) -> np.ndarray:
+def _limits(request: WheelRequest) -> np.ndarray:
     """[wheel-speed limit rad/s, torque limit N·m], infinite where there is none; the torque
     limit is the least of the controller's u_max and the rig's."""
     rig, u_max = request.rig, request.controller.u_max
@@ -148,7 +151,7 @@ def _limits(request) -> np.ndarray:
     return np.array([speed, torque], dtype=np.float64)
 
 
-def _lqr_gain(request) -> np.ndarray:
+def _lqr_gain(request: WheelRequest) -> np.ndarray:
     """The LQR's K on the nominal model (zeros for the other controllers)."""
     ctrl = request.controller
     if ctrl.kind != "lqr":
@@ -173,7 +176,7 @@ def _wheel_error(s):
 
 
 @njit(cache=True, nogil=True)
-def _torque(law, s, z, model, api, theta_max, lqr_k, g_hat):
+def _torque(law, s, z, api, lqr_k, g_hat):
     """(wanted torque N·m, σ) of the controller ``law`` at the state s with z its normal form."""
     if law == 1:
         beta_n, roots, q, S = api[0], api[1], api[2], api[3]
@@ -238,7 +241,7 @@ def _closed_loop(
             stop, final_row = LEFT_DOMAIN, True
             break
         z[0], z[1], z[2], z[3] = to_normal_form(s[0], s[1], s[2], s[3], model)
-        wanted, sigma = _torque(law, s, z, model, api, theta_max, lqr_k, g_hat)
+        wanted, sigma = _torque(law, s, z, api, lqr_k, g_hat)
         if not math.isfinite(wanted):
             stop = BLEW_UP
             break

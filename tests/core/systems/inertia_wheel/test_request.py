@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 from pydantic import ValidationError
 
@@ -104,3 +106,27 @@ def test_the_command_line_runs_a_wheel_preset(capsys):
     assert f"max_cart_excursion: {m.max_cart_excursion:.4g} rad/s (the wheel's peak speed)" in out
     assert main(["simulate", "--preset", "wheel-catch", "--set", "plant.cart_mass=2"]) == 2
     assert "plant.cart_mass" in capsys.readouterr().err
+
+
+def test_the_disturbance_is_a_torque_on_the_motors_channel():
+    body = {
+        "system": "inertia_wheel",
+        "controller": {"kind": "none"},
+        "initial_state": {"theta": 0.0},
+        "disturbance": {"kind": "step", "amplitude": 0.01},
+        "duration": 0.1,
+        "output_period": 0.1,
+    }
+    result = simulate(body)
+    p, t, torque = result.request.plant, result.trajectory.t[-1], 0.01
+    # linearised upright: J_p θ̈ = m̄ g θ − τ, so θ = −(τ/(m̄ g))(cosh ωt − 1), ω² = m̄ g/J_p
+    pull = p.mass_moment * p.gravity
+    omega = math.sqrt(pull / p.pendulum_inertia)
+    theta_dot = -(torque / pull) * omega * math.sinh(omega * t)
+    assert result.trajectory.theta[-1] == pytest.approx(
+        -(torque / pull) * (math.cosh(omega * t) - 1.0), rel=1e-4
+    )
+    # and I_w(θ̈ + φ̈) = τ: the wheel's absolute speed grows as τ t/I_w
+    absolute = result.trajectory.theta_dot[-1] + result.trajectory.phi_dot[-1]
+    assert absolute == pytest.approx(torque * t / p.wheel_inertia, rel=1e-9)
+    assert result.trajectory.theta_dot[-1] == pytest.approx(theta_dot, rel=1e-4)
