@@ -406,3 +406,14 @@ def test_a_swing_up_csv_has_its_mode_and_energy_and_no_z_while_swinging(tmp_path
     assert rows[0]["mode"] == "0" and rows[0]["z1"] == "" and float(rows[0]["energy"]) < -1
     assert rows[-1]["mode"] == "1" and rows[-1]["z1"] != ""
     assert "mode is 0 swinging, 1 balancing" in path.read_text()
+
+
+def test_the_command_line_runs_a_wheel_preset(capsys):
+    assert main(["simulate", "--preset", "wheel-catch"]) == 0
+    out = capsys.readouterr().out
+    m = simulate({"preset": "wheel-catch"}).metrics
+    assert out.startswith("status: converged")
+    assert f"peak_force: {m.peak_force:.4g} N m\n" in out  # a torque
+    assert f"max_cart_excursion: {m.max_cart_excursion:.4g} rad/s (the wheel's peak speed)" in out
+    assert main(["simulate", "--preset", "wheel-catch", "--set", "plant.cart_mass=2"]) == 2
+    assert "plant.cart_mass" in capsys.readouterr().err
