@@ -18,7 +18,6 @@ from numpy.linalg import LinAlgError
 from pydantic import (
     Field,
     ModelWrapValidatorHandler,
-    SerializeAsAny,
     ValidationError,
     model_validator,
 )
@@ -660,6 +659,11 @@ class WheelRequest(SimulationRequest):
         )
 
 
+# Any system's request, as a result holds it: a request's body is validated by
+# SimulationRequest, which hands an inertia wheel's to WheelRequest; the documents say both.
+AnyRequest = WheelRequest | SimulationRequest
+
+
 def request_class(system: str) -> type[SimulationRequest]:
     """The request class of a system's requests (an unknown one's is refused as it is)."""
     return WheelRequest if system == "inertia_wheel" else SimulationRequest
@@ -847,8 +851,7 @@ class SimulationResult(Strict):
     trajectory: Trajectory | WheelTrajectory = Field(
         description="the samples, column-wise (a WheelTrajectory for the inertia wheel)"
     )
-    # As any: an inertia wheel's request is a WheelRequest, and dumps its own fields.
-    request: SerializeAsAny[SimulationRequest] = Field(description="the fully resolved request")
+    request: AnyRequest = Field(description="the fully resolved request")
     version: str = Field(description="version of cartpole-ftc that computed this")
     goals: list[GoalResult] | None = _left_out(
         "how each of the request's goals fared, in order; left out without goals"

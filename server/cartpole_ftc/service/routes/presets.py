@@ -5,11 +5,11 @@ from __future__ import annotations
 from functools import cache
 
 from fastapi import APIRouter
-from pydantic import BaseModel, Field, SerializeAsAny
+from pydantic import BaseModel, Field
 
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
-from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.schema import AnyRequest
 
 router = APIRouter(prefix="/api", tags=["presets"])
 
@@ -20,9 +20,7 @@ class PresetInfo(BaseModel):
     name: str = Field(description="what to send as a request's preset")
     title: str = Field(description="one line for a menu")
     description: str = Field(description="a paragraph a student can read")
-    request: SerializeAsAny[SimulationRequest] = Field(
-        description="the preset's fully resolved request"
-    )
+    request: AnyRequest = Field(description="the preset's fully resolved request")
 
 
 @router.get("/presets")
