@@ -200,8 +200,13 @@ class RunSummary(Strict):
     """One run of a batch: what it changed, how it ended, its metrics."""
 
     overrides: Overrides = Field(description="the run's overrides of the base, as given")
-    status: str = Field(description="converged, completed or diverged, as for one run")
-    reason: str | None = Field(description="why the run diverged, in words; null otherwise")
+    status: str = Field(
+        description="converged, completed, diverged, tripped, never_caught or lost, as for one run"
+    )
+    reason: str | None = Field(
+        description="why the run diverged, tripped, was never caught or lost, in words; null "
+        "otherwise"
+    )
     metrics: Metrics = Field(description="summary numbers of the run")
     trajectory: Trajectory | WheelTrajectory | None = Field(
         None, description="the samples, with include_trajectories; null otherwise"

@@ -102,7 +102,8 @@ def _failures(result: SimulationResult, checked: list[GoalResult], converge: boo
     of the request or a threshold of the command line failed."""
     failed = []
     if converge and result.status != CONVERGED:
-        failed.append(f"the run {result.status}, not converged")
+        ended = {"never_caught": "was never caught", "lost": "lost the pole"}
+        failed.append(f"the run {ended.get(result.status, result.status)}, not converged")
     return failed + [verdict(g) for g in (result.goals or []) + checked if not g.passed]
 
 

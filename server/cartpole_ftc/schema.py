@@ -833,19 +833,27 @@ class WheelTrajectory(Strict):
 
 
 # How a run ended: settled; ran its course without settling; lost (the state, or the normal
-# form's domain); stopped by the rig's track end or watchdog.
-Status = Literal["converged", "completed", "diverged", "tripped"]
+# form's domain); stopped by the rig's track end or watchdog. A swing-up that ran its course
+# without settling says why when the catch law was not balancing at the end: the swing never
+# brought the pole to it, or it caught the pole and lost it, never catching it again.
+Status = Literal["converged", "completed", "diverged", "tripped", "never_caught", "lost"]
 STATUSES: tuple[str, ...] = get_args(Status)
+SWING_STATUSES = ("never_caught", "lost")  # a swing-up's only
 
 
 class SimulationResult(Strict):
     """The outcome of one run."""
 
     status: Status = Field(
-        description="converged: settled within tolerance; diverged: stopped early, the state "
-        "or the controller lost; tripped: stopped by the rig's track end or watchdog"
+        description="converged: settled within tolerance; completed: ran its course without "
+        "settling; diverged: stopped early, the state or the controller lost; tripped: stopped "
+        "by the rig's track end or watchdog; a swing-up's never_caught: the swing never "
+        "brought the pole within the catch angle; lost: caught, then lost back to the swing "
+        "and not caught again"
     )
-    reason: str | None = Field(description="why the run diverged or tripped, in words")
+    reason: str | None = Field(
+        description="why the run diverged, tripped, was never caught or was lost, in words"
+    )
     t_end: float = Field(description="time of the last sample, s")
     metrics: Metrics = Field(description="summary numbers of the run")
     trajectory: Trajectory | WheelTrajectory = Field(

@@ -13,8 +13,11 @@ A run stops as *diverged* when the state grows without bound (a component beyond
 ``STATE_BOUND``, or NaN), or when the controller's |θ| reaches θ_max under the ``api``
 controller (the normal form (8.73) is singular at ±π/2); as *tripped* when the true |x|
 passes the rig's track end or |θ| its watchdog's angle limit, checked at every control
-instant. Metrics accumulate at the control rate; samples are kept every output period, each
-with the least and greatest force over the control periods of its output bin.
+instant. A run that reaches its end is *converged* once settled, else *completed*; a swing-up
+swinging at its end is *never_caught* when the swing never brought the pole to the catch, or
+*lost* when every catch was followed by a loss. Metrics accumulate at the control rate;
+samples are kept every output period, each with the least and greatest force over the control
+periods of its output bin.
 
 The error e_k = max(|x_k − x_ref|, |θ_k|) of the true state is checked at every control
 instant, for the settling time and for the time per decade (:data:`ERROR_DECADE_LEVELS`):
@@ -139,18 +142,39 @@ class Run:
     excursion_column = "x"
 
     def errors(self, x_ref: float = 0.0) -> np.ndarray:
-        """The error max(|x − x_ref|, |θ|) at each sample, m and rad."""
+        """The error max(|x − x_ref|, |θ|) at each sample, m and rad; a swing-up's of θ
+        wrapped to (−π, π], as its settling error is."""
         x, theta = self.samples[:, 1], self.samples[:, 3]
+        if self.swing is not None:
+            theta = np.remainder(theta + np.pi, 2.0 * np.pi) - np.pi
         return np.maximum(np.abs(x - x_ref), np.abs(theta))
 
     @property
     def status(self) -> str:
-        """converged, completed, diverged or tripped."""
+        """converged, completed, diverged or tripped; a swing-up that ran its course without
+        settling and was swinging at its end is never_caught (no catch at all) or lost (every
+        catch followed by a loss)."""
         if self.stop in (TRIPPED_TRACK, TRIPPED_ANGLE):
             return "tripped"
         if self.stop != RUNNING:
             return "diverged"
-        return "completed" if self.settling_time is None else "converged"
+        if self.settling_time is not None:
+            return "converged"
+        if self.swing is not None and self.swing[0] == 0:
+            return "never_caught"
+        if self.swing is not None and self.swing[1] >= self.swing[0]:
+            return "lost"
+        return "completed"
+
+    @property
+    def loss_time(self) -> float | None:
+        """A swing-up's last return to the swing, s (to the output period: the first sample
+        swinging again); None if it never lost the pole, or is no swing-up."""
+        if self.swing is None or self.swing[1] == 0:
+            return None
+        mode = self.samples[:, self.columns.index("mode")]
+        losses = np.flatnonzero((mode[:-1] == BALANCING) & (mode[1:] == SWINGING)) + 1
+        return float(self.samples[losses[-1], 0]) if losses.size else None
 
     @property
     def reason(self) -> str | None:
@@ -173,7 +197,23 @@ class Run:
                 self.stop_theta,
                 self.stop_time,
             )
-        return None
+        return self._swing_reason()
+
+    def _swing_reason(self) -> str | None:
+        """Why a swing-up that ran its course was not balancing at its end, in words."""
+        status = self.status
+        if status == "never_caught":
+            return f"the swing never brought |θ| within the catch angle in {self.stop_time:.4g} s"
+        if status != "lost" or self.swing is None:
+            return None
+        catches, _, _, last = self.swing
+        times = "once" if catches == 1 else f"{catches} times"
+        lost = self.loss_time
+        at = "" if lost is None else f" at t ≈ {lost:.4g} s"
+        return (
+            f"caught {times}, the last at t = {last:.4g} s, and lost back to the swing{at}; "
+            "never caught again"
+        )
 
 
 def run(

@@ -29,6 +29,8 @@ CLOSER = 1e-3  # of a violation's fraction: a smaller step toward feasibility is
 VERBS = {  # what the gains do on a failing case, by its failure, in the order words give them
     "diverged": "diverge",
     "tripped": "trip",
+    "never_caught": "are never given the pole",  # by the swing: no catch gains change that
+    "lost": "lose the pole",
     "unsettled": "never settle",
     "force_limit": "exceed the force limit",
     "excursion_limit": "exceed the excursion limit",

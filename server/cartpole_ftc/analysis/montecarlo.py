@@ -14,14 +14,16 @@ The rig's fields are fields like any other, once the base has a rig: ``rig.track
 ``rig.sensors.seed`` for noise realisations, ``rig.delay`` — takes each draw rounded to the
 nearest integer (so uniform on [0, 1e6] gives as many noise realisations as samples, bar a
 rare repeat); a draw the field refuses (a negative seed or delay) is refused naming its
-distribution. A run that trips the rig counts as ``tripped``, not as a success.
+distribution. A run that trips the rig counts as ``tripped``, not as a success; a swing-up's as
+``never_caught`` or ``lost`` when it was swinging at its end.
 
 The result: the success rate (converged runs / N) with its 95 % Wilson score interval
 p̂ ± … = (p̂ + z²/2N ± z·√(p̂(1−p̂)/N + z²/4N²)) / (1 + z²/N), z = 1.96; quantiles and a
 histogram of the settling time (s, converged runs) and of the peak force (N, all runs);
-and the worst case's full request, replayable as it is. The worst case is a diverged run
-if there is one (the largest peak force among them), else a run that never settled (the
-same rule), else the converged run that took longest to settle.
+and the worst case's full request, replayable as it is. The worst case is a diverged or
+tripped run if there is one (the largest peak force among them), else a swing-up never caught
+or lost (the same rule), else a run that never settled (the same rule), else the converged
+run that took longest to settle.
 """
 
 from __future__ import annotations
@@ -48,13 +50,21 @@ from cartpole_ftc.batch import (
 )
 from cartpole_ftc.merge import get_path, parse_path
 from cartpole_ftc.results import resolve
-from cartpole_ftc.schema import Metrics, Strict, field_error
+from cartpole_ftc.schema import STATUSES, Metrics, Strict, field_error
 from cartpole_ftc.settings import Settings
 
 Z_95 = 1.959963984540054  # two-sided 95 % quantile of the standard normal
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 MAX_VARIED = 32
-RANK = {"diverged": 0, "tripped": 0, "completed": 1, "converged": 2}  # worst first
+# Worst first: lost the run; a swing-up not balancing at its end; balancing, not settled.
+RANK = {
+    "diverged": 0,
+    "tripped": 0,
+    "never_caught": 1,
+    "lost": 1,
+    "completed": 2,
+    "converged": 3,
+}
 
 
 class Distribution(Strict):
@@ -245,7 +255,7 @@ def summarise(
         seed=spec.seed,
         model_pinned=pinning.pinned,
         model_note=pinning.note,
-        counts={s: counts.get(s, 0) for s in RANK},
+        counts={s: counts.get(s, 0) for s in STATUSES},
         success_rate=successes / len(runs),
         success_interval=list(wilson_interval(successes, len(runs))),
         settling_time=summary_of(settling, spec.bins),
@@ -307,7 +317,8 @@ def run_montecarlo(
 
 def badness(run: RunSummary) -> tuple[int, float]:
     """A run's sort key, worst first: diverged or tripped (the largest peak force first), then
-    never settled (the same), then converged (the slowest first)."""
+    a swing-up never caught or lost (the same), then never settled (the same), then converged
+    (the slowest first)."""
     if run.status == "converged":
         return RANK["converged"], -(run.metrics.settling_time or 0.0)
     return RANK[run.status], -run.metrics.peak_force

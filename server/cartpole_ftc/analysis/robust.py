@@ -19,11 +19,14 @@ one, to 300 N and 10 m. Its *value* under an objective is then
 * ``control_energy`` — ∫u² dt, N²·s.
 
 An infeasible run has no value but a *shortfall*: why it failed (``diverged``; ``tripped``;
-``force_limit`` or ``excursion_limit``, the first limit it broke; ``saturation``, at the
-actuator's limit too often; ``unsettled``, bounded and within the limits but never settled),
-how long it *held* — the time before it diverged, tripped or first broke a limit (from the
-samples, to the output period), the whole duration if it did none of these (saturation is a
-share of the whole run, not an instant) — and how *far* it went past the limits: (peak |u| /
+a swing-up's ``never_caught``, the swing never bringing the pole to the catch, or ``lost``,
+caught and lost back to the swing for good; ``force_limit`` or ``excursion_limit``, the first
+limit it broke; ``saturation``, at the actuator's limit too often; ``unsettled``, bounded and
+within the limits but never settled), how long it *held* — the time before it diverged,
+tripped, lost the pole for the last time or first broke a limit (from the samples, to the
+output period; none for a pole never caught), the whole duration if it did none of these
+(saturation is a share of the whole run, not an instant) — and how *far* it went past the
+limits: (peak |u| /
 limit − 1)⁺ + (max |x| / limit − 1)⁺ + (saturation / share − 1)⁺, plus the whole decades its
 error ended short of the tolerance (:func:`decades_short`). Its *violation* is
 
@@ -57,11 +60,25 @@ from cartpole_ftc.systems.registry import run, system_of
 
 Objective = Literal["settling_time", "itae", "control_energy"]
 Failure = Literal[
-    "diverged", "tripped", "force_limit", "excursion_limit", "saturation", "unsettled"
+    "diverged",
+    "tripped",
+    "never_caught",
+    "lost",
+    "force_limit",
+    "excursion_limit",
+    "saturation",
+    "unsettled",
 ]
 # Of failures at the same instant, the one named: the run's own end before a limit it broke
 # there (a trip at the track's end is also past an excursion limit set to the track).
-FAILURE_RANK = {"diverged": 0, "tripped": 1, "force_limit": 2, "excursion_limit": 3}
+FAILURE_RANK = {
+    "diverged": 0,
+    "tripped": 1,
+    "never_caught": 2,
+    "lost": 3,
+    "force_limit": 4,
+    "excursion_limit": 5,
+}
 IDEAL_LIMITS = (300.0, 10.0)  # N, m: the limits of a bench with no actuator or track
 LASTING = 0.999  # of a violation's fraction: how soon it failed; the rest is how far
 MAX_VIOLATION = 2.0 - 1e-6  # below 2 however far a run went, even added to 1e9 (candidates)
@@ -132,14 +149,16 @@ class CaseResult(Strict):
     failure: Failure | None = Field(
         None,
         description="why it is infeasible: diverged, tripped (the rig's track end or "
-        "watchdog), force_limit or excursion_limit (the first limit it broke), saturation (at "
-        "the actuator's limit in more than the allowed share of the periods) or unsettled "
-        "(never settled); null when feasible",
+        "watchdog), a swing-up's never_caught (the swing never brought the pole to the catch) "
+        "or lost (caught, then lost for good), force_limit or excursion_limit (the first limit "
+        "it broke), saturation (at the actuator's limit in more than the allowed share of the "
+        "periods) or unsettled (never settled); null when feasible",
     )
     held_for: float | None = Field(
         None,
-        description="s it held before it diverged, tripped or first broke a limit (the whole "
-        "duration if it did none of these); null when feasible",
+        description="s it held before it diverged, tripped, lost the pole for the last time "
+        "or first broke a limit (0 for a pole never caught; the whole duration if it did none "
+        "of these); null when feasible",
     )
 
 
@@ -217,6 +236,11 @@ def shortfall(outcome: Run, request: SimulationRequest, limits: Limits) -> Short
     failures = _breaches(outcome, limits)
     if outcome.status in ("diverged", "tripped"):
         failures.append((outcome.stop_time, outcome.status))
+    if outcome.status == "never_caught":  # it never held the pole at all
+        failures.append((0.0, "never_caught"))
+    if outcome.status == "lost":
+        lost = outcome.loss_time
+        failures.append((request.duration if lost is None else lost, "lost"))
     if outcome.saturation > limits.saturation:
         failures.append((request.duration, "saturation"))
     if not failures and outcome.status == "converged":

@@ -6,8 +6,10 @@ plot; its colour says how the run from there ended. Every colour is a series of 
 the chart's legend names each one with its count: converged cells on a ramp of up to
 :data:`BINS` bins of settling time (s) or peak force (N), fast or gentle the bright end (or
 one green when coloured by status); completed without settling grey; diverged dark red;
-tripped (the rig's track or watchdog) magenta. The chosen cell is ringed in black. The axes
-name the fields in words with their units (:data:`FIELD_WORDS`).
+tripped (the rig's track or watchdog) magenta; a swing-up never caught (the swing never
+brought the pole to the catch angle) light blue, and lost (caught, then lost for good)
+orange. The chosen cell is ringed in black. The axes name the fields in words with their
+units (:data:`FIELD_WORDS`).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from cartpole_ftc.analysis.map import MapResult
 FIELD_WORDS = {
     "initial_state.x": "initial cart position x0 (m)",
     "initial_state.x_dot": "initial cart velocity ẋ0 (m/s)",
-    "initial_state.theta": "initial pole angle θ0 (rad)",
+    "initial_state.theta": "initial pole angle θ0 (rad; 0 upright, π hanging)",
     "initial_state.theta_dot": "initial pole rate θ̇0 (rad/s)",
     "plant.cart_mass": "true cart mass M (kg)",
     "plant.pole_mass": "true pole mass m (kg)",
@@ -34,6 +36,10 @@ FIELD_WORDS = {
     "controller.beta[2]": "gain β3 (no unit)",
     "controller.beta[3]": "gain β4 (no unit)",
     "controller.gamma": "adaptation rate γ (no unit)",
+    "controller.swing.energy_gain": "swing's energy gain k_E (m/s² per J·rad/s)",
+    "controller.swing.energy_margin": "swing's energy margin E_0 (J)",
+    "controller.swing.cart_gain": "swing's cart-centring gain k_x (1/s²)",
+    "controller.catch.angle": "catch angle (rad)",
     "disturbance.amplitude": "disturbance amplitude A (N)",
 }
 # Viridis at five stops: slow (dark blue) to fast (yellow) settling, or high to low force.
@@ -41,12 +47,22 @@ RAMP = np.array([(68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (253
 BINS = 5
 CONVERGED, COMPLETED, DIVERGED = (60, 170, 90), (190, 190, 190), (150, 30, 30)
 TRIPPED = (214, 51, 132)  # magenta: on neither the ramp nor the failure's red
-STATUS_COLOURS = {"completed": COMPLETED, "diverged": DIVERGED, "tripped": TRIPPED}
+# A swing-up's: pale blue (nothing happened, the pole still swings), orange (caught, then lost)
+NEVER_CAUGHT, LOST = (150, 200, 235), (240, 140, 20)
+STATUS_COLOURS = {
+    "completed": COMPLETED,
+    "diverged": DIVERGED,
+    "tripped": TRIPPED,
+    "never_caught": NEVER_CAUGHT,
+    "lost": LOST,
+}
 STATUS_WORDS = {
     "converged": "converged",
     "completed": "completed, not settled",
     "diverged": "diverged",
     "tripped": "tripped (track or watchdog)",
+    "never_caught": "never caught (no catch)",
+    "lost": "lost after a catch",
 }
 UNITS = {"settling_time": "s", "peak_force": "N"}
 CHOSEN_COLOUR = "#000000"
@@ -96,7 +112,8 @@ def _ramp_classes(result: MapResult, converged: np.ndarray) -> list[CellClass]:
 
 def cell_classes(result: MapResult) -> list[CellClass]:
     """The map's colours, each with its cells: the converged ones (a ramp, or one green),
-    then completed, diverged and tripped; a status no cell has is left out."""
+    then completed, diverged, tripped, never caught and lost; a status no cell has is left
+    out."""
     status = np.array([cell.status for cell in result.cells])
     converged = status == "converged"
     if result.color_by == "status" or not converged.any():

@@ -33,6 +33,7 @@ from cartpole_ftc.viewer.map_figure import (
     middle,
     nearest_cell,
 )
+from cartpole_ftc.viewer.outcome import counted
 from cartpole_ftc.viewer.staleness import STALE, Freshness
 from cartpole_ftc.viewer.tab_state import TabState
 
@@ -123,7 +124,7 @@ class MapPanel:
         self.across.max, self.up.max = a.steps, b.steps
         self.across.value, self.up.value = middle(a.steps), middle(b.steps)
         self._choose(nearest_cell(result, middle(a.steps), middle(b.steps)))
-        counts = ", ".join(f"{counted} {status}" for status, counted in result.counts.items())
+        counts = counted(result.counts)
         self.legend.content = (
             f"**Legend**: the chart's, one entry per colour with its cells. Cells: {counts}. "
             "Choose a cell with the sliders; it is ringed in black."

@@ -14,7 +14,7 @@ import numpy as np
 
 from cartpole_ftc.goals import Goal, assess, verdict
 from cartpole_ftc.results import metrics_of
-from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.schema import SWING_STATUSES, SimulationRequest
 from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import swing_up
 
@@ -35,6 +35,8 @@ def final_outcome(run: Run, request: SimulationRequest | None = None) -> str:
         return f"**Outcome: diverged** at t = {run.stop_time:.4g} s — {run.reason}."
     if run.status == "tripped":  # the reason names the limit, where and when
         return f"**Outcome: tripped** — {run.reason}."
+    if run.status in SWING_STATUSES:  # the reason says when it caught and lost, if it did
+        return f"**Outcome: {run.status.replace('_', ' ')}** — {run.reason}."
     return (
         "**Outcome: completed** — the run reached its end without settling to within "
         f"{run.settling_tolerance:g}."
@@ -53,15 +55,15 @@ def swing_outcome(run: Run, request: SimulationRequest) -> str:
     caught = caught_line(run)
     if caught is None:
         return (
-            f"**Outcome: completed** — never caught in {request.duration:g} s: the swing "
-            f"did not bring |θ| (wrapped) below the catch angle {catch.angle:g} rad."
+            f"**Outcome: never caught** in {request.duration:g} s — the swing did not bring "
+            f"|θ| (wrapped) below the catch angle {catch.angle:g} rad."
         )
     lost = swing_up.lost_at(run)
     if lost is not None:
         return (
-            f"**Outcome: completed** — lost after catch at t = {lost:.2f} s: {caught}, then "
-            f"|θ| passed {catch.release_angle:g} rad and the swing did not catch it again "
-            f"in {request.duration:g} s."
+            f"**Outcome: lost** after catch at t = {lost:.2f} s — {caught}, then |θ| passed "
+            f"{catch.release_angle:g} rad and the swing did not catch it again in "
+            f"{request.duration:g} s."
         )
     if run.settling_time is None:
         return (
@@ -149,14 +151,14 @@ def preview_line(run: Run) -> str:
     if run.status in ("diverged", "tripped"):
         verb = "diverges" if run.status == "diverged" else "trips"
         return f"Preview: **{verb}** at t = {run.stop_time:.4g} s; peak |u| {run.peak_force:.4g} N."
-    verdict = (
-        f"**converges**, settling at {run.settling_time:.2f} s"
-        if run.status == "converged"
-        else "**completes** without settling"
-    )
-    if run.swing is not None:
-        first = run.swing[2]
-        verdict += "; never caught" if first is None else f"; caught at {first:.2f} s"
+    verdicts = {
+        "converged": f"**converges**, settling at {run.settling_time or 0.0:.2f} s",
+        "never_caught": "**never caught** (the swing never reaches the catch angle)",
+        "lost": "**lost** after its catch and not caught again",
+    }
+    verdict = verdicts.get(run.status, "**completes** without settling")
+    if run.swing is not None and run.swing[2] is not None:
+        verdict += f"; caught at {run.swing[2]:.2f} s"
     return (
         f"Preview: {verdict}; peak |u| {run.peak_force:.4g} N; "
         f"max |x| {run.max_cart_excursion:.3g} m."
@@ -214,3 +216,13 @@ def invalid(problems: list[str]) -> str:
     """The status line while a control holds a value the schema refuses."""
     listed = "; ".join(problems)
     return f"**Not run — invalid input, nothing sent:** {listed}"
+
+
+def counted(counts: dict[str, int]) -> str:
+    """Runs or cells per status in words, e.g. "878 converged, 12 completed, 0 diverged, 10
+    tripped, 3 never caught": a swing-up's statuses only where there are some."""
+    return ", ".join(
+        f"{count} {status.replace('_', ' ')}"
+        for status, count in counts.items()
+        if count or status not in SWING_STATUSES
+    )

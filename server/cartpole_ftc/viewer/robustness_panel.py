@@ -22,6 +22,7 @@ from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.outcome import counted
 from cartpole_ftc.viewer.staleness import STALE, Freshness
 from cartpole_ftc.viewer.tab_state import TabState
 
@@ -121,13 +122,11 @@ class RobustnessPanel:
             if quantiles
             else "No run settled."
         )
-        counts = result.counts
         worst = result.worst_case
         self.summary.content = (
             f"**Success rate {100 * result.success_rate:.1f} %** (95 % interval "
             f"{100 * low:.1f}–{100 * high:.1f} %) of {result.samples} runs: "
-            f"{counts['converged']} converged, {counts['completed']} completed, "
-            f"{counts['diverged']} diverged, {counts['tripped']} tripped. {settling} "
+            f"{counted(result.counts)}. {settling} "
             f"Worst case: sample {worst.index}, {worst.status}. "
             f"{_capitalised(result.model_note)}."
         )

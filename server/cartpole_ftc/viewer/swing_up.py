@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from cartpole_ftc.controllers.swingup import BALANCING, SWINGING
+from cartpole_ftc.controllers.swingup import BALANCING
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
 
@@ -86,13 +86,4 @@ def caught_angle(run: Run) -> float | None:
 def lost_at(run: Run) -> float | None:
     """The time (s) of the sample from which a run caught at least once was back to
     swinging for good after its last catch; None if it balanced to the end or never caught."""
-    last = run.swing[3] if run.swing is not None else None
-    if last is None:
-        return None
-    times, mode = run.samples[:, 0], column(run, "mode")
-    after = times > last
-    if not after.any() or mode[-1] != SWINGING:
-        return None
-    balancing = np.flatnonzero(after & (mode == BALANCING))
-    start = balancing[-1] + 1 if balancing.size else int(np.argmax(after))
-    return float(times[start])
+    return run.loss_time if run.status == "lost" else None

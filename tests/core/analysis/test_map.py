@@ -12,6 +12,7 @@ from cartpole_ftc.analysis.map import MapSpec, run_map
 from cartpole_ftc.executors import LocalExecutor
 from cartpole_ftc.results import simulate
 from cartpole_ftc.settings import Settings
+from tests.support.swing_ups import WEAK_CATCH, hanging
 
 BASE = {"preset": "scenario-1", "duration": 3.0}
 
@@ -199,7 +200,38 @@ def test_a_map_on_a_rig_counts_the_starts_that_trip(executor):
     spec = small_spec(base={"preset": "ip02", "duration": 5.0}, axes=axes)
     result = run_map(spec, executor, Settings())
     assert [cell.status for cell in result.cells] == ["converged"] * 2 + ["tripped"] * 2
-    assert result.counts == {"converged": 2, "completed": 0, "diverged": 0, "tripped": 2}
+    assert result.counts == {
+        "converged": 2,
+        "completed": 0,
+        "diverged": 0,
+        "tripped": 2,
+        "never_caught": 0,
+        "lost": 0,
+    }
+
+
+def test_a_swing_up_map_counts_the_cells_never_caught_and_lost_and_writes_them(executor):
+    # Weak catch gains from exactly hanging: at rest nothing moves, a push of 1.5 rad/s is
+    # caught and lost for good, one of 3 rad/s caught again and balancing, not settled.
+    base = hanging(0.0, beta=WEAK_CATCH)
+    axes = [
+        {"path": "initial_state.theta_dot", "from": 0.0, "to": 3.0, "steps": 3},
+        {"path": "initial_state.x", "from": 0.0, "to": 0.001, "steps": 2},
+    ]
+    result = run_map(small_spec(base=base, axes=axes), executor, Settings())
+    statuses = [cell.status for cell in result.cells]
+    assert statuses == ["never_caught"] * 2 + ["lost"] * 2 + ["completed"] * 2
+    assert result.counts == {
+        "converged": 0,
+        "completed": 2,
+        "diverged": 0,
+        "tripped": 0,
+        "never_caught": 2,
+        "lost": 2,
+    }
+    rows = list(csv.reader(io.StringIO(result.to_csv())))
+    assert [row[2] for row in rows[1:]] == statuses
+    assert simulate(result.cell_request(2)).status == "lost"  # a cell replays as it ended
 
 
 def test_an_axis_on_the_plant_keeps_the_controllers_model_at_the_bases_nominal(executor):

@@ -8,6 +8,7 @@ from pydantic import ValidationError
 from cartpole_ftc.analysis.montecarlo import MonteCarloSpec, run_montecarlo, wilson_interval
 from cartpole_ftc.executors import LocalExecutor
 from cartpole_ftc.results import simulate
+from cartpole_ftc.schema import STATUSES
 from cartpole_ftc.settings import Settings
 
 BASE = {"preset": "scenario-1", "duration": 20.0}
@@ -129,7 +130,7 @@ def test_a_run_that_trips_counts_as_tripped_and_is_a_worst_case(executor):
     near_the_end = {"initial_state.x": {"dist": "uniform", "low": 0.0, "high": 0.3}}
     bench = spec(base={"preset": "ip02", "duration": 5.0}, vary=near_the_end, samples=12)
     result = run_montecarlo(bench, executor, Settings())
-    assert set(result.counts) == {"converged", "completed", "diverged", "tripped"}
+    assert tuple(result.counts) == STATUSES
     assert result.counts["tripped"] > 0 and result.worst_case.status == "tripped"
 
 

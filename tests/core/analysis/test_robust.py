@@ -21,6 +21,7 @@ from cartpole_ftc.analysis.robust import (
 )
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
+from tests.support.swing_ups import WEAK_CATCH, hanging
 
 SHORT = {"duration": 15.0, "control_period": 0.002, "output_period": 0.02}
 
@@ -148,6 +149,31 @@ def test_a_run_at_the_actuator_limit_too_often_is_infeasible_by_how_far_past_the
     assert short.excess == pytest.approx(1.0)  # twice the share allowed
     never = shortfall(outcome, request, Limits(peak_force=1e6, excursion=1e6, saturation=0.0))
     assert never.failure == "saturation" and never.excess == pytest.approx(outcome.saturation)
+
+
+def test_a_swing_up_never_caught_never_held_the_pole_and_one_lost_held_until_the_loss():
+    wide = Limits(peak_force=1e6, excursion=1e6)
+    never = resolve(hanging(0.0))
+    short = shortfall(run(never), never, wide)
+    assert (short.failure, short.held_for) == ("never_caught", 0.0)
+    lost = resolve(hanging(1.0, beta=WEAK_CATCH))
+    outcome = run(lost)
+    later = shortfall(outcome, lost, wide)
+    assert later.failure == "lost" and later.held_for == outcome.loss_time > 0
+    assert 1 <= later.violation < short.violation < 2
+
+
+def test_a_swing_ups_itae_is_of_the_angle_wrapped_as_its_settling_error_is():
+    request = resolve({"preset": "ip02-swing-up"})
+    outcome = run(request)
+    samples = outcome.samples.copy()
+    samples[:, 3] += 4 * np.pi  # two turns more: the same pole
+    wrapped = itae(outcome.samples, 0.0, wrap=True)
+    assert itae(samples, 0.0, wrap=True) == pytest.approx(wrapped, rel=1e-9)
+    assert itae(samples, 0.0) > 10 * wrapped  # unwrapped, the turns would count as error
+    assert wrapped < itae(outcome.samples, 0.0)  # and hanging as π from upright
+    wide = Limits(peak_force=1e6, excursion=1e6)  # its catch brakes past the stall force
+    assert score(outcome, request, "itae", wide)[0] == wrapped
 
 
 @pytest.mark.parametrize(

@@ -12,6 +12,7 @@ from cartpole_ftc import simulate
 from cartpole_ftc.controllers.swingup import pole_energy, wrapped
 from cartpole_ftc.presets import PAPER_BETA
 from cartpole_ftc.simulator import run
+from tests.support.swing_ups import WEAK_CATCH, hanging
 
 M, m, l, g = 2.0, 1.0, 0.5, 9.81
 HANGING = -2 * m * g * l  # J, the pole's energy at rest hanging
@@ -121,6 +122,36 @@ def test_a_lost_catch_goes_back_to_swinging_and_the_run_goes_on():
     first_loss = np.flatnonzero(np.diff(mode) == -1)[0] + 1
     assert mode[first_loss] == 0
     assert np.ptp(result.trajectory.energy[first_loss:]) > 0.1  # swinging again
+
+
+def test_a_swing_up_that_never_catches_is_never_caught_and_says_why():
+    outcome = run(simulate(hanging(0.0)).request)  # at rest hanging the law asks nothing
+    result = simulate(hanging(0.0))
+    assert outcome.status == result.status == "never_caught"
+    assert outcome.reason == result.reason
+    assert "never brought |θ| within the catch angle in 15 s" in result.reason
+    assert (result.metrics.catches, result.metrics.swing_up_time) == (0, None)
+    assert outcome.loss_time is None
+
+
+def test_a_swing_up_caught_and_lost_for_good_is_lost_and_says_when():
+    result = simulate(hanging(1.0, beta=WEAK_CATCH))
+    outcome = run(result.request)
+    m = result.metrics
+    assert result.status == outcome.status == "lost"
+    assert m.catches == m.losses >= 1 and result.trajectory.mode[-1] == 0
+    assert m.last_catch_time < outcome.loss_time < 15.0
+    back = result.trajectory.t.index(outcome.loss_time)  # the first sample swinging again
+    assert result.trajectory.mode[back - 1 : back + 1] == [1, 0]
+    assert f"the last at t = {m.last_catch_time:.4g} s" in result.reason
+    assert f"lost back to the swing at t ≈ {outcome.loss_time:.4g} s" in result.reason
+
+
+def test_a_swing_up_balancing_at_its_end_without_settling_is_completed():
+    result = simulate(hanging(3.0, beta=WEAK_CATCH))  # lost, caught again, not settled
+    m = result.metrics
+    assert result.status == "completed" and result.reason is None
+    assert m.catches == m.losses + 1 and m.losses >= 1 and result.trajectory.mode[-1] == 1
 
 
 def _noisy_catch(hysteresis: float):

@@ -7,6 +7,7 @@ import numpy as np
 
 from cartpole_ftc import simulate
 from tests.doc_examples import ROOT, Examples
+from tests.support.swing_ups import WEAK_CATCH, hanging
 
 GUIDE = ROOT / "web" / "docs" / "simulation.md"
 EXAMPLES = Examples(GUIDE)
@@ -32,6 +33,16 @@ def test_the_settling_times_it_compares_are_the_simulations():
         f"{abs(tuned.trajectory.u[0]):.0f} N first force against the LQR's "
         f"{lqr.metrics.peak_force:.0f} N"
     ) in text
+
+
+def test_the_swing_up_reasons_it_quotes_are_the_runs():
+    """'For `ip02-swing-up` run for 15 s from exactly hanging … "the swing never brought …"'."""
+    text = text_of_guide()
+    never, lost = simulate(hanging(0.0)), simulate(hanging(1.0, beta=WEAK_CATCH))
+    assert (never.status, lost.status) == ("never_caught", "lost")
+    assert f'at rest: "{never.reason}"' in text
+    weak = ", ".join(f"{b:g}" for b in WEAK_CATCH)
+    assert f'β = ({weak}): "{lost.reason}"' in text
 
 
 def text_of_guide() -> str:

@@ -3,6 +3,8 @@ entry, the axes say the fields in words with units, and the chosen cell is ringe
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -10,6 +12,8 @@ from cartpole_ftc.analysis.map import MapResult
 from cartpole_ftc.viewer.map_figure import (
     COMPLETED,
     DIVERGED,
+    LOST,
+    NEVER_CAUGHT,
     TRIPPED,
     cell_classes,
     cell_colours,
@@ -60,9 +64,28 @@ def test_tripped_cells_have_their_own_colour_whatever_the_memory_held():
         assert np.all((colours >= 0) & (colours <= 255))
 
 
+SWING_STATUSES = ["converged", "never_caught", "lost", "never_caught", "tripped", "completed"]
+
+
+def test_a_swing_up_never_caught_or_lost_has_a_colour_and_a_legend_entry_of_its_own():
+    for color_by in ("settling_time", "status"):
+        result = a_map(SWING_STATUSES, [3.0, None, None, None, None, None], color_by)
+        colours = cell_colours(result)
+        assert np.all(colours[[1, 3]] == NEVER_CAUGHT) and np.all(colours[2] == LOST)
+        labels = [found.label for found in cell_classes(result)][1:]
+        assert labels == [
+            "completed, not settled (1)",
+            "tripped (track or watchdog) (1)",
+            "never caught (no catch) (2)",
+            "lost after a catch (1)",
+        ]
+
+
 def test_every_cell_is_in_one_colour_and_no_two_colours_are_the_same():
-    for color_by in ("settling_time", "peak_force", "status"):
-        classes = cell_classes(a_map(STATUSES, SETTLING, color_by))
+    for color_by, statuses in itertools.product(
+        ("settling_time", "peak_force", "status"), (STATUSES, SWING_STATUSES)
+    ):
+        classes = cell_classes(a_map(statuses, SETTLING, color_by))
         members = np.array([found.members for found in classes])
         assert np.all(members.sum(axis=0) == 1)
         colours = [found.colour for found in classes]
@@ -90,7 +113,7 @@ def test_the_axes_name_the_fields_in_words_with_units_and_hold_every_cell():
     scales, axes = figure_layout(result)
     assert [axis["label"] for axis in axes] == [
         "initial cart position x0 (m)",
-        "initial pole angle θ0 (rad)",
+        "initial pole angle θ0 (rad; 0 upright, π hanging)",
     ]
     assert scales["x"]["range"] == pytest.approx((-2.0, 2.0))  # half a cell's margin
     assert scales["y"]["range"] == pytest.approx((-0.5, 2.5))

@@ -7,6 +7,7 @@ import pytest
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer import kicks, outcome
+from tests.support.swing_ups import WEAK_CATCH, hanging
 
 
 def test_a_converged_run_says_so_with_its_settling_time():
@@ -28,6 +29,25 @@ def test_a_run_too_short_to_settle_is_completed():
     played = run(resolve({"preset": "scenario-1", "duration": 2.0}))
     assert outcome.final_outcome(played).startswith("**Outcome: completed**")
     assert "completes" in outcome.preview_line(played)
+
+
+def test_a_swing_up_never_caught_or_lost_says_so_and_why():
+    never = run(resolve(hanging(0.0)))
+    assert outcome.final_outcome(never) == f"**Outcome: never caught** — {never.reason}."
+    assert "**never caught**" in outcome.preview_line(never)
+    lost = run(resolve(hanging(1.0, beta=WEAK_CATCH)))
+    assert outcome.final_outcome(lost) == f"**Outcome: lost** — {lost.reason}."
+    assert "**lost** after its catch" in outcome.preview_line(lost)
+
+
+def test_counts_are_said_in_words_a_swing_ups_only_where_there_are_some():
+    counts = {"converged": 3, "completed": 0, "diverged": 1, "tripped": 0}
+    assert outcome.counted({**counts, "never_caught": 0, "lost": 0}) == (
+        "3 converged, 0 completed, 1 diverged, 0 tripped"
+    )
+    assert outcome.counted({**counts, "never_caught": 2, "lost": 0}) == (
+        "3 converged, 0 completed, 1 diverged, 0 tripped, 2 never caught"
+    )
 
 
 def test_every_metric_has_a_unit():
@@ -127,14 +147,14 @@ def test_a_swing_up_caught_but_never_settled_says_it_balanced_to_the_end():
 
 def test_a_swing_up_never_caught_says_in_how_long_and_what_the_catch_wanted():
     line, _ = swing_outcome_of({"preset": "ip02-swing-up", "duration": 4.0})
-    assert line.startswith("**Outcome: completed** — never caught in 4 s")
+    assert line.startswith("**Outcome: never caught** in 4 s — the swing did not bring")
     assert "below the catch angle 0.35 rad" in line
 
 
 def test_a_swing_up_lost_after_its_catch_says_when_and_a_recatch_is_counted():
     weak = {"preset": "ip02-swing-up", "controller": {"catch": {"kind": "api", "beta": [1] * 4}}}
     line, _ = swing_outcome_of({**weak, "duration": 7.1})
-    assert line.startswith("**Outcome: completed** — lost after catch at t = 6.80 s: swung up")
+    assert line.startswith("**Outcome: lost** after catch at t = 6.80 s — swung up")
     assert "|θ| passed 0.6 rad" in line and "in 7.1 s" in line
     again, played = swing_outcome_of(weak)
     catches, losses, _, last = played.swing
