@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import pytest
 
@@ -295,6 +296,28 @@ def test_map_prints_its_counts_and_writes_one_csv_row_per_cell(tmp_path, capsys)
     assert full["stop_when_settled"] is False and len(full["cells"]) == 12
     quick = [line.split(",")[2:] for line in rows[1:]]
     assert quick == [[c["status"], *_csv_numbers(c)] for c in full["cells"]]
+
+
+def test_a_swing_ups_map_about_hanging_counts_and_writes_the_cell_never_caught(tmp_path, capsys):
+    path = tmp_path / "swing.csv"
+    pi = repr(math.pi)
+    argv = [
+        "map",
+        "--preset",
+        "ip02-swing-up",
+        "--set",
+        "duration=15",
+        "--set",
+        "initial_state.x=0",
+    ]
+    argv += ["--axis", "initial_state.theta", "2.2", pi, "2"]
+    argv += ["--axis", "initial_state.theta_dot", "0", "2", "2", "--out", str(path)]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "map of 4 cells (initial_state.theta × initial_state.theta_dot, 2 a row)" in out
+    assert "never_caught: 1, lost: 0" in out
+    rows = path.read_text().splitlines()
+    assert rows[3].startswith(f"{pi},0.0,never_caught,,")  # hanging at rest: nothing moves
 
 
 def _csv_numbers(cell: dict) -> list[str]:

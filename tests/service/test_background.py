@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import math
 import time
 
 import pytest
@@ -74,6 +75,40 @@ def test_a_map_job_is_accepted_then_done_with_its_result(api):
     assert done["progress"]["done"] == done["progress"]["total"] == 6
     assert done["progress"]["eta"] == 0.0 and done["progress"]["elapsed"] > 0
     assert [cell["values"] for cell in done["result"]["cells"]][:2] == [[-1.0, -1.0], [-1.0, 1.0]]
+
+
+def swing_up_map(base: dict) -> dict:
+    """A map over the starting state about hanging: θ0 from π − 1 to π, θ̇0 from 0 to 2 rad/s."""
+    axes = [
+        {"path": "initial_state.theta", "from": math.pi - 1.0, "to": math.pi, "steps": 2},
+        {"path": "initial_state.theta_dot", "from": 0.0, "to": 2.0, "steps": 2},
+    ]
+    return {"kind": "map", "base": base, "axes": axes}
+
+
+def test_a_swing_ups_map_over_its_starting_state_about_hanging_runs_and_replays(api):
+    base = {"preset": "ip02-swing-up", "duration": 15.0, "initial_state": {"x": 0.0}}
+    done = wait_for(api, submit(api, swing_up_map(base)), ("done",))
+    result = done["result"]
+    values = [cell["values"] for cell in result["cells"]]
+    assert values == [[math.pi - 1.0, 0.0], [math.pi - 1.0, 2.0], [math.pi, 0.0], [math.pi, 2.0]]
+    assert result["cells"][2]["status"] == "never_caught"  # at rest hanging nothing moves
+    assert result["counts"]["never_caught"] == 1 and sum(result["counts"].values()) == 4
+    for cell in result["cells"]:  # each cell is the run of its own request
+        theta, theta_dot = cell["values"]
+        start = {"x": 0.0, "theta": theta, "theta_dot": theta_dot}
+        replayed = api.post("/api/simulate", json={**base, "initial_state": start}).json()
+        assert replayed["status"] == cell["status"]
+        assert replayed["metrics"]["settling_time"] == cell["settling_time"]
+        assert replayed["metrics"]["peak_force"] == cell["peak_force"]
+
+
+def test_the_same_map_about_hanging_is_refused_for_a_balancing_law_naming_the_axis(api):
+    response = api.post("/api/jobs", json=swing_up_map({"preset": "ip02", "duration": 15.0}))
+    assert response.status_code == 422
+    error = response.json()["detail"][0]
+    assert error["loc"] == ["body", "map", "axes", 0, "from"]
+    assert "normal form" in error["msg"]
 
 
 def test_a_montecarlo_and_a_batch_job_run_too(api):

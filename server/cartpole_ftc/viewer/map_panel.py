@@ -7,10 +7,16 @@ names every colour with its count. Choose a cell with the two sliders (it is rin
 figure and described below it) and **Play this cell** loads its request into the controls
 and plays it. Once the settings change (other than by playing a cell) the map says it is
 stale. Nothing of the map is drawn in the 3D view.
+
+Its first axes are the starts of the tab's controller: the cart's position against the
+pole's angle (:data:`BALANCING_AXES`), or for a swing-up the pole's angle about hanging
+against its rate (:data:`SWING_UP_AXES`); while the axes are still one of these, a change of
+controller between swing-up and not swaps them for the other.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -20,6 +26,7 @@ from viser import GuiApi
 from cartpole_ftc.analysis.map import MapResult, MapSpec
 from cartpole_ftc.merge import get_path
 from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.jobcontrol import JobControl
@@ -41,6 +48,16 @@ FIELDS = {words: path for path, words in FIELD_WORDS.items()}  # the menus' entr
 COLOUR_BY = {"settling time": "settling_time", "peak force": "peak_force", "status": "status"}
 FIGURE_TITLE = "Map: how the run from each cell ended"
 FIGURE_HEIGHT = 340  # px
+# The first axes (path, from, to): the starts a balancing law may be given, x (m) × θ (rad)
+# within the normal form's domain; a swing-up's from about hanging, θ (rad) within a radian
+# of π × θ̇ (rad/s) within 3: at π, a push giving the IP02's pole up to a tenth of the energy
+# it needs to reach upright (it would need 9.5 rad/s), so the swing still has work to do.
+Axes = tuple[tuple[str, float, float], tuple[str, float, float]]
+BALANCING_AXES: Axes = (("initial_state.x", -3.0, 3.0), ("initial_state.theta", -1.4, 1.4))
+SWING_UP_AXES: Axes = (
+    ("initial_state.theta", round(math.pi - 1.0, 4), round(math.pi + 1.0, 4)),
+    ("initial_state.theta_dot", -3.0, 3.0),
+)
 
 
 class MapPanel:
@@ -62,13 +79,16 @@ class MapPanel:
         self.played: int | None = None  # the last cell played
         self.freshness = Freshness()
         gui.add_markdown("Where do these settings converge? Sweep two fields.")
-        first, second = field_words("initial_state.x"), field_words("initial_state.theta")
-        self.first = gui.add_dropdown("Across", tuple(FIELDS), initial_value=first)
-        self.first_from = gui.add_number("Across from", -3.0, step=0.1)
-        self.first_to = gui.add_number("Across to", 3.0, step=0.1)
-        self.second = gui.add_dropdown("Up", tuple(FIELDS), initial_value=second)
-        self.second_from = gui.add_number("Up from", -1.4, step=0.1)
-        self.second_to = gui.add_number("Up to", 1.4, step=0.1)
+        start = base()
+        (first, low1, high1), (second, low2, high2) = first_axes(
+            None if start is None else resolve(start)
+        )
+        self.first = gui.add_dropdown("Across", tuple(FIELDS), initial_value=field_words(first))
+        self.first_from = gui.add_number("Across from", low1, step=0.1)
+        self.first_to = gui.add_number("Across to", high1, step=0.1)
+        self.second = gui.add_dropdown("Up", tuple(FIELDS), initial_value=field_words(second))
+        self.second_from = gui.add_number("Up from", low2, step=0.1)
+        self.second_to = gui.add_number("Up to", high2, step=0.1)
         self.steps = gui.add_number("Cells per axis", 21, min=2, max=100, step=1)
         self.colour_by = gui.add_dropdown("Colour by", tuple(COLOUR_BY))
         self.job = JobControl(gui, jobs, tab, "Run map", self.spec, self.show, what="Map")
@@ -102,10 +122,7 @@ class MapPanel:
         steps = int(self.steps.value)
         axes = [
             {"path": FIELDS[menu.value], "from": low.value, "to": high.value, "steps": steps}
-            for menu, low, high in (
-                (self.first, self.first_from, self.first_to),
-                (self.second, self.second_from, self.second_to),
-            )
+            for menu, low, high in self._inputs()
         ]
         return MapSpec.model_validate(
             {"base": base, "axes": axes, "color_by": COLOUR_BY[self.colour_by.value]}
@@ -174,8 +191,30 @@ class MapPanel:
         self.play(request)
 
     def settings_changed(self, state: TabState) -> None:
-        """Say whether the map shown is still of these settings."""
+        """Say whether the map shown is still of these settings; the first axes follow the
+        controller (see the module docstring)."""
         self._mark_stale(state.resolved)
+        wanted = first_axes(state.resolved)
+        if state.resolved is not None and self.axes() in (BALANCING_AXES, SWING_UP_AXES):
+            self._set_axes(wanted)
+
+    def axes(self) -> Axes:
+        """The two axes the inputs hold, as (path, from, to)."""
+        first, second = (
+            (FIELDS[menu.value], float(low.value), float(high.value))
+            for menu, low, high in self._inputs()
+        )
+        return first, second
+
+    def _inputs(self) -> tuple[tuple[Any, Any, Any], tuple[Any, Any, Any]]:
+        return (
+            (self.first, self.first_from, self.first_to),
+            (self.second, self.second_from, self.second_to),
+        )
+
+    def _set_axes(self, axes: Axes) -> None:
+        for (menu, low, high), (path, start, stop) in zip(self._inputs(), axes, strict=True):
+            menu.value, low.value, high.value = field_words(path), start, stop
 
     def _mark_stale(self, current: Any) -> None:
         self.stale_note.visible = self.freshness.stale(current)
@@ -189,9 +228,11 @@ class MapPanel:
         base = self.base() or {}
         value = get_path(resolve(base).model_dump(), FIELDS[menu.value]) or 0.0
         span = abs(value) * 0.2 or 1.0
-        low, high = (
-            (self.first_from, self.first_to)
-            if menu is self.first
-            else (self.second_from, self.second_to)
-        )
+        _, low, high = self._inputs()[0 if menu is self.first else 1]
         low.value, high.value = round(value - span, 4), round(value + span, 4)
+
+
+def first_axes(request: SimulationRequest | None) -> Axes:
+    """The first axes for a request's controller: a swing-up's, or a balancing law's."""
+    swinging = request is not None and request.controller.kind == "swingup"
+    return SWING_UP_AXES if swinging else BALANCING_AXES

@@ -60,7 +60,10 @@ def test_a_map_is_a_figure_with_words_a_legend_and_a_chosen_cell_that_plays(app,
     drawn = sum(present(v) for column in figure["data"][1:-1] for v in column)
     assert drawn == 49
     axes = chart_parts(page, "Map: how", "axes", "label")
-    assert axes == ["initial cart position x0 (m)", "initial pole angle θ0 (rad)"]
+    assert axes == [
+        "initial cart position x0 (m)",
+        "initial pole angle θ0 (rad; 0 upright, π hanging)",
+    ]
     assert node(page, "/map/cells")["props"] is None  # nothing of the map in the 3D view
     page.get_by_text("Play this cell").scroll_into_view_if_needed()  # the figure in view
     keep_screenshot(page, "map.png")

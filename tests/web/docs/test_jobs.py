@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import re
 
@@ -35,6 +37,39 @@ def run_analyses(block: Block, ctx: Context) -> None:
     assert re.search(r"success rate: [\d.]+ \(95 % Wilson interval [\d.]+–[\d.]+\)", out)
     assert len((ctx.folder / "map.csv").read_text().splitlines()) == 442
     assert json.loads((ctx.folder / "mc.json").read_text())["samples"] == 200
+
+
+def run_swing_up_map(block: Block, ctx: Context) -> None:
+    """The swing-up's map about hanging: its counts, the cell never caught and the trips."""
+    out = ctx.sh(block.text).stdout
+    assert "map of 441 cells (initial_state.theta × initial_state.theta_dot, 21 a row)" in out
+    counts = dict(re.findall(r"(\w+): (\d+)", out.splitlines()[-2]))
+    text = " ".join(EXAMPLES.path.read_text().split())
+    assert f"Of its 441 cells {counts['converged']} converge and {counts['tripped']} trip" in text
+    rows = list(csv.DictReader(io.StringIO((ctx.folder / "swing-map.csv").read_text())))
+    (never,) = [row for row in rows if row["status"] == "never_caught"]
+    start = [float(never["initial_state.theta"]), float(never["initial_state.theta_dot"])]
+    assert start == pytest.approx([3.1416, 0.0])
+    assert rows.index(never) == 220  # the middle cell
+    base = resolve({"preset": "ip02-swing-up"}).model_dump()
+    early, late = 0, 0
+    for row in (row for row in rows if row["status"] == "tripped"):
+        start = {
+            path: float(row[path]) for path in ("initial_state.theta", "initial_state.theta_dot")
+        }
+        outcome = run(resolve(apply_overrides(base, start)))
+        catches, _, first, _ = outcome.swing
+        if catches == 0:
+            assert outcome.stop_time < 0.8  # the swing's first push
+            early += 1
+        else:
+            assert outcome.stop_time - first < 0.5  # the catch's
+            late += 1
+    assert f"{early} within 0.8 s, before any catch" in text
+    assert f"and {late} within half a second of a catch made at speed" in text
+    lqr = ctx.sh(block.text.replace("ip02-swing-up ", "ip02-swing-up-lqr ")).stdout
+    lqr_trips = int(re.search(r"tripped: (\d+)", lqr).group(1))
+    assert abs(lqr_trips - int(counts["tripped"])) < 0.05 * int(counts["tripped"])  # about as many
 
 
 def run_rig_montecarlo(block: Block, ctx: Context) -> None:
@@ -79,6 +114,7 @@ EXAMPLES = Examples(
         "cartpole-ftc map --preset scenario-1 --set duration=20 \\": run_analyses,
         JOB_CURL: run_job_curl,
         RIG_MONTECARLO: run_rig_montecarlo,
+        "cartpole-ftc map --preset ip02-swing-up \\": run_swing_up_map,
         "cartpole-ftc sweep --preset scenario-1 --set duration=20 \\": run_sweeps,
     },
     not_runnable={
