@@ -176,6 +176,14 @@ def test_tune_takes_its_limits_from_the_rig_or_the_flags(capsys):
     assert "the starting gains exceed the force limit on 8 of 8 cases" in out
 
 
+def test_tune_of_a_swing_up_says_it_tunes_the_catch_for_catching(capsys):
+    assert main(["tune", "--preset", "ip02-swing-up", "--budget", "72"]) == 1
+    out = capsys.readouterr().out
+    assert "\ntuned: the catch controller's gains (controller.catch), for catching: " in out
+    assert "\ncontroller.catch: beta = [1.4097, 0.3607, 4.5144, 25.734], ell = 1" in out
+    assert "8 runs, 0 generations" in out and "stopped: nothing searched: the swing never" in out
+
+
 def test_tune_refuses_a_budget_too_small_on_one_line(capsys):
     assert main(["tune", "--budget", "10", *SHORT_TUNE]) == 2
     err = capsys.readouterr().err.strip()

@@ -122,6 +122,15 @@ def test_a_montecarlo_and_a_batch_job_run_too(api):
     ]
 
 
+def test_a_tune_job_of_a_swing_up_answers_what_it_tuned_in_a_field_and_in_words(api):
+    spec = {"kind": "tune", "base": {"preset": "ip02-swing-up"}, "budget": 72}
+    result = wait_for(api, submit(api, spec), ("done",))["result"]
+    assert result["tuned"] == "controller.catch"
+    assert result["target"].startswith("the catch controller's gains (controller.catch), for ")
+    assert result["controller"]["kind"] == "swingup" and result["feasible"] is False
+    assert result["stopped"].startswith("nothing searched: the swing never brings the pole")
+
+
 def test_the_list_shows_the_newest_first_without_results(api):
     first = submit(api, SMALL_MAP)["id"]
     second = submit(api, MONTECARLO)["id"]

@@ -21,6 +21,16 @@ It starts from the request's gains, whose cases are run first: when they fail, t
 so before it searches (``start_verdict``, and the progress's ``note``: "the starting gains
 diverge on 8 of 8 cases; searching for feasible gains").
 
+A swing-up (``controller.kind`` ``swingup``) is tuned through its catch: the gains searched are
+``controller.catch``'s (its api law's β, and ℓ, γ), the swing law and the catch angle stay
+as given, and each case is the whole swung-up run from the request's start. Its settling
+time counts from t = 0, so the settling-time objective is the swing-up time plus the
+settling after the catch (and any time lost to a catch that failed); a case is infeasible
+when it is never caught, loses the pole for good, trips, or saturates or breaks a limit as
+any run. Before the first catch a swing-up is the swing law's alone, so a case the starting
+gains never catch no gains will: the search then stops after the start and says so
+(``stopped``). What was tuned, and for what, is said in words (``target``).
+
 Why ``cma`` and not optuna: ``cma`` is the reference CMA-ES (by the method's author), a small
 numpy-only package with an ask/tell interface, so a whole generation's candidates × cases go
 through our :class:`~cartpole_ftc.executors.Executor` at once, with box bounds and integer
@@ -63,7 +73,6 @@ from pydantic import Field, StrictBool, ValidationError
 
 import cartpole_ftc
 from cartpole_ftc.analysis.candidates import Candidate, failing
-from cartpole_ftc.analysis.gains import require_api
 from cartpole_ftc.analysis.robust import (
     CaseResult,
     Limits,
@@ -76,6 +85,7 @@ from cartpole_ftc.batch import Planned, apply_overrides, chunks
 from cartpole_ftc.executors import Executor, LocalExecutor, Progress
 from cartpole_ftc.schema import (
     Controller,
+    Gains,
     InitialState,
     SimulationRequest,
     Strict,
@@ -100,7 +110,8 @@ class TuneSpec(Strict):
     kind: Literal["tune"] = Field("tune", description="a tuning job")
     base: dict[str, Any] = Field(
         default_factory=lambda: {"preset": "scenario-1"},
-        description="the base simulation request (api controller); its gains are the start",
+        description="the base simulation request: the api controller, or a swing-up caught by "
+        "it (its catch's gains are tuned); its gains are the start",
     )
     objective: Objective = Field(
         "settling_time",
@@ -177,7 +188,7 @@ class TuneSpec(Strict):
         """The validated base request; errors are located under ``base``."""
         try:
             request = SimulationRequest.model_validate(self.base)
-            require_api(request)
+            _require_tunable(request)
         except ValidationError as error:
             raise _located(error, ("base",)) from None
         if request.system != "cartpole" and self.initial_states is not None:
@@ -225,6 +236,9 @@ class TuneBest(Strict):
     beta: list[float] = Field(min_length=4, max_length=4, description="its gains β1…β4")
     ell: int = Field(description="its ℓ (the base request's unless ℓ is searched)")
     gamma: float = Field(description="its adaptation gain γ (the base request's unless searched)")
+    tuned: Literal["controller", "controller.catch"] = Field(
+        "controller", description="where these gains go: controller, or a swing-up's catch"
+    )
 
 
 class TuneStanding(Strict):
@@ -241,8 +255,19 @@ class TuneResult(Strict):
     """The tuned controller, its worst case, and every case it was judged on."""
 
     controller: Controller = Field(
-        description="the request's controller with the gains found: the best feasible ones, or "
-        "when none were found (feasible false) the closest to feasible"
+        description="the request's controller with the gains found (a swing-up's in its "
+        "catch): the best feasible ones, or when none were found (feasible false) the closest "
+        "to feasible"
+    )
+    tuned: Literal["controller", "controller.catch"] = Field(
+        "controller",
+        description="where the gains found are: controller (the api law), or controller.catch "
+        "(a swing-up's catch law)",
+    )
+    target: str = Field(
+        "",
+        description="what was tuned and for what, in words, e.g. for a swing-up 'the catch "
+        "controller's gains (controller.catch), for catching: …'",
     )
     objective: float | None = Field(description="worst case of the tuned gains; null: none found")
     objective_kind: Objective
@@ -288,7 +313,7 @@ def read_standing(text: str | None) -> tuple[TuneBest | None, str | None]:
 class SearchSpace:
     """Between CMA-ES's vectors and controller fields: ln β, then ℓ, then ln γ."""
 
-    def __init__(self, spec: TuneSpec, start: Controller) -> None:
+    def __init__(self, spec: TuneSpec, start: Gains) -> None:
         self.tune_ell, self.tune_gamma = spec.tune_ell, spec.tune_gamma
         low, high = [math.log(BETA_BOUNDS[0])] * 4, [math.log(BETA_BOUNDS[1])] * 4
         self.start = [math.log(min(max(b, BETA_BOUNDS[0]), BETA_BOUNDS[1])) for b in start.beta]
@@ -367,7 +392,7 @@ class Search:
         states = [s.model_dump() for s in spec.initial_states] if spec.initial_states else None
         self.cases = case_overrides(self.request, spec.mismatch, states)
         self.limits = spec.limits(self.request)
-        self.space = SearchSpace(spec, self.request.controller)
+        self.space = SearchSpace(spec, self.request.controller.balancing)
         self.rng = np.random.default_rng(spec.seed)  # every restart draws on it in turn
         self.executor = executor
         self.on_progress = on_progress
@@ -389,7 +414,8 @@ class Search:
 
     def planned(self, controller: dict[str, Any]) -> Planned:
         """(case overrides, validated request) per case for a controller."""
-        return [(o, _validated(self.base, {**o, "controller": controller})) for o in self.cases]
+        gains = gain_overrides(self.request, controller)
+        return [(o, _validated(self.base, {**o, "controller": gains})) for o in self.cases]
 
     def score(self, points: Sequence[Sequence[float]]) -> list[Candidate]:
         """Every point's controller on every case, through the executor in chunks."""
@@ -507,13 +533,14 @@ class Search:
         """The best feasible candidate's worst case and controller fields, or None."""
         if self.best is None:
             return None
-        controller = {**self.request.controller.model_dump(), **self.best.controller}
+        controller = {**self.request.controller.balancing.model_dump(), **self.best.controller}
         return TuneBest(
             objective=self.best.objective,
             objective_kind=self.spec.objective,
             beta=controller["beta"],
             ell=controller["ell"],
             gamma=controller["gamma"],
+            tuned=tuned_path(self.request),
         )
 
 
@@ -528,7 +555,7 @@ class TuneWork:
         base = request.model_dump(exclude={"preset"})
         # a case the schema refuses is refused now, not mid-way
         run_steps = max(_validated(base, overrides).control_steps for overrides in self.cases)
-        popsize = SearchSpace(spec, request.controller).popsize
+        popsize = SearchSpace(spec, request.controller.balancing).popsize
         _check_budget(spec, (popsize + 1) * len(self.cases))
         self.steps = spec.budget * run_steps
         _check_cost(spec, self.steps, run_steps, (limits or get_settings()).max_batch_steps)
@@ -580,6 +607,9 @@ def _search(search: Search) -> TuneResult:
     spec, space = search.spec, search.space
     search.begin(search.score([space.start])[0])
     search.report()
+    uncaught = never_caught(search.start)
+    if uncaught:  # the swing decides it before any catch: no catch gains change it
+        return _result(search, f"nothing searched: {uncaught}")
     first = _first_run(search)
     strategy = space.strategy(search.rng, space.start, *first)
     stall = 0
@@ -655,12 +685,14 @@ def _restarted(reasons: list[str]) -> str:
 
 def _result(search: Search, stopped: str) -> TuneResult:
     best, start = search.closest, search.start
-    controller = search.request.controller.model_copy(update=best.controller)
+    controller = with_gains(search.request.controller, best.controller)
     verdict = final_verdict(best, search.unit)
     if search.best is None:
         stopped += f"; no candidate met every limit on every case: {verdict}"
     return TuneResult(
         controller=Controller.model_validate(controller.model_dump()),
+        tuned=tuned_path(search.request),
+        target=target_words(search.request, search.spec, len(search.cases)),
         objective=best.objective,
         objective_kind=search.spec.objective,
         feasible=search.best is not None,
@@ -706,9 +738,86 @@ def starting(start: Candidate, unit: str) -> str:
 
 def start_verdict(start: Candidate, unit: str) -> str:
     """What the search says first: how the request's own gains fare, and if they fail, that
-    it searches for feasible ones."""
+    it searches for feasible ones (or, when the swing never brings the pole to the catch on
+    some case, that no gains of the catch can help)."""
     words = starting(start, unit)
-    return words if start.feasible else words + "; searching for feasible gains"
+    if start.feasible:
+        return words
+    uncaught = never_caught(start)
+    return words + (f"; {uncaught}" if uncaught else "; searching for feasible gains")
+
+
+def never_caught(start: Candidate) -> str:
+    """Why a swing-up's catch cannot be tuned, in words, if the swing never brought the pole
+    to the catch on some case of the starting gains; empty otherwise."""
+    uncaught = sum(case.failure == "never_caught" for case in start.cases)
+    if not uncaught:
+        return ""
+    return (
+        f"the swing never brings the pole within the catch angle on {uncaught} of "
+        f"{len(start.cases)} cases, which no gains of the catch can change (the swing law "
+        "and the catch angle decide it)"
+    )
+
+
+def tuned_path(request: SimulationRequest) -> Literal["controller", "controller.catch"]:
+    """Where the searched gains are: a swing-up's catch, else the controller itself."""
+    return "controller.catch" if request.controller.kind == "swingup" else "controller"
+
+
+def gain_overrides(request: SimulationRequest, fields: dict[str, Any]) -> dict[str, Any]:
+    """The controller's overrides that set searched gains ``fields`` where they are."""
+    return {"catch": fields} if tuned_path(request) == "controller.catch" else fields
+
+
+def with_gains(controller: Controller, fields: dict[str, Any]) -> Controller:
+    """``controller`` with searched gains ``fields`` set where they are."""
+    if controller.kind == "swingup" and controller.catch is not None:
+        return controller.model_copy(update={"catch": controller.catch.model_copy(update=fields)})
+    return controller.model_copy(update=fields)
+
+
+OBJECTIVE_WORDS = {
+    "settling_time": "settling time",
+    "itae": "ITAE",
+    "control_energy": "∫u² dt",
+}
+
+
+def target_words(request: SimulationRequest, spec: TuneSpec, cases: int) -> str:
+    """What is tuned and for what, in words."""
+    worst = f"the worst {OBJECTIVE_WORDS[spec.objective]} over {all_cases(cases)}"
+    if tuned_path(request) == "controller":
+        return f"the api law's gains (controller), for {worst}"
+    judged = (
+        "the settling time from t = 0: the swing-up time plus the settling after the catch"
+        if spec.objective == "settling_time"
+        else f"the {OBJECTIVE_WORDS[spec.objective]} of the whole run"
+    )
+    return (
+        f"the catch controller's gains (controller.catch), for catching: {worst} of the "
+        f"swung-up run ({judged}); a case never caught, lost after a catch, tripped or at the "
+        f"actuator's limit more than {spec.max_saturation * 100:g} % of the time is infeasible"
+    )
+
+
+def _require_tunable(request: SimulationRequest) -> None:
+    """Raise ValidationError unless the request's balancing law is the chapter's: the api
+    controller, or a swing-up whose catch is it."""
+    ctrl = request.controller
+    if ctrl.kind == "api" or (ctrl.kind == "swingup" and ctrl.balancing.kind == "api"):
+        return
+    where = ("controller", "catch", "kind") if ctrl.kind == "swingup" else ("controller", "kind")
+    kind = ctrl.balancing.kind if ctrl.kind == "swingup" else ctrl.kind
+    whose = "this swing-up's catch" if ctrl.kind == "swingup" else "this request's controller"
+    error = field_error(
+        where,
+        "not_api",
+        f"the tuner searches the api law's gains β (a swing-up's in its catch); {whose} is "
+        f"{kind!r}",
+        kind,
+    )
+    raise ValidationError.from_exception_data("SimulationRequest", [error])
 
 
 def final_verdict(found: Candidate, unit: str) -> str:
@@ -771,16 +880,18 @@ def tune_summary(result: TuneResult) -> str:
     unit = OBJECTIVE_UNITS[result.objective_kind]
     start = "infeasible" if result.start_objective is None else f"{result.start_objective:.4g}"
     found = "none feasible" if result.objective is None else f"{result.objective:.4g} {unit}"
-    beta = ", ".join(f"{b:.6g}" for b in result.controller.beta)
+    gains = result.controller.balancing
+    beta = ", ".join(f"{b:.6g}" for b in gains.beta)
     lines = [
         result.start_verdict,
         result.verdict,
         f"worst-case {result.objective_kind}: {found} (the start: {start}); "
         f"cases held: {result.cases_held} of {result.case_count} "
         f"(the start: {result.start_cases_held})",
-        f"beta = [{beta}], ell = {result.controller.ell}, gamma = {result.controller.gamma:.6g}",
+        f"{result.tuned}: beta = [{beta}], ell = {gains.ell}, gamma = {gains.gamma:.6g}",
         f"{result.evaluations} runs, {result.generations} generations, "
         f"{result.seconds:.1f} s; stopped: {result.stopped}",
+        f"tuned: {result.target}",
         f"feasible: peak |u| ≤ {result.peak_force_limit:g} N, max |x| ≤ "
         f"{result.excursion_limit:g} m, at the actuator's limit ≤ "
         f"{result.max_saturation * 100:g} % of the time, no trip",

@@ -22,7 +22,9 @@ import numpy as np
 
 from cartpole_ftc.analysis.map import MapResult
 
-# The fields a map can sweep from the page, in words with their units.
+# The fields a map can sweep from the page, in words with their units: fields the page's
+# inputs hold, so that a cell played from the page is that cell (a swing-up's own fields,
+# which it has no inputs for, are mapped over REST and the CLI).
 FIELD_WORDS = {
     "initial_state.x": "initial cart position x0 (m)",
     "initial_state.x_dot": "initial cart velocity ẋ0 (m/s)",
@@ -36,10 +38,6 @@ FIELD_WORDS = {
     "controller.beta[2]": "gain β3 (no unit)",
     "controller.beta[3]": "gain β4 (no unit)",
     "controller.gamma": "adaptation rate γ (no unit)",
-    "controller.swing.energy_gain": "swing's energy gain k_E (m/s² per J·rad/s)",
-    "controller.swing.energy_margin": "swing's energy margin E_0 (J)",
-    "controller.swing.cart_gain": "swing's cart-centring gain k_x (1/s²)",
-    "controller.catch.angle": "catch angle (rad)",
     "disturbance.amplitude": "disturbance amplitude A (N)",
 }
 # Viridis at five stops: slow (dark blue) to fast (yellow) settling, or high to low force.

@@ -11,7 +11,9 @@ so many cases while it looks for feasible ones, and how close it has come). Then
 search found, and **Use these gains**, which loads the tuned β (and ℓ, γ) into the inputs
 and so re-runs the preview. Its inputs are the spec's: budget, seed, the force and excursion
 limits (0: the rig's, see :func:`~cartpole_ftc.analysis.robust.limits_for`) and the share of
-control periods a feasible case may spend at the actuator's limit.
+control periods a feasible case may spend at the actuator's limit. A swing-up is tuned through
+its catch (the search's ``target``, said with the result); the page has no inputs for the
+catch's gains, so the result says how to use them over REST or the CLI instead.
 """
 
 from __future__ import annotations
@@ -36,7 +38,9 @@ INTRO = (
     "±20 % on M, m, l, from these settings. A case is feasible when it settles, does not trip "
     "the rig, spends at most the share below at the actuator's limit, and keeps to the force "
     "and excursion limits: 0 takes the rig's (its actuator's force at the limit, its track's "
-    "half-length), or 300 N and 10 m without a rig.</small>"
+    "half-length), or 300 N and 10 m without a rig. A swing-up is tuned through its catch: "
+    "its β for catching, each case the whole swung-up run, its settling time counted from "
+    "t = 0, and a case never caught or lost after a catch infeasible.</small>"
 )
 
 
@@ -106,18 +110,18 @@ class TunePanel:
         until it is done."""
         if info.status in ("queued", "running"):
             self.result = None
-        self.use.disabled = self.result is None
+        self.use.disabled = self.result is None or not usable(self.result)
         self.found.content = standing_words(info.progress)
 
     def show(self, text: str) -> None:
-        """The search is done: what it found, and its gains to use."""
+        """The search is done: what it found, and its gains to use (not a catch's)."""
         self.result = TuneResult.model_validate_json(text)
         self.found.content = result_line(self.result)
-        self.use.disabled = False
+        self.use.disabled = not usable(self.result)
 
     def apply(self) -> None:
         """Load the tuned gains into the inputs."""
-        if self.result is not None:
+        if self.result is not None and usable(self.result):
             fields = self.result.controller.model_dump(include={"beta", "ell", "gamma"})
             self.use_gains(fields)
 
@@ -144,24 +148,40 @@ def best_words(best: TuneBest) -> str:
     """The best worst case so far and its gains, to three figures."""
     beta = ", ".join(f"{b:.3g}" for b in best.beta)
     unit = OBJECTIVE_UNITS[best.objective_kind]
-    return f"Best so far {best.objective:.3g} {unit} with β = ({beta})"
+    whose = "the catch's " if best.tuned == "controller.catch" else ""
+    return f"Best so far {best.objective:.3g} {unit} with {whose}β = ({beta})"
 
 
 def result_line(result: TuneResult) -> str:
-    """What the search found, in words."""
+    """What the search found, in words; a swing-up's says it tuned its catch, for what, and
+    how to use the gains without inputs for them."""
     start = "infeasible" if result.start_objective is None else f"{result.start_objective:.2f} s"
-    beta = ", ".join(f"{b:.4g}" for b in result.controller.beta)
+    numbers = ", ".join(f"{b:.4g}" for b in result.controller.balancing.beta)
+    beta, before, after = f"β = ({numbers})", "", ""
+    if not usable(result):
+        beta = f"the catch's {beta}"
+        before = f"Tuned {result.target}. "
+        exact = ", ".join(f"{b:.6g}" for b in result.controller.balancing.beta)
+        after = (
+            " The page has no inputs for the catch's gains: use them over REST or the CLI, "
+            f"`--set 'controller.catch.beta=[{exact}]'`."
+        )
     if not result.feasible:
         verdict = result.verdict[0].upper() + result.verdict[1:]
         return (
-            f"<small>{verdict}: β = ({beta}); {result.evaluations} runs in "
-            f"{result.seconds:.1f} s.</small>"
+            f"<small>{before}{verdict}: {beta}; {result.evaluations} runs in "
+            f"{result.seconds:.1f} s.{after}</small>"
         )
     return (
-        f"<small>Worst case over {len(result.cases)} cases: **{result.objective:.2f} s** "
-        f"(these settings: {start}); β = ({beta}); {result.evaluations} runs in "
-        f"{result.seconds:.1f} s.</small>"
+        f"<small>{before}Worst case over {len(result.cases)} cases: "
+        f"**{result.objective:.2f} s** (these settings: {start}); {beta}; "
+        f"{result.evaluations} runs in {result.seconds:.1f} s.{after}</small>"
     )
+
+
+def usable(result: TuneResult) -> bool:
+    """Whether the page's inputs can take the gains found: not a swing-up's catch's."""
+    return result.tuned == "controller"
 
 
 def tuned_request(request: SimulationRequest, fields: dict[str, Any]) -> SimulationRequest:

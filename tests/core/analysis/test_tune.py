@@ -24,6 +24,7 @@ from cartpole_ftc.jobs.specs import job_spec
 from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.schema import DEFAULT_BETA, Controller
 from cartpole_ftc.settings import get_settings
+from tests.support.swing_ups import WEAK_CATCH, hanging
 
 # Short, coarse runs from a modest initial state: a search costs a second or two.
 BASE = {
@@ -53,6 +54,10 @@ def test_the_tuned_worst_case_beats_the_start_on_every_corner_within_the_limits(
     result = tune(spec(budget=72, seed=1))
     assert result.feasible
     assert len(result.cases) == 8
+    assert result.tuned == "controller"
+    assert result.target == (
+        "the api law's gains (controller), for the worst settling time over all 8 cases"
+    )
     assert result.objective < result.start_objective
     assert result.objective == max(c.metrics.settling_time for c in result.cases)
     for case in result.cases:
@@ -307,3 +312,56 @@ def test_gains_that_trip_the_rig_are_infeasible_and_said_to_trip():
     assert result.start_verdict.startswith("the starting gains trip on 1 of 1 cases")
     assert [case.failure for case in result.cases] == ["tripped"]
     assert not result.feasible
+
+
+# --- a swing-up, tuned through its catch ----------------------------------------------------
+
+
+def test_a_swing_up_is_tuned_through_its_catch_for_catching_and_says_so():
+    base = hanging(1.0, beta=WEAK_CATCH)  # its catch loses the pole: infeasible
+    result = tune(TuneSpec(base=base, budget=200, mismatch=0.0, seed=0, popsize=4))
+    start = resolve(base).controller
+    assert result.tuned == "controller.catch"
+    assert result.target.startswith(
+        "the catch controller's gains (controller.catch), for catching: the worst settling "
+        "time over the one case of the swung-up run"
+    )
+    assert "the swing-up time plus the settling after the catch" in result.target
+    assert "never caught, lost after a catch, tripped or at the actuator's limit" in result.target
+    assert result.start_verdict == (
+        "the starting gains lose the pole on 1 of 1 cases; searching for feasible gains"
+    )
+    tuned = result.controller
+    assert tuned.kind == "swingup" and tuned.swing == start.swing
+    assert tuned.catch.beta != WEAK_CATCH and tuned.beta == start.beta  # the catch's, alone
+    assert (tuned.catch.angle, tuned.catch.hysteresis) == (
+        start.catch.angle,
+        start.catch.hysteresis,
+    )
+    assert result.feasible and result.objective == result.cases[0].metrics.settling_time
+    (case,) = result.cases
+    assert case.status == "converged" and case.metrics.catches >= 1
+    catch = tuned.catch.model_dump(include={"beta", "ell", "gamma"})
+    replayed = simulate(apply_overrides(base, {**case.overrides, "controller": {"catch": catch}}))
+    assert replayed.metrics == case.metrics  # the case is the run of the gains found
+
+
+def test_a_swing_up_the_swing_never_brings_to_the_catch_on_a_case_is_not_searched():
+    # ±20 % on the IP02's pole: the swing aimed through the nominal model stalls below the
+    # catch on some corners, whatever the catch's gains.
+    result = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=72, seed=0))
+    never = sum(case.status == "never_caught" for case in result.cases)
+    assert never > 0 and not result.feasible
+    assert (result.evaluations, result.generations) == (8, 0)
+    why = f"the swing never brings the pole within the catch angle on {never} of 8 cases"
+    assert result.stopped.startswith(f"nothing searched: {why}, which no gains of the catch")
+    assert why in result.start_verdict and "searching" not in result.start_verdict
+    assert "are never given the pole on" in result.verdict
+
+
+def test_a_swing_up_caught_by_the_lqr_is_refused_naming_its_catch():
+    with pytest.raises(ValidationError) as raised:
+        TuneSpec(base={"preset": "ip02-swing-up-lqr"}).prepare()
+    error = raised.value.errors()[0]
+    assert error["loc"] == ("base", "controller", "catch", "kind")
+    assert "this swing-up's catch is 'lqr'" in error["msg"]

@@ -12,6 +12,7 @@ import pytest
 from cartpole_ftc import simulate
 from cartpole_ftc.analysis.robust import case_overrides, limits_for, shortfall
 from cartpole_ftc.analysis.studies import STUDIES
+from cartpole_ftc.analysis.tune import TuneSpec, tune
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.executors import LocalExecutor
 from cartpole_ftc.presets import HAND_TUNED_BETA, TUNED_BETA
@@ -160,6 +161,34 @@ def test_the_gains_quoted_for_the_ip02_bench_hold_on_every_corner_as_said():
     assert max(r.saturation for r in runs) == 0.0  # never at the limit
     start = [run(resolve(apply_overrides(base, c))) for c in case_overrides(preset, 0.2)]
     assert sum(r.status != "converged" for r in start) == 2  # the preset's: 2 never settle
+
+
+def test_what_it_says_of_tuning_a_swing_ups_catch_holds():
+    """'… never brings it within the catch angle on 3 of those 4 corners … 100 runs with seed
+    1 find the catch gains β = (0.00505752, 0.0863771, 9.62238, 8.2727): settled at 7.68 s
+    (7.66 s unrounded) …' (the search takes seconds)."""
+    text = " ".join((ROOT / "web" / "docs" / "jobs.md").read_text().split())
+    preset = resolve({"preset": "ip02-swing-up"})
+    base = preset.model_dump(exclude={"preset"})
+    heavy = [c for c in case_overrides(preset, 0.2) if c["plant"]["pole_mass"] > 0.23]
+    never = [run(resolve(apply_overrides(base, c))).status == "never_caught" for c in heavy]
+    assert (len(heavy), sum(never)) == (4, 3)
+    assert "never brings it within the catch angle on 3 of those 4 corners" in text
+    lighter = [c for c in case_overrides(preset, 0.2) if c["plant"]["pole_mass"] < 0.23]
+    assert all(run(resolve(apply_overrides(base, c))).status != "never_caught" for c in lighter)
+    found = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=100, mismatch=0.0, seed=1))
+    beta = [float(f"{b:.6g}") for b in found.controller.catch.beta]
+    assert f"β = ({', '.join(f'{b:g}' for b in beta)})" in text
+    assert f"({found.objective:.2f} s unrounded)" in text
+    tuned = run(resolve(apply_overrides(base, {"controller": {"catch": {"beta": beta}}})))
+    own = run(preset)
+    limits = limits_for(preset)
+    assert shortfall(tuned, preset, limits) is None  # feasible: settled, in the limits
+    assert f"settled at {tuned.settling_time:.2f} s" in text
+    assert f"at most {tuned.peak_force:.1f} N" in text
+    assert own.status == "converged" and shortfall(own, preset, limits).failure == "force_limit"
+    assert f"settles at {own.settling_time:.2f} s but brakes at {own.peak_force:.1f} N" in text
+    assert f"past the motor's {limits.peak_force:g} N" in text
 
 
 def test_the_decade_ratios_the_studies_table_quotes_are_the_studys():

@@ -74,6 +74,26 @@ def test_the_result_line_of_a_search_that_found_nothing_feasible_says_how_close_
     )
 
 
+def test_a_swing_ups_result_says_it_tuned_the_catch_and_how_to_use_gains_the_page_cannot(jobs_app):
+    app, _ = jobs_app
+    result = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=72))  # the start alone
+    line = result_line(result)
+    assert line.startswith(f"<small>Tuned {result.target}. No gains found hold on all 8 cases")
+    beta = ", ".join(f"{b:.6g}" for b in result.controller.catch.beta)
+    assert f"use them over REST or the CLI, `--set 'controller.catch.beta=[{beta}]'`." in line
+    used = []
+    panel = TunePanel(app.state.viser.gui, app.state.background, 5, lambda: {}, used.append)
+    panel.show(result.model_dump_json())
+    assert panel.use.disabled  # no inputs of the page hold a catch's gains
+    panel.apply()
+    assert used == []
+    best = TuneBest(
+        objective=9.5, objective_kind="settling_time", beta=[1.0] * 4, ell=1, gamma=1.0,
+        tuned="controller.catch",
+    )  # fmt: skip
+    assert best_words(best) == "Best so far 9.5 s with the catch's β = (1, 1, 1, 1)"
+
+
 def test_use_these_gains_keeps_everything_but_the_tuned_fields():
     request = resolve({"preset": "scenario-2", "controller": {"gamma": 3.0}})
     tuned = tuned_request(request, {"beta": [1.0, 0.3, 4.0, 70.0], "ell": 2, "gamma": 1.0})
