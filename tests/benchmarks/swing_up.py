@@ -3,18 +3,22 @@
 Prints, for the two IP02 swing-up presets (hanging at rest, one encoder count off π, on the
 ±0.35 m track with the 10 V motor), the swing-up time (the first catch), the catches and
 losses, the peak |u|, the largest |x|, the share of periods at the actuator's limit and the
-settling time after the last catch; then the wall time of a 30 × 30 map of
-``ip02-swing-up`` over the swing's energy gain × the catch angle on the local pool, with its
-counts [goal ≤ 30 s on 2 cores].
+settling time after the last catch; then the wall times of two 30 × 30 maps of
+``ip02-swing-up`` on the local pool, with their counts [goal ≤ 30 s on 2 cores]: over the
+swing's energy gain × the catch angle, and over the starting state about hanging, θ0 in
+π ± 1 rad × θ̇0 in ±3 rad/s (the page's first axes for a swing-up); and the wall time of a
+100-run search of the catch's gains on the nominal plant (seed 1).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import time
 
 from cartpole_ftc import simulate
 from cartpole_ftc.analysis.map import MapSpec, run_map
+from cartpole_ftc.analysis.tune import TuneSpec, tune
 from cartpole_ftc.executors import LocalExecutor
 from cartpole_ftc.settings import Settings
 from tests.benchmarks.arguments import benchmark_parser
@@ -28,6 +32,14 @@ MAP = {
         {"path": "controller.catch.angle", "from": 0.15, "to": 0.6, "steps": 30},
     ],
 }
+START_MAP = {
+    "base": {"preset": "ip02-swing-up"},
+    "axes": [
+        {"path": "initial_state.theta", "from": math.pi - 1, "to": math.pi + 1, "steps": 30},
+        {"path": "initial_state.theta_dot", "from": -3.0, "to": 3.0, "steps": 30},
+    ],
+}
+CATCH_TUNE = {"base": {"preset": "ip02-swing-up"}, "budget": 100, "mismatch": 0.0, "seed": 1}
 
 
 def preset_line(name: str) -> str:
@@ -43,16 +55,31 @@ def preset_line(name: str) -> str:
     )
 
 
-def timed_map() -> tuple[float, str]:
-    """Wall seconds of the 30 × 30 map (validation included) and its counts."""
+def timed_map(spec: dict) -> tuple[float, str]:
+    """Wall seconds of a map (validation included) and its counts."""
     executor = LocalExecutor(WORKERS)
-    small = {**MAP, "axes": [{**axis, "steps": 2} for axis in MAP["axes"]]}
+    small = {**spec, "axes": [{**axis, "steps": 2} for axis in spec["axes"]]}
     run_map(MapSpec.model_validate(small), executor, Settings())  # compiled and warm
     started = time.perf_counter()
-    result = run_map(MapSpec.model_validate(MAP), executor, Settings())
+    result = run_map(MapSpec.model_validate(spec), executor, Settings())
     seconds = time.perf_counter() - started
     executor.close()
     return seconds, str(result.counts)
+
+
+def tune_line() -> str:
+    """The search of the catch's gains, in one line."""
+    executor = LocalExecutor(WORKERS)
+    started = time.perf_counter()
+    result = tune(TuneSpec.model_validate(CATCH_TUNE), executor)
+    seconds = time.perf_counter() - started
+    executor.close()
+    beta = ", ".join(f"{b:.6g}" for b in result.controller.balancing.beta)
+    found = "none feasible" if result.objective is None else f"worst case {result.objective:.2f} s"
+    return (
+        f"tune of the catch ({result.tuned}), nominal plant, seed 1: {result.evaluations} runs "
+        f"in {seconds:.2f} s, {found}, β = ({beta})"
+    )
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -61,9 +88,11 @@ def main(argv: list[str] | None = None) -> None:
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")
     for name in PRESETS:
         print(preset_line(name))
-    seconds, counts = timed_map()
-    print(f"map 30 x 30 of ip02-swing-up (energy gain x catch angle), {WORKERS} workers:")
-    print(f"   wall {seconds:.2f} s, {counts}   [goal <= 30 s]")
+    for spec, axes in ((MAP, "energy gain x catch angle"), (START_MAP, "theta0 x theta_dot0")):
+        seconds, counts = timed_map(spec)
+        print(f"map 30 x 30 of ip02-swing-up ({axes}), {WORKERS} workers:")
+        print(f"   wall {seconds:.2f} s, {counts}   [goal <= 30 s]")
+    print(tune_line())
 
 
 if __name__ == "__main__":
