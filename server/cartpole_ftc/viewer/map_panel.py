@@ -48,6 +48,7 @@ FIELDS = {words: path for path, words in FIELD_WORDS.items()}  # the menus' entr
 COLOUR_BY = {"settling time": "settling_time", "peak force": "peak_force", "status": "status"}
 FIGURE_TITLE = "Map: how the run from each cell ended"
 FIGURE_HEIGHT = 340  # px
+RANGE_STEP = 0.01  # of the axes' ends: the inputs show as many decimals as their step has
 # The first axes (path, from, to): the starts a balancing law may be given, x (m) × θ (rad)
 # within the normal form's domain; a swing-up's from about hanging, θ (rad) within a radian
 # of π × θ̇ (rad/s) within 3: at π, a push giving the IP02's pole up to a tenth of the energy
@@ -84,11 +85,11 @@ class MapPanel:
             None if start is None else resolve(start)
         )
         self.first = gui.add_dropdown("Across", tuple(FIELDS), initial_value=field_words(first))
-        self.first_from = gui.add_number("Across from", low1, step=0.1)
-        self.first_to = gui.add_number("Across to", high1, step=0.1)
+        self.first_from = gui.add_number("Across from", low1, step=RANGE_STEP)
+        self.first_to = gui.add_number("Across to", high1, step=RANGE_STEP)
         self.second = gui.add_dropdown("Up", tuple(FIELDS), initial_value=field_words(second))
-        self.second_from = gui.add_number("Up from", low2, step=0.1)
-        self.second_to = gui.add_number("Up to", high2, step=0.1)
+        self.second_from = gui.add_number("Up from", low2, step=RANGE_STEP)
+        self.second_to = gui.add_number("Up to", high2, step=RANGE_STEP)
         self.steps = gui.add_number("Cells per axis", 21, min=2, max=100, step=1)
         self.colour_by = gui.add_dropdown("Colour by", tuple(COLOUR_BY))
         self.job = JobControl(gui, jobs, tab, "Run map", self.spec, self.show, what="Map")
@@ -172,9 +173,10 @@ class MapPanel:
         cell = result.cells[index]
         a, b = result.axes
         settling = "never" if cell.settling_time is None else f"{cell.settling_time:.3f} s"
+        status = cell.status.replace("_", " ")
         self.cell_text.content = (
             f"Cell: {a.path} = {cell.values[0]:.4g}, {b.path} = {cell.values[1]:.4g} — "
-            f"{cell.status}, settling {settling}, peak |u| {cell.peak_force:.4g} N."
+            f"{status}, settling {settling}, peak |u| {cell.peak_force:.4g} N."
         )
         self.play_button.disabled = False
 

@@ -9,7 +9,7 @@ from collections.abc import Callable
 from tests.support.browser import CART_X
 
 READY_TIMEOUT = 30_000  # ms
-OUTCOME = re.compile(r"Outcome: (converged|completed|diverged|tripped)")
+OUTCOME = re.compile(r"Outcome: (converged|completed|diverged|tripped|never caught|lost)")
 PREVIEWED = re.compile(r"^Preview: (converges|diverges|completes|trips)")
 SLIDER = "[role=slider]"  # the first is the time slider
 

@@ -9,12 +9,14 @@ import pytest
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
+from cartpole_ftc.viewer.map_panel import SWING_UP_AXES
 
 from .conftest import keep_screenshot
 from .support import (
     cart_x,
     chart,
     chart_parts,
+    choose,
     node,
     open_tab,
     present,
@@ -121,4 +123,36 @@ def test_robustness_shows_a_rate_a_histogram_and_replays_the_worst_case(app, tab
     assert not stale.is_visible()  # the worst case is the Monte Carlo's own
     set_number(page, "β1", "0.9")
     stale.wait_for(timeout=5000)
+    assert tab.errors == []
+
+
+def test_a_swing_ups_map_is_over_its_start_about_hanging_and_its_cell_never_caught_plays(app, tab):
+    page = tab.page
+    choose(page, "Preset", "ip02-swing-up")
+    panel = session_of(app).map_panel
+    assert until(lambda: panel.axes() == SWING_UP_AXES)  # the swing-up's first axes
+    open_tab(page, "Map")
+    set_number(page, "Cells per axis", "5")
+    page.keyboard.press("Escape")
+    page.get_by_role("button", name="Run map").click()
+    page.get_by_text("Done in").first.wait_for(timeout=120_000)
+    result = panel.result
+    assert result is not None and len(result.cells) == 25
+    title = "Map: how the run from each cell ended"
+    assert until(lambda: (chart(page, title) or {}).get("labels", [""])[-1] == "chosen cell")
+    axes = chart_parts(page, "Map: how", "axes", "label")
+    assert axes == [
+        "initial pole angle θ0 (rad; 0 upright, π hanging)",
+        "initial pole rate θ̇0 (rad/s)",
+    ]
+    assert "never caught (no catch) (1)" in chart(page, title)["labels"]
+    page.get_by_text("1 never caught").first.wait_for()  # in the legend's counts
+    cell = result.cells[panel.chosen]  # the middle cell: hanging at rest
+    assert cell.values == pytest.approx([3.1416, 0.0]) and cell.status == "never_caught"
+    page.get_by_text("initial_state.theta_dot = 0 — never caught, settling never").wait_for()
+    page.get_by_text("Play this cell").scroll_into_view_if_needed()  # the figure in view
+    keep_screenshot(page, "swing-up-map.png")
+    page.get_by_role("button", name="Play this cell").click()
+    assert skip_to_end(page).startswith("Outcome: never caught")
+    assert session_of(app).resolved.initial_state.theta == cell.values[0]
     assert tab.errors == []
