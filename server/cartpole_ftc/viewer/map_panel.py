@@ -21,6 +21,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from pydantic import ValidationError
 from viser import GuiApi
 
 from cartpole_ftc.analysis.map import MapResult, MapSpec
@@ -80,10 +81,7 @@ class MapPanel:
         self.played: int | None = None  # the last cell played
         self.freshness = Freshness()
         gui.add_markdown("Where do these settings converge? Sweep two fields.")
-        start = base()
-        (first, low1, high1), (second, low2, high2) = first_axes(
-            None if start is None else resolve(start)
-        )
+        (first, low1, high1), (second, low2, high2) = first_axes(_resolved(base()))
         self.first = gui.add_dropdown("Across", tuple(FIELDS), initial_value=field_words(first))
         self.first_from = gui.add_number("Across from", low1, step=RANGE_STEP)
         self.first_to = gui.add_number("Across to", high1, step=RANGE_STEP)
@@ -238,3 +236,12 @@ def first_axes(request: SimulationRequest | None) -> Axes:
     """The first axes for a request's controller: a swing-up's, or a balancing law's."""
     swinging = request is not None and request.controller.kind == "swingup"
     return SWING_UP_AXES if swinging else BALANCING_AXES
+
+
+def _resolved(request: dict[str, Any] | None) -> SimulationRequest | None:
+    """The tab's request resolved; None if there is none or the schema refuses it (the map
+    says so when it is run)."""
+    try:
+        return None if request is None else resolve(request)
+    except ValidationError:
+        return None
