@@ -168,13 +168,13 @@ class Run:
 
     @property
     def loss_time(self) -> float | None:
-        """A swing-up's last return to the swing, s (to the output period: the first sample
-        swinging again); None if it never lost the pole, or is no swing-up."""
-        if self.swing is None or self.swing[1] == 0:
+        """When a swing-up lost the pole for good (status lost), s: the first sample swinging
+        after its last catch (to the output period); None for any other run."""
+        if self.status != "lost" or self.swing is None or self.swing[3] is None:
             return None
-        mode = self.samples[:, self.columns.index("mode")]
-        losses = np.flatnonzero((mode[:-1] == BALANCING) & (mode[1:] == SWINGING)) + 1
-        return float(self.samples[losses[-1], 0]) if losses.size else None
+        times, mode = self.samples[:, 0], self.samples[:, self.columns.index("mode")]
+        swinging = np.flatnonzero((times > self.swing[3]) & (mode == SWINGING))
+        return float(times[swinging[0]]) if swinging.size else self.stop_time
 
     @property
     def reason(self) -> str | None:

@@ -239,8 +239,7 @@ def shortfall(outcome: Run, request: SimulationRequest, limits: Limits) -> Short
     if outcome.status == "never_caught":  # it never held the pole at all
         failures.append((0.0, "never_caught"))
     if outcome.status == "lost":
-        lost = outcome.loss_time
-        failures.append((request.duration if lost is None else lost, "lost"))
+        failures.append((outcome.loss_time or request.duration, "lost"))
     if outcome.saturation > limits.saturation:
         failures.append((request.duration, "saturation"))
     if not failures and outcome.status == "converged":

@@ -86,4 +86,4 @@ def caught_angle(run: Run) -> float | None:
 def lost_at(run: Run) -> float | None:
     """The time (s) of the sample from which a run caught at least once was back to
     swinging for good after its last catch; None if it balanced to the end or never caught."""
-    return run.loss_time if run.status == "lost" else None
+    return run.loss_time
