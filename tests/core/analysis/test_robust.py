@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import replace
 
 import numpy as np
@@ -168,10 +169,11 @@ def test_a_swing_ups_itae_is_of_the_angle_wrapped_as_its_settling_error_is():
     outcome = run(request)
     samples = outcome.samples.copy()
     samples[:, 3] += 4 * np.pi  # two turns more: the same pole
-    wrapped = itae(outcome.samples, 0.0, wrap=True)
-    assert itae(samples, 0.0, wrap=True) == pytest.approx(wrapped, rel=1e-9)
-    assert itae(samples, 0.0) > 10 * wrapped  # unwrapped, the turns would count as error
-    assert wrapped < itae(outcome.samples, 0.0)  # and hanging as π from upright
+    wrapped = itae(outcome, 0.0)
+    assert itae(dataclasses.replace(outcome, samples=samples), 0.0) == pytest.approx(wrapped)
+    t, x, theta = outcome.samples[:, 0], outcome.samples[:, 1], outcome.samples[:, 3]
+    unwrapped = np.trapezoid(t * np.maximum(np.abs(x), np.abs(theta)), t)
+    assert wrapped < unwrapped  # hanging counts as π from upright, not as 0 or 2π
     wide = Limits(peak_force=1e6, excursion=1e6)  # its catch brakes past the stall force
     assert score(outcome, request, "itae", wide)[0] == wrapped
 
