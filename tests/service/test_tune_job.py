@@ -59,6 +59,7 @@ def test_the_events_and_the_status_carry_the_best_so_far_which_ends_as_the_resul
         "beta": controller["beta"],
         "ell": controller["ell"],
         "gamma": controller["gamma"],
+        "tuned": "controller",  # the balancing law's gains, not a swing-up's catch
     }
     assert done["progress"]["best"] == bests[-1] == tuned
     assert result["objective"] < result["start_objective"]
