@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 from viser import GuiApi, GuiEvent, Icon
 
+from cartpole_ftc.viewer import writes
 from cartpole_ftc.viewer.clock import SPEEDS
 from cartpole_ftc.viewer.events import from_user
 
@@ -58,9 +59,13 @@ class Player:
     async def _remember_sought(self, event: GuiEvent) -> None:
         """Read the slider as the user left it, when the move arrives: playback moves the
         same slider, so by the time the tab's lane handles the move it may show another
-        time, and the move would be lost."""
+        time, and the move would be lost. And send it back at once: a playback update sent
+        before the move reaches the browser after it, and where the seek then lands on the
+        same time (the run's end) viser sees no change and the browser keeps the older
+        time; the echo comes after every such update."""
         if event.client is not None:
             self.sought = self.time.value
+            writes.resend(self.time)
 
     @staticmethod
     def _transport(event: GuiEvent, actions: Actions) -> None:

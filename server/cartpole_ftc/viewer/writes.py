@@ -1,4 +1,5 @@
-"""The writes of one frame to a tab's scene nodes and charts, each one message and no more.
+"""The writes of one frame to a tab's scene nodes and charts, each one message and no more;
+and an input's value sent again when viser would see no change to send.
 
 A frame moves a few nodes of a tab (the cart, the pole, the force arrows, the time label)
 up to 60 times a second and its charts' data a few times a second, and with a class of
@@ -77,4 +78,14 @@ def data(handle: Any, columns: tuple[np.ndarray, ...]) -> None:
     state.props.data = columns
     state.gui_api._websock_interface.queue_message(
         _messages.GuiUpdateMessage(state.uuid, {"data": columns})
+    )
+
+
+def resend(handle: Any) -> None:
+    """Send an input's value to its tab again, unchanged: viser sends a value only when it
+    differs from what the server holds, and the browser may show an older one that arrived
+    after the user's move."""
+    state = handle._impl
+    state.gui_api._websock_interface.queue_message(
+        _messages.GuiUpdateMessage(state.uuid, {"value": state.value})
     )

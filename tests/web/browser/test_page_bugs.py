@@ -20,6 +20,7 @@ from .support import (
     node,
     number_input,
     open_folder,
+    outcome,
     play_fast,
     set_number,
     skip_to_end,
@@ -79,6 +80,33 @@ def test_a_preset_change_or_reset_leaves_no_old_metrics_outcome_or_end_time(tab)
 def test_before_the_first_run_the_slider_scrubs_the_preview_instead_of_snapping_back(tab):
     page = tab.page
     assert slider_to_end(page) == 40.0
+
+
+# Keeps the page's main thread busy for ``ms`` ms while playback's updates pile up behind
+# it, then presses End on the time slider: the page moves the slider and sends the move
+# before it reads the updates the server sent earlier, as when they cross on the network.
+END_BEHIND_UPDATES = """(ms) => {
+    const until = performance.now() + ms;
+    while (performance.now() < until) {}
+    document.querySelector('[role=slider]')
+        .dispatchEvent(new KeyboardEvent('keydown', {key: 'End', bubbles: true}));
+}"""
+
+
+def test_the_slider_dragged_to_the_end_stays_there_though_an_older_time_arrives_after(tab):
+    page = tab.page
+    play_fast(page)
+    page.get_by_role("button", name="Run").click()
+    thumb = page.locator(SLIDER).first
+    expect(thumb).not_to_have_attribute("aria-valuenow", "0")
+    page.evaluate(END_BEHIND_UPDATES, 1000)
+    assert outcome(page).startswith("Outcome: converged")  # sent after the move arrived
+    end = float(thumb.get_attribute("aria-valuemax"))
+    box = page.locator(".mantine-Slider-root").first.locator("xpath=following-sibling::*//input")
+    until(lambda: node(page, "/time")["props"]["text"] == f"t = {end:.2f} s")
+    page.wait_for_timeout(500)  # anything still on its way has arrived
+    assert float(box.input_value()) == end
+    assert float(thumb.get_attribute("aria-valuenow")) == end
 
 
 def test_the_heading_says_when_the_settings_are_modified_from_the_preset(tab):

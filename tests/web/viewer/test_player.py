@@ -50,3 +50,15 @@ def test_a_slider_move_seeks_where_the_user_left_it_though_playback_moved_it_sin
     LANES.submit(301, lambda: None).result(timeout=5)
     assert sought == [40.0]
     close_lane(301)
+
+
+def test_a_slider_move_is_sent_back_to_the_browser_though_unchanged_for_the_server(gui):
+    player = Player(gui, Actions(ignore, ignore, ignore, ignore, ignore))
+    player.set_range(40.0, 0.01)
+    buffer = gui._websock_interface.get_message_buffer()
+    before = buffer.message_counter
+    moved_by_the_browser(player.time, 40.0, 302)
+    LANES.submit(302, lambda: None).result(timeout=5)
+    player.time.value = 40.0  # the seek lands where the user left it: viser sends nothing
+    assert buffer.message_counter == before + 1  # the echo, after any older update
+    close_lane(302)

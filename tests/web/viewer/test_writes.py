@@ -59,3 +59,13 @@ def test_label_text_arrow_points_and_chart_data_are_set_and_sent(server):
     writes.text(label, "t = 1.00 s")
     writes.points(arrows, points.copy())
     assert queued(server) == before + 3
+
+
+def test_an_input_s_unchanged_value_is_sent_again_on_request(server):
+    slider = server.gui.add_slider("t", min=0.0, max=40.0, step=0.01, initial_value=40.0)
+    before = queued(server)
+    slider.value = 40.0
+    assert queued(server) == before  # viser's setter: unchanged, nothing sent
+    writes.resend(slider)
+    assert queued(server) == before + 1
+    assert slider.value == 40.0
