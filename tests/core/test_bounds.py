@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import pytest
 from pydantic import ValidationError
@@ -20,57 +21,59 @@ def refusal(model: type, data: dict) -> tuple[list[dict], float]:
     return refused.value.errors(), time.perf_counter() - start
 
 
+# Each oversized input is built by the test that sends it, not at import: every worker
+# process collects this module, and most never run these tests.
 @pytest.mark.parametrize(
-    ("model", "data", "loc", "kind"),
+    ("model", "build", "loc", "kind"),
     [
         (
             SimulationRequest,
-            {"controller": {"beta": [0.0] * 4_000_000}},
+            lambda: {"controller": {"beta": [0.0] * 4_000_000}},
             ("controller", "beta"),
             "wrong_gain_count",
         ),
         (
             SimulationRequest,
-            {"controller": {"beta": [1.0] * 3}},
+            lambda: {"controller": {"beta": [1.0] * 3}},
             ("controller", "beta"),
             "wrong_gain_count",
         ),
         (
             SimulationRequest,
-            {"controller": {"q": [1.0] * 1_000_000}},
+            lambda: {"controller": {"q": [1.0] * 1_000_000}},
             ("controller", "q"),
             "too_long",
         ),
-        (SimulationRequest, {f"x{i}": 0 for i in range(300_000)}, (), "too_many_fields"),
+        (SimulationRequest, lambda: {f"x{i}": 0 for i in range(300_000)}, (), "too_many_fields"),
         (
             SimulationRequest,
-            {"plant": {f"x{i}": 0 for i in range(300_000)}},
+            lambda: {"plant": {f"x{i}": 0 for i in range(300_000)}},
             ("plant",),
             "too_many_fields",
         ),
-        (BatchRequest, {"runs": [{}] * 1_000_000}, ("runs",), "too_many_runs"),
-        (BatchRequest, {"runs": ["x"] * 1_000_000}, ("runs",), "too_many_runs"),
+        (BatchRequest, lambda: {"runs": [{}] * 1_000_000}, ("runs",), "too_many_runs"),
+        (BatchRequest, lambda: {"runs": ["x"] * 1_000_000}, ("runs",), "too_many_runs"),
         (
             BatchRequest,
-            {"runs": [{f"k{i}": 0 for i in range(100_000)}]},
+            lambda: {"runs": [{f"k{i}": 0 for i in range(100_000)}]},
             ("runs", 0),
             "too_many_overrides",
         ),
         (
             BatchRequest,
-            {"base": {f"k{i}": 0 for i in range(100_000)}},
+            lambda: {"base": {f"k{i}": 0 for i in range(100_000)}},
             ("base",),
             "too_many_overrides",
         ),
         (
             BatchRequest,
-            {"grid": {f"k{i}": [1] for i in range(100_000)}},
+            lambda: {"grid": {f"k{i}": [1] for i in range(100_000)}},
             ("grid",),
             "too_many_axes",
         ),
         (
             BatchRequest,
-            {"grid": {"a" * 10_000: [1]}},
+            lambda: {"grid": {"a" * 10_000: [1]}},
             ("grid", "a" * 10_000, "[key]"),
             "string_too_long",
         ),
@@ -90,9 +93,9 @@ def refusal(model: type, data: dict) -> tuple[list[dict], float]:
     ],
 )
 def test_an_oversized_input_is_one_error_found_at_once(
-    model: type, data: dict, loc: tuple, kind: str
+    model: type, build: Callable[[], dict], loc: tuple, kind: str
 ) -> None:
-    errors, seconds = refusal(model, data)
+    errors, seconds = refusal(model, build())
     assert [(e["loc"], e["type"]) for e in errors] == [(loc, kind)]
     assert seconds < 0.5  # one check of a length; validating each item would take seconds
 

@@ -8,14 +8,12 @@ import time
 
 import pytest
 
-distributed = pytest.importorskip("distributed")
-pytestmark = pytest.mark.slow  # a cluster of worker processes: seconds to start and to stop
+from cartpole_ftc.analysis.map import MapSpec, run_map
+from cartpole_ftc.analysis.montecarlo import MonteCarloSpec, run_montecarlo
+from cartpole_ftc.executors import CancelledError, LocalExecutor
+from cartpole_ftc.settings import Settings
 
-from cartpole_ftc.analysis.map import MapSpec, run_map  # noqa: E402
-from cartpole_ftc.analysis.montecarlo import MonteCarloSpec, run_montecarlo  # noqa: E402
-from cartpole_ftc.executors import CancelledError, LocalExecutor  # noqa: E402
-from cartpole_ftc.executors.dask import DaskExecutor  # noqa: E402
-from cartpole_ftc.settings import Settings  # noqa: E402
+pytestmark = pytest.mark.slow  # a cluster of worker processes: seconds to start and to stop
 
 MONTECARLO = {
     "base": {"preset": "scenario-1", "duration": 5.0},
@@ -37,6 +35,9 @@ MAP = {
 
 @pytest.fixture(scope="module")
 def cluster():
+    # Imported here, not with the module: every run collects this module, and only the slow
+    # tier starts a cluster.
+    distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster:
@@ -45,6 +46,8 @@ def cluster():
 
 @pytest.fixture(scope="module")
 def remote(cluster):
+    from cartpole_ftc.executors.dask import DaskExecutor
+
     executor = DaskExecutor(cluster.scheduler_address)
     yield executor
     executor.close()
