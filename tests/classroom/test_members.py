@@ -24,7 +24,7 @@ async def wait_for(condition, timeout: float) -> None:
 
 
 def test_a_student_s_tab_is_refused_when_the_class_is_full_and_plays_once_there_is_room():
-    app = create_app(Settings(max_tabs=1))
+    app = create_app(Settings(max_tabs=1), bulk_process=False)
     with serving(app) as url:
 
         async def scenario() -> None:

@@ -14,8 +14,9 @@ from cartpole_ftc.settings import Settings
 
 @pytest.fixture(scope="module")
 def app_client() -> Iterator[TestClient]:
-    """Starlette's test client with the app's lifespan (and so viser) running."""
-    with TestClient(create_app()) as client:
+    """Starlette's test client with the app's lifespan (and so viser) running; no bulk
+    process, which none of its tests use."""
+    with TestClient(create_app(bulk_process=False)) as client:
         yield client
 
 

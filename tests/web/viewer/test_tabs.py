@@ -26,8 +26,9 @@ BETA1 = "β1 (0, 1e6]"
 
 @pytest.fixture(scope="module")
 def served() -> Iterator[tuple[object, str]]:
-    """The whole app under uvicorn."""
-    app = create_app(Settings(max_tabs=24))
+    """The whole app under uvicorn (its bulk work, which no test here makes, on this
+    process's workers: no bulk process to start)."""
+    app = create_app(Settings(max_tabs=24), bulk_process=False)
     with serving(app) as url:
         yield app, url
 
@@ -176,7 +177,7 @@ def test_a_frame_sends_the_time_slider_status_and_pose_of_one_instant_together(s
 
 
 def test_past_its_capacity_a_new_tab_is_told_the_class_is_full():
-    app = create_app(Settings(max_tabs=3))
+    app = create_app(Settings(max_tabs=3), bulk_process=False)
     with serving(app) as url:
 
         async def scenario() -> None:
