@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import re
+import time
 from urllib.parse import unquote
 
 import pytest
@@ -12,6 +13,7 @@ from playwright.sync_api import expect
 
 from cartpole_ftc.presets import TUNED_BETA
 from cartpole_ftc.viewer.scene import PHONE_CAMERA
+from tests.support.browser import newest_stats
 
 from .conftest import PHONE, open_page
 from .support import (
@@ -93,18 +95,23 @@ END_BEHIND_UPDATES = """(ms) => {
 }"""
 
 
-def test_the_slider_dragged_to_the_end_stays_there_though_an_older_time_arrives_after(tab):
+def test_the_slider_dragged_to_the_end_stays_there_though_an_older_time_arrives_after(app, tab):
     page = tab.page
     play_fast(page)
     page.get_by_role("button", name="Run").click()
     thumb = page.locator(SLIDER).first
     expect(thumb).not_to_have_attribute("aria-valuenow", "0")
+    blocked = time.perf_counter()
     page.evaluate(END_BEHIND_UPDATES, 1000)
-    assert outcome(page).startswith("Outcome: converged")  # sent after the move arrived
+    pressed = time.perf_counter()
+    # Sent after the move arrived, so after the older times and after the move's echo.
+    assert outcome(page).startswith("Outcome: converged")
+    # The server sent the slider older times while the page could not read them (its
+    # chart updates carry the slider), which the page read after its move.
+    assert any(blocked < sent < pressed for sent in newest_stats(app).charts)
     end = float(thumb.get_attribute("aria-valuemax"))
     box = page.locator(".mantine-Slider-root").first.locator("xpath=following-sibling::*//input")
-    until(lambda: node(page, "/time")["props"]["text"] == f"t = {end:.2f} s")
-    page.wait_for_timeout(500)  # anything still on its way has arrived
+    assert node(page, "/time")["props"]["text"] == f"t = {end:.2f} s"
     assert float(box.input_value()) == end
     assert float(thumb.get_attribute("aria-valuenow")) == end
 
