@@ -216,13 +216,16 @@ class TabState:
 
     def preview_wanted(self) -> SimulationRequest | None:
         """The settings to simulate for the preview now; None if none is wanted (the tab
-        has gone, the settings are invalid) or one is under way (then one more follows)."""
+        has gone, the settings are invalid, the preview shown is of these very settings)
+        or one is under way (then one more follows, if the settings differ by then)."""
         if self.stopped.is_set() or self.resolved is None:
             return None
         if self.previewing is not None:
             self.preview_again = True
             return None
         self.preview_again = False
+        if self.preview is not None and self.preview.request == self.resolved:
+            return None  # an edit that came back to the settings shown, or a repeated one
         return self.resolved
 
     def preview_ended(self) -> bool:

@@ -152,6 +152,18 @@ def test_edits_while_a_preview_is_simulated_collapse_into_one_more():
     assert not state.preview_ended()  # nothing changed meanwhile
 
 
+def test_settings_already_previewed_are_not_simulated_again():
+    state = TabState()
+    state.previewing = Future()
+    state.edit(values({"preset": DEFAULT_PRESET}))  # a tab's inputs filled as it opens
+    assert state.preview_wanted() is None  # one is under way
+    assert state.preview_ended()
+    state.previewed(Recording.of(state.resolved))
+    assert state.preview_wanted() is None  # the preview shown is of these settings
+    state.edit(values({"preset": DEFAULT_PRESET}, **{"controller.gamma": 2.0}))
+    assert state.preview_wanted().controller.gamma == 2.0
+
+
 def test_no_preview_is_wanted_for_refused_settings_or_a_closed_tab():
     state = TabState()
     state.edit(values({"preset": DEFAULT_PRESET}, **{"plant.cart_mass": -1.0}))
