@@ -30,8 +30,9 @@ from cartpole_ftc.analysis.decades import measured_ratio, predicted_ratio
 from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
-from cartpole_ftc.viewer import swing_up, ticks
+from cartpole_ftc.viewer import ticks
 from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.page_system import run_system
 from cartpole_ftc.viewer.plots import LOG, Chart, ChartSet, Line, time_scale
 from cartpole_ftc.viewer.recording import Recording
 
@@ -43,14 +44,15 @@ HOW_TO_READ = (
 
 
 def state_error(recording: Recording) -> np.ndarray:
-    """e = max(|x − x_ref|, |θ|) at every sample, m and rad, clamped for the log axis; a
-    swing-up's θ wrapped to (−π, π], as its settling time measures it."""
-    x_ref = recording.request.controller.x_ref
-    theta = recording.column("theta")
-    if swing_up.is_swing_up(recording.request):
-        theta = swing_up.wrapped(theta)
-    error = np.maximum(np.abs(recording.column("x") - x_ref), np.abs(theta))
-    return ticks.log_clamped(error)
+    """The error the settling time is measured on at every sample, clamped for the log
+    axis: the cart–pole's max(|x − x_ref|, |θ|) (a swing-up's θ wrapped to (−π, π]), the
+    inertia wheel's max(|θ|, 0.01 s·|φ̇|) (:meth:`~cartpole_ftc.simulator.Run.errors`)."""
+    return ticks.log_clamped(recording.run.errors(recording.request.controller.x_ref))
+
+
+def error_name(recording: Recording) -> str:
+    """The error's formula in the legend, the run's system's."""
+    return run_system(recording.run).error
 
 
 def normal_form_error(recording: Recording) -> np.ndarray:
@@ -80,7 +82,14 @@ def settling_stroke(recording: Recording) -> np.ndarray:
 CONVERGENCE = Chart(
     "Convergence: error on a log axis",
     (
-        Line("error", "max(|x − x_ref|, |θ|)", "#1c7ed6", "e", derive=state_error),
+        Line(
+            "error",
+            "max(|x − x_ref|, |θ|)",
+            "#1c7ed6",
+            "e",
+            derive=state_error,
+            name=error_name,
+        ),
         Line("z_error", "‖z − z_ref‖", "#ae3ec9", "e", derive=normal_form_error, width=1.0),
         Line("tolerance", "tolerance", "#2f9e44", "e", derive=tolerance_line, referenced=False),
         Line("settled", "settled", "#e03131", "e", derive=settling_stroke, referenced=False),

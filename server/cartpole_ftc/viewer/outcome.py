@@ -17,6 +17,7 @@ from cartpole_ftc.results import metrics_of
 from cartpole_ftc.schema import SWING_STATUSES, SimulationRequest
 from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import swing_up
+from cartpole_ftc.viewer.page_system import run_system
 
 
 def final_outcome(run: Run, request: SimulationRequest | None = None) -> str:
@@ -29,7 +30,7 @@ def final_outcome(run: Run, request: SimulationRequest | None = None) -> str:
         kicked = _recovered(run, request) if request is not None else None
         return kicked or (
             f"**Outcome: converged** — settled at t = {run.settling_time:.3f} s: "
-            f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g} from then on."
+            f"{run_system(run).error} < {run.settling_tolerance:g} from then on."
         )
     if run.status == "diverged":
         return f"**Outcome: diverged** at t = {run.stop_time:.4g} s — {run.reason}."
@@ -96,9 +97,8 @@ def caught_line(run: Run) -> str | None:
 def settled_before(run: Run, request: SimulationRequest, t: float) -> float | None:
     """The sample time (s) from which the error stayed within the tolerance up to ``t``
     s, or None if it was outside it just before ``t``."""
-    samples = run.samples
-    times = samples[:, 0]
-    error = np.maximum(np.abs(samples[:, 1] - request.controller.x_ref), np.abs(samples[:, 3]))
+    times = run.samples[:, 0]
+    error = run.errors(request.controller.x_ref)
     before = times < t
     outside = np.flatnonzero(before & (error >= run.settling_tolerance))
     first_inside = 0 if outside.size == 0 else outside[-1] + 1
@@ -114,7 +114,7 @@ def _recovered(run: Run, request: SimulationRequest) -> str | None:
     if not kicks:
         return None
     kick = kicks[-1]  # the one it had to recover from last
-    band = f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g}"
+    band = f"{run_system(run).error} < {run.settling_tolerance:g}"
     earlier = settled_before(run, request, kick.time)
     if earlier is None:
         return (
@@ -148,9 +148,11 @@ READY = "**Outcome:** press **Run** to play these settings."
 
 def preview_line(run: Run) -> str:
     """One line under the preview chart: what the whole run will do."""
+    words = run_system(run)
+    peak = f"peak |{words.force}| {run.peak_force:.4g} {words.force_unit}"
     if run.status in ("diverged", "tripped"):
         verb = "diverges" if run.status == "diverged" else "trips"
-        return f"Preview: **{verb}** at t = {run.stop_time:.4g} s; peak |u| {run.peak_force:.4g} N."
+        return f"Preview: **{verb}** at t = {run.stop_time:.4g} s; {peak}."
     verdicts = {
         "converged": f"**converges**, settling at {run.settling_time or 0.0:.2f} s",
         "never_caught": "**never caught** (the swing never reaches the catch angle)",
@@ -159,25 +161,30 @@ def preview_line(run: Run) -> str:
     verdict = verdicts.get(run.status, "**completes** without settling")
     if run.swing is not None and run.swing[2] is not None:
         verdict += f"; caught at {run.swing[2]:.2f} s"
-    return (
-        f"Preview: {verdict}; peak |u| {run.peak_force:.4g} N; "
-        f"max |x| {run.max_cart_excursion:.3g} m."
-    )
+    excursion = f"{words.excursion} {run.max_cart_excursion:.3g} {words.excursion_unit}"
+    return f"Preview: {verdict}; {peak}; {excursion}."
 
 
 def metrics(run: Run) -> list[tuple[str, str]]:
     """(name, value with unit) of each metric of a run."""
     settling = "never" if run.settling_time is None else f"{run.settling_time:.3f} s"
+    words = run_system(run)
+    u, unit = words.force, words.force_unit
     return [
         *swing_metrics(run),
         ("settling time", f"{settling} (tolerance {run.settling_tolerance:g})"),
-        ("peak |u|", f"{run.peak_force:.4g} N"),
-        ("∫u² dt", f"{run.control_energy:.4g} N²·s"),
-        ("∫|x − x_ref| dt", f"{run.iae_x:.4g} m·s"),
+        (f"peak |{u}|", f"{run.peak_force:.4g} {unit}"),
+        (f"∫{u}² dt", f"{run.control_energy:.4g} {energy_unit(unit)}"),
+        (words.iae_x, f"{run.iae_x:.4g} {words.iae_x_unit}"),
         ("∫|θ| dt", f"{run.iae_theta:.4g} rad·s"),
-        ("max |x|", f"{run.max_cart_excursion:.4g} m"),
-        ("final Ĝ", f"{run.final_g_hat:.4g} N"),
+        (words.excursion, f"{run.max_cart_excursion:.4g} {words.excursion_unit}"),
+        ("final Ĝ", f"{run.final_g_hat:.4g} {unit}"),
     ]
+
+
+def energy_unit(unit: str) -> str:
+    """The unit of ∫u² dt for an input in ``unit``: ``N²·s``, ``(N·m)²·s``."""
+    return f"{unit}²·s" if "·" not in unit else f"({unit})²·s"
 
 
 def swing_metrics(run: Run) -> list[tuple[str, str]]:

@@ -1,4 +1,7 @@
-"""Live uPlot charts of one tab: x and θ, z1..z4, u, d, Ĝ; the preview of x and θ.
+"""Live uPlot charts of one tab: x and θ, z1..z4, u, d, Ĝ; the preview of x and θ. An
+inertia wheel's run has its own set instead (the cart's hidden): θ, the wheel's speed φ̇
+against the rig's wheel-speed limit (a band between dashed red lines), its z1..z4, the
+torque τ (N·m) against the torque limit, d and Ĝ in N·m; its preview shows θ and φ̇.
 
 The live charts grow with playback: each update sends the samples up to the playback time,
 decimated by min/max buckets to at most ``MAX_POINTS`` points per chart, so every peak
@@ -33,8 +36,10 @@ from viser import GuiApi, GuiUplotHandle, uplot
 from cartpole_ftc.controllers.swingup import BALANCING, SWINGING
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.viewer import swing_up, ticks, writes
+from cartpole_ftc.viewer.page_system import is_cartpole, is_wheel
 from cartpole_ftc.viewer.recording import Recording
 
+DEFAULT_REQUEST = SimulationRequest()
 MAX_POINTS = 1200
 CHART_HEIGHT = 150  # px
 PADDING = (12, 6, 0, 0)  # px top, right, bottom, left: room for the top tick's label
@@ -101,6 +106,12 @@ class Chart:
         """Whether this chart is drawn while ``recording`` is shown."""
         return self.applies is None or self.applies(recording.request)
 
+    @property
+    def shown_for_default(self) -> bool:
+        """Whether it is drawn for the default request (the cart–pole's), before any run
+        is loaded."""
+        return self.applies is None or self.applies(DEFAULT_REQUEST)
+
 
 def _external(recording: Recording) -> np.ndarray:
     return recording.disturbance
@@ -120,6 +131,10 @@ def settled_change(recording: Recording) -> np.ndarray:
     return change
 
 
+Limit = Callable[[SimulationRequest], "tuple[float, str] | None"]
+Applies = Callable[[SimulationRequest], bool]
+
+
 def force_limit(request: SimulationRequest) -> tuple[float, str] | None:
     """The largest force the cart can get (N) and what sets it: the rig's force limit, its
     DC motor's voltage limit at rest, or the controller's clip u_max; None for no limit."""
@@ -132,27 +147,68 @@ def force_limit(request: SimulationRequest) -> tuple[float, str] | None:
         assert actuator.voltage_limit is not None and actuator.force_per_volt is not None
         at_rest = actuator.force_per_volt * actuator.voltage_limit
         return at_rest, f"the motor at rest, {actuator.voltage_limit:g} V"
+    return _clip(request)
+
+
+def torque_limit(request: SimulationRequest) -> tuple[float, str] | None:
+    """The largest torque the inertia wheel's motor gives (N·m) and what sets it: the least
+    of the rig's torque limit and the controller's clip u_max (the loop clips to both);
+    None for no limit."""
+    rig_limit = request.rig.torque_limit if request.rig is not None else None
+    clip = _clip(request)
+    if rig_limit is not None and (clip is None or rig_limit <= clip[0]):
+        return rig_limit, "the rig's torque limit"
+    return clip
+
+
+def _clip(request: SimulationRequest) -> tuple[float, str] | None:
     u_max = request.controller.u_max
     return None if u_max is None else (u_max, "the controller's clip u_max")
 
 
-def _limit(sign: float) -> Callable[[Recording], np.ndarray]:
+def wheel_speed_limit(request: SimulationRequest) -> tuple[float, str] | None:
+    """The wheel speed (rad/s) past which the inertia wheel's rig trips the run; None."""
+    limit = request.rig.wheel_speed_limit if request.rig is not None else None
+    return None if limit is None else (limit, "the rig's wheel-speed limit: the run trips")
+
+
+def _limit(sign: float, found: Limit = force_limit) -> Callable[[Recording], np.ndarray]:
     def values(recording: Recording) -> np.ndarray:
-        found = force_limit(recording.request)
-        return np.full(len(recording.t), np.nan if found is None else sign * found[0])
+        limit = found(recording.request)
+        return np.full(len(recording.t), np.nan if limit is None else sign * limit[0])
 
     return values
 
 
-def _limit_name(sign: str) -> Callable[[Recording], str]:
+def _limit_name(
+    sign: str, found: Limit = force_limit, unit: str = "N"
+) -> Callable[[Recording], str]:
     def name(recording: Recording) -> str:
-        found = force_limit(recording.request)
-        if found is None:
+        limit = found(recording.request)
+        if limit is None:
             return f"{sign}limit: none"
-        what = f" ({found[1]})" if sign == "+" else ""
-        return f"{sign}limit {found[0]:.4g} N{what}"
+        what = f" ({limit[1]})" if sign == "+" else ""
+        return f"{sign}limit {limit[0]:.4g} {unit}{what}"
 
     return name
+
+
+def limit_lines(scale: str, unit: str, found: Limit) -> tuple[Line, Line]:
+    """The dashed red ±limit lines of a chart whose band between them is the limit's."""
+    return tuple(  # type: ignore[return-value]
+        Line(
+            f"limit_{'high' if sign > 0 else 'low'}",
+            f"{mark}limit ({unit})",
+            LIMIT_COLOUR,
+            scale,
+            derive=_limit(sign, found),
+            width=1.0,
+            referenced=False,
+            dash=LIMIT_DASH,
+            name=_limit_name(mark, found, unit),
+        )
+        for sign, mark in ((1.0, "+"), (-1.0, "−"))
+    )
 
 
 def drawn_angle(name: str) -> Callable[[Recording], np.ndarray]:
@@ -266,6 +322,7 @@ X_THETA = Chart(
     ),
     (("m", "x (m)"), ("rad", "θ (rad)")),
     fit=SYMMETRIC,
+    applies=is_cartpole,
 )
 MODES = Chart(
     "Swing-up mode: swinging, then balancing once caught",
@@ -304,65 +361,97 @@ ENERGY = Chart(
     (("J", "E (J)"),),
     applies=swing_up.is_swing_up,
 )
-U_ENVELOPE = Chart(
-    "Control force u: least and greatest in each sample bin",
-    (
-        Line("u_max", "u max (N)", "#f08c00", "N", width=1.0),
-        Line("u_min", "u min (N)", "#e67700", "N", width=1.0),
-        Line(
-            "limit_high",
-            "+limit (N)",
-            LIMIT_COLOUR,
-            "N",
-            derive=_limit(1.0),
-            width=1.0,
-            referenced=False,
-            dash=LIMIT_DASH,
-            name=_limit_name("+"),
+
+
+def normal_form_chart(title: str, units: tuple[str, ...], applies: Applies) -> Chart:
+    """z1…z4 on one axis, each labelled with its unit (a system's own)."""
+    colours = ("#1c7ed6", "#37b24d", "#e8590c", "#ae3ec9")
+    lines = tuple(
+        Line(f"z{i}", f"z{i} ({unit})", colour, "z")
+        for i, (unit, colour) in enumerate(zip(units, colours, strict=True), start=1)
+    )
+    return Chart(title, lines, (("z", "z (SI)"),), applies=applies)
+
+
+def envelope_chart(title: str, symbol: str, unit: str, found: Limit, applies: Applies) -> Chart:
+    """The input's envelope over each sample bin, between its ±limit band."""
+    return Chart(
+        f"{title}: least and greatest in each sample bin",
+        (
+            Line("u_max", f"{symbol} max ({unit})", "#f08c00", unit, width=1.0),
+            Line("u_min", f"{symbol} min ({unit})", "#e67700", unit, width=1.0),
+            *limit_lines(unit, unit, found),
         ),
-        Line(
-            "limit_low",
-            "−limit (N)",
-            LIMIT_COLOUR,
-            "N",
-            derive=_limit(-1.0),
-            width=1.0,
-            referenced=False,
-            dash=LIMIT_DASH,
-            name=_limit_name("−"),
+        ((unit, f"{symbol} ({unit})"),),
+        bands=((0, 1, ENVELOPE_FILL), (2, 3, LIMIT_FILL)),
+        applies=applies,
+    )
+
+
+def disturbance_chart(where: str, unit: str, applies: Applies) -> Chart:
+    """The disturbance and kicks, in the input's ``unit``, acting ``where``."""
+    return Chart(
+        f"Disturbance and kicks d {where}",
+        (Line("d", f"d ({unit})", "#7048e8", unit, derive=_external),),
+        ((unit, f"d ({unit})"),),
+        applies=applies,
+    )
+
+
+def adaptive_gain_chart(unit: str, applies: Applies) -> Chart:
+    """Ĝ in the input's ``unit`` and, on its own axis, its change once settled (milli-)."""
+    milli = f"m{unit}"
+    return Chart(
+        "Adaptive gain Ĝ (8.65) and its change once settled",
+        (
+            Line("g_hat", f"Ĝ ({unit})", "#2f9e44", unit),
+            Line("g_change", f"ΔĜ ({milli})", "#087f5b", milli, derive=settled_change, width=1.0),
         ),
+        ((unit, f"Ĝ ({unit})"), (milli, f"ΔĜ ({milli})")),
+        applies=applies,
+    )
+
+
+U_ENVELOPE = envelope_chart("Control force u", "u", "N", force_limit, is_cartpole)
+# The inertia wheel's charts (:mod:`cartpole_ftc.systems.inertia_wheel`): its torque τ in
+# N·m, the wheel's speed φ̇ against the rig's limit, its own normal form's units.
+WHEEL_CHARTS = (
+    Chart(
+        "Pendulum angle θ",
+        (Line("theta", "θ (rad)", "#e8590c", "rad"),),
+        (("rad", "θ (rad)"),),
+        fit=SYMMETRIC,
+        applies=is_wheel,
     ),
-    (("N", "u (N)"),),
-    bands=((0, 1, ENVELOPE_FILL), (2, 3, LIMIT_FILL)),
+    Chart(
+        "Wheel speed φ̇ against the rig's wheel-speed limit",
+        (
+            Line("phi_dot", "φ̇ (rad/s)", "#1c7ed6", "rad/s"),
+            *limit_lines("rad/s", "rad/s", wheel_speed_limit),
+        ),
+        (("rad/s", "φ̇ (rad/s)"),),
+        fit=SYMMETRIC,
+        bands=((1, 2, LIMIT_FILL),),
+        applies=is_wheel,
+    ),
+    normal_form_chart(
+        "Normal form z1…z4 of the inertia wheel",
+        ("kg·m²·s²", "kg·m²·s", "kg·m²", "kg·m²/s"),
+        is_wheel,
+    ),
+    envelope_chart("Motor torque τ", "τ", "N·m", torque_limit, is_wheel),
+    disturbance_chart("on the wheel's motor", "N·m", is_wheel),
+    adaptive_gain_chart("N·m", is_wheel),
 )
 CHARTS = (
     X_THETA,
     MODES,
     ENERGY,
-    Chart(
-        "Normal form z1…z4 (8.73)",
-        (
-            Line("z1", "z1 (m)", "#1c7ed6", "z"),
-            Line("z2", "z2 (m/s)", "#37b24d", "z"),
-            Line("z3", "z3 (rad)", "#e8590c", "z"),
-            Line("z4", "z4 (rad/s)", "#ae3ec9", "z"),
-        ),
-        (("z", "z (SI)"),),
-    ),
+    normal_form_chart("Normal form z1…z4 (8.73)", ("m", "m/s", "rad", "rad/s"), is_cartpole),
     U_ENVELOPE,
-    Chart(
-        "Disturbance and kicks d on the cart",
-        (Line("d", "d (N)", "#7048e8", "N", derive=_external),),
-        (("N", "d (N)"),),
-    ),
-    Chart(
-        "Adaptive gain Ĝ (8.65) and its change once settled",
-        (
-            Line("g_hat", "Ĝ (N)", "#2f9e44", "N"),
-            Line("g_change", "ΔĜ (mN)", "#087f5b", "mN", derive=settled_change, width=1.0),
-        ),
-        (("N", "Ĝ (N)"), ("mN", "ΔĜ (mN)")),
-    ),
+    disturbance_chart("on the cart", "N", is_cartpole),
+    adaptive_gain_chart("N", is_cartpole),
+    *WHEEL_CHARTS,
 )
 PREVIEW = Chart(
     "Preview: x and θ of the whole run for these settings",
@@ -379,7 +468,19 @@ PREVIEW = Chart(
     ),
     (("m", "x (m)"), ("rad", "θ (rad)")),
     fit=SYMMETRIC,
+    applies=is_cartpole,
 )
+WHEEL_PREVIEW = Chart(
+    "Preview: θ and the wheel's speed φ̇ of the whole run for these settings",
+    (
+        Line("theta", "θ (rad)", "#ffa94d", "rad"),
+        Line("phi_dot", "φ̇ (rad/s)", "#74c0fc", "rad/s"),
+    ),
+    (("rad", "θ (rad)"), ("rad/s", "φ̇ (rad/s)")),
+    fit=SYMMETRIC,
+    applies=is_wheel,
+)
+PREVIEWS = (PREVIEW, WHEEL_PREVIEW)
 
 
 def bucket_width(
@@ -638,7 +739,7 @@ def add_chart(gui: GuiApi, chart: Chart, height: int = CHART_HEIGHT) -> GuiUplot
         height=chart.height or height,
         aspect=2.0,
         padding=STRIP_PADDING if chart.fit == STRIP else PADDING,
-        visible=chart.applies is None,
+        visible=chart.shown_for_default,
     )
 
 
@@ -662,11 +763,17 @@ class ChartSet:
         """Prepare for a new recording (and reference): values, axes and bucket widths;
         ``measured``: draw what the sensors gave, if the run has sensors."""
         total = len(recording.t)
-        self.values = [chart_values(recording, chart, reference, measured) for chart in self.charts]
+        self.shown = [chart.shown_for(recording) for chart in self.charts]
+        # A hidden chart is another system's, whose columns this run lacks: it holds a row.
+        self.values = [
+            chart_values(recording, chart, reference, measured)
+            if shown
+            else np.zeros((1, len(series_of(chart, reference is not None)) - 1))
+            for chart, shown in zip(self.charts, self.shown, strict=True)
+        ]
         self.widths = [self._width(total, values) for values in self.values]
         self.prefixes = [Prefixes(v, w) for v, w in zip(self.values, self.widths, strict=True)]
         referenced = reference is not None
-        self.shown = [chart.shown_for(recording) for chart in self.charts]
         for i, (handle, chart, values) in enumerate(
             zip(self.handles, self.charts, self.values, strict=True)
         ):
@@ -675,7 +782,8 @@ class ChartSet:
             scales, axes = scales_and_axes(chart, recording.end, axis_ticks(chart, values))
             handle.scales = scales
             handle.axes = axes
-            series = series_of(chart, referenced, recording, measured)
+            labelled = recording if self.shown[i] else None
+            series = series_of(chart, referenced, labelled, measured)
             if referenced != self.referenced:
                 self._reseries(handle, series, values.shape[1], referenced)
             elif series != self.series[i]:  # a label that names this run's limit

@@ -1,9 +1,11 @@
 """One simulated run as the page plays it: the core's samples plus the disturbance force.
 
-The samples are the core's (:func:`cartpole_ftc.simulator.run`), in the order of
-``TRAJECTORY_COLUMNS``; the disturbance column d(t) (N, kicks included) is evaluated with the
-core's own :func:`~cartpole_ftc.disturbances.external_force`, so the arrow shows the force the
-simulation added. Between samples the pose is interpolated linearly.
+The samples are the core's (:func:`cartpole_ftc.systems.registry.run`), in the order of its
+system's columns; the disturbance column d(t) (N on the cart, N·m on the wheel's motor,
+kicks included) is evaluated with the core's own
+:func:`~cartpole_ftc.disturbances.external_force`, so the arrow shows the force the
+simulation added. Between samples the pose is interpolated linearly. A pose has the cart's
+x (0 for the inertia wheel, which has no cart) and the wheel's angle φ (0 for the cart–pole).
 """
 
 from __future__ import annotations
@@ -15,19 +17,23 @@ from functools import cached_property
 import numpy as np
 
 from cartpole_ftc.disturbances import forces_at, loop_inputs
+from cartpole_ftc.rig.schema import Rig
 from cartpole_ftc.schema import SimulationRequest
-from cartpole_ftc.simulator import Run, run
+from cartpole_ftc.simulator import Run
+from cartpole_ftc.systems.registry import run
 
 
 @dataclass(frozen=True)
 class Pose:
-    """What the 3D view shows at one instant: cart x (m), pole θ (rad), forces (N)."""
+    """What the 3D view shows at one instant: cart x (m), pole θ (rad), forces (N, or
+    torques N·m), the wheel's angle φ relative to the pendulum (rad)."""
 
     t: float
     x: float
     theta: float
     u: float
     d: float
+    phi: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -70,15 +76,19 @@ class Recording:
         """Whether the controller saw the state through the rig's sensors (then the
         measured columns differ from the true state)."""
         rig = self.request.rig
-        return rig is not None and rig.sensors is not None
+        return isinstance(rig, Rig) and rig.sensors is not None  # the wheel's rig has none
 
     @cached_property
     def _table(self) -> tuple[list[float], ...]:
-        """t, x, θ, u and d as lists: a pose is read up to 60 times a second in every tab,
-        and a bisection of a list costs a microsecond where numpy's calls on strided
-        columns cost tens."""
-        names = ("t", "x", "theta", "u")
-        return (*(self.column(name).tolist() for name in names), self.disturbance.tolist())
+        """t, x, θ, u, d and φ as lists (x or φ zero where the system has none): a pose is
+        read up to 60 times a second in every tab, and a bisection of a list costs a
+        microsecond where numpy's calls on strided columns cost tens."""
+        zeros = [0.0] * len(self.t)
+        table = [
+            self.column(name).tolist() if name in self._columns else zeros
+            for name in ("t", "x", "theta", "u", "phi")
+        ]
+        return (*table[:4], self.disturbance.tolist(), table[4])
 
     def rows_until(self, t: float) -> int:
         """How many samples have t_k ≤ t (at least one)."""
@@ -87,7 +97,7 @@ class Recording:
     def pose(self, t: float) -> Pose:
         """The pose at time ``t`` s, interpolated between samples (as ``np.interp``, held
         at the ends); forces are held."""
-        times, x, theta, u, d = self._table
+        times, x, theta, u, d, phi = self._table
         held = self.rows_until(t) - 1
         return Pose(
             t=t,
@@ -95,6 +105,7 @@ class Recording:
             theta=_between(times, theta, held, t),
             u=u[held],
             d=d[held],
+            phi=_between(times, phi, held, t),
         )
 
 

@@ -6,6 +6,7 @@ import pytest
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
+from cartpole_ftc.systems import registry
 from cartpole_ftc.viewer import kicks, outcome
 from tests.support.swing_ups import WEAK_CATCH, hanging
 
@@ -186,3 +187,34 @@ def test_while_a_swing_up_plays_the_status_line_says_its_mode():
     line = outcome.playing(4.2, 30.0, mode="swinging")
     assert line == "**Outcome:** running — t = 4.20 s of 30.00 s, swinging."
     assert outcome.playing(4.2, 30.0) == "**Outcome:** running — t = 4.20 s of 30.00 s."
+
+
+def test_a_wheel_run_is_told_in_the_wheels_words_and_units():
+    run = registry.run(resolve({"preset": "wheel-catch"}))
+    request = resolve({"preset": "wheel-catch"})
+    line = outcome.final_outcome(run, request)
+    assert line.startswith("**Outcome: converged** — settled at t = 6.8")
+    assert "max(|θ|, 0.01 s·|φ̇|) < 0.001" in line and "x_ref" not in line
+    preview = outcome.preview_line(run)
+    assert "peak |τ| 0.3915 N·m" in preview and "max |φ̇| 850 rad/s" in preview
+    named = dict(outcome.metrics(run))
+    assert named["peak |τ|"] == "0.3915 N·m"
+    assert named["∫τ² dt"].endswith(" (N·m)²·s")
+    assert named["∫|φ̇| dt"].endswith(" rad") and named["max |φ̇|"].endswith(" rad/s")
+    assert named["final Ĝ"].endswith(" N·m") and "max |x|" not in named
+
+
+def test_a_wheel_that_passes_its_speed_limit_is_tripped_in_its_words():
+    request = resolve({"preset": "wheel-catch", "rig": {"wheel_speed_limit": 300.0}})
+    run = registry.run(request)
+    line = outcome.final_outcome(run, request)
+    assert line.startswith("**Outcome: tripped** — the wheel passed the rig's wheel_speed_limit")
+    assert "(300 rad/s)" in line
+    assert outcome.preview_line(run).startswith("Preview: **trips** at t = ")
+
+
+def test_a_kicked_wheel_recovers_in_its_own_error():
+    request = resolve({"preset": "wheel-kicked"})
+    line = outcome.final_outcome(registry.run(request), request)
+    assert "recovered in" in line and "from the kick at 1.00 s" in line
+    assert "max(|θ|, 0.01 s·|φ̇|)" in line

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+import viser
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
@@ -16,8 +17,11 @@ from cartpole_ftc.viewer.plots import (
     MAX_POINTS,
     MODES,
     PADDING,
+    PREVIEWS,
     U_ENVELOPE,
+    WHEEL_CHARTS,
     X_THETA,
+    ChartSet,
     Prefixes,
     axis_ticks,
     bucket_width,
@@ -31,7 +35,9 @@ from cartpole_ftc.viewer.plots import (
     series_of,
     settled_change,
     time_scale,
+    torque_limit,
     varying,
+    wheel_speed_limit,
 )
 from cartpole_ftc.viewer.recording import Recording
 
@@ -113,9 +119,16 @@ def test_u_is_an_envelope_whose_band_holds_every_control_period():
     assert (values[:, 0] >= recording.column("u")).all()
 
 
-def test_every_y_axis_is_wide_enough_for_its_labels_and_leaves_room_at_the_top():
-    recording = Recording.of(resolve({"preset": "paper-gains"}))
-    for chart in CHARTS:
+@pytest.mark.parametrize(
+    ("preset", "charts"),
+    [
+        ("paper-gains", tuple(c for c in CHARTS if c not in WHEEL_CHARTS)),
+        ("wheel-catch", WHEEL_CHARTS),
+    ],
+)
+def test_every_y_axis_is_wide_enough_for_its_labels_and_leaves_room_at_the_top(preset, charts):
+    recording = Recording.of(resolve({"preset": preset}))
+    for chart in charts:
         _, axes = scales_and_axes(
             chart, recording.end, axis_ticks(chart, chart_values(recording, chart))
         )
@@ -300,7 +313,8 @@ def test_the_mode_strip_and_energy_charts_are_a_swing_up_s_alone(swung):
     assert MODES.shown_for(swung) and ENERGY.shown_for(swung)
     other = Recording.of(resolve({"preset": "scenario-1"}))
     assert not MODES.shown_for(other) and not ENERGY.shown_for(other)
-    assert all(chart.shown_for(other) for chart in CHARTS if chart not in (MODES, ENERGY))
+    others = (MODES, ENERGY, *WHEEL_CHARTS)
+    assert all(chart.shown_for(other) for chart in CHARTS if chart not in others)
 
 
 def test_the_mode_strip_fills_swinging_then_balancing(swung):
@@ -329,3 +343,58 @@ def test_the_energy_chart_rises_from_hanging_to_the_upright_line_and_the_swing_t
     assert labels[1:] == ["E (J)", "upright at rest (0 J)", "swing target E₀ (0.1 J)"]
     found = axis_ticks(ENERGY, values)[0]
     assert found.low < hanging and found.high > 0.1
+
+
+def test_a_wheel_run_shows_the_wheels_charts_and_none_of_the_carts():
+    wheel = Recording.of(resolve({"preset": "wheel-catch"}))
+    cart = Recording.of(resolve({"preset": "scenario-1"}))
+    for chart in (*CHARTS, *PREVIEWS):
+        if chart in WHEEL_CHARTS or chart is PREVIEWS[1]:
+            assert chart.shown_for(wheel) and not chart.shown_for(cart), chart.title
+        elif chart.applies is not None:
+            assert not chart.shown_for(wheel), chart.title
+
+
+def test_the_wheel_speed_chart_draws_the_rigs_limit_as_a_labelled_band():
+    recording = Recording.of(resolve({"preset": "wheel-catch"}))
+    chart = next(c for c in WHEEL_CHARTS if c.lines[0].column == "phi_dot")
+    values = chart_values(recording, chart)
+    assert np.array_equal(values[:, 0], recording.column("phi_dot"))
+    assert (values[:, 1] == 1500.0).all() and (values[:, 2] == -1500.0).all()
+    assert chart.bands == ((1, 2, chart.bands[0][2]),)
+    assert "1500 rad/s" in chart.lines[1].label_for(recording)
+    assert "trips" in chart.lines[1].label_for(recording)
+    assert wheel_speed_limit(resolve({"preset": "wheel-catch", "rig": None})) is None
+
+
+def test_the_torque_chart_is_in_newton_metres_with_the_least_of_the_two_limits():
+    request = resolve({"preset": "wheel-catch"})
+    assert torque_limit(request) == (0.5, "the rig's torque limit")
+    clipped = resolve({"preset": "wheel-catch", "controller": {"u_max": 0.2}})
+    assert torque_limit(clipped) == (0.2, "the controller's clip u_max")
+    assert torque_limit(resolve({"preset": "wheel-catch", "rig": None})) is None
+    chart = next(c for c in WHEEL_CHARTS if c.lines[0].column == "u_max")
+    assert all("N·m" in line.label for line in chart.lines)
+    recording = Recording.of(request)
+    values = chart_values(recording, chart)
+    assert (values[:, 0] >= values[:, 1]).all() and (values[:, 2] == 0.5).all()
+
+
+def test_a_chart_set_sends_nothing_for_the_other_systems_charts():
+    """Loaded with a wheel's run, the cart's charts are hidden and hold one row: their
+    columns (x) are not the wheel's."""
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        charts = ChartSet(server.gui, CHARTS)
+        # before a run: the cart–pole's charts but a swing-up's own, as for the default
+        before = [h.visible for h in charts.handles]
+        assert before == [c not in (MODES, ENERGY, *WHEEL_CHARTS) for c in CHARTS]
+        wheel = Recording.of(resolve({"preset": "wheel-catch"}))
+        charts.load(wheel, reference=Recording.of(resolve({"preset": "wheel-lqr"})))
+        for chart, handle, values in zip(CHARTS, charts.handles, charts.values, strict=True):
+            assert handle.visible == (chart in WHEEL_CHARTS), chart.title
+            assert len(values) == (len(wheel.t) if chart in WHEEL_CHARTS else 1)
+            assert values.shape[1] == len(handle.series) - 1  # never fewer columns than series
+        assert charts.show(wheel, wheel.end) > 0
+    finally:
+        server.stop()
