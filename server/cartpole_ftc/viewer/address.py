@@ -16,7 +16,7 @@ from urllib.parse import parse_qs, unquote
 
 from viser import GuiApi
 
-from cartpole_ftc.presets import CARTPOLE_PRESETS, PRESETS
+from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.viewer.exports import copyable
 from cartpole_ftc.viewer.tab_state import TabState
 
@@ -50,18 +50,9 @@ def requested(address: str) -> dict[str, Any] | None:
             found = json.loads(unquote(hashed))
         except ValueError:
             return None
-        return found if isinstance(found, dict) and _drawn(found) else None
+        return found if isinstance(found, dict) else None
     preset = parse_qs(query.lstrip("?")).get("preset", [None])[0]
-    return {"preset": preset} if preset in CARTPOLE_PRESETS else None
-
-
-def _drawn(request: dict[str, Any]) -> bool:
-    """Whether the page can draw the request's system: the cart–pole's only, so far (an
-    inertia wheel's request, or its preset, opens the page's default instead)."""
-    preset = request.get("preset")
-    if isinstance(preset, str) and preset in PRESETS and preset not in CARTPOLE_PRESETS:
-        return False
-    return request.get("system", "cartpole") == "cartpole"
+    return {"preset": preset} if preset in PRESETS else None
 
 
 def from_cookie(cookie: str | None) -> str:

@@ -1,5 +1,5 @@
-"""The inputs of one tab: a widget per entry of :mod:`.form`'s table, each number showing its
-unit and range; what they hold is read back as the form's values.
+"""The inputs of one tab for one system: a widget per entry of its :mod:`.form` table, each
+number showing its unit and range; what they hold is read back as the form's values.
 """
 
 from __future__ import annotations
@@ -12,32 +12,31 @@ from viser import GuiApi, GuiEvent
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.viewer.events import from_user
 from cartpole_ftc.viewer.form import (
-    CHOICES,
-    NUMBERS,
-    SECTIONS,
-    TOGGLES,
     Choice,
+    Form,
     Number,
     Toggle,
+    form_of,
     form_values,
     inputs_of,
-    schema_description,
     shown,
 )
 
 
 class Controls:
-    """The input handles of one tab; ``on_change`` is called after each user edit."""
+    """The input handles of one tab for the system of the request they are built for;
+    ``on_change`` is called after each user edit."""
 
     def __init__(self, gui: GuiApi, initial: SimulationRequest, on_change: Callable[[], None]):
         self.gui = gui
+        self.form: Form = form_of(initial)
         self.on_change = on_change
         self.handles: dict[str, Any] = {}
         self.toggles: dict[str, Any] = {}
         self.choices: dict[str, Any] = {}
         self.folders: dict[str, Any] = {}  # by section title, for panels placed inside
         values = form_values(initial)
-        for section in SECTIONS:
+        for section in self.form.sections:
             folder = gui.add_folder(section.title, expand_by_default=section.expanded)
             self.folders[section.title] = folder
             with folder:
@@ -74,7 +73,7 @@ class Controls:
             min=bounds.low,
             max=bounds.high,
             step=step,
-            hint=f"{schema_description(item.path)}. Range {bounds.text()}"
+            hint=f"{item.description}. Range {bounds.text()}"
             + (f" {item.unit}." if item.unit else "."),
         )
         handle.on_update(from_user(self._edited))
@@ -89,7 +88,7 @@ class Controls:
         values: dict[str, Any] = {path: h.value for path, h in self.handles.items()}
         values.update({key: box.value for key, box in self.toggles.items()})
         for path, menu in self.choices.items():
-            values[path] = CHOICES[path].options[menu.value]
+            values[path] = self.form.choices[path].options[menu.value]
         return values
 
     def apply(self, request: SimulationRequest) -> None:
@@ -100,19 +99,19 @@ class Controls:
         for key, box in self.toggles.items():
             box.value = bool(values[key])
         for path, menu in self.choices.items():
-            labels = {value: label for label, value in CHOICES[path].options.items()}
+            labels = {value: label for label, value in self.form.choices[path].options.items()}
             menu.value = labels[values[path]]
         self.refresh()
 
     def refresh(self) -> None:
         """Show only the inputs that apply; disable those a toggle makes unused."""
-        values = self.values()
+        values, form = self.values(), self.form
         for path, handle in self.handles.items():
-            handle.visible = shown(NUMBERS[path].when, values)
-        unticked = [t for t in TOGGLES.values() if values[t.key] == t.none_when]
+            handle.visible = shown(form.numbers[path].when, values)
+        unticked = [t for t in form.toggles.values() if values[t.key] == t.none_when]
         unused = {path for toggle in unticked for path in toggle.numbers}
         parts = tuple(f"{toggle.path}." for toggle in unticked)
-        for toggle in TOGGLES.values():
+        for toggle in form.toggles.values():
             for path in toggle.numbers:
                 self.handles[path].disabled = path in unused
             box = self.toggles[toggle.key]
@@ -121,14 +120,21 @@ class Controls:
         for path, menu in self.choices.items():
             menu.disabled = path.startswith(parts)
         if values["ticked:model"]:  # the model mirrors the plant it equals
-            for name in ("cart_mass", "pole_mass", "pole_length"):
+            for name in form.mirrored:
                 self.handles[f"model.{name}"].value = self.handles[f"plant.{name}"].value
+
+    def show(self, shown: bool) -> None:
+        """Show these inputs (the tab's system is theirs) or hide them all."""
+        for folder in self.folders.values():
+            if folder.visible != shown:
+                folder.visible = shown
 
     def mark(self, invalid_paths: set[str]) -> None:
         """Flag the inputs whose values were refused with a ⚠ before their label."""
-        flagged = {found for path in invalid_paths for found in inputs_of(path)}
+        form = self.form
+        flagged = {found for path in invalid_paths for found in inputs_of(path, form)}
         for path in self.invalid | flagged:
             handle = self.handles.get(path) or self.choices[path]
-            label = NUMBERS[path].label if path in NUMBERS else CHOICES[path].label
+            label = form.numbers[path].label if path in form.numbers else form.choices[path].label
             handle.label = f"⚠ {label}" if path in flagged else label
         self.invalid = flagged

@@ -5,8 +5,11 @@ its dotted path (``controller.beta[0]``). Its range, its description and whether
 integer come from the schema itself, so the page and the API cannot disagree; the unit is
 written here and a test checks it against the schema's description. The request a tab
 sends is its preset plus the fields that differ from it, so ``{"preset": "scenario-1"}``
-stays that short until a gain is changed. :mod:`.controls` builds the inputs from this
-table; :mod:`.tab_state` turns what they hold into the tab's request.
+stays that short until a gain is changed. Each system has its own table (a
+:class:`Form`): the cart–pole's, and the inertia wheel's with its plant, its initial state
+{θ, θ̇, φ, φ̇}, its rig's torque and wheel-speed limits and its torque's units (N·m);
+the controller's gains are the same inputs in both. :mod:`.controls` builds the inputs from
+a table; :mod:`.tab_state` turns what they hold into the tab's request.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, get_args
 
 from pydantic import BaseModel, ValidationError
@@ -21,7 +25,8 @@ from pydantic import BaseModel, ValidationError
 from cartpole_ftc.merge import get_path, parse_path, set_path
 from cartpole_ftc.results import resolve
 from cartpole_ftc.rig.schema import Rig
-from cartpole_ftc.schema import SimulationRequest
+from cartpole_ftc.schema import SimulationRequest, request_class
+from cartpole_ftc.systems.inertia_wheel.schema import WheelRig
 
 
 @dataclass(frozen=True)
@@ -50,11 +55,18 @@ class Number:
     unit: str
     step: float
     when: tuple[str, frozenset[str]] | None = None  # (kind field, kinds where shown)
+    system: str = "cartpole"  # whose request's schema holds the field
+    hint: str | None = None  # said in place of the schema's description (a wheel's units)
 
     @property
     def bounds(self) -> Bounds:
         """The field's range, read from the schema."""
-        return schema_bounds(self.path)
+        return schema_bounds(self.path, self.system)
+
+    @property
+    def description(self) -> str:
+        """The schema's description of the field, or what is said in its place."""
+        return self.hint or schema_description(self.path, self.system)
 
     @property
     def label(self) -> str:
@@ -122,6 +134,90 @@ SENSED = (
     "rig.sensors.velocity.damping",
 )
 
+KIND_HINT = (
+    "api: adding a power integrator with adaptive Ĝ (8.64)–(8.65); lqr: LQR on "
+    "the nominal model linearised upright; none: no {input}"
+)
+# The law's gains, the same fields for every system.
+GAINS = (
+    *(Number(f"controller.beta[{i}]", f"β{i + 1}", "", 0.01, API) for i in range(4)),
+    Number("controller.ell", "ℓ", "", 1, API),
+    Number("controller.gamma", "γ", "", 0.1, API),
+)
+
+
+def clip_toggle(what: str) -> Toggle:
+    """The controller's own clip of its input, ``u_max``."""
+    return Toggle(
+        "controller.u_max",
+        "Actuator limit",
+        none_when=False,
+        numbers=("controller.u_max",),
+        hint=f"Clip the {what} to |u| ≤ u_max; unticked: no limit.",
+    )
+
+
+def model_toggle(*fields: str) -> Toggle:
+    """ "Model = plant": the controller's model, null while ticked, of these fields."""
+    return Toggle(
+        "model",
+        "Model = plant",
+        none_when=True,
+        numbers=tuple(f"model.{name}" for name in fields),
+        hint="Ticked: the controller knows the plant exactly. Unticked: it uses the "
+        "nominal values below (model uncertainty).",
+    )
+
+
+def disturbance_section(where: str, unit: str, phase: str) -> Section:
+    """The disturbance's inputs, acting ``where`` in the input's ``unit`` (the schema's N
+    said only of the cart's); ``phase`` is the phase's symbol (not φ where φ is the wheel's
+    angle)."""
+    said = None if unit == "N" else f"amplitude A, {unit}"
+    return Section(
+        f"Disturbance {where}",
+        (
+            Choice(
+                "disturbance.kind",
+                "Disturbance",
+                {"none": "none", "sine": "sine", "step": "step", "noise": "noise"},
+                f"sine: A·sin(ωt + {phase}); step: A; noise: Gaussian with standard deviation "
+                "A, held over each control period; it acts for t_start ≤ t < t_end.",
+            ),
+            Number("disturbance.amplitude", "A", unit, 0.1, ACTING, hint=said),
+            Number("disturbance.frequency", "ω", "rad/s", 0.1, SINE),
+            Number(
+                "disturbance.phase",
+                phase,
+                "rad",
+                0.1,
+                SINE,
+                hint=None if phase == "φ" else f"{phase} of the sine, rad",
+            ),
+            Number("disturbance.t_start", "t_start", "s", 0.5, ACTING),
+            Toggle(
+                "disturbance.t_end",
+                "Until the end",
+                none_when=True,
+                numbers=("disturbance.t_end",),
+                hint="Ticked: the disturbance acts until the end of the run.",
+            ),
+            Number("disturbance.t_end", "t_end", "s", 0.5, ACTING),
+            Number("disturbance.seed", "seed", "", 1, NOISE),
+        ),
+    )
+
+
+TIMING = Section(
+    "Timing",
+    (
+        Number("duration", "duration", "s", 1.0),
+        Number("control_period", "Ts", "s", 0.0001),
+        Number("output_period", "sample every", "s", 0.001),
+    ),
+)
+
+
 SECTIONS = (
     Section(
         "Controller",
@@ -135,13 +231,11 @@ SECTIONS = (
                     "none — u = 0": "none",
                     "swingup — swing up, then catch": "swingup",
                 },
-                "api: adding a power integrator with adaptive Ĝ (8.64)–(8.65); lqr: LQR on "
-                "the nominal model linearised upright; none: no force; swingup: energy "
-                "swing-up, then the catch's own law (set by the preset or over REST).",
+                KIND_HINT.format(input="force")
+                + "; swingup: energy swing-up, then the catch's own law (set by the preset or "
+                "over REST).",
             ),
-            *(Number(f"controller.beta[{i}]", f"β{i + 1}", "", 0.01, API) for i in range(4)),
-            Number("controller.ell", "ℓ", "", 1, API),
-            Number("controller.gamma", "γ", "", 0.1, API),
+            *GAINS,
             Number("controller.g_hat0", "Ĝ(0)", "N", 0.1, API),
             Number("controller.theta_max", "θ_max", "rad", 0.01, API),
             *(
@@ -152,13 +246,7 @@ SECTIONS = (
             ),
             Number("controller.r", "R", "1/N²", 0.001, LQR),
             Number("controller.x_ref", "x_ref", "m", 0.1, SET_POINT),
-            Toggle(
-                "controller.u_max",
-                "Actuator limit",
-                none_when=False,
-                numbers=("controller.u_max",),
-                hint="Clip the force to |u| ≤ u_max; unticked: no limit.",
-            ),
+            clip_toggle("force"),
             Number("controller.u_max", "u_max", "N", 1.0),
         ),
         expanded=True,
@@ -170,14 +258,7 @@ SECTIONS = (
             Number("plant.pole_mass", "m", "kg", 0.1),
             Number("plant.pole_length", "l", "m", 0.01),
             Number("plant.gravity", "g", "m/s²", 0.01),
-            Toggle(
-                "model",
-                "Model = plant",
-                none_when=True,
-                numbers=("model.cart_mass", "model.pole_mass", "model.pole_length"),
-                hint="Ticked: the controller knows the plant exactly. Unticked: it uses the "
-                "nominal values below (model uncertainty).",
-            ),
+            model_toggle("cart_mass", "pole_mass", "pole_length"),
             Number("model.cart_mass", "M̂", "kg", 0.1),
             Number("model.pole_mass", "m̂", "kg", 0.1),
             Number("model.pole_length", "l̂", "m", 0.01),
@@ -192,31 +273,7 @@ SECTIONS = (
             Number("initial_state.theta_dot", "θ̇(0)", "rad/s", 0.1),
         ),
     ),
-    Section(
-        "Disturbance on the cart",
-        (
-            Choice(
-                "disturbance.kind",
-                "Disturbance",
-                {"none": "none", "sine": "sine", "step": "step", "noise": "noise"},
-                "sine: A·sin(ωt + φ); step: A; noise: Gaussian with standard deviation A, "
-                "held over each control period; it acts for t_start ≤ t < t_end.",
-            ),
-            Number("disturbance.amplitude", "A", "N", 0.1, ACTING),
-            Number("disturbance.frequency", "ω", "rad/s", 0.1, SINE),
-            Number("disturbance.phase", "φ", "rad", 0.1, SINE),
-            Number("disturbance.t_start", "t_start", "s", 0.5, ACTING),
-            Toggle(
-                "disturbance.t_end",
-                "Until the end",
-                none_when=True,
-                numbers=("disturbance.t_end",),
-                hint="Ticked: the disturbance acts until the end of the run.",
-            ),
-            Number("disturbance.t_end", "t_end", "s", 0.5, ACTING),
-            Number("disturbance.seed", "seed", "", 1, NOISE),
-        ),
-    ),
+    disturbance_section("on the cart", "N", "φ"),
     Section(
         "Rig: the lab bench",
         (
@@ -295,18 +352,8 @@ SECTIONS = (
             Number("rig.delay", "delay", "periods", 1),
         ),
     ),
-    Section(
-        "Timing",
-        (
-            Number("duration", "duration", "s", 1.0),
-            Number("control_period", "Ts", "s", 0.0001),
-            Number("output_period", "sample every", "s", 0.001),
-        ),
-    ),
+    TIMING,
 )
-NUMBERS = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Number)}
-TOGGLES = {item.key: item for s in SECTIONS for item in s.items if isinstance(item, Toggle)}
-CHOICES = {item.path: item for s in SECTIONS for item in s.items if isinstance(item, Choice)}
 # Shown in an input while its nullable field (or the part holding it) is None: for the rig,
 # a teaching bench's numbers (Quanser's IP02, see the presets).
 PLACEHOLDERS: dict[str, Any] = {
@@ -328,9 +375,167 @@ PLACEHOLDERS: dict[str, Any] = {
     "rig.sensors.velocity.damping": 0.9,
     "rig.delay": 0,
 }
-# Nullable parts, innermost first, so that a part is emptied after what it holds.
-NULLED_FIRST = sorted(TOGGLES.values(), key=lambda toggle: -toggle.path.count("."))
-IDEAL_RIG = Rig().model_dump()
+
+WHEEL = "inertia_wheel"
+WHEEL_Q = "lqr: diagonal of Q for [θ, θ̇, φ, φ̇], in the inverse squares of their units"
+
+
+def wheel_number(path: str, symbol: str, unit: str, step: float) -> Number:
+    """An input for a field of the inertia wheel's own request parts."""
+    return Number(path, symbol, unit, step, system=WHEEL)
+
+
+WHEEL_SECTIONS = (
+    Section(
+        "Controller",
+        (
+            Choice(
+                "controller.kind",
+                "Controller",
+                {
+                    "api — finite-time (chapter)": "api",
+                    "lqr — linear baseline": "lqr",
+                    "none — τ = 0": "none",
+                },
+                KIND_HINT.format(input="torque") + " (the wheel has no swing-up).",
+            ),
+            *GAINS,
+            Number(
+                "controller.g_hat0",
+                "Ĝ(0)",
+                "N·m",
+                0.01,
+                API,
+                hint="api: initial adaptive gain Ĝ(0), N·m (the wheel's input is a torque)",
+            ),
+            Number("controller.theta_max", "θ_max", "rad", 0.01, API),
+            *(
+                Number(f"controller.q[{i}]", f"Q{name}", unit, 0.1, LQR, hint=WHEEL_Q)
+                for i, (name, unit) in enumerate(
+                    [("θ", "1/rad²"), ("θ̇", "s²/rad²"), ("φ", "1/rad²"), ("φ̇", "s²/rad²")]
+                )
+            ),
+            Number("controller.r", "R", "1/(N·m)²", 0.001, LQR, hint="lqr: weight R on the torque"),
+            clip_toggle("torque"),
+            Number(
+                "controller.u_max",
+                "u_max",
+                "N·m",
+                0.01,
+                hint="actuator limit |τ| ≤ u_max, N·m; null for none",
+            ),
+        ),
+        expanded=True,
+    ),
+    Section(
+        "Plant (true) and controller's model",
+        (
+            wheel_number("plant.pendulum_inertia", "J_p", "kg·m²", 1e-4),
+            wheel_number("plant.wheel_inertia", "I_w", "kg·m²", 1e-6),
+            wheel_number("plant.mass_moment", "m̄", "kg·m", 1e-3),
+            wheel_number("plant.gravity", "g", "m/s²", 0.01),
+            model_toggle("pendulum_inertia", "wheel_inertia", "mass_moment"),
+            wheel_number("model.pendulum_inertia", "Ĵ_p", "kg·m²", 1e-4),
+            wheel_number("model.wheel_inertia", "Î_w", "kg·m²", 1e-6),
+            wheel_number("model.mass_moment", "m̄̂", "kg·m", 1e-3),
+        ),
+    ),
+    Section(
+        "Initial state",
+        (
+            wheel_number("initial_state.theta", "θ(0)", "rad", 0.01),
+            wheel_number("initial_state.theta_dot", "θ̇(0)", "rad/s", 0.1),
+            wheel_number("initial_state.phi", "φ(0)", "rad", 0.1),
+            wheel_number("initial_state.phi_dot", "φ̇(0)", "rad/s", 1.0),
+        ),
+    ),
+    disturbance_section("on the wheel's motor", "N·m", "phase"),
+    Section(
+        "Rig: the lab bench",
+        (
+            *optional(
+                "rig.torque_limit",
+                "Torque limit",
+                wheel_number("rig.torque_limit", "torque limit", "N·m", 0.01),
+                "The motor gives at most this torque. Unticked: any torque.",
+            ),
+            *optional(
+                "rig.wheel_speed_limit",
+                "Wheel-speed limit",
+                wheel_number("rig.wheel_speed_limit", "wheel-speed limit", "rad/s", 10.0),
+                "The rig trips the run when |φ̇| passes the limit. Unticked: no limit.",
+            ),
+        ),
+    ),
+    TIMING,
+)
+# The chosen rig of the wheel's presets (see its presets' module).
+WHEEL_PLACEHOLDERS: dict[str, Any] = {
+    "controller.u_max": 0.5,
+    "rig.torque_limit": 0.5,
+    "rig.wheel_speed_limit": 1500.0,
+}
+
+
+@dataclass(frozen=True)
+class Form:
+    """One system's inputs: its sections, the placeholders of its nullable fields, the
+    model's fields that mirror the plant's while "Model = plant" is ticked, and its ideal
+    bench (a rig with every part unticked, sent as ``rig: null``)."""
+
+    system: str
+    sections: tuple[Section, ...]
+    placeholders: dict[str, Any]
+    mirrored: tuple[str, ...]
+    ideal_rig: dict[str, Any]
+
+    @cached_property
+    def numbers(self) -> dict[str, Number]:
+        """Every number input by its path."""
+        return {i.path: i for s in self.sections for i in s.items if isinstance(i, Number)}
+
+    @cached_property
+    def toggles(self) -> dict[str, Toggle]:
+        """Every checkbox by its key."""
+        return {i.key: i for s in self.sections for i in s.items if isinstance(i, Toggle)}
+
+    @cached_property
+    def choices(self) -> dict[str, Choice]:
+        """Every dropdown by its path."""
+        return {i.path: i for s in self.sections for i in s.items if isinstance(i, Choice)}
+
+    @cached_property
+    def nulled_first(self) -> list[Toggle]:
+        """Nullable parts, innermost first, so that a part is emptied after what it holds."""
+        return sorted(self.toggles.values(), key=lambda toggle: -toggle.path.count("."))
+
+
+CARTPOLE_FORM = Form(
+    "cartpole",
+    SECTIONS,
+    PLACEHOLDERS,
+    ("cart_mass", "pole_mass", "pole_length"),
+    Rig().model_dump(),
+)
+WHEEL_FORM = Form(
+    WHEEL,
+    WHEEL_SECTIONS,
+    WHEEL_PLACEHOLDERS,
+    ("pendulum_inertia", "wheel_inertia", "mass_moment"),
+    WheelRig().model_dump(),
+)
+FORMS = {form.system: form for form in (CARTPOLE_FORM, WHEEL_FORM)}
+# The cart–pole's, by the names the page's tests know them by.
+NUMBERS = CARTPOLE_FORM.numbers
+TOGGLES = CARTPOLE_FORM.toggles
+CHOICES = CARTPOLE_FORM.choices
+NULLED_FIRST = CARTPOLE_FORM.nulled_first
+IDEAL_RIG = CARTPOLE_FORM.ideal_rig
+
+
+def form_of(request: SimulationRequest) -> Form:
+    """The inputs of a validated request's system."""
+    return FORMS[request.system]
 
 
 def number_text(value: float) -> str:
@@ -342,9 +547,10 @@ def number_text(value: float) -> str:
     return f"{value:g}".replace("e+0", "e").replace("e-0", "e-").replace("e+", "e")
 
 
-def _field(path: str) -> tuple[Any, list[Any], str]:
-    """(annotation, metadata, description) of the schema field at ``path``."""
-    model: type[BaseModel] = SimulationRequest
+def _field(path: str, system: str = "cartpole") -> tuple[Any, list[Any], str]:
+    """(annotation, metadata, description) of the schema field at ``path`` in ``system``'s
+    requests."""
+    model: type[BaseModel] = request_class(system)
     annotation: Any = None
     metadata: list[Any] = []
     description = ""
@@ -366,9 +572,10 @@ def _is_model(annotation: Any) -> bool:
     return isinstance(annotation, type) and issubclass(annotation, BaseModel)
 
 
-def schema_bounds(path: str) -> Bounds:
-    """The range of the field at ``path``, from its ``Field(ge=…, lt=…)`` constraints."""
-    annotation, metadata, _ = _field(path)
+def schema_bounds(path: str, system: str = "cartpole") -> Bounds:
+    """The range of the field at ``path`` (of ``system``'s requests), from its
+    ``Field(ge=…, lt=…)`` constraints."""
+    annotation, metadata, _ = _field(path, system)
     low = high = None
     low_open = high_open = False
     for rule in metadata:
@@ -385,26 +592,28 @@ def schema_bounds(path: str) -> Bounds:
     return Bounds(low, high, low_open, high_open, integer)
 
 
-def schema_description(path: str) -> str:
-    """The schema's description of the field at ``path``."""
-    return _field(path)[2]
+def schema_description(path: str, system: str = "cartpole") -> str:
+    """The schema's description of the field at ``path`` (of ``system``'s requests)."""
+    return _field(path, system)[2]
 
 
 def form_values(request: SimulationRequest) -> dict[str, Any]:
-    """What every input shows for a resolved request (nullable fields: see PLACEHOLDERS)."""
+    """What every input of the request's system shows for a resolved request (nullable
+    fields: see its form's placeholders)."""
+    form = form_of(request)
     tree = request.model_dump()
     if tree["model"] is None:
         tree["model"] = request.nominal.model_dump()
     values: dict[str, Any] = {}
-    for path in NUMBERS:
+    for path in form.numbers:
         value = get_path(tree, path)
         if value is None:
-            value = PLACEHOLDERS.get(path, request.duration)
+            value = form.placeholders.get(path, request.duration)
         values[path] = value
-    for path in CHOICES:
+    for path in form.choices:
         value = get_path(tree, path)
-        values[path] = PLACEHOLDERS[path] if value is None else value
-    for key, toggle in TOGGLES.items():
+        values[path] = form.placeholders[path] if value is None else value
+    for key, toggle in form.toggles.items():
         values[key] = (get_path(request.model_dump(), toggle.path) is None) == toggle.none_when
     return values
 
@@ -413,17 +622,18 @@ def full_request(base: SimulationRequest, values: dict[str, Any]) -> dict[str, A
     """The whole request (no preset) that the inputs' ``values`` describe. A hidden input
     (another kind's) whose field ``base`` leaves null stays null: it only holds a
     placeholder. A rig whose every part is unticked is the ideal bench, ``rig: null``."""
+    form = form_of(base)
     tree = base.model_dump(exclude={"preset"})
     if tree["model"] is None:
         tree["model"] = base.nominal.model_dump()
     for path, value in values.items():
-        if path in CHOICES or (path in NUMBERS and _applies(path, tree, values)):
+        if path in form.choices or (path in form.numbers and _applies(form, path, tree, values)):
             _open_parts(tree, path)
             set_path(tree, path, value)
-    for toggle in NULLED_FIRST:
+    for toggle in form.nulled_first:
         if values[toggle.key] == toggle.none_when:
             set_path(tree, toggle.path, None)
-    if tree["rig"] == IDEAL_RIG:
+    if tree["rig"] == form.ideal_rig:
         tree["rig"] = None
     return tree
 
@@ -438,8 +648,8 @@ def _open_parts(tree: dict[str, Any], path: str) -> None:
         node = node[part]
 
 
-def _applies(path: str, tree: dict[str, Any], values: dict[str, Any]) -> bool:
-    return shown(NUMBERS[path].when, values) or get_path(tree, path) is not None
+def _applies(form: Form, path: str, tree: dict[str, Any], values: dict[str, Any]) -> bool:
+    return shown(form.numbers[path].when, values) or get_path(tree, path) is not None
 
 
 def overrides(full: dict[str, Any], base: dict[str, Any]) -> dict[str, Any]:
@@ -475,19 +685,20 @@ def problems(error: ValidationError) -> list[tuple[str, str]]:
     return found
 
 
-def inputs_of(path: str) -> list[str]:
-    """The inputs that edit the field at ``path``: itself, or its items and sub-fields (a
-    refusal of ``controller.q`` as a whole concerns all four weights)."""
-    if path in NUMBERS or path in CHOICES:
+def inputs_of(path: str, form: Form = CARTPOLE_FORM) -> list[str]:
+    """The inputs of ``form`` that edit the field at ``path``: itself, or its items and
+    sub-fields (a refusal of ``controller.q`` as a whole concerns all four weights)."""
+    if path in form.numbers or path in form.choices:
         return [path]
-    return [p for p in (*NUMBERS, *CHOICES) if p.startswith((f"{path}[", f"{path}."))]
+    edited = (*form.numbers, *form.choices)
+    return [p for p in edited if p.startswith((f"{path}[", f"{path}."))]
 
 
-def describe(path: str, message: str) -> str:
+def describe(path: str, message: str, form: Form = CARTPOLE_FORM) -> str:
     """A refusal named after the inputs a user sees, e.g. ``β1 (controller.beta[0]): …``."""
     names = []
-    for found in inputs_of(path):
-        item = NUMBERS.get(found) or CHOICES[found]
+    for found in inputs_of(path, form):
+        item = form.numbers.get(found) or form.choices[found]
         names.append(item.symbol if isinstance(item, Number) else item.label)
     return f"{', '.join(names) or path} ({path}): {message}"
 

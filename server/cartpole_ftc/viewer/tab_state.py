@@ -20,12 +20,13 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from cartpole_ftc.presets import CARTPOLE_PRESETS
+from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer.clock import Clock, playback_speed
 from cartpole_ftc.viewer.form import preset_request, problems
+from cartpole_ftc.viewer.page_system import page_system
 from cartpole_ftc.viewer.recording import Pose, Recording
 
 DEFAULT_PRESET = "scenario-1"
@@ -86,6 +87,7 @@ class TabState:
         self.lock = threading.RLock()
         self.stopped = threading.Event()  # the tab has gone
         self.preset = preset
+        self.system = resolve({"preset": preset}).system  # whose inputs the tab shows
         self.kicks: list[dict[str, float]] = []
         self.edited: dict[str, Any] = {"preset": preset}  # what the inputs say, valid or not
         self.request: dict[str, Any] = dict(self.edited)  # the latest valid one
@@ -117,19 +119,34 @@ class TabState:
         return len(self.edited) > 1
 
     def choose(self, preset: str) -> SimulationRequest:
-        """A preset was picked: no kicks, no run loaded; its values, for the inputs."""
+        """A preset was picked: no kicks, no run loaded; its values, for the inputs. A
+        preset of another system switches the tab to it: the reference (a run of the other
+        system) goes too."""
         self.preset, self.kicks, self.recording = preset, [], None
-        return resolve({"preset": preset})
+        chosen = resolve({"preset": preset})
+        self._switch(chosen.system)
+        return chosen
+
+    def _switch(self, system: str) -> None:
+        """Show ``system``'s inputs from now on; a reference of another system goes."""
+        if system != self.system:
+            self.system, self.reference, self.preview = system, None, None
 
     def open(self, request: dict[str, Any]) -> SimulationRequest:
         """A whole request (from the page's address, a map's cell): its preset and kicks are
-        the tab's; what the inputs are to show (a request the schema refuses: its preset)."""
+        the tab's, and its system (a request without a preset of its system's: that
+        system's default preset); what the inputs are to show (a request the schema
+        refuses: its preset)."""
         preset = request.get("preset")
-        self.preset = preset if preset in CARTPOLE_PRESETS else DEFAULT_PRESET
+        known = preset if preset in PRESETS else DEFAULT_PRESET
         try:
             shown = resolve(request)
         except (ValueError, TypeError):  # pydantic's ValidationError is a ValueError
-            shown = resolve({"preset": self.preset})
+            shown = resolve({"preset": known})
+        if resolve({"preset": known}).system != shown.system:
+            known = page_system(shown).default_preset
+        self.preset = known
+        self._switch(shown.system)
         self.kicks = [kick.model_dump() for kick in shown.kicks]
         return shown
 

@@ -42,8 +42,8 @@ def test_the_css_width_cookie_is_read_leniently():
     assert css_width(None) == 0 and css_width("wide") == 0 and css_width("-5") == 0
 
 
-def test_an_inertia_wheel_request_or_preset_names_nothing_the_page_draws():
-    assert requested(fragment({"system": "inertia_wheel"})) is None
-    assert requested(fragment({"preset": "wheel-catch"})) is None
-    assert requested("?preset=wheel-lqr") is None
+def test_an_inertia_wheel_request_or_preset_is_named_as_a_cart_poles_is():
+    assert requested(fragment({"system": "inertia_wheel"})) == {"system": "inertia_wheel"}
+    assert requested(fragment({"preset": "wheel-catch"})) == {"preset": "wheel-catch"}
+    assert requested("?preset=wheel-lqr") == {"preset": "wheel-lqr"}
     assert requested(fragment({"system": "cartpole"})) == {"system": "cartpole"}

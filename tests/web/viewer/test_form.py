@@ -11,6 +11,7 @@ from cartpole_ftc.viewer.form import (
     CHOICES,
     NUMBERS,
     TOGGLES,
+    WHEEL_FORM,
     Bounds,
     describe,
     form_values,
@@ -220,3 +221,64 @@ def test_refusals_of_rig_fields_name_the_input_and_the_field():
     found = dict(problems(refused.value))
     assert "Nyquist" in found["rig.sensors.velocity.cutoff"]
     assert inputs_of("rig.sensors.velocity.cutoff") == ["rig.sensors.velocity.cutoff"]
+
+
+WHEEL_PRESET_NAMES = ("wheel-catch", "wheel-kicked", "wheel-mismatch", "wheel-lqr")
+
+
+@pytest.mark.parametrize("name", WHEEL_PRESET_NAMES)
+def test_a_wheel_presets_inputs_send_just_the_preset(name):
+    values = form_values(resolve({"preset": name}))
+    assert set(values) == {*WHEEL_FORM.numbers, *WHEEL_FORM.choices, *WHEEL_FORM.toggles}
+    assert preset_request(name, values) == {"preset": name}
+
+
+def test_the_wheels_form_has_its_own_plant_state_and_rig_and_no_cart():
+    paths = set(WHEEL_FORM.numbers)
+    assert {
+        "plant.pendulum_inertia",
+        "plant.wheel_inertia",
+        "plant.mass_moment",
+        "initial_state.phi",
+        "initial_state.phi_dot",
+        "rig.torque_limit",
+        "rig.wheel_speed_limit",
+    } <= paths
+    assert not any("cart" in path or path.startswith("initial_state.x") for path in paths)
+    assert "controller.x_ref" not in paths
+    assert "swingup" not in WHEEL_FORM.choices["controller.kind"].options.values()
+
+
+@pytest.mark.parametrize("path", sorted(p for p in WHEEL_FORM.numbers if not p.startswith("c")))
+def test_a_wheel_inputs_unit_is_its_schemas(path):
+    number = WHEEL_FORM.numbers[path]
+    assert number.unit in number.description, "the unit drifted from the schema"
+    assert number.bounds == schema_bounds(path, "inertia_wheel")
+
+
+def test_the_wheels_torques_are_in_newton_metres():
+    for path in ("controller.g_hat0", "controller.u_max", "disturbance.amplitude"):
+        number = WHEEL_FORM.numbers[path]
+        assert number.unit == "N·m" and "N·m" in number.description
+    assert "N·m" in WHEEL_FORM.numbers["controller.r"].unit
+
+
+def test_a_wheels_refusal_is_named_by_its_input():
+    values = form_values(resolve({"preset": "wheel-catch"}))
+    values["plant.mass_moment"] = 0.0
+    with pytest.raises(ValidationError) as raised:
+        resolve(preset_request("wheel-catch", values))
+    (path, message), *_ = problems(raised.value)
+    assert path == "plant.mass_moment"
+    assert describe(path, message, WHEEL_FORM).startswith("m̄ (plant.mass_moment): ")
+
+
+def test_the_wheels_rig_unticked_is_no_rig_and_ticked_is_its_limits():
+    values = form_values(resolve({"preset": "wheel-catch"}))
+    assert values["ticked:rig.torque_limit"] and values["rig.wheel_speed_limit"] == 1500.0
+    values["ticked:rig.torque_limit"] = values["ticked:rig.wheel_speed_limit"] = False
+    assert resolve(preset_request("wheel-catch", values)).rig is None
+    values["ticked:rig.wheel_speed_limit"] = True
+    values["rig.wheel_speed_limit"] = 300.0
+    rig = resolve(preset_request("wheel-catch", values)).rig
+    assert rig.wheel_speed_limit == 300.0 and rig.torque_limit is None

@@ -195,7 +195,7 @@ def test_the_first_pose_of_a_kicked_run_that_differs_is_timed_once():
     assert stats.first_kicked_pose == pytest.approx(0.25)
 
 
-@pytest.mark.parametrize("module", ["tab_state", "form", "clock", "recording"])
+@pytest.mark.parametrize("module", ["tab_state", "form", "clock", "recording", "page_system"])
 def test_the_tab_state_and_what_it_imports_of_the_viewer_import_no_viser(module):
     tree = ast.parse((Path(viewer.__file__).parent / f"{module}.py").read_text())
     imported = {
@@ -207,4 +207,36 @@ def test_the_tab_state_and_what_it_imports_of_the_viewer_import_no_viser(module)
     imported |= {node.module or "" for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
     assert not any(name.split(".")[0] == "viser" for name in imported)
     viewer_modules = {name.rsplit(".", 1)[1] for name in imported if ".viewer." in name}
-    assert viewer_modules <= {"form", "clock", "recording"}
+    assert viewer_modules <= {"form", "clock", "recording", "page_system"}
+
+
+def test_a_wheel_preset_switches_the_tab_to_the_wheel_and_drops_a_cart_reference():
+    state = TabState()
+    state.reference = loaded(state)
+    shown = state.choose("wheel-catch")
+    assert state.system == "inertia_wheel" and shown.system == "inertia_wheel"
+    assert state.reference is None
+    assert state.edit(values({"preset": "wheel-catch"})) == []
+    assert state.current() == {"preset": "wheel-catch"}
+    state.choose("scenario-2")
+    assert state.system == "cartpole" and state.current() is not None
+
+
+def test_a_wheel_edit_is_named_by_the_wheels_field():
+    state = TabState()
+    state.choose("wheel-catch")
+    found = state.edit(values({"preset": "wheel-catch"}, **{"plant.wheel_inertia": 0.0}))
+    assert [path for path, _ in found] == ["plant.wheel_inertia"]
+    state.edit(values({"preset": "wheel-catch"}, **{"initial_state.phi_dot": 100.0}))
+    assert state.current() == {"preset": "wheel-catch", "initial_state": {"phi_dot": 100.0}}
+
+
+def test_a_link_to_a_wheel_request_without_a_preset_opens_the_wheels_default():
+    state = TabState()
+    shown = state.open({"system": "inertia_wheel", "initial_state": {"theta": 0.2}})
+    assert state.system == "inertia_wheel" and state.preset == "wheel-catch"
+    assert shown.initial_state.theta == 0.2
+    state.open({"preset": "wheel-lqr", "duration": 5.0})
+    assert state.preset == "wheel-lqr"
+    state.open({"preset": "ip02"})
+    assert state.system == "cartpole" and state.preset == "ip02"
