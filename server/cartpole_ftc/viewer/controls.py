@@ -27,7 +27,13 @@ class Controls:
     """The input handles of one tab for the system of the request they are built for;
     ``on_change`` is called after each user edit."""
 
-    def __init__(self, gui: GuiApi, initial: SimulationRequest, on_change: Callable[[], None]):
+    def __init__(
+        self,
+        gui: GuiApi,
+        initial: SimulationRequest,
+        on_change: Callable[[], None],
+        orders: list[float] | None = None,
+    ):
         self.gui = gui
         self.form: Form = form_of(initial)
         self.on_change = on_change
@@ -36,8 +42,9 @@ class Controls:
         self.choices: dict[str, Any] = {}
         self.folders: dict[str, Any] = {}  # by section title, for panels placed inside
         values = form_values(initial)
-        for section in self.form.sections:
-            folder = gui.add_folder(section.title, expand_by_default=section.expanded)
+        places = orders or [None] * len(self.form.sections)
+        for section, order in zip(self.form.sections, places, strict=True):
+            folder = gui.add_folder(section.title, order=order, expand_by_default=section.expanded)
             self.folders[section.title] = folder
             with folder:
                 for item in section.items:
@@ -123,11 +130,14 @@ class Controls:
             for name in form.mirrored:
                 self.handles[f"model.{name}"].value = self.handles[f"plant.{name}"].value
 
-    def show(self, shown: bool) -> None:
-        """Show these inputs (the tab's system is theirs) or hide them all."""
+    def orders(self) -> list[float]:
+        """Where the folders stand on the page, for inputs built in their place."""
+        return [folder.order for folder in self.folders.values()]
+
+    def remove(self) -> None:
+        """Take every input off the page (the tab switched to another system's)."""
         for folder in self.folders.values():
-            if folder.visible != shown:
-                folder.visible = shown
+            folder.remove()
 
     def mark(self, invalid_paths: set[str]) -> None:
         """Flag the inputs whose values were refused with a ⚠ before their label."""

@@ -36,6 +36,18 @@ log = logging.getLogger(__name__)
 SHOWN_ERRORS = 3  # refusals listed in the status line
 
 
+def unavailable_for(system: str, what: str) -> str | None:
+    """Why a panel's job (``what``) is not offered on the page for ``system``'s settings:
+    the panels' inputs are the cart–pole's (its fields, its axes), so for the inertia wheel
+    they are disabled rather than left to fail; None for the cart–pole."""
+    if system != "inertia_wheel":
+        return None
+    return (
+        f"*The {what} is not on the page for the inertia-wheel pendulum yet:* run it over the "
+        'REST API or the CLI with `"system": "inertia_wheel"`.'
+    )
+
+
 def page_client(tab: int) -> str:
     """The client a tab's jobs are queued as (the pool's fair share, the job's owner)."""
     return f"page:{tab}"
@@ -94,6 +106,7 @@ class JobControl:
         self.caller = Caller(self.client)  # with the token of the job being followed
         self.closed = False
         self._latest: JobRecord | None = None  # the newest record the runner told
+        self.unavailable: str | None = None  # why the job is not offered for the settings
         self.run_button = gui.add_button(label, hint=hint)
         self.cancel_button = gui.add_button("Cancel", disabled=True, color="red")
         self.bar = gui.add_progress_bar(0.0, animated=False)
@@ -101,10 +114,24 @@ class JobControl:
         self.run_button.on_click(from_user(lambda _: self.start()))
         self.cancel_button.on_click(from_user(lambda _: self.cancel()))
 
+    def offer(self, unavailable: str | None) -> None:
+        """Offer the job for the tab's settings, or say why it is not to be had for them
+        (``unavailable``), its Run disabled meanwhile; a job under way is left alone."""
+        if self.job_id is not None or self.closed:
+            return
+        refused = unavailable is not None
+        if self.run_button.disabled != refused:
+            self.run_button.disabled = refused
+        if refused:
+            self.status.content = unavailable
+        elif self.status.content == self.unavailable:
+            self.status.content = ""
+        self.unavailable = unavailable
+
     def start(self) -> None:
         """Make the spec and submit it through the job service; the answer (the job queued,
         or why not) is drawn in the tab's lane once the job has been prepared."""
-        if self.job_id is not None or self.closed:
+        if self.job_id is not None or self.closed or self.unavailable is not None:
             return
         try:
             spec = self.make_spec()

@@ -21,16 +21,20 @@ from cartpole_ftc.viewer.tab_state import TabState
 
 DEFAULT_FORCE = 100.0  # N
 DEFAULT_DURATION = 0.1  # s
-LEFT, RIGHT = "Kick ←", "Kick →"
-GROUP = "Kick the cart (← →)"  # the buttons' group; the keys are page.js's
+LEFT, RIGHT = "Kick ←", "Kick →"  # the keys are page.js's
+GROUP = "Kick the cart (← →)"  # the buttons' group
 FORCE, LENGTH, CLEAR = "kick force (N)", "kick length (s)", "Clear kicks"
+# The inertia wheel's: a torque on its motor, the size and length of wheel-kicked's.
+WHEEL_GROUP, WHEEL_FORCE = "Kick the wheel's motor (← →)", "kick torque (N·m)"
+WHEEL_KICK = (0.3, 0.05)  # N·m, s
 
 
-def kicks_line(kicks: list[dict[str, float]]) -> str:
-    """``2 kicks: −20 N at 3.20 s, +20 N at 5.00 s`` (at most four listed)."""
+def kicks_line(kicks: list[dict[str, float]], unit: str = "N") -> str:
+    """``2 kicks: −20 N at 3.20 s, +20 N at 5.00 s`` (at most four listed; a wheel's in
+    N·m)."""
     if not kicks:
         return ""
-    listed = ", ".join(f"{k['force']:+g} N at {k['time']:.2f} s" for k in kicks[:4])
+    listed = ", ".join(f"{k['force']:+g} {unit} at {k['time']:.2f} s" for k in kicks[:4])
     more = f", … {len(kicks) - 4} more" if len(kicks) > 4 else ""
     noun = "kick" if len(kicks) == 1 else "kicks"
     return f"<small>{len(kicks)} {noun} in this run: {listed}{more}.</small>"
@@ -61,6 +65,7 @@ class KickPanel:
         )
         self.listing = gui.add_markdown("")
         self.clear = gui.add_button(CLEAR, visible=False)
+        self.system = "cartpole"  # whose kicks the inputs are sized for
         self.buttons.on_click(
             from_user(lambda event: kicked(-1 if event.target.value == LEFT else 1))
         )
@@ -70,14 +75,25 @@ class KickPanel:
         """(force N, duration s) of the next kick."""
         return float(self.force.value), float(self.duration.value)
 
-    def show(self, kicks: list[dict[str, float]]) -> None:
+    def show(self, kicks: list[dict[str, float]], unit: str = "N") -> None:
         """List the request's kicks."""
-        self.listing.content = kicks_line(kicks)
+        self.listing.content = kicks_line(kicks, unit)
         self.clear.visible = bool(kicks)
 
     def settings_changed(self, state: TabState) -> None:
-        """List the kicks of the tab's request."""
-        self.show(state.kicks)
+        """List the kicks of the tab's request; for another system, size them for it (a
+        torque on the wheel's motor in N·m, a force on the cart in N)."""
+        if state.system != self.system:
+            self.system = state.system
+            wheel = state.system == "inertia_wheel"
+            self.buttons.label = WHEEL_GROUP if wheel else GROUP
+            self.force.label = WHEEL_FORCE if wheel else FORCE
+            unit = "N·m" if wheel else "N"
+            self.force.hint = f"size of the pulse, 0 to {MAX_KICK_FORCE:g} {unit}"
+            self.force.step = 0.01 if wheel else 1.0
+            size = WHEEL_KICK if wheel else (DEFAULT_FORCE, DEFAULT_DURATION)
+            self.force.value, self.duration.value = size
+        self.show(state.kicks, "N·m" if self.system == "inertia_wheel" else "N")
 
     def close(self) -> None:
         """Nothing runs for the kicks."""

@@ -30,7 +30,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
-from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.jobcontrol import JobControl, unavailable_for
 from cartpole_ftc.viewer.map_figure import (
     FIELD_WORDS,
     cell_classes,
@@ -194,6 +194,7 @@ class MapPanel:
         """Say whether the map shown is still of these settings; the first axes follow the
         controller (see the module docstring)."""
         self._mark_stale(state.resolved)
+        self.job.offer(unavailable_for(state.system, "map"))
         wanted = first_axes(state.resolved)
         if state.resolved is not None and self.axes() in (BALANCING_AXES, SWING_UP_AXES):
             self._set_axes(wanted)

@@ -23,20 +23,24 @@ from cartpole_ftc.simulator import Run
 from cartpole_ftc.viewer import swing_up
 from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.outcome import energy_unit
+from cartpole_ftc.viewer.page_system import CARTPOLE, page_system, run_system
 from cartpole_ftc.viewer.tab_state import TabState
 
-LQR_PRESET = "lqr-baseline"
+LQR_PRESET = CARTPOLE.lqr_preset  # the cart–pole's baseline (the wheel's: its own)
 FOLDER = "Compare with a reference"
 KEEP, COMPARE_LQR, CLEAR = "Keep as reference", "Compare with LQR", "Clear reference"
-METRICS = ("settling time", "peak |u|", "∫u² dt", "max |x|", "time per decade")  # the table's
+# The table's rows, in the cart–pole's words (the wheel's say τ and φ̇: see metric_rows).
+METRICS = ("settling time", "peak |u|", "∫u² dt", "max |x|", "time per decade")
 
 
 def lqr_request(request: SimulationRequest) -> dict[str, Any]:
-    """``request`` with the lqr-baseline controller in place of its own (same x_ref and
-    u_max), as a whole request without a preset; a swing-up keeps its swing and switch and
-    catches with that LQR."""
+    """``request`` with its system's LQR baseline (the cart–pole's lqr-baseline, the
+    wheel's wheel-lqr) in place of its own controller (same x_ref and u_max), as a whole
+    request without a preset; a swing-up keeps its swing and switch and catches with that
+    LQR."""
     tree = request.model_dump(exclude={"preset"})
-    baseline = resolve({"preset": LQR_PRESET}).controller
+    baseline = resolve({"preset": page_system(request).lqr_preset}).controller
     if swing_up.is_swing_up(request):
         tree["controller"]["catch"].update(kind="lqr", q=baseline.q, r=baseline.r)
         return tree
@@ -75,14 +79,16 @@ def metric_rows(run: Run) -> list[tuple[str, str]]:
     settling = "never" if run.settling_time is None else f"{run.settling_time:.2f} s"
     if run.status in ("diverged", "tripped"):
         settling = f"{run.status} at {run.stop_time:.3g} s"
-    values = (
-        settling,
-        f"{run.peak_force:.4g} N",
-        f"{run.control_energy:.4g} N²·s",
-        f"{run.max_cart_excursion:.3g} m",
-        decades_text(run),
+    words = run_system(run)
+    unit = words.force_unit
+    rows = (
+        ("settling time", settling),
+        (f"peak |{words.force}|", f"{run.peak_force:.4g} {unit}"),
+        (f"∫{words.force}² dt", f"{run.control_energy:.4g} {energy_unit(unit)}"),
+        (words.excursion, f"{run.max_cart_excursion:.3g} {words.excursion_unit}"),
+        ("time per decade", decades_text(run)),
     )
-    return [(name.replace("|", "\\|"), value) for name, value in zip(METRICS, values, strict=True)]
+    return [(name.replace("|", "\\|"), value) for name, value in rows]
 
 
 def comparison_table(run: Run | None, reference: Run) -> str:

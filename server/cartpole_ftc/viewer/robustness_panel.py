@@ -21,7 +21,7 @@ from cartpole_ftc.analysis.montecarlo import MonteCarloResult, MonteCarloSpec, S
 from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
-from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.jobcontrol import JobControl, unavailable_for
 from cartpole_ftc.viewer.outcome import counted
 from cartpole_ftc.viewer.staleness import STALE, Freshness
 from cartpole_ftc.viewer.tab_state import TabState
@@ -144,6 +144,7 @@ class RobustnessPanel:
     def settings_changed(self, state: TabState) -> None:
         """Say whether the result shown is still of these settings."""
         self.stale_note.visible = self.freshness.stale(state.resolved)
+        self.job.offer(unavailable_for(state.system, "Monte Carlo study"))
 
     def close(self) -> None:
         """The tab has gone: stop its job."""

@@ -60,13 +60,16 @@ FRONT_PIVOT = BODY[1] / 2 + BOB_RADIUS + 0.015
 FLOOR_CLEARANCE = 0.05  # m between a hanging bob and a swing-up's floor
 
 
+Camera = tuple[tuple[float, float, float], tuple[float, float, float]]  # position, look-at
+
+
 def camera_pose(
-    css_width: int,
-) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    css_width: int, desktop: Camera = DESKTOP_CAMERA, phone: Camera = PHONE_CAMERA
+) -> Camera:
     """Where the camera starts for a window ``css_width`` CSS pixels wide (not device
     pixels: a 390 px phone at device-pixel ratio 3 has a 1170 px canvas): (position,
-    look-at), m."""
-    return PHONE_CAMERA if 0 < css_width < PHONE_WIDTH else DESKTOP_CAMERA
+    look-at), m; ``desktop`` and ``phone`` are the cart–pole's unless a scene has its own."""
+    return phone if 0 < css_width < PHONE_WIDTH else desktop
 
 
 def pole_wxyz(theta: float) -> tuple[float, float, float, float]:
@@ -247,6 +250,18 @@ class CartPoleScene:
             head_radius=0.045,
             head_length=0.08,
             visible=False,
+        )
+
+    def set_visible(self, shown: bool) -> None:
+        """Show the cart–pole (the tab shows this system) or hide it, its ghost too."""
+        for node in (self.track, self.clock):
+            if node.visible != shown:
+                node.visible = shown
+
+    def legend(self) -> str:
+        """The arrows' scales, under the charts."""
+        return (
+            f"Arrow scale: u, 1 m ≙ {self.force_scale:g} N; d, 1 m ≙ {self.disturbance_scale:g} N."
         )
 
     def set_pole_length(self, length: float) -> None:

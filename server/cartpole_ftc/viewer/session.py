@@ -30,7 +30,7 @@ from typing import Any
 from pydantic import ValidationError
 from viser import ClientHandle
 
-from cartpole_ftc.presets import CARTPOLE_PRESETS
+from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
@@ -46,7 +46,7 @@ from cartpole_ftc.viewer.map_panel import MapPanel
 from cartpole_ftc.viewer.panel import Panel
 from cartpole_ftc.viewer.phone import add_plots_button, on_phone
 from cartpole_ftc.viewer.player import Actions, Player
-from cartpole_ftc.viewer.plots import PREVIEW, ChartSet
+from cartpole_ftc.viewer.plots import PREVIEWS, ChartSet
 from cartpole_ftc.viewer.recording import Recording
 from cartpole_ftc.viewer.reference import ReferencePanel, lqr_request
 from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
@@ -115,14 +115,17 @@ class Session:
         gui.main_panel.set_width(CONTROLS_WIDTH)
         preset = self.state.preset
         self.preset_menu = gui.add_dropdown(
-            "Preset", tuple(CARTPOLE_PRESETS), initial_value=preset, hint="a named starting point"
+            "Preset",
+            tuple(PRESETS),
+            initial_value=preset,
+            hint="a named starting point; the wheel-… presets are the inertia-wheel pendulum's",
         )
         self.preset_menu.on_update(from_user(lambda _: self.pick(self.preset_menu.value)))
         self.title = gui.add_markdown(self._preset_title())
         if on_phone(self.css_width):
             add_plots_button(gui)
         with gui.add_folder("About this preset", expand_by_default=False):
-            self.description = gui.add_markdown(CARTPOLE_PRESETS[preset].description)
+            self.description = gui.add_markdown(PRESETS[preset].description)
         self.player = Player(
             gui, Actions(self.run, self.pause, self.reset, self.set_speed, self.seek)
         )
@@ -134,7 +137,7 @@ class Session:
         )
         self.notice = gui.add_markdown("", visible=False)
         self.preview_text = gui.add_markdown("Preview: …")
-        self.preview_chart = ChartSet(gui, (PREVIEW,), height=120)
+        self.preview_chart = ChartSet(gui, PREVIEWS, height=120)
         assert self.state.resolved is not None  # a preset's request is valid
         self.controls = Controls(gui, self.state.resolved, self.edited)
         self.verdict = VerdictLine(gui, self.controls)
@@ -154,6 +157,7 @@ class Session:
             self.player,
             self.reference_panel,
             (self.status, self.metrics),
+            self.css_width,
         )
         panel = gui.add_panel()
         self.view.add_charts(gui, panel)
@@ -175,9 +179,21 @@ class Session:
             self.studies = StudiesPanel(gui, jobs, tab)
         self.panels += [self.map_panel, self.robustness, self.studies]
 
+    def _system_shown(self, shown: SimulationRequest) -> None:
+        """Inputs for the system of ``shown`` (the request they are to show): if it is not
+        theirs, the other system's inputs are built in their place, and the reference goes
+        (the state dropped it: a run of the other system)."""
+        if shown.system == self.controls.form.system:
+            return
+        orders = self.controls.orders()
+        self.controls.remove()  # the verdict line with its folder
+        self.controls = Controls(self.client.gui, shown, self.edited, orders)
+        self.verdict = VerdictLine(self.client.gui, self.controls)
+        self.view.set_reference(None)
+
     def _preset_title(self, modified: bool = False) -> str:
         preset = self.state.preset
-        title = f"**{CARTPOLE_PRESETS[preset].title}**"
+        title = f"**{PRESETS[preset].title}**"
         return title + (f" — *modified from `{preset}`*" if modified else "")
 
     # Lifecycle ---------------------------------------------------------------------------
@@ -213,16 +229,19 @@ class Session:
         if request is not None:
             with self.state.lock:
                 shown = self.state.open(request)
+                self._system_shown(shown)
                 self.preset_menu.value = self.state.preset
-                self.description.content = CARTPOLE_PRESETS[self.state.preset].description
+                self.description.content = PRESETS[self.state.preset].description
                 self.controls.apply(shown)
         self.edited()
 
     def pick(self, name: str) -> None:
         """A preset was chosen: every input takes its values, kicks go, playback resets."""
         with self.state.lock:
-            self.controls.apply(self.state.choose(name))
-            self.description.content = CARTPOLE_PRESETS[name].description
+            chosen = self.state.choose(name)
+            self._system_shown(chosen)
+            self.controls.apply(chosen)
+            self.description.content = PRESETS[name].description
             self.edited()
             self.reset()
 
@@ -255,7 +274,8 @@ class Session:
             panel.settings_changed(self.state)
 
     def _notice(self, found: Problems) -> None:
-        self.notice.content = outcome.invalid([describe(path, rule) for path, rule in found])
+        form = self.controls.form
+        self.notice.content = outcome.invalid([describe(path, rule, form) for path, rule in found])
         self.notice.visible = True
 
     def use_gains(self, fields: dict[str, Any]) -> None:

@@ -1,6 +1,8 @@
 """What follows playback in one tab, drawn frame by frame from its
 :class:`~cartpole_ftc.viewer.tab_state.TabState`: the cart–pole and the reference's ghost in
-3D, the live charts and the convergence view, the time slider and the outcome lines.
+3D (or the inertia-wheel pendulum, for a run of it: the scene of the loaded run's system is
+shown, the other hidden, and the camera frames it), the live charts and the convergence
+view, the time slider and the outcome lines.
 
 The server's one :class:`~cartpole_ftc.viewer.frames.FrameScheduler` draws a playing tab up
 to ~60 times a second (through its session): the pose of the cart and pole inside
@@ -22,12 +24,14 @@ from cartpole_ftc.viewer import outcome, swing_up
 from cartpole_ftc.viewer.convergence import ConvergenceView
 from cartpole_ftc.viewer.frames import FrameScheduler
 from cartpole_ftc.viewer.ghost import Ghost
+from cartpole_ftc.viewer.page_system import is_cartpole
 from cartpole_ftc.viewer.player import Player
 from cartpole_ftc.viewer.plots import CHARTS, ChartSet
 from cartpole_ftc.viewer.recording import Pose, Recording
 from cartpole_ftc.viewer.reference import ReferencePanel, describe_run
-from cartpole_ftc.viewer.scene import CartPoleScene, stop_hit
+from cartpole_ftc.viewer.scene import CartPoleScene, camera_pose, stop_hit
 from cartpole_ftc.viewer.tab_state import TabState
+from cartpole_ftc.viewer.wheel_scene import WHEEL_DESKTOP_CAMERA, WHEEL_PHONE_CAMERA, WheelScene
 
 CHART_PERIOD = 1.0 / 12.0  # s: charts, slider and status at 12 Hz
 CHARTS_EVERY = 5  # frames per chart update at least
@@ -56,13 +60,38 @@ class TabView:
         player: Player,
         reference_panel: ReferencePanel,
         lines: tuple[Any, Any],
+        css_width: int = 0,
     ) -> None:
         self.client, self.state, self.frames = client, state, frames
         self.player, self.reference_panel = player, reference_panel
         self.status, self.metrics = lines  # the outcome and metrics markdown
-        self.scene = CartPoleScene(client.scene)
+        self.css_width = css_width  # px; 0 when the browser did not say
+        self.scenes: dict[str, CartPoleScene | WheelScene] = {
+            "cartpole": CartPoleScene(client.scene),
+            "inertia_wheel": WheelScene(client.scene),
+        }
+        self.system = "cartpole"  # the system whose scene is shown
         self.ghost = Ghost(client.scene)
         self.chart_due = 0.0  # perf_counter time of the next chart update
+
+    @property
+    def scene(self) -> CartPoleScene | WheelScene:
+        """The scene of the system shown."""
+        return self.scenes[self.system]
+
+    def _show_system(self, system: str) -> None:
+        """Show ``system``'s scene (hide the other's) and frame it with the camera."""
+        if system == self.system:
+            return
+        self.system = system
+        for name, scene in self.scenes.items():
+            scene.set_visible(name == system)
+        self.arrows.visible = system == "cartpole"
+        camera = self.client.camera
+        cameras = () if system == "cartpole" else (WHEEL_DESKTOP_CAMERA, WHEEL_PHONE_CAMERA)
+        camera.position, camera.look_at = camera_pose(
+            self.css_width or camera.image_width, *cameras
+        )
 
     def add_charts(self, gui: GuiApi, panel: Any) -> None:
         """The Live plots and Convergence tabs of the right-hand ``panel``."""
@@ -75,7 +104,7 @@ class TabView:
                 "noise), thin and dark, over the true ones. The controller sees only these.",
             )
             self.charts = ChartSet(gui, CHARTS)
-            gui.add_markdown(
+            self.arrows = gui.add_markdown(
                 "Arrows in the 3D view: orange, the control force u; purple, the "
                 "disturbance d while it acts. Read the charts: [About](/about)."
             )
@@ -87,6 +116,7 @@ class TabView:
         """A run was just loaded: show it at t = 0 (or, for a kicked run, where playback
         stands); its charts follow with the next chart update."""
         with self.client.atomic():
+            self._show_system(recording.request.system)
             self.scene.load(recording)
             if keep_time:
                 self.scene.show(recording.pose(self.state.clock.t))
@@ -95,7 +125,7 @@ class TabView:
     def set_reference(self, reference: Recording | None) -> None:
         """The reference changed: the ghost's pole, the table, and charts reloaded with (or
         without) its overlay."""
-        if reference is not None:
+        if reference is not None and is_cartpole(reference.request):
             self.ghost.set_pole_length(reference.request.plant.pole_length)
         self.state.charted = None
         self.compare(self.state.shown_run())
@@ -125,7 +155,8 @@ class TabView:
         now = time.perf_counter()
         with self.client.atomic():  # one websocket message for the whole frame
             self.scene.show(pose)
-            self.ghost.show(reference.pose(min(t, reference.end)) if reference else None)
+            ghosted = reference is not None and is_cartpole(reference.request)
+            self.ghost.show(reference.pose(min(t, reference.end)) if ghosted else None)
             self._failure_cue(recording, pose)
             if ended or now >= self.chart_due or (dirty and not clock.playing):
                 self.chart_due = now + chart_interval(self.frames.period(), self.frames.rate)
@@ -144,7 +175,7 @@ class TabView:
         end of a tripped one, the end stop the cart hit turns red (or, for the watchdog, the
         pole)."""
         run, finished = recording.run, self.state.clock.finished
-        hit = stop_hit(recording) if finished else 0
+        hit = stop_hit(recording) if finished and is_cartpole(recording.request) else 0
         self.scene.show_hit(hit)
         watchdog = run.status == "tripped" and not hit
         if finished and (run.status == "diverged" or watchdog):
@@ -162,10 +193,7 @@ class TabView:
         self.measured.disabled = not recording.sensed
         self.compare(None)
         self.player.set_range(recording.end, recording.request.output_period, state.clock.t)
-        self.legend.content = (
-            f"Arrow scale: u, 1 m ≙ {self.scene.force_scale:g} N; "
-            f"d, 1 m ≙ {self.scene.disturbance_scale:g} N."
-        )
+        self.legend.content = self.scene.legend()
 
     def _charts(self, recording: Recording, t: float, now: float) -> None:
         """The charts, the slider and the status at ``t`` s (the outcome once finished)."""

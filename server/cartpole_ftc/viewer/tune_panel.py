@@ -29,7 +29,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
 from cartpole_ftc.viewer.events import from_user
-from cartpole_ftc.viewer.jobcontrol import JobControl
+from cartpole_ftc.viewer.jobcontrol import JobControl, unavailable_for
 from cartpole_ftc.viewer.tab_state import TabState
 
 DEFAULT_BUDGET = 1000  # runs: about 5 s of two idle cores for 40 s runs
@@ -126,7 +126,8 @@ class TunePanel:
             self.use_gains(fields)
 
     def settings_changed(self, state: TabState) -> None:
-        """Nothing to redraw: the search reads the settings when Tune is pressed."""
+        """Offered for the cart–pole alone; the search reads the settings when Tune is pressed."""
+        self.job.offer(unavailable_for(state.system, "gain search"))
 
     def close(self) -> None:
         """The tab has gone: stop its search."""

@@ -23,8 +23,10 @@ def panel_of(app, state: TabState) -> MapPanel:
 
 
 def picked(preset: str) -> SimpleNamespace:
-    """What a panel is told of a tab whose settings became a preset's: their resolved request."""
-    return SimpleNamespace(resolved=resolve({"preset": preset}))
+    """What a panel is told of a tab whose settings became a preset's: their resolved request
+    and its system."""
+    resolved = resolve({"preset": preset})
+    return SimpleNamespace(resolved=resolved, system=resolved.system)
 
 
 def test_a_swing_ups_map_starts_over_the_angle_about_hanging_and_its_rate(jobs_app):
@@ -70,3 +72,15 @@ def test_a_balancing_laws_map_about_hanging_is_refused_naming_the_axis(jobs_app)
         panel.spec().prepare(app.state.settings)
     error = caught.value.errors()[0]
     assert error["loc"] == ("axes", 0, "from") and "normal form" in error["msg"]
+
+
+def test_the_map_is_not_offered_for_the_inertia_wheel_and_says_so(jobs_app):
+    app, _ = jobs_app
+    panel = panel_of(app, TabState("scenario-1"))
+    panel.settings_changed(picked("wheel-catch"))
+    assert panel.job.run_button.disabled
+    assert "not on the page for the inertia-wheel pendulum" in panel.job.status.content
+    panel.job.start()
+    assert panel.job.job_id is None  # nothing was submitted
+    panel.settings_changed(picked("scenario-1"))
+    assert not panel.job.run_button.disabled and panel.job.status.content == ""
