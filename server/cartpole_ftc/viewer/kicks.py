@@ -91,6 +91,7 @@ class KickPanel:
             unit = "N·m" if wheel else "N"
             self.force.hint = f"size of the pulse, 0 to {MAX_KICK_FORCE:g} {unit}"
             self.force.step = 0.01 if wheel else 1.0
+            self.force.precision = 2 if wheel else 0  # digits shown: viser's, from the step
             size = WHEEL_KICK if wheel else (DEFAULT_FORCE, DEFAULT_DURATION)
             self.force.value, self.duration.value = size
         self.show(state.kicks, "N·m" if self.system == "inertia_wheel" else "N")

@@ -35,7 +35,7 @@ MARK_COLOUR = (240, 140, 0)  # one spot on the rim: the wheel's angle at a glanc
 STAND_COLOUR = (70, 70, 80)
 # Camera (position, look-at) in m: the whole pendulum with room to lean either way; on a
 # phone pulled back and tilted, as the cart–pole's is, to clear viser's control sheet.
-WHEEL_DESKTOP_CAMERA = ((0.0, -1.05, 0.42), (0.0, 0.0, 0.3))
+WHEEL_DESKTOP_CAMERA = ((0.0, -0.9, 0.42), (0.0, 0.0, 0.32))
 WHEEL_PHONE_CAMERA = ((0.0, -1.9, 0.4), (0.0, 0.0, -0.35))
 
 
