@@ -4,7 +4,13 @@ from __future__ import annotations
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
-from cartpole_ftc.viewer.reference import comparison_table, describe_run, lqr_request
+from cartpole_ftc.systems import registry
+from cartpole_ftc.viewer.reference import (
+    comparison_table,
+    describe_run,
+    lqr_request,
+    metric_rows,
+)
 
 
 def test_compare_with_lqr_changes_only_the_control_law():
@@ -50,3 +56,15 @@ def test_the_table_puts_this_run_beside_the_reference():
     for name in ("peak \\|u\\|", "∫u² dt", "max \\|x\\|", "time per decade"):
         assert f"| {name} |" in table
     assert "this run" not in comparison_table(None, lqr)
+
+
+def test_a_wheels_lqr_reference_is_its_own_baseline_and_its_table_in_its_units():
+    request = resolve({"preset": "wheel-catch"})
+    baseline = resolve(lqr_request(request))
+    assert baseline.system == "inertia_wheel"
+    assert baseline.controller == resolve({"preset": "wheel-lqr"}).controller
+    rows = dict(metric_rows(registry.run(baseline)))
+    assert rows["peak \\|τ\\|"] == "0.5 N·m"
+    assert rows["∫τ² dt"].endswith(" (N·m)²·s")
+    assert rows["max \\|φ̇\\|"] == "769 rad/s"
+    assert "max \\|x\\|" not in rows
