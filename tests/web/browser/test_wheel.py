@@ -12,7 +12,17 @@ from cartpole_ftc.systems import registry
 from cartpole_ftc.viewer import outcome as words
 
 from .conftest import keep_screenshot, open_page
-from .support import chart, choose, node, number_input, outcome, play_fast, until, wait_ready
+from .support import (
+    chart,
+    choose,
+    node,
+    number_input,
+    open_tab,
+    outcome,
+    play_fast,
+    until,
+    wait_ready,
+)
 
 WHEEL_SPEED, THETA, TORQUE = "Wheel speed φ̇", "Pendulum angle θ", "Motor torque τ"
 CART = "Cart position x"
@@ -80,6 +90,11 @@ def test_a_wheel_link_opens_the_wheel_which_settles_and_a_cart_preset_brings_the
         metrics = page.locator("p").filter(has_text="peak |τ|").first.inner_text()
         assert "N·m" in metrics and "max |φ̇|" in metrics and "max |x|" not in metrics
         keep_screenshot(page, "inertia-wheel.png")
+        open_tab(page, "Convergence")
+        errors = chart(page, "Convergence: error")
+        assert errors["labels"][1] == "max(|θ|, 0.01 s·|φ̇|)"
+        assert page.get_by_text("Ratio of consecutive decades").first.is_visible()
+        open_tab(page, "Live plots")
 
         choose(page, "Preset", "scenario-1")
         assert until(lambda: node(page, "/track")["visible"] is True)
