@@ -86,16 +86,31 @@ IP02_SWING_RIG = {key: value for key, value in IP02_RIG.items() if key != "angle
 # its encoder off π: a nudge of less than half a count is never seen (the encoder reads π).
 ONE_COUNT_OFF = math.pi - 2 * math.pi / 4096  # rad
 HANGING = {"x": 0.0, "x_dot": 0.0, "theta": ONE_COUNT_OFF, "theta_dot": 0.0}
-# Chosen by hand on the IP02 rig: a pump bounded at 6 m/s² (the motor gives the cart at most
-# ≈ 15 m/s² at stall, less moving) aimed 0.1 J above upright against the friction it does
-# not model, and a centring spring and damper that keep the cart within ±0.26 m.
+# The swing law of the IP02 rig, chosen so that every ±20 % corner of M, m and l swings up and
+# is caught inside the track. The law reads the pole's energy with the controller's model, and
+# over those corners the true m g l/J_p runs from −14 % to +17 % of the model's: a fixed target
+# (0.1 J here before) left the stiffer poles short of upright for good (never caught on 3 of
+# the 4 heavier-pole corners) and threw the softer ones over the top too fast to hold on the
+# ±0.35 m track. So the target starts 0.25 J below upright, short on every corner, and climbs
+# by 0.06 J at each turn short of the catch until the pole reaches it, arriving slowly
+# whatever the corner. A gentle pump (k_E = 5) keeps the cart from
+# arriving at the catch in full flight; the weak damper (k_v = 2) leaves it pumping a heavy
+# long pole past the horizontal. Bounded at 6 m/s² (the motor gives the cart at most
+# ≈ 15 m/s² at stall, less moving).
 IP02_SWING = {
-    "energy_gain": 50.0,
-    "energy_margin": 0.1,
+    "energy_gain": 5.0,
+    "energy_margin": -0.25,
+    "energy_step": 0.06,
     "accel_limit": 6.0,
     "cart_gain": 6.0,
-    "cart_damping": 3.0,
+    "cart_damping": 2.0,
 }
+# The catch's gains, found by `cartpole-ftc tune --preset ip02-swing-up --budget 3000 --seed 0
+# --set controller.catch.beta=[1.4097,0.3607,4.5144,25.734]`, from the ip02 preset's IP02_BETA
+# (which catches on every corner but brakes past the motor's
+# 17.2 N stall force on four of them): the least worst settling time over the eight corners,
+# every one caught and settled inside the track below 17.2 N.
+IP02_SWING_BETA = [1.97543, 0.187511, 5.60431, 14.0806]
 IP02_SWING_UP = {
     "plant": IP02_PLANT,
     "rig": IP02_SWING_RIG,
@@ -300,21 +315,28 @@ PRESETS: dict[str, Preset] = {
                 "there) without the balance lab's 20° watchdog, the pole hanging at rest one "
                 "encoder count (1.53 mrad) off π: the smooth swing law asks nothing of a pole "
                 "at rest, and a smaller nudge the encoder would not see. An energy-shaping law "
-                "after Åström and Furuta, a = sat₆(50·(E − 0.1 J)·θ̇ cos θ) − 6x − 3ẋ in m/s², "
-                "pumps the pole's energy (J = 7.88e-3 kg·m² counted) toward 0.1 J above "
-                "upright while a centring spring and damper keep the cart on the ±0.35 m track; "
-                "once |θ| (wrapped) falls below 0.35 rad the finite-time law with the ip02 "
-                "gains takes over, and gives the pole back to the swing past 0.6 rad. "
-                "It swings up and catches at t ≈ 5.98 s, once, and settles within 5e-3 at "
-                "t ≈ 7.52 s, the cart within 0.25 m, the force at most 21.5 N (the motor "
-                "braking against its back-EMF) and at the 10 V limit in 0.45 % of the periods."
+                "after Åström and Furuta, a = sat₆(5·(E − E_0)·θ̇ cos θ) − 6x − 2ẋ in m/s², "
+                "pumps the pole's energy (J = 7.88e-3 kg·m² counted) toward E_0 while a "
+                "centring spring and damper keep the cart on the ±0.35 m track. E_0 starts "
+                "0.25 J below upright and climbs 0.06 J each time the pole turns back short of "
+                "the catch: the law reads E through the nominal model, and a fixed target that "
+                "brings a stiffer pole up throws a softer one over the top too fast to hold on "
+                "the track. Once |θ| (wrapped) falls below 0.35 rad the finite-time law takes "
+                "over with gains tuned for catching over the ±20 % corners of M, m and l, "
+                "β = (1.975, 0.1875, 5.604, 14.08) (`cartpole-ftc tune --preset ip02-swing-up "
+                "--budget 3000 --seed 0` from the ip02 preset's gains in its catch), and gives "
+                "the pole back to the "
+                "swing past 0.6 rad. It swings up and catches at t ≈ 9.71 s, once, and settles "
+                "within 5e-3 at t ≈ 13.38 s, the cart within 0.25 m, the force at most 16.1 N "
+                "and at the 10 V limit in 0.25 % of the periods; every corner is caught by "
+                "t ≈ 11.6 s and settles by t ≈ 15.7 s."
             ),
             overrides={
                 **IP02_SWING_UP,
                 "controller": {
                     "kind": "swingup",
                     "swing": IP02_SWING,
-                    "catch": {"kind": "api", "beta": IP02_BETA},
+                    "catch": {"kind": "api", "beta": IP02_SWING_BETA},
                 },
             },
         ),
@@ -324,9 +346,10 @@ PRESETS: dict[str, Preset] = {
             description=(
                 "The swing-up of ip02-swing-up, the same swing law and the same switch, caught "
                 "by the LQR of ip02-lqr (Q = diag(8930, 37.9, 319, 31.4), R = 1). The swing is "
-                "the same, so it catches at the same t ≈ 5.98 s; the LQR settles within 5e-3 "
-                "at t ≈ 6.98 s, a second after the catch against the finite-time law's 1.54 s, "
-                "with at most 10.5 N and never at the motor's limit."
+                "the same, so it catches at the same t ≈ 9.71 s; the LQR settles within 5e-3 "
+                "at t ≈ 11.04 s, 1.33 s after the catch against the finite-time law's 3.67 s, "
+                "with at most 16.1 N (the swing's) and at the motor's limit in 0.67 % of the "
+                "periods."
             ),
             overrides={
                 **IP02_SWING_UP,

@@ -169,9 +169,10 @@ class Swing(Strict):
     )
     energy_margin: float = Field(
         0.1,
-        ge=0,
+        ge=-1e4,
         le=1e4,
-        description="E_0, the energy the swing aims at above upright at rest, J",
+        description="E_0, the energy the swing aims at above upright at rest (below it if "
+        "negative), J; its start when energy_step > 0",
     )
     accel_limit: float = Field(
         5.0, gt=0, le=1e3, description="a_max, the bound on the pump's acceleration, m/s²"
@@ -179,6 +180,13 @@ class Swing(Strict):
     cart_gain: float = Field(6.0, ge=0, le=1e4, description="k_x of the cart-centring spring, 1/s²")
     cart_damping: float = Field(
         4.0, ge=0, le=1e4, description="k_v of the cart-centring damper, 1/s"
+    )
+    energy_step: float = Field(
+        0.0,
+        ge=0,
+        le=1e3,
+        description="J added to E_0 each time the pole turns back in the upper half uncaught "
+        "(the target climbs to what the true plant needs); 0: E_0 fixed",
     )
 
 

@@ -47,10 +47,12 @@ from cartpole_ftc.controllers.api import exponents, force, gain_roots, virtual_l
 from cartpole_ftc.controllers.lqr import lqr_gain
 from cartpole_ftc.controllers.swingup import (
     BALANCING,
+    ENERGY_MARGIN,
     N_SWING,
     SWINGING,
     next_mode,
     pole_energy,
+    raised_target,
     swing_force,
     wrapped,
 )
@@ -331,7 +333,8 @@ def _swing_outcome(metrics: np.ndarray, ts: float) -> tuple[int, int, float | No
 def swing_parameters(request: SimulationRequest) -> np.ndarray:
     """A swing-up's law and switch as :mod:`~cartpole_ftc.controllers.swingup` takes them
     (zeros for the other controllers): its gains, the catch and release angles (rad) and the
-    controller's model [M kg, m kg, l m, J kg·m², g m/s²], J being the plant's."""
+    controller's model [M kg, m kg, l m, J kg·m², g m/s²], J being the plant's, and the
+    target's step (J)."""
     swing, catch = request.controller.swing, request.controller.catch
     if swing is None or catch is None:
         return np.zeros(N_SWING)
@@ -350,6 +353,7 @@ def swing_parameters(request: SimulationRequest) -> np.ndarray:
             nominal.pole_length,
             request.plant.pole_inertia,
             request.plant.gravity,
+            swing.energy_step,
         ]
     )
 
@@ -495,6 +499,7 @@ def _closed_loop(
     metrics = np.zeros(N_METRICS)
     metrics[FIRST_CATCH] = metrics[LAST_CATCH] = -1.0
     mode, law, theta_seen = SWINGING, kind, s[2]
+    target, armed = swing[ENERGY_MARGIN], False  # the swing's E_0 (J) and its latch
     metrics[G_HAT] = g_hat0
     settled, rows, stop, u, t, quiet, previous = 0, 0, 0, 0.0, 0.0, 0, 0.0
     quiet_level = tolerance * QUIET_FACTOR
@@ -520,6 +525,7 @@ def _closed_loop(
             mode, law, g_hat = _switch(
                 metrics, k, mode, theta_seen, swing, catch_kind, g_hat, g_hat0
             )
+            armed = armed and mode == SWINGING  # a caught pole's turn says nothing of E_0
         z[0], z[1], z[2], z[3] = to_normal_form(seen[0], seen[1], theta_seen, seen[3], l_nominal)
         # The controller, written here: as a function of its own it cost 15 % of the loop.
         wanted, sigma = 0.0, 0.0
@@ -535,7 +541,8 @@ def _closed_loop(
                 + lqr_k[3] * seen[3]
             )
         elif law == SWINGUP:
-            wanted = swing_force(seen[0] - x_ref, seen[1], theta_seen, seen[3], swing)
+            target, armed = raised_target(target, armed, theta_seen, seen[3], swing)
+            wanted = swing_force(seen[0] - x_ref, seen[1], theta_seen, seen[3], swing, target)
         if not math.isfinite(wanted):
             stop = BLEW_UP
             break

@@ -14,12 +14,14 @@ from cartpole_ftc.presets import (
     BENCH_TOLERANCE,
     CARTPOLE_PRESETS,
     HAND_TUNED_BETA,
+    IP02_BETA,
     PRESETS,
     TUNED_BETA,
 )
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
 from cartpole_ftc.simulator import run
+from tests.support.swing_ups import FIXED_TARGET_SWING
 
 NAMES = {"scenario-1", "scenario-2", "hand-tuned", "paper-gains", "lqr-baseline"}
 BENCHES = {"ip02", "ip02-lqr", "chapter-bench"}
@@ -408,10 +410,48 @@ def test_the_ip02_swing_up_quotes_its_run_and_the_lqr_its_lead():
     assert f"the cart within {api.max_cart_excursion:.2f} m" in text
     assert f"the force at most {api.peak_force:.1f} N" in text
     assert f"limit in {100 * api.saturation:.2f} % of the periods" in text
-    assert f"with at most {lqr.peak_force:.1f} N" in lqr_text and lqr.saturation == 0.0
+    assert f"with at most {lqr.peak_force:.1f} N" in lqr_text
+    assert f"limit in {100 * lqr.saturation:.2f} % of the periods" in lqr_text
     after = api.settling_time - api.last_catch_time
     assert f"the finite-time law's {after:.2f} s" in lqr_text
-    assert lqr.settling_time - lqr.last_catch_time < after
+    lqr_after = lqr.settling_time - lqr.last_catch_time
+    assert f"{lqr_after:.2f} s after the catch" in lqr_text and lqr_after < after
+
+
+def _corners(request: dict) -> list:
+    """The runs of ``request`` on the eight ±20 % corners of M, m and l, the model nominal."""
+    resolved = resolve(request)
+    full = resolved.model_dump(mode="json")
+    return [simulate({**full, **case}) for case in case_overrides(resolved, 0.2)]
+
+
+def test_every_corner_of_the_ip02_swing_up_is_swung_up_caught_and_settled_on_the_track():
+    runs = _corners({"preset": "ip02-swing-up"})
+    assert [run.status for run in runs] == ["converged"] * 8
+    assert all((run.metrics.catches, run.metrics.losses) == (1, 0) for run in runs)
+    assert max(run.metrics.max_cart_excursion for run in runs) < 0.32
+    assert max(run.metrics.saturation for run in runs) < 0.005
+    assert max(run.metrics.peak_force for run in runs) < 17.2  # the motor's stall force
+    text = described("ip02-swing-up")
+    caught = max(run.metrics.swing_up_time for run in runs)
+    settled = max(run.metrics.settling_time for run in runs)
+    assert (
+        f"every corner is caught by t ≈ {caught:.1f} s and settles by t ≈ {settled:.1f} s" in text
+    )
+
+
+def test_the_rising_target_is_what_catches_every_corner_and_the_fixed_one_did_not():
+    # The swing alone, caught by the balance lab's gains: the climbing target brings every
+    # corner's pole to the catch and the catch holds it on the track; a fixed target through
+    # the nominal model never brings the heavier poles up.
+    catch = {"controller": {"catch": {"beta": IP02_BETA}}}
+    rising = _corners({"preset": "ip02-swing-up", **catch})
+    assert all(run.metrics.catches == 1 and run.status == "converged" for run in rising)
+    assert max(run.metrics.max_cart_excursion for run in rising) < 0.32
+    fixed_swing = {"controller": {"swing": FIXED_TARGET_SWING, "catch": {"beta": IP02_BETA}}}
+    fixed = _corners({"preset": "ip02-swing-up", **fixed_swing})
+    heavier = [run.status for run in fixed if run.request.plant.pole_mass > 0.23]
+    assert heavier.count("never_caught") == 3
 
 
 def test_the_swing_up_needs_the_encoder_to_see_its_nudge():

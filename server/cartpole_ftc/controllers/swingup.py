@@ -26,6 +26,19 @@ the centring term, which works against the pump, leave a swing aimed at 0 settli
 of upright. At rest hanging, θ̇ = 0 gives a = 0: the smooth
 law needs a nudge to start, as any motion of the pole grows from there.
 
+The target rises by itself (``energy_step``, J): the law measures E with the controller's
+model, so on a plant whose pole is heavier or shorter than the model says the same E_0 is short
+of the true upright energy, and on a lighter or longer one well past it. On the IP02 the
+±20 % corners of m and l put the true m g l/J_p from −14 % to +17 % of the model's; a fixed
+E_0 that brings the stiffest corner's pole up (≈ 0.25 J, a sixth of 2 m g l) throws the
+softest one over the top at 5 rad/s, faster than the catch can hold inside the track. So the
+law starts at E_0 = ``energy_margin`` and each time the pole turns back in the upper half
+(|θ| < π/2, θ θ̇ > 0 after moving up) without having been caught, it adds ``energy_step`` to
+E_0: it climbs in steps to the least target that brings this plant's pole to the catch, which
+then arrives at about the same speed whatever the corner. One step per visit to the upper
+half: the latch re-arms only below the horizontal, so a noisy θ̇ near the turning point raises
+it once. A catch keeps the target reached (a pole lost again needs as much).
+
 The acceleration is asked of the cart through the controller's model (partial feedback
 linearisation of the collocated coordinate): with θ̈ from the pole's equation,
 
@@ -46,7 +59,8 @@ SWINGING, BALANCING = 0, 1
 ENERGY_GAIN, ENERGY_MARGIN, ACCEL_LIMIT, CART_GAIN, CART_DAMPING = range(5)
 CATCH_ANGLE, RELEASE_ANGLE = 5, 6
 MODEL_M, MODEL_m, MODEL_l, MODEL_J, MODEL_g = range(7, 12)
-N_SWING = 12
+ENERGY_STEP = 12
+N_SWING = 13
 
 
 @njit(cache=True, nogil=True)
@@ -66,26 +80,44 @@ def pole_energy(theta: float, theta_dot: float, m: float, l: float, g: float, J:
 
 @njit(cache=True, nogil=True)
 def swing_acceleration(
-    x_error: float, x_dot: float, theta: float, theta_dot: float, swing
+    x_error: float, x_dot: float, theta: float, theta_dot: float, swing, target: float
 ) -> float:
-    """The cart acceleration the swing law asks for, m/s² (see the module docstring)."""
+    """The cart acceleration the swing law asks for, m/s², aiming at the energy ``target``
+    (E_0, J; see the module docstring)."""
     m, l, g, J = swing[MODEL_m], swing[MODEL_l], swing[MODEL_g], swing[MODEL_J]
     energy = pole_energy(theta, theta_dot, m, l, g, J)
-    pump = swing[ENERGY_GAIN] * (energy - swing[ENERGY_MARGIN]) * theta_dot * math.cos(theta)
+    pump = swing[ENERGY_GAIN] * (energy - target) * theta_dot * math.cos(theta)
     limit = swing[ACCEL_LIMIT]
     pump = min(max(pump, -limit), limit)
     return pump - swing[CART_GAIN] * x_error - swing[CART_DAMPING] * x_dot
 
 
 @njit(cache=True, nogil=True)
-def swing_force(x_error: float, x_dot: float, theta: float, theta_dot: float, swing) -> float:
-    """The force, N, that gives the model's cart the swing law's acceleration."""
+def swing_force(
+    x_error: float, x_dot: float, theta: float, theta_dot: float, swing, target: float
+) -> float:
+    """The force, N, that gives the model's cart the swing law's acceleration toward the
+    energy ``target`` (J)."""
     M, m, l, g = swing[MODEL_M], swing[MODEL_m], swing[MODEL_l], swing[MODEL_g]
-    a = swing_acceleration(x_error, x_dot, theta, theta_dot, swing)
+    a = swing_acceleration(x_error, x_dot, theta, theta_dot, swing, target)
     sin, cos = math.sin(theta), math.cos(theta)
     pole_inertia = swing[MODEL_J] + m * l * l
     theta_ddot = (m * g * l * sin - m * l * a * cos) / pole_inertia
     return (M + m) * a + m * l * cos * theta_ddot - m * l * theta_dot * theta_dot * sin
+
+
+@njit(cache=True, nogil=True)
+def raised_target(
+    target: float, armed: bool, theta: float, theta_dot: float, swing
+) -> tuple[float, bool]:
+    """(E_0 in J, armed) after reading θ wrapped (rad) and θ̇ (rad/s) while swinging: one
+    ``energy_step`` more when the pole turns back in the upper half, armed again once it is
+    below the horizontal (see the module docstring)."""
+    if abs(theta) > 0.5 * math.pi:
+        return target, True
+    if armed and theta * theta_dot > 0.0:  # moving away from upright: it turned back
+        return target + swing[ENERGY_STEP], False
+    return target, armed
 
 
 @njit(cache=True, nogil=True)

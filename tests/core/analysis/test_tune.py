@@ -24,7 +24,7 @@ from cartpole_ftc.jobs.specs import job_spec
 from cartpole_ftc.results import resolve, simulate
 from cartpole_ftc.schema import DEFAULT_BETA, Controller
 from cartpole_ftc.settings import get_settings
-from tests.support.swing_ups import WEAK_CATCH, hanging
+from tests.support.swing_ups import FIXED_TARGET_SWING, WEAK_CATCH, hanging
 
 # Short, coarse runs from a modest initial state: a search costs a second or two.
 BASE = {
@@ -347,9 +347,10 @@ def test_a_swing_up_is_tuned_through_its_catch_for_catching_and_says_so():
 
 
 def test_a_swing_up_the_swing_never_brings_to_the_catch_on_a_case_is_not_searched():
-    # ±20 % on the IP02's pole: the swing aimed through the nominal model stalls below the
-    # catch on some corners, whatever the catch's gains.
-    result = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=72, seed=0))
+    # ±20 % on the IP02's pole: a swing aimed at a fixed energy through the nominal model
+    # stalls below the catch on some corners, whatever the catch's gains.
+    base = {"preset": "ip02-swing-up", "controller": {"swing": FIXED_TARGET_SWING}}
+    result = tune(TuneSpec(base=base, budget=72, seed=0))
     never = sum(case.status == "never_caught" for case in result.cases)
     assert never > 0 and not result.feasible
     assert (result.evaluations, result.generations) == (8, 0)
@@ -357,6 +358,18 @@ def test_a_swing_up_the_swing_never_brings_to_the_catch_on_a_case_is_not_searche
     assert result.stopped.startswith(f"nothing searched: {why}, which no gains of the catch")
     assert why in result.start_verdict and "searching" not in result.start_verdict
     assert "are never given the pole on" in result.verdict
+
+
+def test_the_ip02_swing_up_is_tuned_over_its_corners_to_gains_that_catch_and_settle():
+    # The preset's catch is what this search found with a budget of 3000: from it a short
+    # search keeps gains that catch and settle on every corner below the motor's stall force.
+    result = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=72, seed=0))
+    assert result.feasible and result.cases_held == result.case_count == 8
+    assert result.start_verdict.startswith("the starting gains hold on all 8 cases")
+    assert all(case.status == "converged" and case.metrics.catches == 1 for case in result.cases)
+    assert max(case.metrics.peak_force for case in result.cases) <= 17.2
+    assert max(case.metrics.max_cart_excursion for case in result.cases) < 0.35
+    assert result.objective <= result.start_objective < 16.0
 
 
 def test_a_swing_up_caught_by_the_lqr_is_refused_naming_its_catch():

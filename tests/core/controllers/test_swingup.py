@@ -9,7 +9,13 @@ import pytest
 from pydantic import ValidationError
 
 from cartpole_ftc import simulate
-from cartpole_ftc.controllers.swingup import pole_energy, wrapped
+from cartpole_ftc.controllers.swingup import (
+    ENERGY_STEP,
+    N_SWING,
+    pole_energy,
+    raised_target,
+    wrapped,
+)
 from cartpole_ftc.presets import PAPER_BETA
 from cartpole_ftc.simulator import run
 from tests.support.swing_ups import WEAK_CATCH, hanging
@@ -90,6 +96,33 @@ def test_the_swing_raises_the_energy_monotonically_while_far_from_its_target():
     assert energy[0] == pytest.approx(pole_energy(math.pi - 0.1, 0, m, l, g, 0))
     assert steps.size > 10_000 and steps.min() > -1e-9
     assert energy.max() > 0.2 * HANGING  # and it got near
+
+
+def test_the_target_rises_by_its_step_once_a_visit_to_the_upper_half():
+    swing = np.zeros(N_SWING)
+    swing[ENERGY_STEP] = 0.05
+    assert raised_target(-1.0, False, 2.0, 3.0, swing) == (-1.0, True)  # below: armed
+    assert raised_target(-1.0, True, 0.7, -3.0, swing) == (-1.0, True)  # still rising
+    assert raised_target(-1.0, True, -0.7, 3.0, swing) == (-1.0, True)  # rising, other side
+    target, armed = raised_target(-1.0, True, 0.7, 0.01, swing)  # turned back at 0.7 rad
+    assert (target, armed) == (pytest.approx(-0.95), False)
+    assert raised_target(target, False, 0.8, 0.5, swing) == (target, False)  # once a visit
+    assert raised_target(target, False, 1.6, 0.5, swing) == (target, True)  # below again
+    assert raised_target(-1.0, True, 1.2, 2.0, np.zeros(N_SWING)) == (-1.0, False)  # step 0
+
+
+def test_a_target_short_of_upright_never_catches_unless_it_may_climb():
+    # E_0 = −1 J turns the chapter's pole back at about 0.65 rad, short of the 0.35 rad catch
+    # for good; allowed to climb from there it reaches the catch.
+    swing = {"energy_margin": -1.0}
+    fixed = simulate({**_swingup(swing=swing), "duration": 20.0})
+    climbing = simulate({**_swingup(swing={**swing, "energy_step": 0.3}), "duration": 20.0})
+    assert fixed.metrics.catches == 0 and fixed.status == "never_caught"
+    assert 0.35 < np.abs([wrapped(theta) for theta in fixed.trajectory.theta]).min() < 0.8
+    assert climbing.metrics.catches == 1 and climbing.status == "converged"
+    # the target climbing from −1 J in steps of 0.3 J, the pole is caught below 0.3 J
+    before = np.array(climbing.trajectory.t) < climbing.metrics.swing_up_time
+    assert max(climbing.trajectory.energy[i] for i in np.flatnonzero(before)) < 0.3
 
 
 def _modes_and_angles(result):
