@@ -16,6 +16,9 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
+from cartpole_ftc.analysis.robust import case_overrides
+from cartpole_ftc.batch import apply_overrides
+from cartpole_ftc.presets import IP02_BETA
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.outcome import final_outcome
@@ -228,14 +231,34 @@ def test_the_swing_up_outcome_quoted_is_the_pages():
     assert f"{later.settling_time - later.swing[3]:.2f} s later with LQR" in text
 
 
-def test_the_ip02_swing_up_passes_the_motors_stall_force_only_when_braking():
-    """'The IP02's peak passes the motor's 17.2 N at rest: braking, its back-EMF pushes with
-    the amplifier'."""
-    run = simulate({"preset": "ip02-swing-up"})
-    motor = run.request.rig.actuator
-    stall = motor.force_per_volt * motor.voltage_limit
+def test_the_ip02_swing_ups_catch_keeps_below_the_stall_force_where_the_lab_gains_braked():
+    """'The IP02's peak is at the catch instant, the motor at its 10 V limit …; the balance
+    lab's gains in the catch braked at up to 17.9 N on the corners, past the motor's 17.2 N at
+    rest, its back-EMF pushing with the amplifier' and '… settles on each by 15.7 s below the
+    motor's 17.2 N stall force'."""
     text = " ".join(README.read_text().split())
-    assert f"The IP02's peak passes the motor's {stall:.1f} N at rest: braking" in text
-    u, v = np.array(run.trajectory.u), np.array(run.trajectory.x_dot)
-    beyond = np.abs(u) > stall
-    assert beyond.any() and np.all(u[beyond] * v[beyond] < 0)  # only against the motion
+    preset = resolve({"preset": "ip02-swing-up"})
+    motor = preset.rig.actuator
+    stall = motor.force_per_volt * motor.voltage_limit
+    full = preset.model_dump(mode="json", exclude={"preset"})
+
+    def corners(catch: dict) -> list:
+        request = apply_overrides(full, {"controller": {"catch": catch}})
+        return [simulate(apply_overrides(request, c)) for c in case_overrides(preset, 0.2)]
+
+    lab = corners({"beta": IP02_BETA})
+    peak = max(r.metrics.peak_force for r in lab)
+    assert f"braked at up to {peak:.1f} N on the corners, past the motor's {stall:.1f} N" in text
+    for r in lab:
+        u, v = np.array(r.trajectory.u), np.array(r.trajectory.x_dot)
+        beyond = np.abs(u) > stall
+        assert np.all(u[beyond] * v[beyond] < 0)  # only against the motion
+    tuned = corners({})
+    assert all(r.status == "converged" and r.metrics.peak_force < stall for r in tuned)
+    settled = max(r.metrics.settling_time for r in tuned)
+    assert f"settles on each by {settled:.1f} s below the motor's {stall:.1f} N stall" in text
+    own = simulate({"preset": "ip02-swing-up", "output_period": preset.control_period})
+    u, t = np.abs(own.trajectory.u), np.array(own.trajectory.t)
+    assert t[u.argmax()] == pytest.approx(own.metrics.swing_up_time)  # the catch instant's
+    assert "The IP02's peak is at the catch instant, the motor at its 10 V limit" in text
+    assert u.max() == pytest.approx(stall - motor.back_emf * abs(own.trajectory.x_dot[u.argmax()]))

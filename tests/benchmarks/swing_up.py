@@ -6,8 +6,10 @@ losses, the peak |u|, the largest |x|, the share of periods at the actuator's li
 settling time after the last catch; then the wall times of two 30 × 30 maps of
 ``ip02-swing-up`` on the local pool, with their counts [goal ≤ 30 s on 2 cores]: over the
 swing's energy gain × the catch angle, and over the starting state about hanging, θ0 in
-π ± 1 rad × θ̇0 in ±3 rad/s (the page's first axes for a swing-up); and the wall time of a
-100-run search of the catch's gains on the nominal plant (seed 1).
+π ± 1 rad × θ̇0 in ±3 rad/s (the page's first axes for a swing-up); and the search of the
+catch's gains over the ±20 % corners of M, m and l that found the preset's catch
+(``cartpole-ftc tune --preset ip02-swing-up --budget 3000 --seed 0`` from the ip02 preset's
+gains), with its wall time, worst case and the gains it finds.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from cartpole_ftc import simulate
 from cartpole_ftc.analysis.map import MapSpec, run_map
 from cartpole_ftc.analysis.tune import TuneSpec, tune
 from cartpole_ftc.executors import LocalExecutor
+from cartpole_ftc.presets import IP02_BETA
 from cartpole_ftc.settings import Settings
 from tests.benchmarks.arguments import benchmark_parser
 
@@ -28,7 +31,7 @@ PRESETS = ("ip02-swing-up", "ip02-swing-up-lqr")
 MAP = {
     "base": {"preset": "ip02-swing-up"},
     "axes": [
-        {"path": "controller.swing.energy_gain", "from": 10.0, "to": 100.0, "steps": 30},
+        {"path": "controller.swing.energy_gain", "from": 1.0, "to": 20.0, "steps": 30},
         {"path": "controller.catch.angle", "from": 0.15, "to": 0.6, "steps": 30},
     ],
 }
@@ -39,7 +42,11 @@ START_MAP = {
         {"path": "initial_state.theta_dot", "from": -3.0, "to": 3.0, "steps": 30},
     ],
 }
-CATCH_TUNE = {"base": {"preset": "ip02-swing-up"}, "budget": 100, "mismatch": 0.0, "seed": 1}
+CATCH_TUNE = {
+    "base": {"preset": "ip02-swing-up", "controller": {"catch": {"beta": IP02_BETA}}},
+    "budget": 3000,
+    "seed": 0,
+}
 
 
 def preset_line(name: str) -> str:
@@ -68,7 +75,7 @@ def timed_map(spec: dict) -> tuple[float, str]:
 
 
 def tune_line() -> str:
-    """The search of the catch's gains, in one line."""
+    """The search of the catch's gains over the corners, in one line."""
     executor = LocalExecutor(WORKERS)
     started = time.perf_counter()
     result = tune(TuneSpec.model_validate(CATCH_TUNE), executor)
@@ -76,9 +83,12 @@ def tune_line() -> str:
     executor.close()
     beta = ", ".join(f"{b:.6g}" for b in result.controller.balancing.beta)
     found = "none feasible" if result.objective is None else f"worst case {result.objective:.2f} s"
+    peak = max(case.metrics.peak_force for case in result.cases)
     return (
-        f"tune of the catch ({result.tuned}), nominal plant, seed 1: {result.evaluations} runs "
-        f"in {seconds:.2f} s, {found}, β = ({beta})"
+        f"tune of the catch ({result.tuned}) from the ip02 gains, {result.case_count} corners, "
+        f"seed 0: {result.evaluations} runs in {seconds:.2f} s, {found} "
+        f"({result.cases_held} of {result.case_count} held, the start {result.start_cases_held}), "
+        f"peak |u| {peak:.1f} N, β = ({beta})"
     )
 
 

@@ -9,6 +9,7 @@ import pytest
 
 from cartpole_ftc.cli import main
 from cartpole_ftc.results import simulate
+from tests.support.swing_ups import FIXED_TARGET_SWING
 
 
 def test_simulate_a_preset_prints_status_and_metrics(capsys):
@@ -177,10 +178,15 @@ def test_tune_takes_its_limits_from_the_rig_or_the_flags(capsys):
 
 
 def test_tune_of_a_swing_up_says_it_tunes_the_catch_for_catching(capsys):
-    assert main(["tune", "--preset", "ip02-swing-up", "--budget", "72"]) == 1
+    assert main(["tune", "--preset", "ip02-swing-up", "--budget", "72"]) == 0
     out = capsys.readouterr().out
     assert "\ntuned: the catch controller's gains (controller.catch), for catching: " in out
-    assert "\ncontroller.catch: beta = [1.4097, 0.3607, 4.5144, 25.734], ell = 1" in out
+    assert "the starting gains hold on all 8 cases, worst case 15.72 s" in out
+    assert "\nthe gains found hold on all 8 cases" in out and "72 runs, 1 generations" in out
+    fixed = ["--set", f"controller.swing={json.dumps(FIXED_TARGET_SWING)}"]
+    assert main(["tune", "--preset", "ip02-swing-up", "--budget", "72", *fixed]) == 1
+    out = capsys.readouterr().out
+    assert "\ncontroller.catch: beta = [1.97543, 0.187511, 5.60431, 14.0806], ell = 1" in out
     assert "8 runs, 0 generations" in out and "stopped: nothing searched: the swing never" in out
 
 

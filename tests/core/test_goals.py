@@ -46,7 +46,7 @@ def test_every_metric_a_goal_may_name_is_a_number_of_the_metrics():
     swing = {"swing_up_time", "catches", "losses", "last_catch_time"}  # a swing-up's only
     for name in METRICS:
         assert isinstance(measure(metrics, name), float) != (name in swing)
-    metrics = simulate({"preset": "ip02-swing-up", "duration": 10.0}).metrics
+    metrics = simulate({"preset": "ip02-swing-up", "duration": 16.0}).metrics
     for name in METRICS:
         assert isinstance(measure(metrics, name), float)
 

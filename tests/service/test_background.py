@@ -9,6 +9,7 @@ import time
 import pytest
 from fastapi.testclient import TestClient
 
+from cartpole_ftc.results import resolve
 from cartpole_ftc.service import background
 
 from .support import make_app, strict_json
@@ -127,8 +128,9 @@ def test_a_tune_job_of_a_swing_up_answers_what_it_tuned_in_a_field_and_in_words(
     result = wait_for(api, submit(api, spec), ("done",))["result"]
     assert result["tuned"] == "controller.catch"
     assert result["target"].startswith("the catch controller's gains (controller.catch), for ")
-    assert result["controller"]["kind"] == "swingup" and result["feasible"] is False
-    assert result["stopped"].startswith("nothing searched: the swing never brings the pole")
+    assert result["controller"]["kind"] == "swingup" and result["feasible"] is True
+    assert result["cases_held"] == result["case_count"] == 8
+    assert result["controller"]["catch"]["beta"] != resolve(spec["base"]).controller.catch.beta
 
 
 def test_the_list_shows_the_newest_first_without_results(api):

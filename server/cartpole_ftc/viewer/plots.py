@@ -248,16 +248,19 @@ def _upright(recording: Recording) -> np.ndarray:
 
 
 def _target(recording: Recording) -> np.ndarray:
-    """The swing law's target E_0, J, above the upright energy."""
+    """The swing law's target E_0, J, above the upright energy: where it starts, when it climbs
+    (``energy_step``), as the label says."""
     swing = recording.request.controller.swing
     return np.full(len(recording.t), np.nan if swing is None else swing.energy_margin)
 
 
 def _target_name(recording: Recording) -> str:
     swing = recording.request.controller.swing
-    return (
-        "swing target E₀ (J)" if swing is None else f"swing target E₀ ({swing.energy_margin:g} J)"
-    )
+    if swing is None:
+        return "swing target E₀ (J)"
+    if swing.energy_step > 0:  # the line is its start; it climbs at each turn short
+        return f"swing target E₀ from {swing.energy_margin:g} J, +{swing.energy_step:g} J a turn"
+    return f"swing target E₀ ({swing.energy_margin:g} J)"
 
 
 def _strip(mode: int) -> Callable[[Recording], np.ndarray]:

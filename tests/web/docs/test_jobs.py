@@ -12,14 +12,14 @@ import pytest
 from cartpole_ftc import simulate
 from cartpole_ftc.analysis.robust import case_overrides, limits_for, shortfall
 from cartpole_ftc.analysis.studies import STUDIES
-from cartpole_ftc.analysis.tune import TuneSpec, tune
 from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.executors import LocalExecutor
-from cartpole_ftc.presets import HAND_TUNED_BETA, TUNED_BETA
+from cartpole_ftc.presets import HAND_TUNED_BETA, IP02_BETA, IP02_SWING_BETA, TUNED_BETA
 from cartpole_ftc.results import resolve
 from cartpole_ftc.settings import Settings
 from cartpole_ftc.simulator import run
 from tests.doc_examples import ROOT, Block, Context, Examples, json_values
+from tests.support.swing_ups import FIXED_TARGET_SWING
 
 
 def run_check(block: Block, ctx: Context) -> None:
@@ -41,7 +41,8 @@ def run_analyses(block: Block, ctx: Context) -> None:
 
 
 def run_swing_up_map(block: Block, ctx: Context) -> None:
-    """The swing-up's map about hanging: its counts, the cell never caught and the trips."""
+    """The swing-up's map about hanging: its counts, the cell never caught and the trips, all
+    the swing's, the same under either catch law."""
     out = ctx.sh(block.text).stdout
     assert "map of 441 cells (initial_state.theta × initial_state.theta_dot, 21 a row)" in out
     counts = dict(re.findall(r"(\w+): (\d+)", out.splitlines()[-2]))
@@ -53,24 +54,18 @@ def run_swing_up_map(block: Block, ctx: Context) -> None:
     assert start == pytest.approx([3.1416, 0.0])
     assert rows.index(never) == 220  # the middle cell
     base = resolve({"preset": "ip02-swing-up"}).model_dump()
-    early, late = 0, 0
-    for row in (row for row in rows if row["status"] == "tripped"):
+    trips = [row for row in rows if row["status"] == "tripped"]
+    for row in trips:
         start = {
             path: float(row[path]) for path in ("initial_state.theta", "initial_state.theta_dot")
         }
         outcome = run(resolve(apply_overrides(base, start)))
-        catches, _, first, _ = outcome.swing
-        if catches == 0:
-            assert outcome.stop_time < 0.8  # the swing's first push
-            early += 1
-        else:
-            assert outcome.stop_time - first < 0.5  # the catch's
-            late += 1
-    assert f"{early} within 0.8 s, before any catch" in text
-    assert f"and {late} within half a second of a catch made at speed" in text
+        assert outcome.swing[0] == 0 and outcome.stop_time < 0.85  # the swing's first push
+    assert f"All {len(trips)} trips come within 0.85 s, before any catch" in text
     lqr = ctx.sh(block.text.replace("ip02-swing-up ", "ip02-swing-up-lqr ")).stdout
-    lqr_trips = int(re.search(r"tripped: (\d+)", lqr).group(1))
-    assert abs(lqr_trips - int(counts["tripped"])) < 0.05 * int(counts["tripped"])  # about as many
+    assert re.search(r"tripped: (\d+)", lqr).group(1) == counts["tripped"]
+    lqr_rows = list(csv.DictReader(io.StringIO((ctx.folder / "swing-map.csv").read_text())))
+    assert [row["status"] for row in lqr_rows] == [row["status"] for row in rows]  # the same cells
 
 
 def run_rig_montecarlo(block: Block, ctx: Context) -> None:
@@ -164,31 +159,36 @@ def test_the_gains_quoted_for_the_ip02_bench_hold_on_every_corner_as_said():
 
 
 def test_what_it_says_of_tuning_a_swing_ups_catch_holds():
-    """'… never brings it within the catch angle on 3 of those 4 corners … 100 runs with seed
-    1 find the catch gains β = (0.00505752, 0.0863771, 9.62238, 8.2727): settled at 7.68 s
-    (7.66 s unrounded) …' (the search takes seconds)."""
+    """'… never brings it within the catch angle on 3 of those 4 corners … hold every corner but
+    brake past the motor's 17.2 N on 4 of them … finds β = (1.97543, 0.187511, 5.60431,
+    14.0806) …: every corner caught and settled by 15.7 s inside the track, the force at most
+    15.9 N' (the search itself takes 30 s: python -m tests.benchmarks.swing_up runs it)."""
     text = " ".join((ROOT / "web" / "docs" / "jobs.md").read_text().split())
     preset = resolve({"preset": "ip02-swing-up"})
     base = preset.model_dump(exclude={"preset"})
-    heavy = [c for c in case_overrides(preset, 0.2) if c["plant"]["pole_mass"] > 0.23]
-    never = [run(resolve(apply_overrides(base, c))).status == "never_caught" for c in heavy]
-    assert (len(heavy), sum(never)) == (4, 3)
-    assert "never brings it within the catch angle on 3 of those 4 corners" in text
-    lighter = [c for c in case_overrides(preset, 0.2) if c["plant"]["pole_mass"] < 0.23]
-    assert all(run(resolve(apply_overrides(base, c))).status != "never_caught" for c in lighter)
-    found = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=100, mismatch=0.0, seed=1))
-    beta = [float(f"{b:.6g}") for b in found.controller.catch.beta]
-    assert f"β = ({', '.join(f'{b:g}' for b in beta)})" in text
-    assert f"({found.objective:.2f} s unrounded)" in text
-    tuned = run(resolve(apply_overrides(base, {"controller": {"catch": {"beta": beta}}})))
-    own = run(preset)
     limits = limits_for(preset)
-    assert shortfall(tuned, preset, limits) is None  # feasible: settled, in the limits
-    assert f"settled at {tuned.settling_time:.2f} s" in text
-    assert f"at most {tuned.peak_force:.1f} N" in text
-    assert own.status == "converged" and shortfall(own, preset, limits).failure == "force_limit"
-    assert f"settles at {own.settling_time:.2f} s but brakes at {own.peak_force:.1f} N" in text
-    assert f"past the motor's {limits.peak_force:g} N" in text
+
+    def corners(overrides: dict) -> list:
+        request = apply_overrides(base, overrides)
+        return [run(resolve(apply_overrides(request, c))) for c in case_overrides(preset, 0.2)]
+
+    fixed = corners({"controller": {"swing": FIXED_TARGET_SWING, "catch": {"beta": IP02_BETA}}})
+    masses = [c["plant"]["pole_mass"] for c in case_overrides(preset, 0.2)]
+    heavy = [o.status == "never_caught" for o, m in zip(fixed, masses, strict=True) if m > 0.23]
+    assert (len(heavy), sum(heavy)) == (4, 3)
+    assert "never brings it within the catch angle on 3 of those 4 corners" in text
+    start = corners({"controller": {"catch": {"beta": IP02_BETA}}})
+    assert all(o.status == "converged" for o in start)
+    braking = [shortfall(o, preset, limits) for o in start]
+    assert [s.failure for s in braking if s is not None] == ["force_limit"] * 4
+    assert "brake past the motor's 17.2 N on 4 of them" in text
+    assert f"β = ({', '.join(f'{b:g}' for b in IP02_SWING_BETA)})" in text
+    assert preset.controller.catch.beta == IP02_SWING_BETA
+    tuned = corners({})
+    assert all(shortfall(o, preset, limits) is None for o in tuned)  # feasible everywhere
+    settled = max(o.settling_time for o in tuned)
+    assert f"every corner caught and settled by {settled:.1f} s inside the track" in text
+    assert f"the force at most {max(o.peak_force for o in tuned):.1f} N" in text
 
 
 def test_the_decade_ratios_the_studies_table_quotes_are_the_studys():

@@ -8,7 +8,7 @@ from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 from cartpole_ftc.systems import registry
 from cartpole_ftc.viewer import kicks, outcome
-from tests.support.swing_ups import WEAK_CATCH, hanging
+from tests.support.swing_ups import FIXED_TARGET_SWING, WEAK_CATCH, hanging
 
 
 def test_a_converged_run_says_so_with_its_settling_time():
@@ -130,12 +130,12 @@ def swing_outcome_of(request: dict) -> tuple[str, object]:
 def test_a_swing_up_that_settles_says_when_it_swung_up_where_it_caught_and_how_soon_it_settled():
     line, played = swing_outcome_of({"preset": "ip02-swing-up"})
     assert line == (
-        "**Outcome: converged** — swung up in 5.98 s, caught at |θ| = 0.35 rad, settled "
-        "1.54 s later: max(|x − x_ref|, |θ|) < 0.005 from t = 7.524 s on."
+        "**Outcome: converged** — swung up in 9.71 s, caught at |θ| = 0.35 rad, settled "
+        "3.67 s later: max(|x − x_ref|, |θ|) < 0.005 from t = 13.378 s on."
     )
-    assert played.settling_time - played.swing[3] == pytest.approx(1.54, abs=0.005)
+    assert played.settling_time - played.swing[3] == pytest.approx(3.67, abs=0.005)
     lqr, _ = swing_outcome_of({"preset": "ip02-swing-up-lqr"})
-    assert "swung up in 5.98 s" in lqr and "settled 0.99 s later" in lqr
+    assert "swung up in 9.71 s" in lqr and "settled 1.33 s later" in lqr
 
 
 def test_a_swing_up_caught_but_never_settled_says_it_balanced_to_the_end():
@@ -153,7 +153,10 @@ def test_a_swing_up_never_caught_says_in_how_long_and_what_the_catch_wanted():
 
 
 def test_a_swing_up_lost_after_its_catch_says_when_and_a_recatch_is_counted():
-    weak = {"preset": "ip02-swing-up", "controller": {"catch": {"kind": "api", "beta": [1] * 4}}}
+    weak = {
+        "preset": "ip02-swing-up",
+        "controller": {"swing": FIXED_TARGET_SWING, "catch": {"kind": "api", "beta": [1] * 4}},
+    }
     line, _ = swing_outcome_of({**weak, "duration": 7.1})
     assert line.startswith("**Outcome: lost** after catch at t = 6.80 s — swung up")
     assert "|θ| passed 0.6 rad" in line and "in 7.1 s" in line
@@ -175,8 +178,8 @@ def test_a_swing_up_that_trips_says_in_which_mode():
 
 def test_a_swing_up_s_preview_and_metrics_name_its_catch():
     played = run(resolve({"preset": "ip02-swing-up"}))
-    assert "caught at 5.98 s" in outcome.preview_line(played)
-    assert outcome.metrics(played)[:2] == [("swing-up time", "5.984 s"), ("catches", "1 (lost 0)")]
+    assert "caught at 9.71 s" in outcome.preview_line(played)
+    assert outcome.metrics(played)[:2] == [("swing-up time", "9.712 s"), ("catches", "1 (lost 0)")]
     never = run(resolve({"preset": "ip02-swing-up", "duration": 4.0}))
     assert "never caught" in outcome.preview_line(never)
     assert outcome.metrics(never)[0] == ("swing-up time", "never")

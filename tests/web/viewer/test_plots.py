@@ -9,8 +9,10 @@ import numpy as np
 import pytest
 import viser
 
+from cartpole_ftc.batch import apply_overrides
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
+from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer.plots import (
     CHARTS,
     ENERGY,
@@ -40,6 +42,9 @@ from cartpole_ftc.viewer.plots import (
     wheel_speed_limit,
 )
 from cartpole_ftc.viewer.recording import Recording
+from tests.support.swing_ups import FIXED_TARGET_SWING
+
+FIXED = {"controller": {"swing": FIXED_TARGET_SWING}}
 
 
 def test_short_runs_are_not_decimated():
@@ -275,8 +280,13 @@ def test_a_run_with_many_gaps_still_fits_the_point_budget():
 
 @pytest.fixture(scope="module")
 def swung() -> Recording:
-    """The ip02-swing-up preset: hanging at rest, caught at t ≈ 5.98 s."""
+    """The ip02-swing-up preset: hanging at rest, caught at t ≈ 9.71 s."""
     return Recording.of(resolve({"preset": "ip02-swing-up"}))
+
+
+def _caught_at(recording: Recording) -> float:
+    """The run's first catch, s, as the simulator counts it."""
+    return run(recording.request).swing[2]
 
 
 def test_a_swing_up_draws_theta_wrapped_and_never_strokes_from_plus_to_minus_pi(swung):
@@ -305,7 +315,7 @@ def test_a_swing_up_s_z_are_gaps_while_it_swings_and_drawn_once_caught(swung):
     assert np.isfinite(values[~swinging]).all()
     keep = decimate(values, bucket_width(len(swung.t), *varying(values)))
     t, *series = chart_data(swung, values, len(swung.t), bucket_width(len(swung.t), 4))
-    assert all(np.isnan(column[t < 5.98]).all() for column in series)
+    assert all(np.isnan(column[t < _caught_at(swung)]).all() for column in series)
     assert joined_across_a_gap(values, keep) == []
 
 
@@ -319,7 +329,7 @@ def test_the_mode_strip_and_energy_charts_are_a_swing_up_s_alone(swung):
 
 def test_the_mode_strip_fills_swinging_then_balancing(swung):
     values = chart_values(swung, MODES)
-    caught = swung.t >= 5.99
+    caught = swung.t >= _caught_at(swung)  # the first row after the catch
     assert np.all(values[~caught] == [1.0, 0.0]) and np.all(values[caught] == [0.0, 1.0])
     series = series_of(MODES, False, swung)
     assert [s["label"] for s in series[1:]] == ["swinging (mode 0)", "balancing (mode 1)"]
@@ -340,9 +350,12 @@ def test_the_energy_chart_rises_from_hanging_to_the_upright_line_and_the_swing_t
     assert np.all(values[:, 2] == swung.request.controller.swing.energy_margin)
     assert abs(values[-1, 0]) < 1e-3  # balanced upright at rest: E ≈ 0
     labels = [s["label"] for s in series_of(ENERGY, False, swung)]
-    assert labels[1:] == ["E (J)", "upright at rest (0 J)", "swing target E₀ (0.1 J)"]
+    target = "swing target E₀ from -0.25 J, +0.06 J a turn"  # the line is where it starts
+    assert labels[1:] == ["E (J)", "upright at rest (0 J)", target]
+    fixed = Recording.of(resolve(apply_overrides({"preset": "ip02-swing-up"}, FIXED)))
+    assert series_of(ENERGY, False, fixed)[3]["label"] == "swing target E₀ (0.1 J)"
     found = axis_ticks(ENERGY, values)[0]
-    assert found.low < hanging and found.high > 0.1
+    assert found.low < hanging and found.high > 0
 
 
 def test_a_wheel_run_shows_the_wheels_charts_and_none_of_the_carts():

@@ -13,14 +13,19 @@ from cartpole_ftc.controllers.swingup import wrapped as core_wrapped
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
 from cartpole_ftc.viewer import swing_up
+from tests.support.swing_ups import FIXED_TARGET_SWING
 
-# A catch too weak to hold the pole: caught at 5.98 s, lost at 6.80 s, caught again at 7.69 s.
-WEAK_CATCH = {"preset": "ip02-swing-up", "controller": {"catch": {"kind": "api", "beta": [1] * 4}}}
+# A catch too weak to hold the pole, after the fixed-target swing: caught at 5.98 s, lost at
+# 6.80 s, caught again at 7.69 s.
+WEAK_CATCH = {
+    "preset": "ip02-swing-up",
+    "controller": {"swing": FIXED_TARGET_SWING, "catch": {"kind": "api", "beta": [1] * 4}},
+}
 
 
 @pytest.fixture(scope="module")
 def swung():
-    """The ip02-swing-up preset's run: caught once at t ≈ 5.98 s, settled at 7.52 s."""
+    """The ip02-swing-up preset's run: caught once at t ≈ 9.71 s, settled at 13.38 s."""
     return run(resolve({"preset": "ip02-swing-up"}))
 
 
@@ -57,11 +62,11 @@ def test_the_mode_strips_cover_every_sample_once(swung):
     assert np.all(swinging + balancing == 1.0)  # each sample in one mode: 1 there, 0 in the other
     assert set(np.unique(swinging)) == {0.0, 1.0}
     t = swung.samples[:, 0]
-    assert t[balancing == 1].min() == pytest.approx(5.99)  # the first row after 5.984
-    assert (swing_up.mode_at(swung, 5.98), swing_up.mode_at(swung, 5.99)) == (0, 1)
+    assert t[balancing == 1].min() == pytest.approx(9.72)  # the first row after 9.712
+    assert (swing_up.mode_at(swung, 9.71), swing_up.mode_at(swung, 9.72)) == (0, 1)
     assert swing_up.mode_name(swing_up.mode_at(swung, 20.0)) == "balancing"
     assert swing_up.mode_name(swing_up.mode_at(swung, 0.0)) == "swinging"
-    assert (swing_up.playing_mode(swung, 3.0), swing_up.playing_mode(swung, 6.5)) == (
+    assert (swing_up.playing_mode(swung, 3.0), swing_up.playing_mode(swung, 11.0)) == (
         "swinging",
         "balancing",
     )
