@@ -15,6 +15,7 @@ from cartpole_ftc.viewer.form import (
     Choice,
     Form,
     Number,
+    Section,
     Toggle,
     form_of,
     form_values,
@@ -42,7 +43,7 @@ class Controls:
         self.choices: dict[str, Any] = {}
         self.folders: dict[str, Any] = {}  # by section title, for panels placed inside
         values = form_values(initial)
-        places = orders or [None] * len(self.form.sections)
+        places = folder_places(self.form.sections, orders)
         for section, order in zip(self.form.sections, places, strict=True):
             folder = gui.add_folder(section.title, order=order, expand_by_default=section.expanded)
             self.folders[section.title] = folder
@@ -113,6 +114,8 @@ class Controls:
     def refresh(self) -> None:
         """Show only the inputs that apply; disable those a toggle makes unused."""
         values, form = self.values(), self.form
+        for section in form.sections:
+            self.folders[section.title].visible = shown(section.when, values)
         for path, handle in self.handles.items():
             handle.visible = shown(form.numbers[path].when, values)
         unticked = [t for t in form.toggles.values() if values[t.key] == t.none_when]
@@ -126,13 +129,16 @@ class Controls:
             box.disabled = toggle.path.startswith(parts)  # inside an unticked part
         for path, menu in self.choices.items():
             menu.disabled = path.startswith(parts)
+            menu.visible = shown(form.choices[path].when, values)
         if values["ticked:model"]:  # the model mirrors the plant it equals
             for name in form.mirrored:
                 self.handles[f"model.{name}"].value = self.handles[f"plant.{name}"].value
 
     def orders(self) -> list[float]:
-        """Where the folders stand on the page, for inputs built in their place."""
-        return [folder.order for folder in self.folders.values()]
+        """Where the folders every system has stand on the page (not one shown for one kind
+        alone, as a swing-up's), for inputs built in their place."""
+        sections = self.form.sections
+        return [self.folders[s.title].order for s in sections if s.when is None]
 
     def remove(self) -> None:
         """Take every input off the page (the tab switched to another system's)."""
@@ -148,3 +154,18 @@ class Controls:
             label = form.numbers[path].label if path in form.numbers else form.choices[path].label
             handle.label = f"⚠ {label}" if path in flagged else label
         self.invalid = flagged
+
+
+def folder_places(sections: tuple[Section, ...], orders: list[float] | None) -> list[float | None]:
+    """Where each section's folder goes: the folders every system has at ``orders`` (None:
+    in turn), one shown for one kind alone halfway between its neighbours."""
+    if orders is None:
+        return [None] * len(sections)
+    given = iter(orders)
+    places: list[float | None] = [None if s.when is not None else next(given) for s in sections]
+    for index, place in enumerate(places):
+        if place is None:
+            before = places[index - 1] if index else orders[0] - 1.0
+            after = next((p for p in places[index + 1 :] if p is not None), None)
+            places[index] = before + 0.5 if after is None else (before + after) / 2
+    return places

@@ -25,7 +25,7 @@ from pydantic import BaseModel, ValidationError
 from cartpole_ftc.merge import get_path, parse_path, set_path
 from cartpole_ftc.results import resolve
 from cartpole_ftc.rig.schema import Rig
-from cartpole_ftc.schema import SimulationRequest, request_class
+from cartpole_ftc.schema import Catch, Gains, SimulationRequest, Swing, request_class
 from cartpole_ftc.systems.inertia_wheel.schema import WheelRig
 
 
@@ -46,6 +46,11 @@ class Bounds:
         return f"{'(' if self.low_open else '['}{low}, {high}{')' if self.high_open else ']'}"
 
 
+# (kind field, kinds where an input is shown); several must all hold.
+Condition = tuple[str, frozenset[str]]
+When = Condition | tuple[Condition, ...] | None
+
+
 @dataclass(frozen=True)
 class Number:
     """A number input for one request field."""
@@ -54,7 +59,7 @@ class Number:
     symbol: str
     unit: str
     step: float
-    when: tuple[str, frozenset[str]] | None = None  # (kind field, kinds where shown)
+    when: When = None
     system: str = "cartpole"  # whose request's schema holds the field
     hint: str | None = None  # said in place of the schema's description (a wheel's units)
 
@@ -99,15 +104,17 @@ class Choice:
     label: str
     options: dict[str, str]
     hint: str
+    when: When = None
 
 
 @dataclass(frozen=True)
 class Section:
-    """A folder of inputs."""
+    """A folder of inputs, shown only ``when`` its condition holds (always if None)."""
 
     title: str
     items: tuple[Number | Toggle | Choice, ...]
     expanded: bool = False
+    when: When = None
 
 
 def optional(path: str, label: str, number: Number, hint: str) -> tuple[Toggle, Number]:
@@ -118,6 +125,10 @@ def optional(path: str, label: str, number: Number, hint: str) -> tuple[Toggle, 
 API = ("controller.kind", frozenset({"api"}))
 LQR = ("controller.kind", frozenset({"lqr"}))
 SET_POINT = ("controller.kind", frozenset({"api", "lqr", "swingup"}))
+SWINGUP = ("controller.kind", frozenset({"swingup"}))
+CATCH_API = (SWINGUP, ("controller.catch.kind", frozenset({"api"})))
+CATCH_LQR = (SWINGUP, ("controller.catch.kind", frozenset({"lqr"})))
+LQR_WEIGHTS = (("x", "1/m²"), ("ẋ", "s²/m²"), ("θ", "1/rad²"), ("θ̇", "s²/rad²"))
 ACTING = ("disturbance.kind", frozenset({"sine", "step", "noise"}))
 SINE = ("disturbance.kind", frozenset({"sine"}))
 NOISE = ("disturbance.kind", frozenset({"noise"}))
@@ -138,12 +149,28 @@ KIND_HINT = (
     "api: adding a power integrator with adaptive Ĝ (8.64)–(8.65); lqr: LQR on "
     "the nominal model linearised upright; none: no {input}"
 )
-# The law's gains, the same fields for every system.
-GAINS = (
-    *(Number(f"controller.beta[{i}]", f"β{i + 1}", "", 0.01, API) for i in range(4)),
-    Number("controller.ell", "ℓ", "", 1, API),
-    Number("controller.gamma", "γ", "", 0.1, API),
-)
+
+
+def gain_inputs(part: str, named: str, api: When, lqr: When) -> tuple[Number, ...]:
+    """The inputs of a balancing law's gains (:class:`~cartpole_ftc.schema.Gains`) under
+    ``part`` (the controller, or a swing-up's catch), their symbols prefixed by ``named``:
+    the api law's shown ``api``, the LQR's ``lqr``."""
+    return (
+        *(Number(f"{part}.beta[{i}]", f"{named}β{i + 1}", "", 0.01, api) for i in range(4)),
+        Number(f"{part}.ell", f"{named}ℓ", "", 1, api),
+        Number(f"{part}.gamma", f"{named}γ", "", 0.1, api),
+        Number(f"{part}.g_hat0", f"{named}Ĝ(0)", "N", 0.1, api),
+        Number(f"{part}.theta_max", f"{named}θ_max", "rad", 0.01, api),
+        *(
+            Number(f"{part}.q[{i}]", f"{named}Q{name}", unit, 0.1, lqr)
+            for i, (name, unit) in enumerate(LQR_WEIGHTS)
+        ),
+        Number(f"{part}.r", f"{named}R", "1/N²", 0.001, lqr),
+    )
+
+
+# The law's gains, the same fields for every system: β, ℓ and γ.
+GAINS = gain_inputs("controller", "", API, LQR)[:6]
 
 
 def clip_toggle(what: str) -> Toggle:
@@ -232,24 +259,38 @@ SECTIONS = (
                     "swingup — swing up, then catch": "swingup",
                 },
                 KIND_HINT.format(input="force")
-                + "; swingup: energy swing-up, then the catch's own law (set by the preset or "
-                "over REST).",
+                + "; swingup: energy swing-up, then the catch's own law (the Swing-up folder).",
             ),
-            *GAINS,
-            Number("controller.g_hat0", "Ĝ(0)", "N", 0.1, API),
-            Number("controller.theta_max", "θ_max", "rad", 0.01, API),
-            *(
-                Number(f"controller.q[{i}]", f"Q{name}", unit, 0.1, LQR)
-                for i, (name, unit) in enumerate(
-                    [("x", "1/m²"), ("ẋ", "s²/m²"), ("θ", "1/rad²"), ("θ̇", "s²/rad²")]
-                )
-            ),
-            Number("controller.r", "R", "1/N²", 0.001, LQR),
+            *gain_inputs("controller", "", API, LQR),
             Number("controller.x_ref", "x_ref", "m", 0.1, SET_POINT),
             clip_toggle("force"),
             Number("controller.u_max", "u_max", "N", 1.0),
         ),
         expanded=True,
+    ),
+    Section(
+        "Swing-up: swing law and catch",
+        (
+            Number("controller.swing.energy_gain", "k_E", "m/s² per J per rad/s", 0.5, SWINGUP),
+            Number("controller.swing.energy_margin", "E₀", "J", 0.01, SWINGUP),
+            Number("controller.swing.energy_step", "E₀ step", "J", 0.01, SWINGUP),
+            Number("controller.swing.accel_limit", "a_max", "m/s²", 0.5, SWINGUP),
+            Number("controller.swing.cart_gain", "k_x", "1/s²", 0.5, SWINGUP),
+            Number("controller.swing.cart_damping", "k_v", "1/s", 0.5, SWINGUP),
+            Choice(
+                "controller.catch.kind",
+                "Catch",
+                {"api — finite-time (chapter)": "api", "lqr — linear baseline": "lqr"},
+                "The law that balances the pole once |θ| (wrapped) falls below the catch "
+                "angle; it gives the pole back to the swing past the angle plus the "
+                "hysteresis.",
+                SWINGUP,
+            ),
+            Number("controller.catch.angle", "catch angle", "rad", 0.01, SWINGUP),
+            Number("controller.catch.hysteresis", "hysteresis", "rad", 0.01, SWINGUP),
+            *gain_inputs("controller.catch", "catch ", CATCH_API, CATCH_LQR),
+        ),
+        when=SWINGUP,
     ),
     Section(
         "Plant (true) and controller's model",
@@ -604,6 +645,8 @@ def form_values(request: SimulationRequest) -> dict[str, Any]:
     tree = request.model_dump()
     if tree["model"] is None:
         tree["model"] = request.nominal.model_dump()
+    if request.system == "cartpole":
+        _swing_up_parts(tree)
     values: dict[str, Any] = {}
     for path in form.numbers:
         value = get_path(tree, path)
@@ -618,16 +661,32 @@ def form_values(request: SimulationRequest) -> dict[str, Any]:
     return values
 
 
+def _swing_up_parts(tree: dict[str, Any]) -> None:
+    """Fill a request's absent swing and catch (another controller's) with what switching to
+    swingup should start from: the swing law's defaults, and a catch by the controller's own
+    law and gains (an api or lqr preset's, tuned for its plant), caught at the default angle."""
+    controller = tree["controller"]
+    if controller.get("swing") is None:
+        controller["swing"] = Swing().model_dump()
+    if controller.get("catch") is None:
+        own = {key: controller[key] for key in Gains.model_fields}
+        kind = controller["kind"] if controller["kind"] in ("api", "lqr") else "api"
+        controller["catch"] = Catch.model_validate({**own, "kind": kind}).model_dump()
+
+
 def full_request(base: SimulationRequest, values: dict[str, Any]) -> dict[str, Any]:
     """The whole request (no preset) that the inputs' ``values`` describe. A hidden input
     (another kind's) whose field ``base`` leaves null stays null: it only holds a
-    placeholder. A rig whose every part is unticked is the ideal bench, ``rig: null``."""
+    placeholder. A rig whose every part is unticked is the ideal bench, ``rig: null``. A
+    swing-up's swing and catch are whole, as :func:`_swing_up_parts` makes them."""
     form = form_of(base)
     tree = base.model_dump(exclude={"preset"})
     if tree["model"] is None:
         tree["model"] = base.nominal.model_dump()
+    if values.get("controller.kind") == "swingup" and base.system == "cartpole":
+        _swing_up_parts(tree)  # whole parts, for the inputs to fill
     for path, value in values.items():
-        if path in form.choices or (path in form.numbers and _applies(form, path, tree, values)):
+        if (path in form.choices or path in form.numbers) and _applies(form, path, tree, values):
             _open_parts(tree, path)
             set_path(tree, path, value)
     for toggle in form.nulled_first:
@@ -649,7 +708,9 @@ def _open_parts(tree: dict[str, Any], path: str) -> None:
 
 
 def _applies(form: Form, path: str, tree: dict[str, Any], values: dict[str, Any]) -> bool:
-    return shown(form.numbers[path].when, values) or get_path(tree, path) is not None
+    """Whether an input's value goes into the request: it is shown, or its field is there."""
+    item = form.numbers.get(path) or form.choices[path]
+    return shown(item.when, values) or get_path(tree, path) is not None
 
 
 def overrides(full: dict[str, Any], base: dict[str, Any]) -> dict[str, Any]:
@@ -703,6 +764,9 @@ def describe(path: str, message: str, form: Form = CARTPOLE_FORM) -> str:
     return f"{', '.join(names) or path} ({path}): {message}"
 
 
-def shown(when: tuple[str, frozenset[str]] | None, values: dict[str, Any]) -> bool:
-    """Whether an input applies under the chosen kinds."""
-    return when is None or values[when[0]] in when[1]
+def shown(when: When, values: dict[str, Any]) -> bool:
+    """Whether an input applies under the chosen kinds (every condition, when several)."""
+    if when is None:
+        return True
+    conditions = (when,) if isinstance(when[0], str) else when
+    return all(values[field] in kinds for field, kinds in conditions)

@@ -12,8 +12,8 @@ search found, and **Use these gains**, which loads the tuned β (and ℓ, γ) in
 and so re-runs the preview. Its inputs are the spec's: budget, seed, the force and excursion
 limits (0: the rig's, see :func:`~cartpole_ftc.analysis.robust.limits_for`) and the share of
 control periods a feasible case may spend at the actuator's limit. A swing-up is tuned through
-its catch (the search's ``target``, said with the result); the page has no inputs for the
-catch's gains, so the result says how to use them over REST or the CLI instead.
+its catch (the search's ``target``, said with the result), and **Use these gains** loads them
+into the catch's inputs (the Swing-up folder).
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from viser import GuiApi
 
 from cartpole_ftc.analysis.tune import OBJECTIVE_UNITS, TuneBest, TuneResult, TuneSpec
 from cartpole_ftc.jobs.info import JobInfo, JobProgress
+from cartpole_ftc.merge import deep_merge
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.service.background import JobService
@@ -110,20 +111,19 @@ class TunePanel:
         until it is done."""
         if info.status in ("queued", "running"):
             self.result = None
-        self.use.disabled = self.result is None or not usable(self.result)
+        self.use.disabled = self.result is None
         self.found.content = standing_words(info.progress)
 
     def show(self, text: str) -> None:
-        """The search is done: what it found, and its gains to use (not a catch's)."""
+        """The search is done: what it found, and its gains to use."""
         self.result = TuneResult.model_validate_json(text)
         self.found.content = result_line(self.result)
-        self.use.disabled = not usable(self.result)
+        self.use.disabled = False
 
     def apply(self) -> None:
-        """Load the tuned gains into the inputs."""
-        if self.result is not None and usable(self.result):
-            fields = self.result.controller.model_dump(include={"beta", "ell", "gamma"})
-            self.use_gains(fields)
+        """Load the tuned gains into the inputs: the controller's, or a swing-up's catch's."""
+        if self.result is not None:
+            self.use_gains(tuned_fields(self.result))
 
     def settings_changed(self, state: TabState) -> None:
         """Offered for the cart–pole alone; the search reads the settings when Tune is pressed."""
@@ -154,38 +154,34 @@ def best_words(best: TuneBest) -> str:
 
 
 def result_line(result: TuneResult) -> str:
-    """What the search found, in words; a swing-up's says it tuned its catch, for what, and
-    how to use the gains without inputs for them."""
+    """What the search found, in words; a swing-up's says it tuned its catch, and for what."""
     start = "infeasible" if result.start_objective is None else f"{result.start_objective:.2f} s"
     numbers = ", ".join(f"{b:.4g}" for b in result.controller.balancing.beta)
-    beta, before, after = f"β = ({numbers})", "", ""
-    if not usable(result):
+    beta, before = f"β = ({numbers})", ""
+    if result.tuned == "controller.catch":
         beta = f"the catch's {beta}"
         before = f"Tuned {result.target}. "
-        exact = ", ".join(f"{b:.6g}" for b in result.controller.balancing.beta)
-        after = (
-            " The page has no inputs for the catch's gains: use them over REST or the CLI, "
-            f"`--set 'controller.catch.beta=[{exact}]'`."
-        )
     if not result.feasible:
         verdict = result.verdict[0].upper() + result.verdict[1:]
         return (
             f"<small>{before}{verdict}: {beta}; {result.evaluations} runs in "
-            f"{result.seconds:.1f} s.{after}</small>"
+            f"{result.seconds:.1f} s.</small>"
         )
     return (
         f"<small>{before}Worst case over {len(result.cases)} cases: "
         f"**{result.objective:.2f} s** (these settings: {start}); {beta}; "
-        f"{result.evaluations} runs in {result.seconds:.1f} s.{after}</small>"
+        f"{result.evaluations} runs in {result.seconds:.1f} s.</small>"
     )
 
 
-def usable(result: TuneResult) -> bool:
-    """Whether the page's inputs can take the gains found: not a swing-up's catch's."""
-    return result.tuned == "controller"
+def tuned_fields(result: TuneResult) -> dict[str, Any]:
+    """The controller fields the search tuned, where they go: β, ℓ and γ of the controller,
+    or under ``catch`` for a swing-up's."""
+    gains = result.controller.balancing.model_dump(include={"beta", "ell", "gamma"})
+    return {"catch": gains} if result.tuned == "controller.catch" else gains
 
 
 def tuned_request(request: SimulationRequest, fields: dict[str, Any]) -> SimulationRequest:
-    """``request`` with the tuned controller fields."""
-    controller = {**request.controller.model_dump(), **fields}
+    """``request`` with the tuned controller fields (a catch's merged into its catch)."""
+    controller = deep_merge(request.controller.model_dump(), fields)
     return resolve({**request.model_dump(exclude={"preset"}), "controller": controller})

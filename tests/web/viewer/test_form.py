@@ -5,11 +5,13 @@ from __future__ import annotations
 import pytest
 from pydantic import ValidationError
 
-from cartpole_ftc.presets import CARTPOLE_PRESETS
+from cartpole_ftc.presets import CARTPOLE_PRESETS, IP02_BETA, IP02_LQR, IP02_SWING_BETA
 from cartpole_ftc.results import resolve
+from cartpole_ftc.schema import CATCH_ANGLE, CATCH_HYSTERESIS, Swing
 from cartpole_ftc.viewer.form import (
     CHOICES,
     NUMBERS,
+    SECTIONS,
     TOGGLES,
     WHEEL_FORM,
     Bounds,
@@ -23,6 +25,7 @@ from cartpole_ftc.viewer.form import (
     problems,
     schema_bounds,
     schema_description,
+    shown,
 )
 
 
@@ -42,7 +45,7 @@ def test_every_number_shows_a_unit_the_schema_states_and_a_range(path):
     bounds = number.bounds
     assert bounds.low is not None and bounds.high is not None, "every input has a range"
     assert bounds.text() in number.label
-    if path.startswith("controller.q["):
+    if path.startswith(("controller.q[", "controller.catch.q[")):
         return  # see the next test
     if number.unit:
         assert number.unit in schema_description(path), "the unit drifted from the schema"
@@ -59,8 +62,9 @@ def inverse_square(unit: str) -> str:
 def test_lqr_weights_are_in_the_inverse_squares_of_the_states_units(index):
     state = ("x", "x_dot", "theta", "theta_dot")[index]
     state_unit = schema_description(f"initial_state.{state}").rpartition(", ")[2]
-    assert "inverse squares of their units" in schema_description("controller.q[0]")
-    assert NUMBERS[f"controller.q[{index}]"].unit == inverse_square(state_unit)
+    for weights in ("controller.q", "controller.catch.q"):
+        assert "inverse squares of their units" in schema_description(f"{weights}[0]")
+        assert NUMBERS[f"{weights}[{index}]"].unit == inverse_square(state_unit)
 
 
 def test_interval_notation_marks_open_and_closed_ends():
@@ -91,6 +95,8 @@ def test_the_request_sent_resolves_to_what_the_inputs_show(name):
     assert resolved.initial_state.theta == 0.4
     assert resolved.model is not None and resolved.model.pole_length == 0.6
     assert resolved.controller.u_max == 150.0
+    if resolved.controller.kind != "swingup":  # a hidden catch mirrors the law's own gains
+        values["controller.catch.beta[3]"] = 80.0
     assert form_values(resolved) == values
 
 
@@ -282,3 +288,69 @@ def test_the_wheels_rig_unticked_is_no_rig_and_ticked_is_its_limits():
     values["rig.wheel_speed_limit"] = 300.0
     rig = resolve(preset_request("wheel-catch", values)).rig
     assert rig.wheel_speed_limit == 300.0 and rig.torque_limit is None
+
+
+# --- a swing-up's swing law and catch ------------------------------------------------------
+
+
+def test_the_swing_up_folder_shows_for_swingup_alone_and_its_catch_inputs_follow_its_law():
+    (folder,) = [section for section in SECTIONS if section.title.startswith("Swing-up")]
+    swung = form_values(resolve({"preset": "ip02-swing-up"}))
+    balanced = form_values(resolve({"preset": "ip02"}))
+    assert shown(folder.when, swung) and not shown(folder.when, balanced)
+    assert shown(NUMBERS["controller.catch.beta[0]"].when, swung)
+    assert not shown(NUMBERS["controller.catch.q[0]"].when, swung)
+    lqr = form_values(resolve({"preset": "ip02-swing-up-lqr"}))
+    assert shown(NUMBERS["controller.catch.q[0]"].when, lqr)
+    assert not shown(NUMBERS["controller.catch.beta[0]"].when, lqr)
+    assert not shown(NUMBERS["controller.catch.beta[0]"].when, balanced)  # both must hold
+
+
+def test_the_swing_law_and_catch_inputs_go_into_the_request():
+    values = form_values(resolve({"preset": "ip02-swing-up"}))
+    values["controller.swing.energy_step"] = 0.1
+    values["controller.catch.beta[0]"] = 2.5
+    values["controller.catch.angle"] = 0.3
+    sent = preset_request("ip02-swing-up", values)
+    assert sent == {
+        "preset": "ip02-swing-up",
+        "controller": {
+            "swing": {"energy_step": 0.1},
+            "catch": {"beta": [2.5, *IP02_SWING_BETA[1:]], "angle": 0.3},
+        },
+    }
+    values["controller.catch.kind"] = "lqr"
+    lqr = resolve(preset_request("ip02-swing-up", values)).controller.catch
+    assert lqr.kind == "lqr" and lqr.angle == 0.3
+
+
+@pytest.mark.parametrize(
+    ("preset", "kind", "gains"),
+    [("ip02", "api", {"beta": IP02_BETA}), ("ip02-lqr", "lqr", {"q": IP02_LQR["q"], "r": 1.0})],
+)
+def test_switching_a_balancing_preset_to_swingup_catches_with_its_own_law_and_gains(
+    preset, kind, gains
+):
+    values = form_values(resolve({"preset": preset}))
+    values["controller.kind"] = "swingup"
+    controller = resolve(preset_request(preset, values)).controller
+    assert controller.catch.kind == kind
+    assert controller.catch.model_dump(include=set(gains)) == gains
+    assert (controller.catch.angle, controller.catch.hysteresis) == (CATCH_ANGLE, CATCH_HYSTERESIS)
+    assert controller.swing == Swing()
+    untouched = form_values(resolve({"preset": preset}))
+    assert preset_request(preset, untouched) == {"preset": preset}  # hidden: nothing sent
+
+
+def test_a_map_cell_over_swing_fields_keeps_its_values_through_the_inputs():
+    # Play this cell loads the cell's whole request into the inputs; the tab then sends what
+    # the inputs hold, which must still be the cell's.
+    cell = resolve(
+        {
+            "preset": "ip02-swing-up",
+            "controller": {"swing": {"energy_gain": 7.5}, "catch": {"angle": 0.25}},
+        }
+    )
+    sent = resolve(preset_request("ip02-swing-up", form_values(cell)))
+    assert sent.controller.swing.energy_gain == 7.5 and sent.controller.catch.angle == 0.25
+    assert sent == cell

@@ -74,19 +74,30 @@ def test_the_result_line_of_a_search_that_found_nothing_feasible_says_how_close_
     )
 
 
-def test_a_swing_ups_result_says_it_tuned_the_catch_and_how_to_use_gains_the_page_cannot(jobs_app):
+def test_a_swing_ups_result_says_it_tuned_the_catch_and_its_gains_go_into_the_catch(jobs_app):
     app, _ = jobs_app
-    result = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=72))  # the start alone
+    result = tune(TuneSpec(base={"preset": "ip02-swing-up"}, budget=72))
     line = result_line(result)
-    assert line.startswith(f"<small>Tuned {result.target}. No gains found hold on all 8 cases")
-    beta = ", ".join(f"{b:.6g}" for b in result.controller.catch.beta)
-    assert f"use them over REST or the CLI, `--set 'controller.catch.beta=[{beta}]'`." in line
+    assert line.startswith(f"<small>Tuned {result.target}. Worst case over 8 cases: ")
+    numbers = ", ".join(f"{b:.4g}" for b in result.controller.catch.beta)
+    assert f"the catch's β = ({numbers})" in line and "REST" not in line
     used = []
     panel = TunePanel(app.state.viser.gui, app.state.background, 5, lambda: {}, used.append)
     panel.show(result.model_dump_json())
-    assert panel.use.disabled  # no inputs of the page hold a catch's gains
+    assert not panel.use.disabled
     panel.apply()
-    assert used == []
+    gains = result.controller.catch.model_dump(include={"beta", "ell", "gamma"})
+    assert used == [{"catch": gains}]
+    start = resolve({"preset": "ip02-swing-up"})
+    tuned = tuned_request(start, used[0])
+    assert (
+        tuned.controller.catch.beta == result.controller.catch.beta != start.controller.catch.beta
+    )
+    assert tuned.controller.beta == start.controller.beta  # the balancing law's own: untouched
+    assert (tuned.controller.catch.angle, tuned.controller.swing) == (
+        start.controller.catch.angle,
+        start.controller.swing,
+    )
     best = TuneBest(
         objective=9.5, objective_kind="settling_time", beta=[1.0] * 4, ell=1, gamma=1.0,
         tuned="controller.catch",
