@@ -8,6 +8,7 @@ import math
 import re
 
 import pytest
+from playwright.sync_api import expect
 
 from cartpole_ftc.results import resolve
 from cartpole_ftc.simulator import run
@@ -19,8 +20,11 @@ from .support import (
     chart,
     choose,
     node,
+    number_input,
+    open_folder,
     outcome,
     present,
+    set_number,
     time_slider_to_end,
     until,
 )
@@ -77,7 +81,8 @@ def test_ip02_swing_up_plays_from_swinging_to_balancing_and_says_how_it_ended(ta
     time_slider_to_end(page)
     line = outcome(page)
     assert line == expected_line("ip02-swing-up")
-    assert line.startswith("Outcome: converged — swung up in 5.98 s, caught at |θ| = 0.35 rad")
+    caught = run(resolve({"preset": "ip02-swing-up"})).swing[2]
+    assert line.startswith(f"Outcome: converged — swung up in {caught:.2f} s, caught at |θ| = 0.35")
     xt = chart(page, "Cart position x")
     assert xt["labels"][2] == "θ wrapped to (−π, π] (rad)"
     theta = [v for v in xt["data"][2] if present(v)]
@@ -85,10 +90,11 @@ def test_ip02_swing_up_plays_from_swinging_to_balancing_and_says_how_it_ended(ta
     assert any(not present(v) for v in xt["data"][2])  # broken where it wrapped
     z = chart(page, "Normal form z1")
     t = z["data"][0]
-    assert all(not present(v) for v, at in zip(z["data"][1], t, strict=True) if at < 5.98)
-    assert any(present(v) for v, at in zip(z["data"][1], t, strict=True) if at > 6.0)
+    assert all(not present(v) for v, at in zip(z["data"][1], t, strict=True) if at < caught)
+    assert any(present(v) for v, at in zip(z["data"][1], t, strict=True) if at > caught + 0.1)
     energy = chart(page, ENERGY)
-    assert energy["labels"][1:] == ["E (J)", "upright at rest (0 J)", "swing target E₀ (0.1 J)"]
+    target = "swing target E₀ from -0.25 J, +0.06 J a turn"
+    assert energy["labels"][1:] == ["E (J)", "upright at rest (0 J)", target]
     assert energy["data"][1][0] < -0.5 and abs(energy["data"][1][-1]) < 1e-2
     keep_screenshot(page, "swing-up.png")
     assert tab.errors == []
@@ -103,10 +109,44 @@ def test_ip02_swing_up_lqr_runs_from_the_page_and_another_preset_is_as_before(ta
     time_slider_to_end(page)
     line = outcome(page)
     assert line == expected_line("ip02-swing-up-lqr")
-    assert "settled 0.99 s later" in line
+    assert "settled 1.33 s later" in line
     choose(page, "Preset", "scenario-1")
     assert until(lambda: not shown(page, MODES) and not shown(page, ENERGY))
     assert until(lambda: node(page, "/track/cart/pole")["position"][1] == 0)
     assert node(page, "/track/cart/pole")["position"] == pytest.approx([0, 0, PIVOT])
     assert node(page, "/track/floor")["position"] == pytest.approx([0, 0, 0])
+    assert tab.errors == []
+
+
+SWING_FOLDER = "Swing-up: swing law and catch"
+SLOW = 120_000  # ms: a loaded machine draws viser's page slowly
+
+
+def test_a_swing_ups_tune_loads_its_gains_into_the_catch_inputs_and_the_folder_is_its_alone(tab):
+    page = tab.page
+    page.set_default_timeout(SLOW)
+    folder = page.get_by_text(SWING_FOLDER, exact=True)
+    assert not folder.is_visible()  # scenario-1: no swing-up
+    choose(page, "Preset", "ip02")
+    choose(page, "Controller", "swingup — swing up, then catch")
+    expect(folder).to_be_visible()
+    open_folder(page, SWING_FOLDER)
+    expect(number_input(page, "catch β1")).to_have_value("1.4097")  # ip02's own gains
+    choose(page, "Preset", "ip02-swing-up")
+    expect(number_input(page, "catch β1")).to_have_value("1.9754")  # to the step shown
+    expect(number_input(page, "E₀ step")).to_have_value("0.06")
+    open_folder(page, "Tune the gains")
+    set_number(page, "Budget", "72")  # the start and one generation of 8 candidates
+    page.get_by_role("button", name="Tune").click()
+    found = page.locator("p").filter(has_text="Worst case over 8 cases")
+    expect(found).to_be_visible(timeout=SLOW)
+    expect(found).to_contain_text("Tuned the catch controller's gains (controller.catch)")
+    beta1 = found.inner_text().split("the catch's β = (")[1].split(",")[0]
+    page.get_by_role("button", name="Use these gains").click()
+    tuned = re.compile("^" + re.escape(beta1[:4]))
+    expect(number_input(page, "catch β1")).to_have_value(tuned, timeout=SLOW)
+    expect(number_input(page, "catch angle")).to_have_value("0.35")
+    page.get_by_role("button", name="Run").click()
+    time_slider_to_end(page)
+    assert outcome(page).startswith("Outcome: converged — swung up in")
     assert tab.errors == []
