@@ -5,7 +5,7 @@ number showing its unit and range; what they hold is read back as the form's val
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 from viser import GuiApi, GuiEvent
 
@@ -22,6 +22,13 @@ from cartpole_ftc.viewer.form import (
     inputs_of,
     shown,
 )
+
+
+class Look(NamedTuple):
+    """How a widget is to look: shown or hidden, enabled or not."""
+
+    visible: bool
+    disabled: bool = False
 
 
 class Controls:
@@ -43,21 +50,36 @@ class Controls:
         self.choices: dict[str, Any] = {}
         self.folders: dict[str, Any] = {}  # by section title, for panels placed inside
         values = form_values(initial)
+        # Built as they are to be shown, not shown and then hidden: viser drops a widget's
+        # addition that has not reached the page when the widget is removed, but not the
+        # updates queued after it, which the page then reports as errors (a tab whose link
+        # names the other system rebuilds its inputs at once).
+        looks = self._looks(values)
         places = folder_places(self.form.sections, orders)
         for section, order in zip(self.form.sections, places, strict=True):
-            folder = gui.add_folder(section.title, order=order, expand_by_default=section.expanded)
+            folder = gui.add_folder(
+                section.title,
+                order=order,
+                expand_by_default=section.expanded,
+                visible=looks[section.title].visible,
+            )
             self.folders[section.title] = folder
             with folder:
                 for item in section.items:
-                    self._add(item, values)
+                    self._add(item, values, looks)
         self.invalid: set[str] = set()
         self.refresh()
 
-    def _add(self, item: Number | Toggle | Choice, values: dict[str, Any]) -> None:
+    def _add(
+        self, item: Number | Toggle | Choice, values: dict[str, Any], looks: dict[str, Look]
+    ) -> None:
         if isinstance(item, Number):
-            self.handles[item.path] = self._number(item, values[item.path])
+            self.handles[item.path] = self._number(item, values[item.path], looks[item.path])
         elif isinstance(item, Toggle):
-            box = self.gui.add_checkbox(item.label, bool(values[item.key]), hint=item.hint)
+            look = looks[item.key]
+            box = self.gui.add_checkbox(
+                item.label, bool(values[item.key]), hint=item.hint, **look._asdict()
+            )
             self.toggles[item.key] = box
             box.on_update(from_user(self._edited))
         else:
@@ -67,11 +89,12 @@ class Controls:
                 tuple(item.options),
                 initial_value=shown_as[values[item.path]],
                 hint=item.hint,
+                **looks[item.path]._asdict(),
             )
             self.choices[item.path] = menu
             menu.on_update(from_user(self._edited))
 
-    def _number(self, item: Number, value: float) -> Any:
+    def _number(self, item: Number, value: float, look: Look) -> Any:
         bounds = item.bounds
         step = 1 if bounds.integer else item.step
         value = int(value) if bounds.integer else float(value)
@@ -83,6 +106,7 @@ class Controls:
             step=step,
             hint=f"{item.description}. Range {bounds.text()}"
             + (f" {item.unit}." if item.unit else "."),
+            **look._asdict(),
         )
         handle.on_update(from_user(self._edited))
         return handle
@@ -113,26 +137,33 @@ class Controls:
 
     def refresh(self) -> None:
         """Show only the inputs that apply; disable those a toggle makes unused."""
-        values, form = self.values(), self.form
-        for section in form.sections:
-            self.folders[section.title].visible = shown(section.when, values)
-        for path, handle in self.handles.items():
-            handle.visible = shown(form.numbers[path].when, values)
+        values = self.values()
+        looks = self._looks(values)
+        for title, folder in self.folders.items():
+            folder.visible = looks[title].visible
+        for key, widget in (*self.handles.items(), *self.toggles.items(), *self.choices.items()):
+            widget.visible, widget.disabled = looks[key]
+        if values["ticked:model"]:  # the model mirrors the plant it equals
+            for name in self.form.mirrored:
+                self.handles[f"model.{name}"].value = self.handles[f"plant.{name}"].value
+
+    def _looks(self, values: dict[str, Any]) -> dict[str, Look]:
+        """How each folder (by title) and input (by path; a toggle by its key) is to look
+        under ``values``: shown if it applies, disabled if a toggle makes it unused or it
+        lies inside an unticked part."""
+        form = self.form
+        looks = {section.title: Look(shown(section.when, values)) for section in form.sections}
         unticked = [t for t in form.toggles.values() if values[t.key] == t.none_when]
         unused = {path for toggle in unticked for path in toggle.numbers}
         parts = tuple(f"{toggle.path}." for toggle in unticked)
+        for path, number in form.numbers.items():
+            looks[path] = Look(shown(number.when, values), path in unused)
         for toggle in form.toggles.values():
-            for path in toggle.numbers:
-                self.handles[path].disabled = path in unused
-            box = self.toggles[toggle.key]
-            box.visible = any(self.handles[p].visible for p in toggle.numbers)
-            box.disabled = toggle.path.startswith(parts)  # inside an unticked part
-        for path, menu in self.choices.items():
-            menu.disabled = path.startswith(parts)
-            menu.visible = shown(form.choices[path].when, values)
-        if values["ticked:model"]:  # the model mirrors the plant it equals
-            for name in form.mirrored:
-                self.handles[f"model.{name}"].value = self.handles[f"plant.{name}"].value
+            visible = any(looks[path].visible for path in toggle.numbers)
+            looks[toggle.key] = Look(visible, toggle.path.startswith(parts))
+        for path, choice in form.choices.items():
+            looks[path] = Look(shown(choice.when, values), path.startswith(parts))
+        return looks
 
     def orders(self) -> list[float]:
         """Where the folders every system has stand on the page (not one shown for one kind
