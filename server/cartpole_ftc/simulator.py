@@ -55,6 +55,7 @@ from cartpole_ftc.controllers.swingup import (
     raised_target,
     swing_force,
     wrapped,
+    wrapped_angles,
 )
 from cartpole_ftc.disturbances import disturbance_force, held_kick_force, loop_inputs
 from cartpole_ftc.integrator import rk4_step_of
@@ -148,7 +149,7 @@ class Run:
         wrapped to (−π, π], as its settling error is."""
         x, theta = self.samples[:, 1], self.samples[:, 3]
         if self.swing is not None:
-            theta = np.remainder(theta + np.pi, 2.0 * np.pi) - np.pi
+            theta = wrapped_angles(theta)
         return np.maximum(np.abs(x - x_ref), np.abs(theta))
 
     @property

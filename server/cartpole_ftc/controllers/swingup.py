@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 SWINGING, BALANCING = 0, 1
@@ -70,6 +71,11 @@ def wrapped(theta: float) -> float:
     if turned == 0.0:
         turned = 2.0 * math.pi
     return turned - math.pi
+
+
+def wrapped_angles(theta: np.ndarray) -> np.ndarray:
+    """:func:`wrapped`, element by element: θ wrapped to (−π, π], rad."""
+    return math.pi - np.mod(math.pi - np.asarray(theta, dtype=np.float64), 2.0 * math.pi)
 
 
 @njit(cache=True, nogil=True)

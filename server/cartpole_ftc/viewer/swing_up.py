@@ -15,11 +15,9 @@ import math
 
 import numpy as np
 
-from cartpole_ftc.controllers.swingup import BALANCING
+from cartpole_ftc.controllers.swingup import BALANCING, wrapped_angles
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
-
-TURN = 2.0 * math.pi
 
 
 def is_swing_up(request: SimulationRequest) -> bool:
@@ -27,17 +25,11 @@ def is_swing_up(request: SimulationRequest) -> bool:
     return request.controller.kind == "swingup"
 
 
-def wrapped(theta: np.ndarray) -> np.ndarray:
-    """θ wrapped to (−π, π], rad, element by element: 0 upright whichever turn the pole is
-    on (the core's scalar :func:`~cartpole_ftc.controllers.swingup.wrapped`, vectorised)."""
-    return math.pi - np.mod(math.pi - np.asarray(theta, dtype=np.float64), TURN)
-
-
 def wrapped_with_breaks(theta: np.ndarray) -> np.ndarray:
     """θ wrapped to (−π, π] with NaN at each sample where the wrapped value jumps by more
     than π from the one before (it crossed ±π, hanging down), so a chart breaks its line
     there; rad. NaN in ``theta`` stays NaN."""
-    angle = wrapped(theta)
+    angle = wrapped_angles(theta)
     jumps = np.abs(np.diff(angle)) > math.pi
     angle[1:][jumps] = np.nan
     return angle
@@ -80,7 +72,7 @@ def caught_angle(run: Run) -> float | None:
     if first is None:
         return None
     theta = np.interp(first, run.samples[:, 0], column(run, "theta"))
-    return float(abs(wrapped(np.array([theta]))[0]))
+    return float(abs(wrapped_angles(theta)))
 
 
 def lost_at(run: Run) -> float | None:

@@ -15,6 +15,7 @@ from cartpole_ftc.controllers.swingup import (
     pole_energy,
     raised_target,
     wrapped,
+    wrapped_angles,
 )
 from cartpole_ftc.presets import PAPER_BETA
 from cartpole_ftc.simulator import run
@@ -242,3 +243,11 @@ def test_a_release_past_the_normal_form_is_refused_naming_the_field():
         simulate(_swingup(catch={"angle": 1.0, "hysteresis": 0.6}))
     assert error.value.errors()[0]["loc"] == ("controller", "catch", "hysteresis")
     assert "theta_max" in str(error.value)
+
+
+def test_angles_wrap_element_by_element_to_minus_pi_exclusive_pi_inclusive_as_one_does():
+    theta = np.array([0.0, math.pi, -math.pi, 3 * math.pi, 2 * math.pi - 0.1, -7.0, 5.29, 100.0])
+    found = wrapped_angles(theta)
+    assert found == pytest.approx([wrapped(v) for v in theta], abs=1e-12)
+    assert np.all(found > -math.pi) and np.all(found <= math.pi)
+    assert found[1] == found[2] == pytest.approx(math.pi)

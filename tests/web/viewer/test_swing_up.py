@@ -29,14 +29,6 @@ def swung():
     return run(resolve({"preset": "ip02-swing-up"}))
 
 
-def test_theta_wraps_to_minus_pi_exclusive_pi_inclusive_as_the_core_wraps_it():
-    theta = np.array([0.0, math.pi, -math.pi, 3 * math.pi, 2 * math.pi - 0.1, -7.0, 5.29, 100.0])
-    found = swing_up.wrapped(theta)
-    assert found == pytest.approx([core_wrapped(v) for v in theta], abs=1e-12)
-    assert np.all(found > -math.pi) and np.all(found <= math.pi)
-    assert found[1] == found[2] == pytest.approx(math.pi)
-
-
 def test_the_drawn_angle_breaks_only_where_it_wraps_across_hanging():
     theta = np.array([3.0, 3.1, 3.2, 3.3, 3.2, 3.1, 1.0, 6.2, np.nan, 6.3])
     drawn = swing_up.wrapped_with_breaks(theta)
