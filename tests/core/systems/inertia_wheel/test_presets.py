@@ -88,3 +88,25 @@ def test_the_descriptions_quote_their_own_runs(name):
     assert f"{m.max_cart_excursion:.0f} rad/s" in text
     if name != "wheel-mismatch":
         assert f"{m.peak_force:.2f} N·m" in text.replace("0.5 N·m", "0.50 N·m")
+
+
+def test_wheel_mismatch_spins_the_wheel_fastest_of_the_corners_and_quotes_its_wobble():
+    """'the worst corner of ±20 % on the inertias' (README); 'the wheel still wobbles (0.048
+    rad/s RMS over the last quarter, half the band's 0.1 rad/s)' (its description)."""
+    speeds = {c: simulate(corner("wheel-catch", *c)).metrics.max_cart_excursion for c in CORNERS}
+    assert max(speeds, key=speeds.get) == (1.2, 0.8)  # the mismatch preset's corner
+    wobble = simulate({"preset": "wheel-mismatch"}).metrics.steady_rms.x
+    assert f"({wobble:.3f} rad/s RMS over the last quarter" in PRESETS["wheel-mismatch"].description
+    assert 0.4 < wobble / 0.1 < 0.6  # half the band: 0.1 rad/s weighs 1e-3 at 0.01 s
+
+
+def test_wheel_catch_s_first_torque_is_its_largest_and_the_kit_s_motor_could_not_hold_it():
+    """'the first torque, 0.39 N·m, is the largest'; 'the kit's motor (0.054 N·m at stall)
+    could not hold 0.3 rad, where gravity pulls with 0.105 N·m'."""
+    result = simulate({"preset": "wheel-catch"})
+    u = np.abs(np.array(result.trajectory.u))
+    assert u[0] == pytest.approx(u.max())
+    plant = resolve({"preset": "wheel-catch"}).plant
+    pull = plant.mass_moment * plant.gravity * np.sin(0.3)
+    text = PRESETS["wheel-catch"].description
+    assert f"gravity pulls with {pull:.3f} N·m" in text and pull > 0.054
