@@ -153,14 +153,20 @@ class TabView:
         pose = recording.pose(t)
         reference = state.reference
         now = time.perf_counter()
-        with self.client.atomic():  # one websocket message for the whole frame
-            self.scene.show(pose)
-            ghosted = reference is not None and is_cartpole(reference.request)
-            self.ghost.show(reference.pose(min(t, reference.end)) if ghosted else None)
-            self._failure_cue(recording, pose)
-            if ended or now >= self.chart_due or (dirty and not clock.playing):
-                self.chart_due = now + chart_interval(self.frames.period(), self.frames.rate)
-                self._charts(recording, t, now)
+        try:
+            with self.client.atomic():  # one websocket message for the whole frame
+                self.scene.show(pose)
+                ghosted = reference is not None and is_cartpole(reference.request)
+                self.ghost.show(reference.pose(min(t, reference.end)) if ghosted else None)
+                self._failure_cue(recording, pose)
+                if ended or now >= self.chart_due or (dirty and not clock.playing):
+                    self.chart_due = now + chart_interval(self.frames.period(), self.frames.rate)
+                    self._charts(recording, t, now)
+        except Exception:
+            # The step that reached the end happens once: a frame that failed is drawn
+            # again at the next turn, or the run's outcome would never be shown.
+            state.dirty = True
+            raise
         # Sent now rather than at the end of viser's 1/60 s message window: a click's first
         # pose reaches the browser up to a window sooner; a frame is one message either way.
         self.client.flush()

@@ -176,6 +176,32 @@ def test_a_frame_sends_the_time_slider_status_and_pose_of_one_instant_together(s
     asyncio.run(scenario())
 
 
+def test_a_frame_that_fails_as_the_run_ends_is_drawn_again_with_the_outcome(served, monkeypatch):
+    app, url = served
+
+    async def scenario() -> None:
+        (tab,) = await opened(url)
+        session = newest_session(app)
+        view, failed = session.view, []
+        draw_charts = view._charts
+
+        def charts_failing_once_at_the_end(recording, t, now):
+            if session.state.clock.finished and not failed:
+                failed.append(t)
+                raise RuntimeError("a frame failed")
+            return draw_charts(recording, t, now)
+
+        monkeypatch.setattr(view, "_charts", charts_failing_once_at_the_end)
+        session.pick("paper-gains")  # diverges at 0.031 s: plays in slow motion for 4 s
+        session.run()
+        shown = await until(lambda: "diverged" in session.status.content, timeout=30.0)
+        await closed([tab])
+        assert failed, "the run's end was never drawn"
+        assert shown, session.status.content
+
+    asyncio.run(scenario())
+
+
 def test_past_its_capacity_a_new_tab_is_told_the_class_is_full():
     app = create_app(Settings(max_tabs=3), bulk_process=False)
     with serving(app) as url:
