@@ -11,19 +11,40 @@ first imported, :func:`configure` points ``NUMBA_CACHE_DIR`` at, in this order:
 3. ``<temporary directory>/cartpole-ftc-<uid>/numba``, when 2 cannot be created or written
    (a read-only home): the loop is then compiled again after the temporary files are cleared.
 
-numba keeps one subfolder per source directory in it, so several installs never collide.
+Below that directory the cache goes into a folder named for a digest of the package's
+compiled sources (every module that mentions numba). numba checks a cached function against
+its own file's time stamp only, not the files of the compiled functions it calls: editing
+``controllers/swingup.py`` alone would leave ``simulator._closed_loop`` compiled with the
+old law. A new digest starts an empty cache instead; digests unused for
+:data:`UNUSED_FOR` are removed. numba keeps one subfolder per source directory in it, so
+several installs never collide.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
+import shutil
 import sys
 import tempfile
+import time
 from collections.abc import Mapping, MutableMapping
 from pathlib import Path
 
 APP = "cartpole-ftc"
 VARIABLE = "NUMBA_CACHE_DIR"
+PACKAGE = Path(__file__).resolve().parent
+UNUSED_FOR = 7 * 24 * 3600.0  # s: a compiled-sources folder left this long is removed
+
+
+def sources_digest(package: Path = PACKAGE) -> str:
+    """A digest of the package's modules that use numba (their paths and contents)."""
+    digest = hashlib.sha256()
+    for path in sorted(package.rglob("*.py")):
+        text = path.read_bytes()
+        if b"numba" in text:
+            digest.update(path.relative_to(package).as_posix().encode() + b"\0" + text)
+    return digest.hexdigest()[:16]
 
 
 def candidates(environ: Mapping[str, str]) -> list[Path]:
@@ -41,15 +62,31 @@ def candidates(environ: Mapping[str, str]) -> list[Path]:
     return found
 
 
-def cache_dir(environ: Mapping[str, str] = os.environ) -> Path | None:
-    """The first usable cache directory (created if need be); None if the user set one or
-    none can be written."""
+def cache_dir(environ: Mapping[str, str] = os.environ, package: Path = PACKAGE) -> Path | None:
+    """The cache directory of these compiled sources in the first usable base (created if
+    need be); None if the user set one or none can be written."""
     if environ.get(VARIABLE):
         return None
-    for path in candidates(environ):
-        if writable(path):
-            return path
+    for base in candidates(environ):
+        if writable(base):
+            chosen = base / sources_digest(package)
+            if writable(chosen):
+                os.utime(chosen)  # in use: kept by prune()
+                prune(base, keep=chosen)
+                return chosen
     return None
+
+
+def prune(base: Path, keep: Path, unused_for: float = UNUSED_FOR) -> None:
+    """Remove the folders in ``base`` other than ``keep`` not touched for ``unused_for`` s
+    (the caches of sources since edited, or of installs since removed)."""
+    oldest = time.time() - unused_for
+    for folder in base.iterdir():
+        try:
+            if folder != keep and folder.is_dir() and folder.stat().st_mtime < oldest:
+                shutil.rmtree(folder, ignore_errors=True)
+        except OSError:  # another process removed it first
+            continue
 
 
 def configure(environ: MutableMapping[str, str] = os.environ) -> str | None:

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
 import tempfile
+import time
 from pathlib import Path
 
 import httpx
@@ -24,15 +26,53 @@ def test_the_users_numba_cache_dir_is_left_alone(tmp_path):
     assert not (tmp_path / ".cache").exists()
 
 
+DIGEST = numba_cache.sources_digest()
+
+
 def test_xdg_cache_home_comes_first(tmp_path):
     environ = {"XDG_CACHE_HOME": str(tmp_path / "xdg"), "HOME": str(tmp_path / "home")}
-    assert numba_cache.configure(environ) == str(tmp_path / "xdg" / "cartpole-ftc" / "numba")
-    assert (tmp_path / "xdg" / "cartpole-ftc" / "numba").is_dir()
+    chosen = tmp_path / "xdg" / "cartpole-ftc" / "numba" / DIGEST
+    assert numba_cache.configure(environ) == str(chosen)
+    assert chosen.is_dir()
 
 
 def test_without_xdg_it_is_under_the_home_cache(tmp_path):
     environ = {"XDG_CACHE_HOME": "relative/is/ignored", "HOME": str(tmp_path)}
-    assert numba_cache.configure(environ) == str(tmp_path / ".cache" / "cartpole-ftc" / "numba")
+    chosen = tmp_path / ".cache" / "cartpole-ftc" / "numba" / DIGEST
+    assert numba_cache.configure(environ) == str(chosen)
+
+
+def package_copy(tmp_path: Path) -> Path:
+    """A copy of the package's sources, to edit."""
+    copy = tmp_path / "cartpole_ftc"
+    shutil.copytree(Path(numba_cache.__file__).parent, copy, ignore=shutil.ignore_patterns("*.pyc"))
+    return copy
+
+
+def test_editing_a_compiled_helper_gives_a_cache_of_its_own_and_other_edits_do_not(tmp_path):
+    # numba checks a cached loop against its own file only: an edit of a helper it calls
+    # (the swing-up law) must not find the loop compiled with the old helper.
+    package = package_copy(tmp_path)
+    before = numba_cache.sources_digest(package)
+    assert before == DIGEST
+    (package / "viewer" / "outcome.py").write_text("# no compiled code here\n", "utf-8")
+    assert numba_cache.sources_digest(package) == before
+    helper = package / "controllers" / "swingup.py"
+    helper.write_text(helper.read_text("utf-8") + "\n# edited\n", "utf-8")
+    assert numba_cache.sources_digest(package) != before
+
+
+def test_caches_of_other_sources_are_removed_once_unused_for_a_week(tmp_path):
+    base = tmp_path / ".cache" / "cartpole-ftc" / "numba"
+    stale, recent, legacy = base / "0123456789abcdef", base / "fedcba9876543210", base / "old"
+    for folder in (stale, recent, legacy):
+        (folder / "cartpole_ftc_x").mkdir(parents=True)
+    week_ago = time.time() - numba_cache.UNUSED_FOR - 60
+    for folder in (stale, legacy):
+        os.utime(folder, (week_ago, week_ago))
+    chosen = Path(numba_cache.configure({"HOME": str(tmp_path)}))
+    assert chosen == base / DIGEST
+    assert sorted(base.iterdir()) == sorted([chosen, recent])
 
 
 def test_an_unusable_home_falls_back_to_the_temporary_directory(tmp_path):
@@ -40,8 +80,8 @@ def test_an_unusable_home_falls_back_to_the_temporary_directory(tmp_path):
     blocker.write_text("not a directory")
     environ = {"XDG_CACHE_HOME": str(blocker), "HOME": str(blocker)}
     chosen = Path(numba_cache.configure(environ))
-    assert chosen.parent.parent == Path(tempfile.gettempdir())
-    assert chosen.name == "numba" and chosen.is_dir()
+    assert chosen.parent.parent.parent == Path(tempfile.gettempdir())
+    assert chosen.parent.name == "numba" and chosen.name == DIGEST and chosen.is_dir()
 
 
 def test_the_loaded_package_caches_outside_its_folder():
