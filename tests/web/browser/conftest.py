@@ -15,6 +15,7 @@ those that check the page as it is drawn looks at the lighting. Screenshots
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -50,6 +51,37 @@ class Watched:
     origin: str
     errors: list[str] = field(default_factory=list)
     requests: list[str] = field(default_factory=list)
+    in_flight: dict[object, str] = field(default_factory=dict)
+    last_request: float = field(default_factory=time.monotonic)
+
+    def console(self, message) -> None:
+        if message.type == "error":
+            self.errors.append(message.text)
+
+    def page_error(self, error) -> None:
+        self.errors.append(str(error))
+
+    def started(self, request) -> None:
+        self.requests.append(request.url)
+        self.in_flight[request] = request.url
+        self.last_request = time.monotonic()
+
+    def ended(self, request) -> None:
+        self.in_flight.pop(request, None)
+
+    def wait_settled(self, quiet: float = 0.5, timeout: float = 60.0) -> None:
+        """Wait until every request the page has made has finished or failed and none has
+        started for ``quiet`` s (Playwright's "networkidle", but naming what is still in
+        flight if it never comes)."""
+        deadline = time.monotonic() + timeout
+        while self.in_flight or time.monotonic() - self.last_request < quiet:
+            if time.monotonic() > deadline:
+                raise AssertionError(
+                    f"requests still in flight after {timeout:.0f} s: "
+                    f"{sorted(self.in_flight.values())}; the last started "
+                    f"{time.monotonic() - self.last_request:.1f} s ago"
+                )
+            self.page.wait_for_timeout(100)  # lets Playwright deliver the page's events
 
     def foreign_requests(self) -> list[str]:
         """Requests that went anywhere but the server's own origin (blob:/data: are local)."""
@@ -116,29 +148,66 @@ def browser() -> Iterator[object]:
         launched.close()
 
 
+def watch(page, url: str) -> Watched:
+    """Record what ``page`` does from now on, as a :class:`Watched` of ``url``."""
+    watched = Watched(page, url)
+    page.on("console", watched.console)
+    page.on("pageerror", watched.page_error)
+    page.on("request", watched.started)
+    page.on("requestfinished", watched.ended)
+    page.on("requestfailed", watched.ended)
+    return watched
+
+
+def unwatch(watched: Watched) -> None:
+    """Stop recording (the page goes on to another test)."""
+    page = watched.page
+    page.remove_listener("console", watched.console)
+    page.remove_listener("pageerror", watched.page_error)
+    page.remove_listener("request", watched.started)
+    page.remove_listener("requestfinished", watched.ended)
+    page.remove_listener("requestfailed", watched.ended)
+
+
 def open_page(
     browser, url: str, viewport: dict[str, int] = DESKTOP, path: str | None = "/"
 ) -> tuple[object, Watched]:
     """A new browser context (its own tab and storage) with a watched page on ``url`` +
     ``path`` (left blank with ``path=None``)."""
     context = browser.new_context(viewport=viewport, accept_downloads=True)
-    page = context.new_page()
-    watched = Watched(page, url)
-    page.on("console", lambda m: m.type == "error" and watched.errors.append(m.text))
-    page.on("pageerror", lambda e: watched.errors.append(str(e)))
-    page.on("request", lambda r: watched.requests.append(r.url))
+    watched = watch(context.new_page(), url)
     if path is not None:
-        page.goto(url + path)
+        watched.page.goto(url + path)
     return context, watched
 
 
-@pytest.fixture
-def tab(browser, server_url) -> Iterator[Watched]:
-    """One tab on the page, at 1280×720, ready (its status line is shown)."""
-    context, watched = open_page(browser, server_url)
-    wait_ready(watched.page)
-    yield watched
+@pytest.fixture(scope="session")
+def desktop_page(browser) -> Iterator[object]:
+    """One browser tab at 1280×720 in which the tests' ``tab`` loads the page in turn.
+
+    Loading the page again in a tab that exists costs about 3.3 CPU s, and in a new browser
+    context about 5: the tab's renderer process and WebGL context are made once. Each test
+    still gets a page of its own (a new document, a new session on the server); a test that
+    needs storage or permissions of its own opens a context with :func:`open_page`.
+    """
+    context = browser.new_context(viewport=DESKTOP, accept_downloads=True)
+    yield context.new_page()
     context.close()
+
+
+@pytest.fixture
+def tab(desktop_page, server_url) -> Iterator[Watched]:
+    """The page, freshly loaded at 1280×720 and ready (its status line is shown)."""
+    watched = watch(desktop_page, server_url)
+    desktop_page.goto(server_url + "/")
+    try:
+        wait_ready(desktop_page)
+        yield watched
+    finally:
+        unwatch(watched)
+        desktop_page.goto("about:blank")  # the page closes: its session on the server ends
+        desktop_page.context.clear_cookies()  # the next test is a new visitor (its own jobs)
+        desktop_page.context.clear_permissions()
 
 
 def keep_screenshot(page, name: str) -> None:

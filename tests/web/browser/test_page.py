@@ -23,7 +23,7 @@ def test_page_loads_without_console_errors_and_renders_the_3d_scene(shipped_ligh
 
 
 def test_every_request_goes_to_the_servers_own_origin(tab):
-    tab.page.wait_for_load_state("networkidle")  # all it asks for once open has been asked
+    tab.wait_settled()  # all it asks for once open has been asked
     assert tab.requests, "the page made no requests at all"
     assert tab.foreign_requests() == []
 

@@ -50,7 +50,7 @@ def test_the_3d_page_runs_under_the_policy(shipped_lighting, browser, server_url
         watched.page.wait_for_function(
             "() => (window.__viserTestpoints?.rendererInfo?.render?.frame ?? 0) > 10"
         )
-        watched.page.wait_for_load_state("networkidle")
+        watched.wait_settled()
         assert cart_x(watched.page) == 1.0  # the scene is drawn from the server's state
         assert violations(watched) == []
         assert watched.errors == []
@@ -66,7 +66,7 @@ def test_the_docs_and_the_about_page_run_under_the_policy(browser, server_url, p
     context, watched = watched_page(browser, server_url, path)
     try:
         watched.page.get_by_text(shown).first.wait_for(timeout=20_000)
-        watched.page.wait_for_load_state("networkidle")
+        watched.wait_settled()
         assert violations(watched) == []
     finally:
         context.close()
