@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from urllib.parse import urlsplit
@@ -196,18 +196,32 @@ def desktop_page(browser) -> Iterator[object]:
 
 
 @pytest.fixture
-def tab(desktop_page, server_url) -> Iterator[Watched]:
-    """The page, freshly loaded at 1280×720 and ready (its status line is shown)."""
-    watched = watch(desktop_page, server_url)
-    desktop_page.goto(server_url + "/")
-    try:
+def tab_at(desktop_page, server_url) -> Iterator[Callable[[str], Watched]]:
+    """Opens the page at an address of the test's choosing (a preset's link, a request in
+    the fragment) in the worker's browser tab, ready (its status line is shown)."""
+    opened: list[Watched] = []
+
+    def open_at(path: str) -> Watched:
+        watched = watch(desktop_page, server_url)
+        opened.append(watched)
+        desktop_page.goto(server_url + path)
         wait_ready(desktop_page)
-        yield watched
+        return watched
+
+    try:
+        yield open_at
     finally:
-        unwatch(watched)
+        for watched in opened:
+            unwatch(watched)
         desktop_page.goto("about:blank")  # the page closes: its session on the server ends
         desktop_page.context.clear_cookies()  # the next test is a new visitor (its own jobs)
         desktop_page.context.clear_permissions()
+
+
+@pytest.fixture
+def tab(tab_at) -> Watched:
+    """The page, freshly loaded at 1280×720 and ready (its status line is shown)."""
+    return tab_at("/")
 
 
 def keep_screenshot(page, name: str) -> None:

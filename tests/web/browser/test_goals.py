@@ -8,7 +8,7 @@ from playwright.sync_api import expect
 
 from cartpole_ftc.presets import TUNED_BETA
 
-from .support import choose, outcome, play_fast, wait_ready
+from .support import choose, outcome, skip_to_end, time_slider_to_end
 
 
 def goals(page):
@@ -18,9 +18,11 @@ def goals(page):
 def test_ip02_s_assignment_is_graded_after_the_run_and_not_before(tab):
     page = tab.page
     choose(page, "Preset", "ip02")
-    play_fast(page)
     expect(goals(page)).to_have_count(0)
     page.get_by_role("button", name="Run").click()
+    page.locator("p").filter(has_text="Outcome: running").wait_for()
+    expect(goals(page)).to_have_count(0)  # nor while it plays
+    time_slider_to_end(page)
     outcome(page)
     line = goals(page)
     expect(line).to_contain_text("Goals: passed (3 of 3 passed)")
@@ -31,15 +33,12 @@ def test_ip02_s_assignment_is_graded_after_the_run_and_not_before(tab):
     assert tab.errors == []
 
 
-def test_other_gains_on_ip02_fail_its_assignment_named_goal_by_goal(tab):
-    page = tab.page
+def test_other_gains_on_ip02_fail_its_assignment_named_goal_by_goal(tab_at):
     request = {"preset": "ip02", "controller": {"beta": TUNED_BETA}}
-    page.goto(tab.origin + "/#" + json.dumps(request))
-    page.reload()  # a new fragment alone does not load the page again
-    wait_ready(page)
-    play_fast(page)
+    tab = tab_at("/#" + json.dumps(request))  # a link that holds the request
+    page = tab.page
     page.get_by_role("button", name="Run").click()
-    outcome(page)
+    skip_to_end(page)
     line = goals(page)
     expect(line).to_contain_text("Goals: failed (1 of 3 passed)")
     expect(line).to_contain_text("✗ saturation < 0.1: failed (0.5763)")

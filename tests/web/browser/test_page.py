@@ -16,8 +16,10 @@ def test_page_loads_without_console_errors_and_renders_the_3d_scene(shipped_ligh
     page.wait_for_function(
         "() => (window.__viserTestpoints?.rendererInfo?.render?.frame ?? 0) > 10"
     )
-    triangles = page.evaluate("() => window.__viserTestpoints.rendererInfo.render.triangles")
-    assert triangles > 100  # the rail, the cart and the pole are drawn
+    # The rail, the cart and the pole are drawn: a frame of the scene has over 100 triangles
+    # (renderer info counts the last render, which may be the environment map's 2-triangle
+    # pass as it is prefiltered).
+    page.wait_for_function("() => window.__viserTestpoints.rendererInfo.render.triangles > 100")
     assert cart_x(page) == 1.0  # scenario-1 starts at x = 1 m
     assert tab.errors == []
 

@@ -62,7 +62,7 @@ def test_ip02_swing_up_plays_from_swinging_to_balancing_and_says_how_it_ended(ta
     assert node(page, "/track/cart/pole")["position"] == pytest.approx([0, -FRONT_PIVOT, PIVOT])
     for stop in ("/track/stop-", "/track/stop+"):
         assert node(page, stop)["visible"] is True
-    choose(page, "Speed", "2×")
+    choose(page, "Speed", "4×")  # 2.4 s of swinging, then balancing, to watch the status
     page.get_by_role("button", name="Run").click()
     seen: list[str] = []
 
