@@ -79,13 +79,28 @@ def newest_stats(app: FastAPI) -> Any:
     return max(sessions, key=lambda s: s.stats.run_clicked).stats
 
 
-def measure_playback(app: FastAPI, page: Any, seconds: float = 5.5) -> Playback:
-    """Play the current preset at 8× for ``seconds`` of wall time and count what was sent."""
+def measure_playback(
+    app: FastAPI, page: Any, url: str | None = None, seconds: float = 5.5
+) -> Playback:
+    """Load the page at ``url`` (or again, if None) with its websocket watched from the
+    start, play its preset at 8× for ``seconds`` of wall time and count what was sent."""
     received: list[int] = []
-    page.on(
-        "websocket", lambda socket: socket.on("framereceived", lambda f: received.append(len(f)))
-    )
-    page.reload()
+
+    def watch(socket: Any) -> None:
+        socket.on("framereceived", lambda frame: received.append(len(frame)))
+
+    page.on("websocket", watch)
+    try:
+        if url is None:
+            page.reload()
+        else:
+            page.goto(url)
+        return _played(app, page, received, seconds)
+    finally:
+        page.remove_listener("websocket", watch)
+
+
+def _played(app: FastAPI, page: Any, received: list[int], seconds: float) -> Playback:
     page.get_by_text("Outcome:").first.wait_for(timeout=30_000)
     page.get_by_label("Speed", exact=True).click()
     page.get_by_role("option", name="8×", exact=True).click()

@@ -4,7 +4,7 @@ and from one another."""
 
 from __future__ import annotations
 
-from .conftest import PHONE, open_page
+from .conftest import PHONE
 from .test_security import violations, watched_page
 
 
@@ -30,21 +30,21 @@ def test_a_guide_opens_under_the_policy_with_its_images_and_no_error(browser, se
         context.close()
 
 
-def test_the_3d_page_and_the_about_page_lead_to_the_guides(browser, server_url):
-    context, watched = open_page(browser, server_url)
+def test_the_3d_page_and_the_about_page_lead_to_the_guides(tab, server_url):
+    # viser opens its title bar's links in a new tab
+    with tab.page.context.expect_page() as opened:
+        tab.page.locator('a[href="/guide/"]').first.click()
+    page = opened.value
     try:
-        with context.expect_page() as opened:  # viser opens its title bar's links in a new tab
-            watched.page.locator('a[href="/guide/"]').first.click()
-        page = opened.value
         page.wait_for_url("**/guide/")
         page.get_by_role("link", name="Classroom and limits").click()
         page.get_by_role("heading", name="How many tabs one server holds").wait_for()
         page.goto(server_url + "/about")
         page.locator('nav a[href="/guide/"]').click()
         page.get_by_role("heading", name="Guides", exact=True).wait_for()
-        assert watched.errors == []
+        assert tab.errors == []
     finally:
-        context.close()
+        page.close()
 
 
 def test_on_a_phone_wide_tables_and_code_scroll_inside_the_page_not_the_page(browser, server_url):

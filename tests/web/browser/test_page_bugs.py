@@ -15,7 +15,7 @@ from cartpole_ftc.presets import TUNED_BETA
 from cartpole_ftc.viewer.scene import PHONE_CAMERA
 from tests.support.browser import newest_stats
 
-from .conftest import PHONE, open_page
+from .conftest import PHONE
 from .support import (
     SLIDER,
     choose,
@@ -139,29 +139,24 @@ def test_letters_in_a_number_input_are_marked_invalid_not_taken_as_zero(tab):
     expect(field).not_to_have_attribute("aria-invalid", "true")
 
 
-def test_the_address_holds_the_request_and_a_reload_or_link_restores_it(browser, server_url):
-    context, watched = open_page(browser, server_url)
-    try:
-        page = watched.page
-        wait_ready(page)
-        set_number(page, "β1", "0.7")
-        # The address names the opened settings from the start; wait for it to name the edit.
-        page.wait_for_function("() => decodeURIComponent(location.hash).includes('controller')")
-        request = json.loads(unquote(page.evaluate("location.hash"))[1:])
-        assert request == {"preset": "scenario-1", "controller": {"beta": [0.7, *TUNED_BETA[1:]]}}
-        open_folder(page, "Export, link and REST API")
-        link = page.get_by_test_id("link").input_value()
-        assert link.startswith(server_url + "/#") and json.loads(link.split("#", 1)[1]) == request
-        expect(page.get_by_role("button", name="Copy link")).to_be_visible()
-        page.reload()
-        wait_ready(page)
-        expect(number_input(page, "β1")).to_have_value("0.7")
-        page.goto(server_url + "/?preset=paper-gains")
-        wait_ready(page)
-        expect(page.get_by_label("Preset", exact=True)).to_have_value("paper-gains")
-        assert watched.errors == []
-    finally:
-        context.close()
+def test_the_address_holds_the_request_and_a_reload_or_link_restores_it(tab, server_url):
+    page = tab.page
+    set_number(page, "β1", "0.7")
+    # The address names the opened settings from the start; wait for it to name the edit.
+    page.wait_for_function("() => decodeURIComponent(location.hash).includes('controller')")
+    request = json.loads(unquote(page.evaluate("location.hash"))[1:])
+    assert request == {"preset": "scenario-1", "controller": {"beta": [0.7, *TUNED_BETA[1:]]}}
+    open_folder(page, "Export, link and REST API")
+    link = page.get_by_test_id("link").input_value()
+    assert link.startswith(server_url + "/#") and json.loads(link.split("#", 1)[1]) == request
+    expect(page.get_by_role("button", name="Copy link")).to_be_visible()
+    page.reload()
+    wait_ready(page)
+    expect(number_input(page, "β1")).to_have_value("0.7")
+    page.goto(server_url + "/?preset=paper-gains")
+    wait_ready(page)
+    expect(page.get_by_label("Preset", exact=True)).to_have_value("paper-gains")
+    assert tab.errors == []
 
 
 def test_space_runs_and_pauses_r_resets_and_typing_is_left_alone(tab):

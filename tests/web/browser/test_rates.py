@@ -8,21 +8,16 @@ from __future__ import annotations
 
 from tests.support.browser import measure_playback
 
-from .conftest import open_page
-
 CHART_POINT_BUDGET = 4 * 1200 * 5 * 8  # bytes: ≤ 1,200 points of ≤ 5 arrays in 4 charts
 
 
 def test_poses_outnumber_chart_updates_and_charts_stay_within_the_point_budget(
-    app, browser, server_url
+    app, desktop_page, server_url
 ):
-    # measure_playback reloads the page to watch its websocket from the start: it is given
-    # one that has only begun to load.
-    context, tab = open_page(browser, server_url)
     try:
-        played = measure_playback(app, tab.page)
+        played = measure_playback(app, desktop_page, server_url + "/")
     finally:
-        context.close()
+        desktop_page.goto("about:blank")
     print(played)
     assert played.poses > 0 and played.charts > 0
     assert played.poses > 3 * played.charts  # poses at frame rate, charts much less often
