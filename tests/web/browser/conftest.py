@@ -34,6 +34,7 @@ SKIP_MESSAGE = (
     f"Chromium not found at {CHROMIUM}: apt-get install chromium to run the browser tests"
 )
 PHONE = {"width": 390, "height": 844}
+ACTION_TIMEOUT = 30_000  # ms: Playwright's own, which a test may raise for itself
 # Set to a folder (e.g. web/img) to keep the screenshots the tests take.
 SCREENSHOTS = os.environ.get("CARTPOLE_FTC_SCREENSHOTS")
 
@@ -191,7 +192,9 @@ def desktop_page(browser) -> Iterator[object]:
     needs storage or permissions of its own opens a context with :func:`open_page`.
     """
     context = browser.new_context(viewport=DESKTOP, accept_downloads=True)
-    yield context.new_page()
+    page = context.new_page()
+    page.set_default_timeout(ACTION_TIMEOUT)
+    yield page
     context.close()
 
 
@@ -216,6 +219,7 @@ def tab_at(desktop_page, server_url) -> Iterator[Callable[[str], Watched]]:
         desktop_page.goto("about:blank")  # the page closes: its session on the server ends
         desktop_page.context.clear_cookies()  # the next test is a new visitor (its own jobs)
         desktop_page.context.clear_permissions()
+        desktop_page.set_default_timeout(ACTION_TIMEOUT)  # as a test may have raised it
 
 
 @pytest.fixture
