@@ -25,6 +25,7 @@ from pydantic_core import InitErrorDetails
 
 from cartpole_ftc import presets
 from cartpole_ftc.bounds import exactly
+from cartpole_ftc.columns import LAW_COLUMNS
 from cartpole_ftc.controllers.lqr import lqr_gain
 from cartpole_ftc.goals import MAX_GOALS, Goal, GoalResult
 from cartpole_ftc.merge import deep_merge
@@ -677,21 +678,7 @@ def request_class(system: str) -> type[SimulationRequest]:
     return WheelRequest if system == "inertia_wheel" else SimulationRequest
 
 
-TRAJECTORY_COLUMNS = (
-    "t",
-    "x",
-    "x_dot",
-    "theta",
-    "theta_dot",
-    "z1",
-    "z2",
-    "z3",
-    "z4",
-    "u",
-    "g_hat",
-    "u_min",
-    "u_max",
-)
+TRAJECTORY_COLUMNS = ("t", "x", "x_dot", "theta", "theta_dot", *LAW_COLUMNS)
 # What the controller saw, in every run with a rig (the columns of Trajectory after the above).
 MEASURED_COLUMNS = ("x_measured", "theta_measured", "x_dot_estimated", "theta_dot_estimated")
 # What a swing-up adds, after the above (the Trajectory's mode and energy).

@@ -80,7 +80,14 @@ from pydantic import Field, ValidationError
 from scipy.optimize import linear_sum_assignment
 
 import cartpole_ftc
-from cartpole_ftc.controllers.api import force, gain_roots, virtual_law
+from cartpole_ftc.controllers.api import (
+    LINEAR_Q,
+    LINEAR_S,
+    chain_gains,
+    force,
+    gain_roots,
+    virtual_law,
+)
 from cartpole_ftc.executors import Executor
 from cartpole_ftc.normal_form import to_normal_form
 from cartpole_ftc.plant import COULOMB_VELOCITY, accelerations, pole_input_gain
@@ -96,9 +103,6 @@ from cartpole_ftc.systems.registry import SYSTEMS, run, system_of
 
 PROBE_STEP = 0.01  # m, m/s, rad, rad/s: the probe's perturbation of each state in turn
 JACOBIAN_STEP = 1e-6  # central differences; the field is smooth at the set-point
-# ℓ → ∞ in (8.26): every q_m → 1 and S → 1, so (8.27) and (8.64) become linear.
-LINEAR_Q = np.ones(5)
-LINEAR_S = 1.0
 
 Eigenvalue = tuple[float, float]
 Actuator = tuple[int, np.ndarray]  # (kind, params) of cartpole_ftc.rig.actuator
@@ -304,12 +308,9 @@ def characteristic_polynomial(
     """Coefficients of s⁴ … s⁰ of the cart–pole's linear limit (closed form, see the module
     docstring), 1/s^k; ``plant`` is a :class:`LoopPlant` or its leading fields (M, m, l, g),
     ``l_hat`` the law's l̂ in m."""
-    b1, b2, b3, b4 = beta
+    k1, k2, k3, k4 = chain_gains(beta)
     M, m, l, g, J, _, _, c = p = LoopPlant(*plant)
     b = p.cart_damping
-    k4, k3 = b4, b3 * b4
-    k2 = b2 * k3
-    k1 = b1 * k2
     inertia = m * l * l + J  # about the pivot
     gravity = m * g * l
     d = M * m * l * l + (M + m) * J

@@ -23,6 +23,7 @@ the force applied is u = sign(b4)·v; :func:`force` does that.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numba import njit
@@ -33,6 +34,21 @@ def exponents(n: int, ell: int) -> tuple[np.ndarray, float]:
     denominator = 4 * ell * n + 1
     q = np.array([(4 * ell * n + 3 - 2 * m) / denominator for m in range(1, n + 2)])
     return q, (4 * ell * n - 1) / denominator
+
+
+# ℓ → ∞ in (8.26): every q_m → 1 and S → 1, so (8.27) and (8.64) become linear.
+LINEAR_Q = np.ones(5)
+LINEAR_S = 1.0
+
+
+def chain_gains(beta: Sequence[float]) -> tuple[float, float, float, float]:
+    """(k1, k2, k3, k4) of the law's linear limit v = k1 z1 + … + k4 z4: β1β2β3β4, β2β3β4,
+    β3β4 and β4."""
+    b1, b2, b3, b4 = beta
+    k4 = b4
+    k3 = b3 * k4
+    k2 = b2 * k3
+    return b1 * k2, k2, k3, k4
 
 
 def gain_roots(beta: np.ndarray, q: np.ndarray) -> np.ndarray:

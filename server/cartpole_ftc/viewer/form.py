@@ -25,8 +25,16 @@ from pydantic import BaseModel, ValidationError
 from cartpole_ftc.merge import get_path, parse_path, set_path
 from cartpole_ftc.results import resolve
 from cartpole_ftc.rig.schema import Rig
-from cartpole_ftc.schema import Catch, Gains, SimulationRequest, Swing, request_class
-from cartpole_ftc.systems.inertia_wheel.schema import WheelRig
+from cartpole_ftc.schema import (
+    Catch,
+    Gains,
+    NominalModel,
+    SimulationRequest,
+    Swing,
+    request_class,
+)
+from cartpole_ftc.systems.inertia_wheel.presets import WHEEL_RIG
+from cartpole_ftc.systems.inertia_wheel.schema import WheelModel, WheelRig
 
 
 @dataclass(frozen=True)
@@ -184,6 +192,11 @@ def clip_toggle(what: str) -> Toggle:
     )
 
 
+# The fields of each system's nominal model, which "Model = plant" mirrors from its plant.
+CARTPOLE_MODEL = tuple(NominalModel.model_fields)
+WHEEL_MODEL = tuple(WheelModel.model_fields)
+
+
 def model_toggle(*fields: str) -> Toggle:
     """ "Model = plant": the controller's model, null while ticked, of these fields."""
     return Toggle(
@@ -299,7 +312,7 @@ SECTIONS = (
             Number("plant.pole_mass", "m", "kg", 0.1),
             Number("plant.pole_length", "l", "m", 0.01),
             Number("plant.gravity", "g", "m/s²", 0.01),
-            model_toggle("cart_mass", "pole_mass", "pole_length"),
+            model_toggle(*CARTPOLE_MODEL),
             Number("model.cart_mass", "M̂", "kg", 0.1),
             Number("model.pole_mass", "m̂", "kg", 0.1),
             Number("model.pole_length", "l̂", "m", 0.01),
@@ -475,7 +488,7 @@ WHEEL_SECTIONS = (
             wheel_number("plant.wheel_inertia", "I_w", "kg·m²", 1e-6),
             wheel_number("plant.mass_moment", "m̄", "kg·m", 1e-3),
             wheel_number("plant.gravity", "g", "m/s²", 0.01),
-            model_toggle("pendulum_inertia", "wheel_inertia", "mass_moment"),
+            model_toggle(*WHEEL_MODEL),
             wheel_number("model.pendulum_inertia", "Ĵ_p", "kg·m²", 1e-4),
             wheel_number("model.wheel_inertia", "Î_w", "kg·m²", 1e-6),
             wheel_number("model.mass_moment", "m̄̂", "kg·m", 1e-3),
@@ -512,9 +525,9 @@ WHEEL_SECTIONS = (
 )
 # The chosen rig of the wheel's presets (see its presets' module).
 WHEEL_PLACEHOLDERS: dict[str, Any] = {
-    "controller.u_max": 0.5,
-    "rig.torque_limit": 0.5,
-    "rig.wheel_speed_limit": 1500.0,
+    "controller.u_max": WHEEL_RIG["torque_limit"],
+    "rig.torque_limit": WHEEL_RIG["torque_limit"],
+    "rig.wheel_speed_limit": WHEEL_RIG["wheel_speed_limit"],
 }
 
 
@@ -555,14 +568,14 @@ CARTPOLE_FORM = Form(
     "cartpole",
     SECTIONS,
     PLACEHOLDERS,
-    ("cart_mass", "pole_mass", "pole_length"),
+    CARTPOLE_MODEL,
     Rig().model_dump(),
 )
 WHEEL_FORM = Form(
     WHEEL,
     WHEEL_SECTIONS,
     WHEEL_PLACEHOLDERS,
-    ("pendulum_inertia", "wheel_inertia", "mass_moment"),
+    WHEEL_MODEL,
     WheelRig().model_dump(),
 )
 FORMS = {form.system: form for form in (CARTPOLE_FORM, WHEEL_FORM)}

@@ -16,7 +16,9 @@ from collections.abc import Callable
 from viser import GuiApi
 
 from cartpole_ftc.schema import MAX_KICK_DURATION, MAX_KICK_FORCE
+from cartpole_ftc.systems.inertia_wheel.presets import KICK as WHEEL_KICKED
 from cartpole_ftc.viewer.events import from_user
+from cartpole_ftc.viewer.page_system import INERTIA_WHEEL, PAGE_SYSTEMS
 from cartpole_ftc.viewer.tab_state import TabState
 
 DEFAULT_FORCE = 100.0  # N
@@ -26,7 +28,7 @@ GROUP = "Kick the cart (← →)"  # the buttons' group
 FORCE, LENGTH, CLEAR = "kick force (N)", "kick length (s)", "Clear kicks"
 # The inertia wheel's: a torque on its motor, the size and length of wheel-kicked's.
 WHEEL_GROUP, WHEEL_FORCE = "Kick the wheel's motor (← →)", "kick torque (N·m)"
-WHEEL_KICK = (0.3, 0.05)  # N·m, s
+WHEEL_KICK = (WHEEL_KICKED["force"], WHEEL_KICKED["duration"])  # N·m, s
 
 
 def kicks_line(kicks: list[dict[str, float]], unit: str = "N") -> str:
@@ -85,16 +87,16 @@ class KickPanel:
         torque on the wheel's motor in N·m, a force on the cart in N)."""
         if state.system != self.system:
             self.system = state.system
-            wheel = state.system == "inertia_wheel"
+            wheel = state.system == INERTIA_WHEEL.name
             self.buttons.label = WHEEL_GROUP if wheel else GROUP
             self.force.label = WHEEL_FORCE if wheel else FORCE
-            unit = "N·m" if wheel else "N"
+            unit = PAGE_SYSTEMS[state.system].force_unit
             self.force.hint = f"size of the pulse, 0 to {MAX_KICK_FORCE:g} {unit}"
             self.force.step = 0.01 if wheel else 1.0
             self.force.precision = 2 if wheel else 0  # digits shown: viser's, from the step
             size = WHEEL_KICK if wheel else (DEFAULT_FORCE, DEFAULT_DURATION)
             self.force.value, self.duration.value = size
-        self.show(state.kicks, "N·m" if self.system == "inertia_wheel" else "N")
+        self.show(state.kicks, PAGE_SYSTEMS[self.system].force_unit)
 
     def close(self) -> None:
         """Nothing runs for the kicks."""

@@ -71,7 +71,7 @@ def swing_outcome(run: Run, request: SimulationRequest) -> str:
             f"**Outcome: completed** — {caught}, balanced to the end without settling to "
             f"within {run.settling_tolerance:g}."
         )
-    band = f"max(|x − x_ref|, |θ|) < {run.settling_tolerance:g}"
+    band = f"{run_system(run).error} < {run.settling_tolerance:g}"
     later = run.settling_time - (run.swing[3] or 0.0)
     return (
         f"**Outcome: converged** — {caught}, settled {later:.2f} s later: {band} from "

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from cartpole_ftc.schema import SimulationRequest
 from cartpole_ftc.simulator import Run
+from cartpole_ftc.systems.inertia_wheel.schema import SETTLING_ERROR
 
 
 @dataclass(frozen=True)
@@ -52,7 +53,7 @@ INERTIA_WHEEL = PageSystem(
     title="inertia-wheel pendulum",
     force="τ",
     force_unit="N·m",
-    error="max(|θ|, 0.01 s·|φ̇|)",
+    error=SETTLING_ERROR,
     excursion="max |φ̇|",
     excursion_unit="rad/s",
     iae_x="∫|φ̇| dt",

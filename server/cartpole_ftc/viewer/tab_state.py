@@ -87,7 +87,7 @@ class TabState:
         self.lock = threading.RLock()
         self.stopped = threading.Event()  # the tab has gone
         self.preset = preset
-        self.system = resolve({"preset": preset}).system  # whose inputs the tab shows
+        self.system = PRESETS[preset].system  # whose inputs the tab shows
         self.kicks: list[dict[str, float]] = []
         self.edited: dict[str, Any] = {"preset": preset}  # what the inputs say, valid or not
         self.request: dict[str, Any] = dict(self.edited)  # the latest valid one
@@ -143,7 +143,7 @@ class TabState:
             shown = resolve(request)
         except (ValueError, TypeError):  # pydantic's ValidationError is a ValueError
             shown = resolve({"preset": known})
-        if resolve({"preset": known}).system != shown.system:
+        if PRESETS[known].system != shown.system:
             known = page_system(shown).default_preset
         self.preset = known
         self._switch(shown.system)

@@ -31,19 +31,16 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from cartpole_ftc.controllers.api import force, gain_roots, virtual_law
+from cartpole_ftc.controllers.api import (
+    LINEAR_Q,
+    LINEAR_S,
+    chain_gains,
+    force,
+    gain_roots,
+    virtual_law,
+)
 from cartpole_ftc.systems.inertia_wheel.normal_form import input_gain, to_normal_form
 from cartpole_ftc.systems.inertia_wheel.plant import rates
-
-# ℓ → ∞ in (8.26): every q_m → 1 and S → 1, so (8.27) and (8.64) become linear.
-LINEAR_Q = np.ones(5)
-LINEAR_S = 1.0
-
-
-def chain_gains(beta: Sequence[float]) -> tuple[float, float, float, float]:
-    """(k1, k2, k3, k4) of the linear law τ = k1 z1 + … + k4 z4."""
-    b1, b2, b3, b4 = beta
-    return b1 * b2 * b3 * b4, b2 * b3 * b4, b3 * b4, b4
 
 
 def characteristic_polynomial(

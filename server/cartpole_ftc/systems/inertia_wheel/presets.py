@@ -10,10 +10,16 @@ pendulum there with it. The supply voltage and wheel-speed limit of the kit were
 from __future__ import annotations
 
 from cartpole_ftc.preset import Preset
-from cartpole_ftc.systems.inertia_wheel.schema import KIT_PENDULUM_INERTIA, KIT_WHEEL_INERTIA
+from cartpole_ftc.systems.inertia_wheel.schema import (
+    KIT_PENDULUM_INERTIA,
+    KIT_WHEEL_INERTIA,
+    SETTLING_ERROR,
+)
 
 # Chosen: a motor about ten times the kit's, and a wheel-speed limit of 1500 rad/s (14,300 rpm).
 WHEEL_RIG = {"torque_limit": 0.5, "wheel_speed_limit": 1500.0}
+# wheel-kicked's kick: 0.3 N·m on the motor's shaft for 50 ms at t = 1 s.
+KICK = {"time": 1.0, "force": 0.3, "duration": 0.05}
 # Placed by hand at −2.8 ± 2.86j, −3 and −3.03 (1/s), rounded to four digits: the linear limit
 # (ℓ → ∞) of the law with these gains has the roots −2.80 ± 2.86j, −2.90 and −3.14 on the
 # kit's model; ℓ = 2, because with ℓ = 1 the law
@@ -48,7 +54,7 @@ WHEEL_PRESETS = (
             "recursion as the cart–pole's, on the wheel's own normal form, with β = (0.9868, "
             "1.077, 11.77, 11.63) and ℓ = 2: the first torque, 0.39 N·m, is the largest, "
             "the wheel spins up to 850 rad/s to throw the pendulum back, then returns to rest "
-            "with it; max(|θ|, 0.01 s·|φ̇|) stays below 1e-3 from t ≈ 6.8 s. The rig's motor "
+            f"with it; {SETTLING_ERROR} stays below 1e-3 from t ≈ 6.8 s. The rig's motor "
             "gives 0.5 N·m at most and the run trips past 1500 rad/s of the wheel: chosen "
             "limits, as the kit's motor (0.054 N·m at stall on 24 V) could not hold 0.3 rad, "
             "where gravity pulls with 0.105 N·m."
@@ -62,13 +68,13 @@ WHEEL_PRESETS = (
             "The wheel-catch pendulum balanced upright at rest, kicked at t = 1 s by a torque "
             "of 0.3 N·m for 50 ms on the motor's shaft. The finite-time law (β = (0.9868, "
             "1.077, 11.77, 11.63), ℓ = 2) answers with 0.22 N·m at most, the wheel reaching "
-            "457 rad/s, and brings pendulum and wheel back to rest: max(|θ|, 0.01 s·|φ̇|) "
+            f"457 rad/s, and brings pendulum and wheel back to rest: {SETTLING_ERROR} "
             "stays below 1e-3 from t ≈ 7.1 s."
         ),
         overrides={
             **WHEEL_CATCH,
             "initial_state": {"theta": 0.0, "theta_dot": 0.0, "phi": 0.0, "phi_dot": 0.0},
-            "kicks": [{"time": 1.0, "force": 0.3, "duration": 0.05}],
+            "kicks": [KICK],
             "duration": 15.0,
         },
     ),

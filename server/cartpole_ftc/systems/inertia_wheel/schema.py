@@ -13,6 +13,7 @@ from typing import Annotated
 
 from pydantic import Field
 
+from cartpole_ftc.columns import LAW_COLUMNS
 from cartpole_ftc.strict import Strict
 
 KIT_TOTAL_INERTIA = 4.572e-3  # kg·m² about the pivot, the wheel included
@@ -21,24 +22,11 @@ KIT_MASS_MOMENT = 0.3014 * 0.12  # kg·m: 0.3014 kg at 0.12 m
 # d11 = J_p + I_w in Spong's model, so the pendulum's own part is the total less the wheel's.
 KIT_PENDULUM_INERTIA = KIT_TOTAL_INERTIA - KIT_WHEEL_INERTIA
 
-COLUMNS = (
-    "t",
-    "theta",
-    "theta_dot",
-    "phi",
-    "phi_dot",
-    "z1",
-    "z2",
-    "z3",
-    "z4",
-    "u",
-    "g_hat",
-    "u_min",
-    "u_max",
-)
+COLUMNS = ("t", "theta", "theta_dot", "phi", "phi_dot", *LAW_COLUMNS)
 # The settling error is max(|θ|, WHEEL_SPEED_WEIGHT·|φ̇|): the wheel must come to rest too. A
 # wheel turning at 0.1 rad/s (about 1 rpm) weighs as much as a pendulum 1 mrad off upright.
 WHEEL_SPEED_WEIGHT = 0.01  # s
+SETTLING_ERROR = f"max(|θ|, {WHEEL_SPEED_WEIGHT:g} s·|φ̇|)"  # the formula, as texts write it
 
 Inertia = Annotated[float, Field(ge=1e-7, le=10.0)]
 MassMoment = Annotated[float, Field(ge=1e-5, le=100.0)]
