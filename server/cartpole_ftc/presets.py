@@ -385,7 +385,7 @@ PRESETS: dict[str, Preset] = {
     )
 }
 PRESETS.update((preset.name, preset) for preset in WHEEL_PRESETS)
-# The page's: it draws the cart–pole only (a scene for the inertia wheel is still to come).
+# The cart–pole's presets (the inertia wheel's are WHEEL_PRESETS).
 CARTPOLE_PRESETS: dict[str, Preset] = {
     name: preset for name, preset in PRESETS.items() if preset.system == "cartpole"
 }
