@@ -21,6 +21,7 @@ from cartpole_ftc.presets import (
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import DEFAULT_BETA
 from cartpole_ftc.simulator import run
+from tests.doc_examples import ROOT
 from tests.support.swing_ups import FIXED_TARGET_SWING
 
 NAMES = {"scenario-1", "scenario-2", "hand-tuned", "paper-gains", "lqr-baseline"}
@@ -452,6 +453,28 @@ def test_the_rising_target_is_what_catches_every_corner_and_the_fixed_one_did_no
     fixed = _corners({"preset": "ip02-swing-up", **fixed_swing})
     heavier = [run.status for run in fixed if run.request.plant.pole_mass > 0.23]
     assert heavier.count("never_caught") == 3
+
+
+def test_no_fixed_target_swings_up_every_corner_too_low_never_catches_too_high_trips():
+    """'a fixed target that brings a stiffer pole up throws a softer one over the top too fast
+    to hold on the track' (the preset's words; the README's say it of the corners too)."""
+    for margin in np.arange(-0.3, 0.65, 0.1):
+        swing = {"energy_margin": float(margin), "energy_step": 0.0}
+        statuses = Counter(
+            run.status
+            for run in _corners({"preset": "ip02-swing-up", "controller": {"swing": swing}})
+        )
+        assert statuses["converged"] < 8, (margin, statuses)
+        if statuses["never_caught"] == 0:  # high enough for every pole: some go over the top
+            assert statuses["tripped"] > 0, (margin, statuses)
+    assert "a fixed target that brings a stiffer pole up throws a softer one over the top" in (
+        " ".join(described("ip02-swing-up").split())
+    )
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    assert (
+        "throws the softer ones over the top too fast to hold on the track, and one that "
+        "does not never catches them"
+    ) in readme
 
 
 def test_the_swing_up_needs_the_encoder_to_see_its_nudge():

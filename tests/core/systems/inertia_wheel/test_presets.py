@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from cartpole_ftc import simulate
+from cartpole_ftc.analysis.gains import check
 from cartpole_ftc.presets import PRESETS
 from cartpole_ftc.results import resolve
 from cartpole_ftc.schema import WheelRequest
@@ -110,3 +111,23 @@ def test_wheel_catch_s_first_torque_is_its_largest_and_the_kit_s_motor_could_not
     pull = plant.mass_moment * plant.gravity * np.sin(0.3)
     text = PRESETS["wheel-catch"].description
     assert f"gravity pulls with {pull:.3f} N·m" in text and pull > 0.054
+
+
+def test_the_lqr_holds_the_torque_limit_at_first_and_settles_after_the_finite_time_law():
+    """'It asks more than the motor gives and holds the 0.5 N·m limit at first; … the error
+    settles below 1e-3 from t ≈ 7.8 s, after the finite-time law's 6.8 s'."""
+    lqr, finite = (simulate({"preset": name}) for name in ("wheel-lqr", "wheel-catch"))
+    limit = lqr.request.rig.torque_limit
+    assert np.abs(lqr.trajectory.u[0]) == pytest.approx(limit)
+    text = PRESETS["wheel-lqr"].description
+    assert f"holds the {limit:g} N·m limit at first" in text
+    assert lqr.metrics.settling_time > finite.metrics.settling_time
+    assert f"after the finite-time law's {finite.metrics.settling_time:.1f} s" in text
+
+
+def test_from_the_probe_s_smaller_starts_the_mismatched_wheel_s_wobble_stays_above_the_band():
+    """'from smaller starts, as the gain check's probe finds, that wobble stays above the
+    band'."""
+    probe = check(resolve({"preset": "wheel-mismatch"})).probe
+    assert not probe.converged and all(run.status == "completed" for run in probe.runs)
+    assert "as the gain check's probe finds" in PRESETS["wheel-mismatch"].description
