@@ -5,6 +5,10 @@ needs the internet); without it they are skipped with a message saying how to en
 them. Every page records its console errors and the URLs it requested, so that a test can
 check that nothing failed and that nothing was fetched from outside the server.
 
+Every page the ``tab`` fixtures load is checked when its test ends: it reported no
+violation of the server's Content Security Policy and requested nothing outside the
+server's origin.
+
 Tabs are lit without viser's default environment map unless a test asks for the page as
 shipped (``shipped_lighting``): in software WebGL, prefiltering that map costs a tab about
 five seconds of both cores once it has opened, more than most tests take, and no test but
@@ -42,6 +46,16 @@ sync_api = pytest.importorskip("playwright.sync_api", reason="pip install playwr
 # An expected state is given 15 s to show, not Playwright's 5 s: on a busy machine a
 # software-rendered page can take that long to draw a change (a passing test waits no longer).
 sync_api.expect.set_options(timeout=15_000)
+
+
+# Records every CSP violation the page reports, from before its first script runs.
+WATCH_VIOLATIONS = """
+window.__cspViolations = [];
+document.addEventListener('securitypolicyviolation', (e) => {
+    const where = `${e.sourceFile}:${e.lineNumber}`;
+    window.__cspViolations.push(`${e.violatedDirective} ${e.blockedURI} ${where}`);
+});
+"""
 
 
 @dataclass
@@ -83,6 +97,12 @@ class Watched:
                     f"{time.monotonic() - self.last_request:.1f} s ago"
                 )
             self.page.wait_for_timeout(100)  # lets Playwright deliver the page's events
+
+    def violations(self) -> list[str]:
+        """The CSP violations the page has reported (:data:`WATCH_VIOLATIONS` must have been
+        added to it), and console errors that speak of the policy."""
+        reported = self.page.evaluate("() => window.__cspViolations ?? ['not watched']")
+        return reported + [e for e in self.errors if "Content Security Policy" in e]
 
     def foreign_requests(self) -> list[str]:
         """Requests that went anywhere but the server's own origin (blob:/data: are local)."""
@@ -174,9 +194,10 @@ def open_page(
     browser, url: str, viewport: dict[str, int] = DESKTOP, path: str | None = "/"
 ) -> tuple[object, Watched]:
     """A new browser context (its own tab and storage) with a watched page on ``url`` +
-    ``path`` (left blank with ``path=None``)."""
+    ``path`` (left blank with ``path=None``), its CSP violations recorded."""
     context = browser.new_context(viewport=viewport, accept_downloads=True)
     watched = watch(context.new_page(), url)
+    watched.page.add_init_script(WATCH_VIOLATIONS)
     if path is not None:
         watched.page.goto(url + path)
     return context, watched
@@ -193,6 +214,7 @@ def desktop_page(browser) -> Iterator[object]:
     """
     context = browser.new_context(viewport=DESKTOP, accept_downloads=True)
     page = context.new_page()
+    page.add_init_script(WATCH_VIOLATIONS)
     page.set_default_timeout(ACTION_TIMEOUT)
     yield page
     context.close()
@@ -213,6 +235,11 @@ def tab_at(desktop_page, server_url) -> Iterator[Callable[[str], Watched]]:
 
     try:
         yield open_at
+        if opened:  # the page the test ended on (an earlier one's are gone)
+            last = opened[-1]
+            assert last.violations() == [], "the page broke the Content Security Policy"
+        for watched in opened:
+            assert watched.foreign_requests() == [], "a page went outside the server"
     finally:
         for watched in opened:
             unwatch(watched)

@@ -12,6 +12,11 @@ READY_TIMEOUT = 30_000  # ms
 OUTCOME = re.compile(r"Outcome: (converged|completed|diverged|tripped|never caught|lost)")
 PREVIEWED = re.compile(r"^Preview: (converges|diverges|completes|trips)")
 SLIDER = "[role=slider]"  # the first is the time slider
+# For page.wait_for_function(PLAYED_PAST, arg=t): the time slider has passed t s.
+PLAYED_PAST = (
+    "(t) => parseFloat(document.querySelector('[role=slider]')"
+    "?.getAttribute('aria-valuenow') ?? '0') > t"
+)
 
 
 def wait_ready(page) -> None:

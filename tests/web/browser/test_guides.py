@@ -4,12 +4,11 @@ and from one another."""
 
 from __future__ import annotations
 
-from .conftest import PHONE
-from .test_security import violations, watched_page
+from .conftest import PHONE, open_page
 
 
 def test_a_guide_opens_under_the_policy_with_its_images_and_no_error(browser, server_url):
-    context, watched = watched_page(browser, server_url, "/guide/jobs")
+    context, watched = open_page(browser, server_url, path="/guide/jobs")
     failed: list[str] = []
     watched.page.on("response", lambda r: r.status >= 400 and failed.append(r.url))
     try:
@@ -20,7 +19,7 @@ def test_a_guide_opens_under_the_policy_with_its_images_and_no_error(browser, se
             "() => [...document.images].map((i) => [i.complete, i.naturalWidth])"
         )
         assert images and all(done and width > 0 for done, width in images)
-        assert violations(watched) == [] and watched.errors == []
+        assert watched.violations() == [] and watched.errors == []
         assert failed == [] and watched.foreign_requests() == []
         # A link to another guide, as the file writes it (classroom.md#limits), lands there.
         page.get_by_role("link", name="the limits table").click()

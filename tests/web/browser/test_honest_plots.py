@@ -8,7 +8,16 @@ from playwright.sync_api import expect
 
 from cartpole_ftc import simulate
 
-from .support import chart, choose, node, outcome, present, skip_to_end, until
+from .support import (
+    chart,
+    choose,
+    node,
+    outcome,
+    present,
+    skip_to_end,
+    time_slider_to_end,
+    until,
+)
 
 
 def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
@@ -47,6 +56,7 @@ def test_a_run_that_diverges_within_a_second_plays_slowly_and_ends_with_a_red_ma
     choose(page, "Preset", "paper-gains")
     page.get_by_role("button", name="Run").click()
     expect(page.locator("p").filter(has_text="slow motion")).to_be_visible(timeout=2000)
+    time_slider_to_end(page)  # its 4 s of slow motion are seen to start: no need to watch
     line = outcome(page)
     assert line.startswith("Outcome: diverged at t = 0.031 s")
     until(lambda: node(page, "/track/failure")["visible"] is True)

@@ -8,7 +8,9 @@ from .conftest import open_page
 from .support import cart_x
 
 
-def test_page_loads_without_console_errors_and_renders_the_3d_scene(shipped_lighting, tab):
+def test_the_page_as_shipped_renders_its_3d_scene_under_the_policy_and_without_errors(
+    shipped_lighting, tab
+):
     page = tab.page
     canvas = page.locator("canvas").first
     box = canvas.bounding_box()
@@ -21,13 +23,11 @@ def test_page_loads_without_console_errors_and_renders_the_3d_scene(shipped_ligh
     # pass as it is prefiltered).
     page.wait_for_function("() => window.__viserTestpoints.rendererInfo.render.triangles > 100")
     assert cart_x(page) == 1.0  # scenario-1 starts at x = 1 m
-    assert tab.errors == []
-
-
-def test_every_request_goes_to_the_servers_own_origin(tab):
-    tab.wait_settled()  # all it asks for once open has been asked
+    tab.wait_settled()  # all it asks for once open (the environment map too) has been asked
     assert tab.requests, "the page made no requests at all"
     assert tab.foreign_requests() == []
+    assert tab.violations() == []
+    assert tab.errors == []
 
 
 def test_about_page_is_served_and_links_the_api_docs(server_url):

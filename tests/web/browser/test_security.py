@@ -1,5 +1,8 @@
 """The page, the about page and the API docs work under the server's Content Security Policy:
-the browser reports no violation, and each still does its job."""
+the browser reports no violation, and each still does its job.
+
+The 3D page is checked for violations after every test that loads it (the ``tab`` fixture),
+and as shipped, its environment map prefiltered, by ``test_page``."""
 
 from __future__ import annotations
 
@@ -9,29 +12,6 @@ import pytest
 from cartpole_ftc.service.headers import CONTENT_SECURITY_POLICY, PAGE_POLICY
 
 from .conftest import open_page
-from .support import cart_x, wait_ready
-
-# Records every CSP violation the page reports, from before its first script runs.
-WATCH_VIOLATIONS = """
-window.__cspViolations = [];
-document.addEventListener('securitypolicyviolation', (e) => {
-    const where = `${e.sourceFile}:${e.lineNumber}`;
-    window.__cspViolations.push(`${e.violatedDirective} ${e.blockedURI} ${where}`);
-});
-"""
-
-
-def violations(watched) -> list[str]:
-    """The page's reported violations, and console errors that speak of the policy."""
-    reported = watched.page.evaluate("() => window.__cspViolations")
-    return reported + [e for e in watched.errors if "Content Security Policy" in e]
-
-
-def watched_page(browser, server_url: str, path: str):
-    context, watched = open_page(browser, server_url, path=None)
-    watched.page.add_init_script(WATCH_VIOLATIONS)
-    watched.page.goto(server_url + path)
-    return context, watched
 
 
 def test_the_policies_are_sent_with_the_pages(server_url):
@@ -43,31 +23,16 @@ def test_the_policies_are_sent_with_the_pages(server_url):
     assert "unsafe-eval" not in CONTENT_SECURITY_POLICY
 
 
-def test_the_3d_page_runs_under_the_policy(shipped_lighting, browser, server_url):
-    context, watched = watched_page(browser, server_url, "/")
-    try:
-        wait_ready(watched.page)
-        watched.page.wait_for_function(
-            "() => (window.__viserTestpoints?.rendererInfo?.render?.frame ?? 0) > 10"
-        )
-        watched.wait_settled()
-        assert cart_x(watched.page) == 1.0  # the scene is drawn from the server's state
-        assert violations(watched) == []
-        assert watched.errors == []
-    finally:
-        context.close()
-
-
 @pytest.mark.parametrize(
     ("path", "shown"),
     [("/docs", "/api/simulate"), ("/about", "Finite-time stabilisation of the cart–pole")],
 )
 def test_the_docs_and_the_about_page_run_under_the_policy(browser, server_url, path, shown):
-    context, watched = watched_page(browser, server_url, path)
+    context, watched = open_page(browser, server_url, path=path)
     try:
         watched.page.get_by_text(shown).first.wait_for(timeout=20_000)
         watched.wait_settled()
-        assert violations(watched) == []
+        assert watched.violations() == []
     finally:
         context.close()
 

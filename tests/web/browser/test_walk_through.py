@@ -17,12 +17,14 @@ from cartpole_ftc.viewer.phone import PLOTS
 
 from .conftest import PHONE, open_page
 from .support import (
+    PLAYED_PAST,
     chart,
     open_folder,
     open_tab,
     outcome,
     play_fast,
     run_on_tab,
+    time_slider_to_end,
     wait_ready,
 )
 
@@ -51,8 +53,9 @@ def test_charts_filled_while_their_tab_was_hidden_keep_time_ticks_and_grid_when_
     play_fast(page)
     open_tab(page, "Convergence")  # the live plots get the run's start while hidden
     page.get_by_role("button", name="Run").click()
-    page.wait_for_timeout(1500)
+    page.wait_for_function(PLAYED_PAST, arg=2.0)
     open_tab(page, "Live plots")  # and the rest while shown
+    time_slider_to_end(page)
     outcome(page)
     page.wait_for_timeout(300)
     for title in ("Cart position x", "Normal form", "Control force", "Adaptive gain"):
@@ -136,12 +139,10 @@ def test_a_kick_after_settling_is_reported_as_its_recovery_and_g_hat_shows_it(ta
     page = tab.page
     play_fast(page)
     page.get_by_role("button", name="Run").click()
-    page.wait_for_function(
-        "() => parseFloat(document.querySelector('[role=slider]')"
-        "?.getAttribute('aria-valuenow') ?? '0') > 5"
-    )  # settled at 3.57 s
+    page.wait_for_function(PLAYED_PAST, arg=5.0)  # settled at 3.57 s
     page.get_by_role("button", name="Kick →").click()
     expect(page.locator("p").filter(has_text="1 kick in this run")).to_be_visible()
+    time_slider_to_end(page)  # the kicked run's last 35 s, at once
     line = outcome(page)
     open_folder(page, "Export, link and REST API")
     request = resolve(json.loads(page.get_by_test_id("request").input_value()))

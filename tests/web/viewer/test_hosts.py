@@ -6,10 +6,12 @@ import asyncio
 import os
 import signal
 import time
+from collections.abc import Iterator
 
 import httpx
+import pytest
 
-from cartpole_ftc.classroom.server import server_process
+from cartpole_ftc.classroom.server import ServerProcess, server_process
 from cartpole_ftc.classroom.tab import Tab
 from cartpole_ftc.classroom.usage import cpu_seconds, process_tree
 from cartpole_ftc.viewer.hosts import PageHost, PageHosts
@@ -67,20 +69,29 @@ def command_line(pid: int) -> str:
         return cmdline.read().replace(b"\0", b" ").decode()
 
 
-def test_two_page_processes_draw_the_tabs_of_one_port_and_end_with_the_server():
+@pytest.fixture(scope="module")
+def two_page_processes() -> Iterator[ServerProcess]:
+    """A server with two page processes, which this module's tests use in turn (each leaves
+    two alive); once it has stopped, none of its processes outlives it."""
     with server_process({"CARTPOLE_FTC_PAGE_PROCESSES": "2"}) as server:
+        yield server
         children = [pid for pid in process_tree(server.pid) if pid != server.pid]
-        pages = [pid for pid in children if "cartpole_ftc.viewer.page_process" in command_line(pid)]
-        assert len(pages) == 2  # the others: the bulk process, multiprocessing's tracker
-        before = [cpu_seconds(pid) for pid in pages]
-        rates = asyncio.run(play(server.port, 4, 2.0))
-        assert all(rate > 5 for rate in rates), rates  # all four play
-        spent = [cpu_seconds(pid) - was for pid, was in zip(pages, before, strict=True)]
-        assert all(seconds > 0.2 for seconds in spent), spent  # both processes drew tabs
     deadline = time.monotonic() + 10
     while [pid for pid in children if running(pid)] and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not [pid for pid in children if running(pid)]  # none outlives the server
+
+
+def test_two_page_processes_draw_the_tabs_of_one_port(two_page_processes):
+    server = two_page_processes
+    children = [pid for pid in process_tree(server.pid) if pid != server.pid]
+    pages = [pid for pid in children if "cartpole_ftc.viewer.page_process" in command_line(pid)]
+    assert len(pages) == 2  # the others: the bulk process, multiprocessing's tracker
+    before = [cpu_seconds(pid) for pid in pages]
+    rates = asyncio.run(play(server.port, 4, 2.0))
+    assert all(rate > 5 for rate in rates), rates  # all four play
+    spent = [cpu_seconds(pid) - was for pid, was in zip(pages, before, strict=True)]
+    assert all(seconds > 0.2 for seconds in spent), spent  # both processes drew tabs
 
 
 OPEN_TIMEOUT = 180.0  # s for a tab's page to be built
@@ -111,17 +122,20 @@ async def opened(port: int, count: int, url: str) -> tuple[list[int], dict[int, 
     return poses, drawn
 
 
-def test_a_killed_page_process_is_out_of_rotation_then_replaced_and_health_says_so():
-    with server_process({"CARTPOLE_FTC_PAGE_PROCESSES": "2"}) as server:
-        first, second = page_pids(server.url)
-        os.kill(first, signal.SIGKILL)
-        wait_until(lambda: not running(first), timeout=10)
-        poses, drawn = asyncio.run(opened(server.port, 2, server.url))  # while it is replaced
-        assert min(poses) > 0 and drawn[second] == 2  # every tab drawn, none sent to the dead
-        wait_until(lambda: len(page_pids(server.url)) == 2, timeout=120)
-        health = httpx.get(f"{server.url}/api/health").json()
-        assert health["page_processes_replaced"] == 1
-        (new,) = set(page_pids(server.url)) - {second}
-        assert new != first
-        poses, drawn = asyncio.run(opened(server.port, 2, server.url))
-        assert min(poses) > 0 and drawn[new] >= 1  # the new process draws tabs too
+def test_a_killed_page_process_is_out_of_rotation_then_replaced_and_health_says_so(
+    two_page_processes,
+):
+    server = two_page_processes
+    replaced = httpx.get(f"{server.url}/api/health").json()["page_processes_replaced"]
+    first, second = page_pids(server.url)
+    os.kill(first, signal.SIGKILL)
+    wait_until(lambda: not running(first), timeout=10)
+    poses, drawn = asyncio.run(opened(server.port, 2, server.url))  # while it is replaced
+    assert min(poses) > 0 and drawn[second] == 2  # every tab drawn, none sent to the dead
+    wait_until(lambda: len(page_pids(server.url)) == 2, timeout=120)
+    health = httpx.get(f"{server.url}/api/health").json()
+    assert health["page_processes_replaced"] == replaced + 1
+    (new,) = set(page_pids(server.url)) - {second}
+    assert new != first
+    poses, drawn = asyncio.run(opened(server.port, 2, server.url))
+    assert min(poses) > 0 and drawn[new] >= 1  # the new process draws tabs too
