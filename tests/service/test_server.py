@@ -47,7 +47,8 @@ def test_an_oversized_header_is_refused_400_at_once_and_health_keeps_answering()
         assert answer.startswith(b"HTTP/1.1 400")
         assert len(answer) < 1000
         assert seconds < 5
-        fits = b"GET /api/health HTTP/1.1\r\nHost: x\r\nX-Ok: " + b"a" * 8000 + b"\r\n\r\n"
+        fits = b"GET /api/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\nX-Ok: "
+        fits += b"a" * 8000 + b"\r\n\r\n"  # closed once answered: read to the end at once
         answer, _ = raw_request(address, fits)
         assert answer.startswith(b"HTTP/1.1 200")
 

@@ -15,9 +15,9 @@ def goals(page):
     return page.locator("p").filter(has_text="Goals:")
 
 
-def test_ip02_s_assignment_is_graded_after_the_run_and_not_before(tab):
+def test_ip02_s_assignment_is_graded_after_the_run_and_not_before(tab_at):
+    tab = tab_at("/?preset=ip02")
     page = tab.page
-    choose(page, "Preset", "ip02")
     expect(goals(page)).to_have_count(0)
     page.get_by_role("button", name="Run").click()
     page.locator("p").filter(has_text="Outcome: running").wait_for()

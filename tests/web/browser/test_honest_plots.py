@@ -10,7 +10,6 @@ from cartpole_ftc import simulate
 
 from .support import (
     chart,
-    choose,
     node,
     outcome,
     present,
@@ -20,9 +19,9 @@ from .support import (
 )
 
 
-def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
+def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab_at):
+    tab = tab_at("/?preset=scenario-2")
     page = tab.page
-    choose(page, "Preset", "scenario-2")
     page.get_by_role("button", name="Run").click()
     skip_to_end(page)
     u = chart(page, "Control force u")
@@ -51,9 +50,9 @@ def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab):
     assert tab.errors == []
 
 
-def test_a_run_that_diverges_within_a_second_plays_slowly_and_ends_with_a_red_marker(tab):
+def test_a_run_that_diverges_within_a_second_plays_slowly_and_ends_with_a_red_marker(tab_at):
+    tab = tab_at("/?preset=paper-gains")
     page = tab.page
-    choose(page, "Preset", "paper-gains")
     page.get_by_role("button", name="Run").click()
     expect(page.locator("p").filter(has_text="slow motion")).to_be_visible(timeout=2000)
     time_slider_to_end(page)  # its 4 s of slow motion are seen to start: no need to watch

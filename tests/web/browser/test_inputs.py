@@ -71,9 +71,9 @@ def test_cross_field_rules_are_named_too(tab):
     expect(notice).to_contain_text("(output_period): output_period must be a whole multiple")
 
 
-def test_the_downloaded_csv_is_what_post_api_simulate_returns(tab, server_url, tmp_path):
+def test_the_downloaded_csv_is_what_post_api_simulate_returns(tab_at, server_url, tmp_path):
+    tab = tab_at("/?preset=scenario-2")
     page = tab.page
-    choose(page, "Preset", "scenario-2")
     # As a user would, edit once the preset's values are shown (they come from the server).
     expect(page.get_by_text("Scenario 2: the same, with a sinusoidal disturbance")).to_be_visible()
     set_number(page, "β4", "90")

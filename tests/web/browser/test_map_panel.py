@@ -16,7 +16,6 @@ from .support import (
     cart_x,
     chart,
     chart_parts,
-    choose,
     node,
     open_tab,
     present,
@@ -126,9 +125,11 @@ def test_robustness_shows_a_rate_a_histogram_and_replays_the_worst_case(app, tab
     assert tab.errors == []
 
 
-def test_a_swing_ups_map_is_over_its_start_about_hanging_and_its_cell_never_caught_plays(app, tab):
+def test_a_swing_ups_map_is_over_its_start_about_hanging_and_its_cell_never_caught_plays(
+    app, tab_at
+):
+    tab = tab_at("/?preset=ip02-swing-up")
     page = tab.page
-    choose(page, "Preset", "ip02-swing-up")
     panel = session_of(app).map_panel
     assert until(lambda: panel.axes() == SWING_UP_AXES)  # the swing-up's first axes
     open_tab(page, "Map")

@@ -60,9 +60,9 @@ def test_a_phone_at_device_pixel_ratio_3_gets_the_phone_camera(app, browser, ser
         context.close()
 
 
-def test_a_preset_change_or_reset_leaves_no_old_metrics_outcome_or_end_time(tab):
+def test_a_preset_change_or_reset_leaves_no_old_metrics_outcome_or_end_time(tab_at):
+    tab = tab_at("/?preset=paper-gains")
     page = tab.page
-    choose(page, "Preset", "paper-gains")
     page.get_by_role("button", name="Run").click()
     skip_to_end(page)
     metrics = page.locator("p").filter(has_text="peak |u|").filter(has_text="∫u²")

@@ -27,9 +27,9 @@ def colour(page, name: str) -> tuple | None:
     return tuple(props["color"]) if props else None
 
 
-def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab):
+def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab_at):
+    tab = tab_at("/?preset=ip02")
     page = tab.page
-    choose(page, "Preset", "ip02")
     assert until(lambda: node(page, "/track/stop+")["visible"] is True)
     for name in ("/track/stop-", "/track/stop+"):
         assert node(page, name)["visible"] is True and colour(page, name) == GREY
@@ -50,9 +50,9 @@ def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab):
     assert tab.errors == []
 
 
-def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab):
+def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab_at):
+    tab = tab_at("/?preset=ip02")
     page = tab.page
-    choose(page, "Preset", "ip02")
     page.get_by_role("button", name="Run").click()
     skip_to_end(page, timeout=90_000)
     u = chart(page, "Control force u")

@@ -31,9 +31,9 @@ def test_scenario_1_ends_converged_with_the_cores_settling_time(tab):
     assert tab.errors == []
 
 
-def test_paper_gains_end_plainly_diverged_with_the_reason(tab):
+def test_paper_gains_end_plainly_diverged_with_the_reason(tab_at):
+    tab = tab_at("/?preset=paper-gains")
     page = tab.page
-    choose(page, "Preset", "paper-gains")
     page.get_by_role("button", name="Run").click()
     line = skip_to_end(page)  # test_honest_plots watches this run play in slow motion
     assert line.startswith("Outcome: diverged at t = 0.031 s")

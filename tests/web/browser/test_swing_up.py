@@ -100,9 +100,9 @@ def test_ip02_swing_up_plays_from_swinging_to_balancing_and_says_how_it_ended(ta
     assert tab.errors == []
 
 
-def test_ip02_swing_up_lqr_runs_from_the_page_and_another_preset_is_as_before(tab):
+def test_ip02_swing_up_lqr_runs_from_the_page_and_another_preset_is_as_before(tab_at):
+    tab = tab_at("/?preset=ip02-swing-up-lqr")
     page = tab.page
-    choose(page, "Preset", "ip02-swing-up-lqr")
     assert until(lambda: shown(page, MODES))
     page.get_by_role("button", name="Run").click()
     page.locator(PLAYING).first.wait_for(timeout=60_000)

@@ -109,9 +109,9 @@ def test_a_wheel_link_opens_the_wheel_which_settles_and_a_cart_preset_brings_the
     assert watched.errors == []
 
 
-def test_the_wheels_analyses_say_they_are_not_offered_for_it(tab):
+def test_the_wheels_analyses_say_they_are_not_offered_for_it(tab_at):
+    tab = tab_at("/?preset=wheel-mismatch")
     page = tab.page
-    choose(page, "Preset", "wheel-mismatch")
     assert until(lambda: node(page, "/wheel")["visible"] is True)
     page.get_by_role("tab", name="Map").click()
     note = page.get_by_text("The map is not on the page for the inertia-wheel pendulum yet")
