@@ -100,9 +100,14 @@ def _wait_for_health(url: str, process: subprocess.Popen, log: Path, timeout: fl
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Run the browser tests last, whatever order the paths were given in.
+    """Run the browser tests first, whatever order the paths were given in.
 
-    Playwright's synchronous API keeps an event loop running on the main thread for as long
-    as its browser is open, and no asyncio test can start its own loop meanwhile.
+    Chromium keeps about 1.5 cores busy through each of them. Under xdist's work stealing
+    the worker that starts on them runs them beside the other worker's tests, whose waits
+    (a server starting, a timeout running out) they fill, rather than two browsers
+    contending at the end of the run. Playwright's synchronous API keeps an event loop
+    running on the main thread while its browser is open, in which no asyncio test could
+    start its own: the browser is package-scoped, closed once a worker's next test is
+    elsewhere.
     """
-    items.sort(key=lambda item: "tests/web/browser/" in item.nodeid.replace("\\", "/"))
+    items.sort(key=lambda item: "tests/web/browser/" not in item.nodeid.replace("\\", "/"))

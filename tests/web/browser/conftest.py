@@ -117,7 +117,7 @@ class Watched:
         return foreign
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def app() -> FastAPI:
     """The whole app: REST API and page."""
     return create_app()
@@ -140,7 +140,7 @@ def light_plainly(client) -> None:
         client.scene.configure_environment_map(hdri=None)
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def server_url(app: FastAPI) -> Iterator[str]:
     """``app`` under uvicorn on 127.0.0.1, a free port, in this process."""
     with serving(app) as url:
@@ -156,7 +156,7 @@ def shipped_lighting() -> Iterator[None]:
     LIGHTING.shipped = before
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def browser() -> Iterator[object]:
     """Headless Debian Chromium with software WebGL."""
     if not CHROMIUM.exists():
@@ -203,7 +203,7 @@ def open_page(
     return context, watched
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def desktop_page(browser) -> Iterator[object]:
     """One browser tab at 1280×720 in which the tests' ``tab`` loads the page in turn.
 
