@@ -50,7 +50,9 @@ def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab_at
     assert tab.errors == []
 
 
-def test_a_run_that_diverges_within_a_second_plays_slowly_and_ends_with_a_red_marker(tab_at):
+def test_a_run_that_diverges_within_a_second_plays_slowly_ends_with_its_reason_and_a_red_marker(
+    tab_at,
+):
     tab = tab_at("/?preset=paper-gains")
     page = tab.page
     page.get_by_role("button", name="Run").click()
@@ -58,6 +60,7 @@ def test_a_run_that_diverges_within_a_second_plays_slowly_and_ends_with_a_red_ma
     time_slider_to_end(page)  # its 4 s of slow motion are seen to start: no need to watch
     line = outcome(page)
     assert line.startswith("Outcome: diverged at t = 0.031 s")
+    assert "normal form's domain" in line  # the reason, said plainly
     until(lambda: node(page, "/track/failure")["visible"] is True)
     assert node(page, "/track/failure")["visible"] is True
     label = node(page, "/track/failure/label")

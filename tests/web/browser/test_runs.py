@@ -10,7 +10,7 @@ from cartpole_ftc.viewer.address import fragment
 from tests.support.browser import first_motion_ms
 
 from .conftest import keep_screenshot, open_page
-from .support import choose, outcome, play_fast, skip_to_end, wait_ready
+from .support import outcome, play_fast, skip_to_end, wait_ready
 
 
 def test_the_cart_moves_as_soon_as_run_is_pressed(tab):
@@ -20,24 +20,13 @@ def test_the_cart_moves_as_soon_as_run_is_pressed(tab):
 
 
 def test_scenario_1_ends_converged_with_the_cores_settling_time(tab):
-    page = tab.page
-    choose(page, "Preset", "scenario-1")
+    page = tab.page  # the page opens on scenario-1
     page.get_by_role("button", name="Run").click()
     expected = run(resolve({"preset": "scenario-1"}))
     line = skip_to_end(page)  # the two tabs below play their runs to the end
     assert line.startswith("Outcome: converged")
     assert f"t = {expected.settling_time:.3f} s" in line
     keep_screenshot(page, "finished-run.png")
-    assert tab.errors == []
-
-
-def test_paper_gains_end_plainly_diverged_with_the_reason(tab_at):
-    tab = tab_at("/?preset=paper-gains")
-    page = tab.page
-    page.get_by_role("button", name="Run").click()
-    line = skip_to_end(page)  # test_honest_plots watches this run play in slow motion
-    assert line.startswith("Outcome: diverged at t = 0.031 s")
-    assert "normal form's domain" in line
     assert tab.errors == []
 
 
