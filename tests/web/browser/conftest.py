@@ -169,25 +169,38 @@ def browser() -> Iterator[object]:
         launched.close()
 
 
+def listeners(watched: Watched) -> tuple[tuple[str, Callable], ...]:
+    """The page events ``watched`` records, with the method recording each."""
+    return (
+        ("console", watched.console),
+        ("pageerror", watched.page_error),
+        ("request", watched.started),
+        ("requestfinished", watched.ended),
+        ("requestfailed", watched.ended),
+    )
+
+
 def watch(page, url: str) -> Watched:
     """Record what ``page`` does from now on, as a :class:`Watched` of ``url``."""
     watched = Watched(page, url)
-    page.on("console", watched.console)
-    page.on("pageerror", watched.page_error)
-    page.on("request", watched.started)
-    page.on("requestfinished", watched.ended)
-    page.on("requestfailed", watched.ended)
+    for event, record in listeners(watched):
+        page.on(event, record)
     return watched
 
 
 def unwatch(watched: Watched) -> None:
     """Stop recording (the page goes on to another test)."""
-    page = watched.page
-    page.remove_listener("console", watched.console)
-    page.remove_listener("pageerror", watched.page_error)
-    page.remove_listener("request", watched.started)
-    page.remove_listener("requestfinished", watched.ended)
-    page.remove_listener("requestfailed", watched.ended)
+    for event, record in listeners(watched):
+        watched.page.remove_listener(event, record)
+
+
+def new_tab(browser, viewport: dict[str, int]) -> tuple[object, object]:
+    """A new browser context (its own storage) and its one page, which records the CSP
+    violations of every document it loads."""
+    context = browser.new_context(viewport=viewport, accept_downloads=True)
+    page = context.new_page()
+    page.add_init_script(WATCH_VIOLATIONS)
+    return context, page
 
 
 def open_page(
@@ -195,9 +208,8 @@ def open_page(
 ) -> tuple[object, Watched]:
     """A new browser context (its own tab and storage) with a watched page on ``url`` +
     ``path`` (left blank with ``path=None``), its CSP violations recorded."""
-    context = browser.new_context(viewport=viewport, accept_downloads=True)
-    watched = watch(context.new_page(), url)
-    watched.page.add_init_script(WATCH_VIOLATIONS)
+    context, page = new_tab(browser, viewport)
+    watched = watch(page, url)
     if path is not None:
         watched.page.goto(url + path)
     return context, watched
@@ -212,9 +224,7 @@ def desktop_page(browser) -> Iterator[object]:
     still gets a page of its own (a new document, a new session on the server); a test that
     needs storage or permissions of its own opens a context with :func:`open_page`.
     """
-    context = browser.new_context(viewport=DESKTOP, accept_downloads=True)
-    page = context.new_page()
-    page.add_init_script(WATCH_VIOLATIONS)
+    context, page = new_tab(browser, DESKTOP)
     page.set_default_timeout(ACTION_TIMEOUT)
     yield page
     context.close()

@@ -14,7 +14,7 @@ PREVIEWED = re.compile(r"^Preview: (converges|diverges|completes|trips)")
 SLIDER = "[role=slider]"  # the first is the time slider
 # For page.wait_for_function(PLAYED_PAST, arg=t): the time slider has passed t s.
 PLAYED_PAST = (
-    "(t) => parseFloat(document.querySelector('[role=slider]')"
+    f"(t) => parseFloat(document.querySelector('{SLIDER}')"
     "?.getAttribute('aria-valuenow') ?? '0') > t"
 )
 

@@ -64,6 +64,11 @@ async def play(port: int, count: int, seconds: float) -> list[float]:
     return [tab.rate(pressed, watched) for tab in tabs]
 
 
+def children(server: ServerProcess) -> list[int]:
+    """The server's processes but itself: page processes, the bulk process, trackers."""
+    return [pid for pid in process_tree(server.pid) if pid != server.pid]
+
+
 def command_line(pid: int) -> str:
     with open(f"/proc/{pid}/cmdline", "rb") as cmdline:
         return cmdline.read().replace(b"\0", b" ").decode()
@@ -75,17 +80,18 @@ def two_page_processes() -> Iterator[ServerProcess]:
     two alive); once it has stopped, none of its processes outlives it."""
     with server_process({"CARTPOLE_FTC_PAGE_PROCESSES": "2"}) as server:
         yield server
-        children = [pid for pid in process_tree(server.pid) if pid != server.pid]
+        started = children(server)
     deadline = time.monotonic() + 10
-    while [pid for pid in children if running(pid)] and time.monotonic() < deadline:
+    while [pid for pid in started if running(pid)] and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert not [pid for pid in children if running(pid)]  # none outlives the server
+    assert not [pid for pid in started if running(pid)]  # none outlives the server
 
 
 def test_two_page_processes_draw_the_tabs_of_one_port(two_page_processes):
     server = two_page_processes
-    children = [pid for pid in process_tree(server.pid) if pid != server.pid]
-    pages = [pid for pid in children if "cartpole_ftc.viewer.page_process" in command_line(pid)]
+    pages = [
+        pid for pid in children(server) if "cartpole_ftc.viewer.page_process" in command_line(pid)
+    ]
     assert len(pages) == 2  # the others: the bulk process, multiprocessing's tracker
     before = [cpu_seconds(pid) for pid in pages]
     rates = asyncio.run(play(server.port, 4, 2.0))
