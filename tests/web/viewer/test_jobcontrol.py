@@ -5,6 +5,7 @@ callback, and its lines."""
 from __future__ import annotations
 
 import asyncio
+from importlib.resources import files
 
 import pytest
 from pydantic import ValidationError
@@ -14,8 +15,11 @@ from cartpole_ftc.jobs.info import JobInfo, JobProgress
 from cartpole_ftc.jobs.store import JobRecord
 from cartpole_ftc.viewer.jobcontrol import ended_line, page_client, progress_line, refusal
 from cartpole_ftc.viewer.map_panel import MapPanel
+from cartpole_ftc.viewer.robustness_panel import RobustnessPanel
+from cartpole_ftc.viewer.tab_state import TabState
+from cartpole_ftc.viewer.tune_panel import TunePanel
 
-from .support import wait_until
+from .support import picked, wait_until
 
 TAB = 7  # a viser client id
 BASE = {"preset": "scenario-1", "duration": 2.0}
@@ -145,3 +149,24 @@ def test_a_job_accepted_after_its_tab_has_gone_is_cancelled(jobs_app, monkeypatc
 
     wait_until(lambda: new_jobs() and new_jobs()[0].status not in ("queued", "running"))
     assert new_jobs()[0].status == "cancelled" and panel.job.job_id is None
+
+
+@pytest.mark.parametrize("panel_class", [MapPanel, RobustnessPanel, TunePanel])
+def test_the_wheels_map_robustness_and_tuning_are_left_to_rest_and_the_cli(jobs_app, panel_class):
+    """/about: 'the 3D page draws it (its map, robustness and tuning panels are left to the
+    REST API and the command line)'."""
+    about = " ".join(files("cartpole_ftc.web").joinpath("about.html").read_text().split())
+    assert "its map, robustness and tuning panels are left to the REST API and the command" in (
+        about
+    )
+    app, _ = jobs_app
+    state = TabState("scenario-1")
+    panel = panel_class(app.state.viser.gui, app.state.background, TAB, state.current, print)
+    panel.settings_changed(picked("wheel-catch"))
+    assert panel.job.run_button.disabled
+    assert "not on the page for the inertia-wheel pendulum" in panel.job.status.content
+    assert "REST API or the CLI" in panel.job.status.content
+    panel.job.start()
+    assert panel.job.job_id is None  # nothing was submitted
+    panel.settings_changed(picked("scenario-1"))
+    assert not panel.job.run_button.disabled and panel.job.status.content == ""

@@ -5,28 +5,21 @@ controller until they are edited."""
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 
 import pytest
 from pydantic import ValidationError
 
-from cartpole_ftc.results import resolve
 from cartpole_ftc.viewer.map_figure import field_words
 from cartpole_ftc.viewer.map_panel import BALANCING_AXES, SWING_UP_AXES, MapPanel
 from cartpole_ftc.viewer.tab_state import TabState
+
+from .support import picked
 
 TAB = 9  # a viser client id
 
 
 def panel_of(app, state: TabState) -> MapPanel:
     return MapPanel(app.state.viser.gui, app.state.background, TAB, state.current, print)
-
-
-def picked(preset: str) -> SimpleNamespace:
-    """What a panel is told of a tab whose settings became a preset's: their resolved request
-    and its system."""
-    resolved = resolve({"preset": preset})
-    return SimpleNamespace(resolved=resolved, system=resolved.system)
 
 
 def test_a_swing_ups_map_starts_over_the_angle_about_hanging_and_its_rate(jobs_app):
@@ -72,15 +65,3 @@ def test_a_balancing_laws_map_about_hanging_is_refused_naming_the_axis(jobs_app)
         panel.spec().prepare(app.state.settings)
     error = caught.value.errors()[0]
     assert error["loc"] == ("axes", 0, "from") and "normal form" in error["msg"]
-
-
-def test_the_map_is_not_offered_for_the_inertia_wheel_and_says_so(jobs_app):
-    app, _ = jobs_app
-    panel = panel_of(app, TabState("scenario-1"))
-    panel.settings_changed(picked("wheel-catch"))
-    assert panel.job.run_button.disabled
-    assert "not on the page for the inertia-wheel pendulum" in panel.job.status.content
-    panel.job.start()
-    assert panel.job.job_id is None  # nothing was submitted
-    panel.settings_changed(picked("scenario-1"))
-    assert not panel.job.run_button.disabled and panel.job.status.content == ""

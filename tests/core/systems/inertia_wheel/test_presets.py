@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import re
 
 import numpy as np
 import pytest
@@ -86,6 +87,9 @@ def test_the_descriptions_quote_their_own_runs(name):
     result, text = simulate({"preset": name}), PRESETS[name].description
     m = result.metrics
     assert f"from t ≈ {m.settling_time:.1f} s" in text
+    bands = re.findall(r"below (\S+) from t ≈", text)  # the band its settling time is of
+    assert bands or name == "wheel-mismatch"  # which says it settles to a floor instead
+    assert all(float(band) == m.settling_tolerance for band in bands)
     assert f"{m.max_cart_excursion:.0f} rad/s" in text
     if name != "wheel-mismatch":
         assert f"{m.peak_force:.2f} N·m" in text.replace("0.5 N·m", "0.50 N·m")
