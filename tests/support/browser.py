@@ -14,7 +14,14 @@ from typing import Any
 
 from fastapi import FastAPI
 
-CHROMIUM = Path("/usr/bin/chromium")  # Debian's; Playwright's own download is not used
+# Debian's builds; Playwright's own download is not used. The page benchmark times the full
+# browser a student runs. The tests drive Chromium's headless shell (Debian's
+# chromium-headless-shell, the same engine and version without the desktop browser around
+# it, as Playwright itself runs Chromium headless): a page costs about an eighth less CPU
+# there. Where only the full browser is installed, the tests drive that.
+CHROMIUM = Path("/usr/bin/chromium")
+HEADLESS_SHELL = Path("/usr/lib/chromium/chromium-headless-shell")  # not its sh wrapper
+TEST_BROWSER = HEADLESS_SHELL if HEADLESS_SHELL.exists() else CHROMIUM
 CHROMIUM_ARGS = [
     "--no-sandbox",
     "--disable-gpu",
@@ -23,6 +30,9 @@ CHROMIUM_ARGS = [
     "--disable-background-networking",
     "--disable-component-update",
 ]
+# The tests draw WebGL without multisampling: software-rendered edges cost the GPU process
+# about a sixth of its CPU, and no test looks at how smooth an edge is.
+TEST_ARGS = [*CHROMIUM_ARGS, "--webgl-antialiasing-mode=none"]
 DESKTOP = {"width": 1280, "height": 720}
 
 CART_X = (

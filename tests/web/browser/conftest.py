@@ -1,9 +1,10 @@
 """A real server and a real browser: uvicorn on a free loopback port, Debian's Chromium.
 
-The browser tests need Chromium at /usr/bin/chromium (Playwright's own browser download
-needs the internet); without it they are skipped with a message saying how to enable
-them. Every page records its console errors and the URLs it requested, so that a test can
-check that nothing failed and that nothing was fetched from outside the server.
+The browser tests need Debian's Chromium, its headless shell or its full browser
+(Playwright's own browser download needs the internet); without either they are skipped
+with a message saying how to enable them. Every page records its console errors and the
+URLs it requested, so that a test can check that nothing failed and that nothing was
+fetched from outside the server.
 
 Every page the ``tab`` fixtures load is checked when its test ends: it reported no
 violation of the server's Content Security Policy and requested nothing outside the
@@ -30,12 +31,13 @@ from fastapi import FastAPI
 
 from cartpole_ftc.service.app import create_app
 from cartpole_ftc.service.server import serving
-from tests.support.browser import CHROMIUM, CHROMIUM_ARGS, DESKTOP
+from tests.support.browser import DESKTOP, TEST_ARGS, TEST_BROWSER
 
 from .support import wait_ready
 
 SKIP_MESSAGE = (
-    f"Chromium not found at {CHROMIUM}: apt-get install chromium to run the browser tests"
+    f"Chromium not found at {TEST_BROWSER}: apt-get install chromium-headless-shell (or "
+    "chromium) to run the browser tests"
 )
 PHONE = {"width": 390, "height": 844}
 ACTION_TIMEOUT = 30_000  # ms: Playwright's own, which a test may raise for itself
@@ -158,12 +160,12 @@ def shipped_lighting() -> Iterator[None]:
 
 @pytest.fixture(scope="package")
 def browser() -> Iterator[object]:
-    """Headless Debian Chromium with software WebGL."""
-    if not CHROMIUM.exists():
+    """Debian's Chromium, its headless shell where installed, with software WebGL."""
+    if not TEST_BROWSER.exists():
         pytest.skip(SKIP_MESSAGE)
     with sync_api.sync_playwright() as playwright:
         launched = playwright.chromium.launch(
-            executable_path=str(CHROMIUM), args=CHROMIUM_ARGS, headless=True
+            executable_path=str(TEST_BROWSER), args=TEST_ARGS, headless=True
         )
         yield launched
         launched.close()
@@ -219,8 +221,8 @@ def open_page(
 def desktop_page(browser) -> Iterator[object]:
     """One browser tab at 1280×720 in which the tests' ``tab`` loads the page in turn.
 
-    Loading the page again in a tab that exists costs about 3.3 CPU s, and in a new browser
-    context about 5: the tab's renderer process and WebGL context are made once. Each test
+    Loading the page again in a tab that exists costs Chromium about 2.7 CPU s, and in a new
+    browser context about 3.3: the tab's renderer process and WebGL context are made once. Each test
     still gets a page of its own (a new document, a new session on the server); a test that
     needs storage or permissions of its own opens a context with :func:`open_page`.
     """
