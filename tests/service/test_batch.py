@@ -155,9 +155,16 @@ async def test_the_server_process_holds_no_validated_requests_during_a_batch() -
     # 10,000 validated requests weigh about 47 MB (4.7 kB each), and a client may have ten
     # batches at once: the server keeps only the runs' costs, and the bulk process validates
     # each chunk again as it runs it, so the server's own heap holds no validated request.
-    def held() -> int:
-        gc.collect()  # count what is held, not garbage waiting for the collector
+    def seen() -> int:
         return sum(isinstance(o, SimulationRequest) for o in gc.get_objects())
+
+    def held() -> int:
+        # What is held, not garbage waiting for the collector; collecting a long test run's
+        # heap takes a while, so it is done only once a request is seen at all.
+        if not seen():
+            return 0
+        gc.collect()
+        return seen()
 
     counts: list[int] = []
     running = threading.Event()

@@ -10,10 +10,10 @@ from cartpole_ftc.viewer.convergence import decade_times
 from cartpole_ftc.viewer.ticks import LOG_FLOOR
 
 from .conftest import keep_screenshot
-from .support import chart, choose, open_tab, present, run_on_tab, skip_to_end
+from .support import chart, present, run_on_tab, skip_to_end
 
 
-def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(tab):
+def test_the_error_falls_on_a_log_axis_with_tolerance_settling_decades_and_lqr_beside_it(tab):
     page = tab.page
     run_on_tab(page, "Convergence")
     shown = chart(page, "Convergence")
@@ -33,14 +33,8 @@ def test_the_error_falls_on_a_log_axis_with_its_tolerance_settling_and_decades(t
     expect(page.get_by_text("times per decade mean finite-time")).to_be_visible()
     ratio = page.get_by_text("Ratio of consecutive decades")
     expect(ratio).to_contain_text("the law's homogeneity predicts 0.70 for ℓ = 1 with γ = 0")
-    assert tab.errors == []
-
-
-def test_compare_with_lqr_puts_the_exponential_decades_beside_the_finite_time_ones(tab):
-    page = tab.page
-    choose(page, "Preset", "scenario-1")
+    # compared with LQR, its exponential decades stand beside the finite-time ones
     page.get_by_role("button", name="Compare with LQR").click()
-    open_tab(page, "Convergence")
     page.get_by_role("button", name="Run").click()
     skip_to_end(page)
     shown = chart(page, "Convergence")

@@ -27,7 +27,7 @@ def keep_panel_screenshot(page, line, name: str) -> None:
     page.screenshot(path=str(folder / name), clip=clip, timeout=180_000)
 
 
-def test_the_verdict_line_follows_every_edit_of_the_gains(tab):
+def test_the_verdict_line_follows_every_edit_of_the_gains_and_is_hidden_for_lqr(tab):
     page = tab.page
     page.set_default_timeout(SLOW)
     line = page.locator("p").filter(has_text="Gain check —")
@@ -39,16 +39,9 @@ def test_the_verdict_line_follows_every_edit_of_the_gains(tab):
     expect(line).to_have_text(f"Gain check — {STABLE}", timeout=SLOW)
     choose(page, "Preset", "paper-gains")
     expect(line).to_have_text("Gain check — linear limit: unstable, 11.87 ± 25.99j", timeout=SLOW)
-    assert tab.errors == []
-
-
-def test_the_verdict_line_is_hidden_for_the_lqr_baseline(tab):
-    page = tab.page
-    page.set_default_timeout(SLOW)
-    line = page.locator("p").filter(has_text="Gain check —")
-    expect(line).to_be_visible(timeout=SLOW)
-    choose(page, "Preset", "lqr-baseline")
+    choose(page, "Preset", "lqr-baseline")  # no power-integrator gains to check
     expect(line).to_be_hidden(timeout=SLOW)
+    assert tab.errors == []
 
 
 def test_tune_shows_progress_then_its_gains_load_into_the_inputs_and_converge(tab):

@@ -45,7 +45,7 @@ def test_changing_a_gain_re_simulates_the_whole_run_and_redraws_the_preview(tab)
     assert tab.errors == []
 
 
-def test_an_invalid_value_is_marked_named_and_never_sent(tab):
+def test_an_invalid_value_or_a_broken_cross_field_rule_is_marked_named_and_never_sent(tab):
     page = tab.page
     open_folder(page, "Export, link and REST API")
     request = page.get_by_test_id("request")
@@ -61,14 +61,13 @@ def test_an_invalid_value_is_marked_named_and_never_sent(tab):
     set_number(page, "β2", "0.23")
     expect(notice).to_be_hidden()
     expect(page.get_by_role("button", name="Run")).to_be_enabled()
-
-
-def test_cross_field_rules_are_named_too(tab):
-    page = tab.page
-    open_folder(page, "Timing")
+    expect(request).to_have_value(re.compile(r"\[1\.0807,0\.23,"))  # the valid edit is sent
+    sent_before = request.input_value()
+    open_folder(page, "Timing")  # a rule between fields is named too
     set_number(page, "Ts", "0.003")
-    notice = page.locator("p").filter(has_text="Not run")
     expect(notice).to_contain_text("(output_period): output_period must be a whole multiple")
+    expect(page.get_by_role("button", name="Run")).to_be_disabled()
+    assert request.input_value() == sent_before
 
 
 def test_the_downloaded_csv_is_what_post_api_simulate_returns(tab_at, server_url, tmp_path):

@@ -39,15 +39,6 @@ def test_about_page_is_served_and_links_the_api_docs(server_url):
     )
 
 
-def test_the_api_docs_render_offline(browser, server_url):
-    context, watched = open_page(browser, server_url, path="/docs")
-    try:
-        watched.page.get_by_text("/api/simulate").first.wait_for(timeout=20_000)
-        assert watched.foreign_requests() == []
-    finally:
-        context.close()
-
-
 def test_try_it_out_runs_the_first_example_of_simulate_and_batch(browser, server_url):
     """In /docs, Try it out then Execute, untouched, answers 200: the body is pre-filled with
     a real request, not a placeholder."""

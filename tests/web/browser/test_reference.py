@@ -22,7 +22,7 @@ def charted(page) -> bool:
     return shown is not None and shown["points"] > 0
 
 
-def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared(tab):
+def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared_or_the_page_reloaded(tab):
     page = tab.page
     page.get_by_role("button", name="Run").click()
     skip_to_end(page)
@@ -52,11 +52,8 @@ def test_a_kept_run_is_overlaid_ghosted_and_compared_until_cleared(tab):
     until(lambda: charted(page) and not overlaid(page))
     assert not overlaid(page)
     expect(page.locator("table").filter(has_text="peak")).to_have_count(0)
-    assert tab.errors == []
-
-
-def test_a_reload_forgets_the_reference(tab):
-    page = tab.page
+    # a reload forgets the reference
+    choose(page, "Preset", "scenario-1")
     page.get_by_role("button", name="Compare with LQR").click()
     until(lambda: overlaid(page))
     assert overlaid(page)
@@ -64,3 +61,4 @@ def test_a_reload_forgets_the_reference(tab):
     wait_ready(page)
     until(lambda: charted(page))  # the new page's charts hold its run, overlaid or not
     assert not overlaid(page)
+    assert tab.errors == []

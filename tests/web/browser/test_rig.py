@@ -27,7 +27,7 @@ def colour(page, name: str) -> tuple | None:
     return tuple(props["color"]) if props else None
 
 
-def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab_at):
+def test_ip02_has_end_stops_and_a_motor_band_and_the_ideal_bench_has_neither(tab_at):
     tab = tab_at("/?preset=ip02")
     page = tab.page
     assert until(lambda: node(page, "/track/stop+")["visible"] is True)
@@ -35,6 +35,16 @@ def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab_at):
         assert node(page, name)["visible"] is True and colour(page, name) == GREY
     assert until(lambda: node(page, "/track/stop+")["position"][0] == pytest.approx(0.575))
     assert node(page, "/track/stop-")["position"][0] == pytest.approx(-(0.35 + 0.2 + 0.025))
+    # the u chart shows the motor's limit as a band named in its legend
+    page.get_by_role("button", name="Run").click()
+    skip_to_end(page, timeout=90_000)
+    u = chart(page, "Control force u")
+    assert u["labels"][3:5] == ["+limit 17.2 N (the motor at rest, 10 V)", "−limit 17.2 N"]
+    assert u["dashed"][3] and u["dashed"][4]
+    high = [v for v in u["data"][3] if present(v)]
+    assert high and all(v == pytest.approx(17.2) for v in high)
+    assert u["scales"]["N"]["max"] >= 17.2  # the axis shows the band
+    # the stop the cart hits turns red
     open_folder(page, "Initial state")
     set_number(page, "x(0)", "0.3")
     set_number(page, "θ(0)", "0.15")
@@ -45,23 +55,8 @@ def test_the_track_has_end_stops_and_the_one_the_cart_hits_turns_red(tab_at):
     assert until(lambda: colour(page, "/track/stop+") == RED)
     assert colour(page, "/track/stop-") == GREY
     assert node(page, "/track/failure")["visible"] is False  # the stop says it, not the pole
-    choose(page, "Preset", "scenario-1")  # the ideal bench: an endless rail
+    choose(page, "Preset", "scenario-1")  # the ideal bench: an endless rail, any force
     assert until(lambda: node(page, "/track/stop+")["visible"] is False)
-    assert tab.errors == []
-
-
-def test_the_u_chart_shows_the_motors_limit_as_a_band_named_in_its_legend(tab_at):
-    tab = tab_at("/?preset=ip02")
-    page = tab.page
-    page.get_by_role("button", name="Run").click()
-    skip_to_end(page, timeout=90_000)
-    u = chart(page, "Control force u")
-    assert u["labels"][3:5] == ["+limit 17.2 N (the motor at rest, 10 V)", "−limit 17.2 N"]
-    assert u["dashed"][3] and u["dashed"][4]
-    high = [v for v in u["data"][3] if present(v)]
-    assert high and all(v == pytest.approx(17.2) for v in high)
-    assert u["scales"]["N"]["max"] >= 17.2  # the axis shows the band
-    choose(page, "Preset", "scenario-1")
     page.get_by_role("button", name="Run").click()
     skip_to_end(page)
     assert until(lambda: chart(page, "Control force u")["labels"][3] == "+limit: none")

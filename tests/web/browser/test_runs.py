@@ -13,15 +13,12 @@ from .conftest import keep_screenshot, open_page
 from .support import outcome, play_fast, skip_to_end, wait_ready
 
 
-def test_the_cart_moves_as_soon_as_run_is_pressed(tab):
-    # The time it takes (goal ≤ 100 ms) is measured by python -m tests.benchmarks.page.
-    latencies = first_motion_ms(tab.page)
-    assert None not in latencies, f"the cart did not move within 5 s: {latencies}"
-
-
-def test_scenario_1_ends_converged_with_the_cores_settling_time(tab):
+def test_the_cart_moves_as_soon_as_run_is_pressed_and_scenario_1_ends_converged(tab):
     page = tab.page  # the page opens on scenario-1
-    page.get_by_role("button", name="Run").click()
+    # The time it takes (goal ≤ 100 ms) is measured by python -m tests.benchmarks.page.
+    latencies = first_motion_ms(page)
+    assert None not in latencies, f"the cart did not move within 5 s: {latencies}"
+    page.get_by_role("button", name="Run").click()  # from the start again: the core's run
     expected = run(resolve({"preset": "scenario-1"}))
     line = skip_to_end(page)  # the two tabs below play their runs to the end
     assert line.startswith("Outcome: converged")

@@ -27,12 +27,15 @@ def test_the_policies_are_sent_with_the_pages(server_url):
     ("path", "shown"),
     [("/docs", "/api/simulate"), ("/about", "Finite-time stabilisation of the cart–pole")],
 )
-def test_the_docs_and_the_about_page_run_under_the_policy(browser, server_url, path, shown):
+def test_the_docs_and_the_about_page_run_under_the_policy_and_offline(
+    browser, server_url, path, shown
+):
     context, watched = open_page(browser, server_url, path=path)
     try:
         watched.page.get_by_text(shown).first.wait_for(timeout=20_000)
         watched.wait_settled()
         assert watched.violations() == []
+        assert watched.foreign_requests() == []  # Swagger UI's files come from the package
     finally:
         context.close()
 

@@ -111,12 +111,9 @@ def test_on_a_phone_the_sheet_spans_the_width_and_a_button_brings_the_plots(brow
         context.close()
 
 
-def test_a_desktop_tab_has_no_plots_button(tab):
-    expect(tab.page.get_by_role("button", name=PLOTS)).to_have_count(0)
-
-
-def test_a_collapsed_folder_is_a_shaded_title_bar_not_an_empty_box(tab):
+def test_a_desktop_tab_has_no_plots_button_and_a_collapsed_folder_is_a_shaded_title_bar(tab):
     page = tab.page
+    expect(page.get_by_role("button", name=PLOTS)).to_have_count(0)  # the phone's alone
     title = page.get_by_text("About this preset", exact=True)
     box = title.locator("xpath=..")
     style = box.evaluate(
