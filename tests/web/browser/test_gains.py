@@ -65,7 +65,7 @@ def test_tune_shows_progress_then_its_gains_load_into_the_inputs_and_converge(ta
     assert tab.errors == []
 
 
-def test_a_running_tune_can_be_cancelled_from_the_page(tab):
+def test_a_running_tune_can_be_cancelled_and_the_panel_s_limits_reach_the_next_search(tab):
     page = tab.page
     page.set_default_timeout(SLOW)
     open_folder(page, "Tune the gains")
@@ -82,12 +82,6 @@ def test_a_running_tune_can_be_cancelled_from_the_page(tab):
     cancel.click()
     expect(page.locator("p").filter(has_text="Search cancelled")).to_be_visible(timeout=SLOW)
     expect(page.get_by_role("button", name="Tune")).to_be_enabled(timeout=SLOW)
-
-
-def test_the_tune_panel_s_limits_reach_the_search(tab):
-    page = tab.page
-    page.set_default_timeout(SLOW)
-    open_folder(page, "Tune the gains")
     set_number(page, "Budget", "72")
     set_number(page, "Feasible peak |u|", "1")  # no gains keep scenario-1 to 1 N
     page.get_by_role("button", name="Tune").click()

@@ -7,7 +7,7 @@ from playwright.sync_api import expect
 
 from cartpole_ftc.analysis.decades import predicted_ratio
 
-from .support import chart, choose, open_tab, present
+from .support import chart, choose, open_tab, present, until
 from .test_map_panel import session_of
 
 
@@ -20,7 +20,7 @@ def drawn(page) -> dict:
     return chart(page, "Study:")
 
 
-def test_the_decade_ratio_study_draws_the_measured_ratio_beside_the_prediction(app, tab):
+def test_the_decade_ratio_study_draws_its_ratio_beside_the_prediction_for_either_law(app, tab):
     page = tab.page
     open_tab(page, "Studies")
     expect(page.get_by_text("Decade ratio against ℓ").first).to_be_visible()
@@ -33,15 +33,10 @@ def test_the_decade_ratio_study_draws_the_measured_ratio_beside_the_prediction(a
     assert shown["data"][2] == pytest.approx([predicted_ratio(ell) for ell in range(1, 6)])
     assert shown["labels"][1:3] == ["base", "theory"]
     assert all(value < 1 for value in shown["data"][1])  # the pure law: shrinking decades
-    assert tab.errors == []
-
-
-def test_the_toggle_runs_the_law_as_shipped_and_another_study_hides_it(app, tab):
-    page = tab.page
-    open_tab(page, "Studies")
+    # the toggle runs the law as shipped, and another study hides it
     page.get_by_label("Pure law (γ = 0)").uncheck()
     page.get_by_role("button", name="Run study").click()
-    page.get_by_text("Done in").first.wait_for(timeout=120_000)
+    until(lambda: all(present(v) and v > 1 for v in drawn(page)["data"][1]), timeout=120)
     shown = drawn(page)
     assert all(present(v) and v > 1 for v in shown["data"][1])  # γ = 1: the decades grow
     assert session_of(app).studies.result.base["controller"]["gamma"] == 1.0
