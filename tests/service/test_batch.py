@@ -151,20 +151,14 @@ def test_chunks_group_consecutive_runs_by_control_steps() -> None:
     assert all(sum(r.control_steps for _, r in chunk[:-1]) < 4_000 for chunk in grouped)
 
 
+@pytest.mark.usefixtures("frozen")  # what is older is left uncounted, and quick to skip
 async def test_the_server_process_holds_no_validated_requests_during_a_batch() -> None:
     # 10,000 validated requests weigh about 47 MB (4.7 kB each), and a client may have ten
     # batches at once: the server keeps only the runs' costs, and the bulk process validates
     # each chunk again as it runs it, so the server's own heap holds no validated request.
-    def seen() -> int:
-        return sum(isinstance(o, SimulationRequest) for o in gc.get_objects())
-
     def held() -> int:
-        # What is held, not garbage waiting for the collector; collecting a long test run's
-        # heap takes a while, so it is done only once a request is seen at all.
-        if not seen():
-            return 0
-        gc.collect()
-        return seen()
+        gc.collect()  # count what is held, not garbage waiting for the collector
+        return sum(isinstance(o, SimulationRequest) for o in gc.get_objects())
 
     counts: list[int] = []
     running = threading.Event()
