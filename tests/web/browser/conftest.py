@@ -222,9 +222,9 @@ def desktop_page(browser) -> Iterator[object]:
     """One browser tab at 1280×720 in which the tests' ``tab`` loads the page in turn.
 
     Loading the page again in a tab that exists costs Chromium about 2.7 CPU s, and in a new
-    browser context about 3.3: the tab's renderer process and WebGL context are made once. Each test
-    still gets a page of its own (a new document, a new session on the server); a test that
-    needs storage or permissions of its own opens a context with :func:`open_page`.
+    browser context about 3.3: the tab's renderer process and WebGL context are made once.
+    Each test still gets a page of its own (a new document, a new session on the server); a
+    test that needs storage or permissions of its own opens a context with :func:`open_page`.
     """
     context, page = new_tab(browser, DESKTOP)
     page.set_default_timeout(ACTION_TIMEOUT)

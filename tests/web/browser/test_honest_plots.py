@@ -8,15 +8,7 @@ from playwright.sync_api import expect
 
 from cartpole_ftc import simulate
 
-from .support import (
-    chart,
-    node,
-    outcome,
-    present,
-    skip_to_end,
-    time_slider_to_end,
-    until,
-)
+from .support import chart, node, outcome, present, skip_to_end, time_slider_to_end, until
 
 
 def test_u_is_an_envelope_d_and_g_hat_have_their_own_axes_and_zeros_align(tab_at):

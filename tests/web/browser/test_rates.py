@@ -14,7 +14,9 @@ CHART_POINT_BUDGET = 4 * 1200 * 5 * 8  # bytes: ≤ 1,200 points of ≤ 5 arrays
 def test_poses_outnumber_chart_updates_and_charts_stay_within_the_point_budget(
     app, desktop_page, server_url
 ):
-    try:  # 2.5 s of the 5 s scenario-1 plays at 8×: some 150 poses and 30 chart updates
+    # 2.5 s of wall time, half of scenario-1's 40 s played at 8×: at the goal rates, about
+    # 150 poses and 30 chart updates, plenty to compare
+    try:
         played = measure_playback(app, desktop_page, server_url + "/", seconds=2.5)
     finally:
         desktop_page.goto("about:blank")
